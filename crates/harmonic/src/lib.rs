@@ -1,0 +1,8 @@
+//! # washboard-harmonic
+//!
+//! Analytic predictions: the linear frequency response of the half car and quarter car (V, Δε),
+//! the first-order harmonic balance of the paper's §3, and a multi-harmonic balance (AFT).
+
+pub mod hb1;
+pub mod linear;
+pub mod mhb;

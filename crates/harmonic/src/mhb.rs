@@ -1,0 +1,1 @@
+//! Multi-harmonic balance with alternating frequency–time (AFT) and Newton.

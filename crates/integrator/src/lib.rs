@@ -1,0 +1,3 @@
+//! # washboard-integrator
+//!
+//! Event-aware integration of piecewise-smooth ODEs. Knows nothing of vehicles.

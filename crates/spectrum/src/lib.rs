@@ -1,0 +1,3 @@
+//! # washboard-spectrum
+//!
+//! FFT analysis of sampled periodic profiles and forces.

@@ -1,0 +1,1 @@
+//! The vehicles as piecewise-smooth systems for the general event-aware integrator.

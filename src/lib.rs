@@ -1,0 +1,3 @@
+//! # washboard
+//!
+//! Scenario types, studies, outputs and plots on top of the washboard crates.
