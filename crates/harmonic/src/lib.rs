@@ -3,6 +3,9 @@
 //! Analytic predictions: the linear frequency response of the half car and quarter car (V, Δε),
 //! the first-order harmonic balance of the paper's §3, and a multi-harmonic balance (AFT).
 
+mod error;
 pub mod hb1;
 pub mod linear;
 pub mod mhb;
+
+pub use error::HarmonicError;
