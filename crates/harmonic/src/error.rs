@@ -34,4 +34,64 @@ pub enum HarmonicError {
         /// Angular excitation frequency Ω [rad/s].
         omega: f64,
     },
+
+    // ---- harmonic balance (hb1.rs, mhb.rs) ----
+    /// First-order HB has no non-stop solution: the friction needs `4r/π ≥ η²`, more than the
+    /// road's inertial forcing can overcome, so the suspension sticks (part of) the period.
+    #[error(
+        "no non-stop harmonic-balance solution: 4r/pi = {} >= eta^2 = {} (eta = {eta}, r = {r}); the suspension sticks",
+        4.0 * r / std::f64::consts::PI,
+        eta * eta
+    )]
+    NoNonStopSolution {
+        /// Frequency ratio η = Ω/ω0 [-].
+        eta: f64,
+        /// Normalised friction r = R/(c û) [-] (relative to the current road amplitude).
+        r: f64,
+    },
+    /// The undamped (β = 0) dimensionless quarter car driven at η = 1: unbounded response.
+    #[error("undamped resonance: beta = 0 and eta = {eta}; the harmonic-balance amplitude is unbounded")]
+    UndampedResonance {
+        /// Frequency ratio η [-] (equal to 1 within round-off).
+        eta: f64,
+    },
+    /// Newton's method of the multi-harmonic balance did not reach its tolerance.
+    #[error(
+        "multi-harmonic balance: Newton did not converge in {iterations} iterations (residual {residual:e} > tolerance {tolerance:e}, regularisation delta = {delta:e})"
+    )]
+    NewtonDidNotConverge {
+        /// Newton iterations done (in the last continuation step).
+        iterations: usize,
+        /// Final residual, max-norm of the harmonic residual vector [-].
+        residual: f64,
+        /// Required residual [-].
+        tolerance: f64,
+        /// Friction regularisation width δ of that step (0 without friction) [-].
+        delta: f64,
+    },
+    /// The Newton matrix of the multi-harmonic balance is singular.
+    #[error("multi-harmonic balance: singular Jacobian at Newton iteration {iteration}")]
+    SingularJacobian {
+        /// The Newton iteration at which LU failed.
+        iteration: usize,
+    },
+    /// An input slice has the wrong length.
+    #[error("`{what}` has length {got}, expected {expected}")]
+    LengthMismatch {
+        /// Which input.
+        what: &'static str,
+        /// Length required.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// A vehicle of the spectral cascade could not be solved.
+    #[error("cascade: vehicle {vehicle} failed: {source}")]
+    CascadeFailed {
+        /// 1-based index of the vehicle whose passage failed.
+        vehicle: usize,
+        /// Why.
+        #[source]
+        source: Box<HarmonicError>,
+    },
 }
