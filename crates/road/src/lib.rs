@@ -11,9 +11,13 @@
 //!
 //! Conventions: SI units, `u` positive upward, `x` along the direction of travel.
 
+mod error;
 mod harmonic;
+pub mod spline;
 
+pub use error::RoadError;
 pub use harmonic::HarmonicRoad;
+pub use spline::PeriodicCubicSpline;
 
 /// What a wheel reads from the road at position `x` [m] along the ring.
 pub trait RoadProfile: Sync {

@@ -1,0 +1,283 @@
+//! Periodic C² cubic spline through equally spaced samples.
+//!
+//! # Choice
+//! The ring's samples `u_i` at `x_i = i·Δx`, `i = 0..N−1`, are interpolated by the unique cubic
+//! spline that is C² everywhere and periodic with period `L = N·Δx` (knot `N` is knot `0`). The knot
+//! second derivatives `M_i` solve the cyclic tridiagonal system
+//!
+//! `M_{i−1} + 4 M_i + M_{i+1} = 6 (u_{i+1} − 2u_i + u_{i−1}) / Δx²`  (indices mod N),
+//!
+//! solved in O(N) by the Thomas algorithm plus a Sherman–Morrison correction for the two corner
+//! entries (the matrix is strictly diagonally dominant, so no pivoting is needed). On interval `i`
+//! the spline is stored as `u(x_i + s) = a + b s + c s² + d s³`, `s ∈ [0, Δx]`, with
+//! `a = u_i`, `b = (u_{i+1} − u_i)/Δx − Δx (2M_i + M_{i+1})/6`, `c = M_i/2`,
+//! `d = (M_{i+1} − M_i)/(6Δx)`. Evaluation wraps `x` into `[0, L)` and takes the interval index as
+//! `floor(x/Δx)`: O(1), no search.
+//!
+//! A spline's knots are breakpoints: the third derivative jumps there. Integrators should treat
+//! knots as stopping points (or propagate each knot interval exactly, as the vehicle's fast path
+//! does with [`PeriodicCubicSpline::coefficients`]).
+//!
+//! # Error
+//! For a smooth periodic road the error is O(Δx⁴) in `u` and O(Δx³) in `u'` (measured in
+//! `tests/spline.rs` over 16, 32, 64, 128 samples per wavelength on a harmonic: orders 4 and 3
+//! within ±0.3). For a harmonic `û cos(Ω_w x)` the maximum error in `u`, relative to `û`, is the
+//! midpoint error of the uniform cubic spline, `Δx⁴ max|u⁗|/384 = (Ω_w Δx)⁴/384`. Measured at
+//! **256 samples per wavelength: 9.4e-10 in `u` (relative to `û`) and 1.2e-7 in `u'` (relative to
+//! `û Ω_w`)**; at 64 samples per wavelength about 2.4e-7 and 7.6e-6.
+//!
+//! ## References
+//! - C. de Boor, *A Practical Guide to Splines*, rev. ed., Springer 2001, ch. IV–V (cubic spline
+//!   interpolation, error bounds).
+//! - W. H. Press et al., *Numerical Recipes*, 3rd ed., §2.7.2 (cyclic tridiagonal systems,
+//!   Sherman–Morrison).
+
+use crate::{RoadError, RoadProfile};
+
+/// A periodic C² cubic spline through `N` equally spaced samples, period `L = N·Δx` [m].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicCubicSpline {
+    spacing: f64,
+    inv_spacing: f64,
+    period: f64,
+    coefficients: Vec<[f64; 4]>,
+}
+
+impl PeriodicCubicSpline {
+    /// The minimum number of samples (knot intervals) a periodic spline is built from.
+    pub const MIN_SAMPLES: usize = 3;
+
+    /// Builds the spline through `samples` [m] at spacing `spacing` [m] (sample `i` at `i·spacing`;
+    /// the sample after the last is the first).
+    ///
+    /// Errors: fewer than [`Self::MIN_SAMPLES`] samples, a non-finite sample, or a spacing that is
+    /// not positive and finite.
+    pub fn new(samples: &[f64], spacing: f64) -> Result<Self, RoadError> {
+        let n = samples.len();
+        if n < Self::MIN_SAMPLES {
+            return Err(RoadError::TooFewSamples {
+                what: "periodic cubic spline",
+                min: Self::MIN_SAMPLES,
+                got: n,
+            });
+        }
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(RoadError::InvalidParameter {
+                name: "spacing",
+                value: spacing,
+                reason: "must be positive and finite",
+            });
+        }
+        if let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(RoadError::NonFinite {
+                what: "sample",
+                index,
+                value,
+            });
+        }
+        let h = spacing;
+        let scale = 6.0 / (h * h);
+        let rhs: Vec<f64> = (0..n)
+            .map(|i| {
+                let prev = samples[(i + n - 1) % n];
+                let next = samples[(i + 1) % n];
+                scale * (next - 2.0 * samples[i] + prev)
+            })
+            .collect();
+        let m = solve_cyclic_1_4_1(&rhs);
+        let coefficients = (0..n)
+            .map(|i| {
+                let j = (i + 1) % n;
+                let (u0, u1, m0, m1) = (samples[i], samples[j], m[i], m[j]);
+                [
+                    u0,
+                    (u1 - u0) / h - h * (2.0 * m0 + m1) / 6.0,
+                    0.5 * m0,
+                    (m1 - m0) / (6.0 * h),
+                ]
+            })
+            .collect();
+        Ok(Self {
+            spacing: h,
+            inv_spacing: 1.0 / h,
+            period: n as f64 * h,
+            coefficients,
+        })
+    }
+
+    /// Knot spacing Δx [m].
+    pub fn spacing(&self) -> f64 {
+        self.spacing
+    }
+
+    /// Number of knot intervals N (= number of samples).
+    pub fn len(&self) -> usize {
+        self.coefficients.len()
+    }
+
+    /// Always `false`: a spline has at least [`Self::MIN_SAMPLES`] intervals.
+    pub fn is_empty(&self) -> bool {
+        self.coefficients.is_empty()
+    }
+
+    /// Period L = N·Δx [m].
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// Per-interval polynomial coefficients: `coefficients()[i] = [a, b, c, d]` means
+    /// `u(x_i + s) = a + b s + c s² + d s³` for `s ∈ [0, Δx]`, with `x_i = i·Δx`; units
+    /// [m], [-], [1/m], [1/m²].
+    pub fn coefficients(&self) -> &[[f64; 4]] {
+        &self.coefficients
+    }
+
+    /// Interval index `i` and local coordinate `s ∈ [0, Δx]` [m] of position `x` [m], after
+    /// wrapping `x` into `[0, L)`. A non-finite `x` gives `s = NaN` (and so NaN values).
+    #[inline]
+    pub fn locate(&self, x: f64) -> (usize, f64) {
+        let xw = x.rem_euclid(self.period);
+        // xw ≥ 0 (or NaN, which casts to 0); the `min` guards xw rounding up to L.
+        let i = ((xw * self.inv_spacing) as usize).min(self.coefficients.len() - 1);
+        (i, xw - i as f64 * self.spacing)
+    }
+
+    /// Elevation u [m] and slope du/dx [-] at `x` [m] in one lookup.
+    #[inline]
+    pub fn elevation_and_slope(&self, x: f64) -> (f64, f64) {
+        let (i, s) = self.locate(x);
+        let [a, b, c, d] = self.coefficients[i];
+        (
+            a + s * (b + s * (c + s * d)),
+            b + s * (2.0 * c + s * 3.0 * d),
+        )
+    }
+
+    /// Curvature d²u/dx² [1/m] at `x` [m] (continuous; its derivative jumps at the knots).
+    #[inline]
+    pub fn curvature(&self, x: f64) -> f64 {
+        let (i, s) = self.locate(x);
+        let [_, _, c, d] = self.coefficients[i];
+        2.0 * c + 6.0 * d * s
+    }
+}
+
+impl RoadProfile for PeriodicCubicSpline {
+    #[inline]
+    fn elevation(&self, x: f64) -> f64 {
+        let (i, s) = self.locate(x);
+        let [a, b, c, d] = self.coefficients[i];
+        a + s * (b + s * (c + s * d))
+    }
+
+    #[inline]
+    fn slope(&self, x: f64) -> f64 {
+        let (i, s) = self.locate(x);
+        let [_, b, c, d] = self.coefficients[i];
+        b + s * (2.0 * c + s * 3.0 * d)
+    }
+}
+
+/// Solves the cyclic system `x_{i−1} + 4 x_i + x_{i+1} = r_i` (indices mod N, N ≥ 3) by the
+/// Thomas algorithm with a Sherman–Morrison correction (Numerical Recipes §2.7.2).
+fn solve_cyclic_1_4_1(rhs: &[f64]) -> Vec<f64> {
+    let n = rhs.len();
+    // A = A' + u vᵀ with u = (γ, 0, …, 0, 1), v = (1, 0, …, 0, 1/γ); corners α = β = 1.
+    let gamma = -4.0;
+    let mut diag = vec![4.0; n];
+    diag[0] -= gamma;
+    diag[n - 1] -= 1.0 / gamma;
+    // Forward elimination of the tridiagonal A' (sub = super = 1), shared by both solves.
+    let mut c_prime = vec![0.0; n];
+    let mut denom = vec![0.0; n];
+    denom[0] = diag[0];
+    c_prime[0] = 1.0 / denom[0];
+    for i in 1..n {
+        denom[i] = diag[i] - c_prime[i - 1];
+        c_prime[i] = 1.0 / denom[i];
+    }
+    let solve = |r: &dyn Fn(usize) -> f64| -> Vec<f64> {
+        let mut y = vec![0.0; n];
+        y[0] = r(0) / denom[0];
+        for i in 1..n {
+            y[i] = (r(i) - y[i - 1]) / denom[i];
+        }
+        for i in (0..n - 1).rev() {
+            y[i] -= c_prime[i] * y[i + 1];
+        }
+        y
+    };
+    let mut x = solve(&|i| rhs[i]);
+    let z = solve(&|i| {
+        if i == 0 {
+            gamma
+        } else if i == n - 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let fact = (x[0] + x[n - 1] / gamma) / (1.0 + z[0] + z[n - 1] / gamma);
+    for (xi, zi) in x.iter_mut().zip(&z) {
+        *xi -= fact * zi;
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cyclic_solver_satisfies_the_system() {
+        let rhs: Vec<f64> = (0..7).map(|i| (i as f64 * 1.3).sin() + 0.2).collect();
+        let x = solve_cyclic_1_4_1(&rhs);
+        let n = rhs.len();
+        for i in 0..n {
+            let lhs = x[(i + n - 1) % n] + 4.0 * x[i] + x[(i + 1) % n];
+            // diagonally dominant system, condition number ≤ 3: residual at round-off
+            assert!(
+                (lhs - rhs[i]).abs() <= 1e-14 * 6.0,
+                "row {i}: {lhs} vs {}",
+                rhs[i]
+            );
+        }
+    }
+
+    #[test]
+    fn interpolates_the_samples_and_is_c2_at_knots() {
+        let samples: Vec<f64> = (0..11).map(|i| ((i * i) % 7) as f64 * 0.1).collect();
+        let h = 0.3;
+        let s = PeriodicCubicSpline::new(&samples, h).unwrap();
+        let n = samples.len();
+        for (i, &sample) in samples.iter().enumerate() {
+            let [a, b, c, d] = s.coefficients()[i];
+            let [a1, b1, c1, _] = s.coefficients()[(i + 1) % n];
+            assert_eq!(a, sample);
+            // continuity of u, u', u'' at the right end of interval i; values O(1), round-off 1e-12
+            let tol = 1e-12 * (1.0 + a.abs().max(b.abs() * h).max(c.abs() * h * h));
+            assert!((a + b * h + c * h * h + d * h * h * h - a1).abs() <= tol);
+            assert!(((b + 2.0 * c * h + 3.0 * d * h * h) - b1).abs() * h <= tol);
+            assert!(((2.0 * c + 6.0 * d * h) - 2.0 * c1).abs() * h * h <= tol);
+        }
+    }
+
+    #[test]
+    fn rejects_bad_input() {
+        assert!(matches!(
+            PeriodicCubicSpline::new(&[1.0, 2.0], 1.0),
+            Err(RoadError::TooFewSamples { got: 2, .. })
+        ));
+        assert!(matches!(
+            PeriodicCubicSpline::new(&[1.0, 2.0, 3.0], -1.0),
+            Err(RoadError::InvalidParameter {
+                name: "spacing",
+                ..
+            })
+        ));
+        assert!(matches!(
+            PeriodicCubicSpline::new(&[1.0, f64::NAN, 3.0], 1.0),
+            Err(RoadError::NonFinite { index: 1, .. })
+        ));
+    }
+}

@@ -1,0 +1,96 @@
+//! Convergence of the periodic cubic spline on a harmonic road.
+//!
+//! Textbook expectation (de Boor, *A Practical Guide to Splines*, ch. V): the interpolating cubic
+//! spline of a smooth periodic function converges as O(Δx⁴) in the value and O(Δx³) in the first
+//! derivative.
+
+use std::f64::consts::TAU;
+use washboard_road::{HarmonicRoad, PeriodicCubicSpline, RoadProfile};
+
+/// Max errors of u and u' (relative to û and û·Ω_w) over a dense grid, for `n` samples per
+/// wavelength on a ring of `n_w` wavelengths.
+fn max_errors(n: usize, n_w: usize) -> (f64, f64) {
+    let road = HarmonicRoad {
+        amplitude: 0.02,
+        wavelength: 1.7,
+        phase: 0.4,
+    };
+    let big_n = n * n_w;
+    let h = road.wavelength / n as f64;
+    let samples: Vec<f64> = (0..big_n).map(|i| road.elevation(i as f64 * h)).collect();
+    let spline = PeriodicCubicSpline::new(&samples, h).unwrap();
+    let (mut eu, mut ed) = (0.0f64, 0.0f64);
+    // 37 points per interval (not a divisor-friendly number, so no point hits a special location),
+    // and positions beyond one period to exercise wrapping.
+    let m = 37 * big_n;
+    for k in 0..=m {
+        let x = -0.5 * spline.period() + 2.0 * spline.period() * k as f64 / m as f64;
+        eu = eu.max((spline.elevation(x) - road.elevation(x)).abs());
+        ed = ed.max((spline.slope(x) - road.slope(x)).abs());
+    }
+    (
+        eu / road.amplitude,
+        ed / (road.amplitude * road.wavenumber()),
+    )
+}
+
+#[test]
+fn value_converges_at_fourth_order_and_slope_at_third() {
+    let ns = [16usize, 32, 64, 128];
+    let errs: Vec<(f64, f64)> = ns.iter().map(|&n| max_errors(n, 3)).collect();
+    for w in errs.windows(2) {
+        let order_u = (w[0].0 / w[1].0).log2();
+        let order_d = (w[0].1 / w[1].1).log2();
+        eprintln!("orders: u {order_u:.3}, u' {order_d:.3}");
+        // the brief's acceptance band: ±0.3 around the theoretical order
+        assert!(
+            (order_u - 4.0).abs() <= 0.3,
+            "u order {order_u}, errors {errs:?}"
+        );
+        assert!(
+            (order_d - 3.0).abs() <= 0.3,
+            "u' order {order_d}, errors {errs:?}"
+        );
+    }
+}
+
+#[test]
+fn error_at_256_samples_per_wavelength_matches_the_documented_size() {
+    let (eu, ed) = max_errors(256, 2);
+    eprintln!("256 samples/wavelength: relative error u {eu:.3e}, u' {ed:.3e}");
+    // Birkhoff & de Boor: the uniform cubic spline's leading error term at interval midpoints is
+    // Δx⁴ u⁗/384, i.e. (Ω_w Δx)⁴/384 relative for a harmonic; the next term is O((Ω_w Δx)²) ≈ 6e-4
+    // relative, so 1 % is a tight but safe band.
+    let kh = TAU / 256.0;
+    let expected = kh.powi(4) / 384.0;
+    assert!(
+        (eu - expected).abs() <= 1e-2 * expected,
+        "u error {eu} vs {expected}"
+    );
+    // slope: the general bound (1/24) Δx³ max|u⁗| (de Boor, ch. V) relative to û Ω_w
+    assert!(ed <= kh.powi(3) / 24.0, "u' error {ed}");
+}
+
+#[test]
+fn curvature_matches_the_harmonic_at_second_order() {
+    let road = HarmonicRoad {
+        amplitude: 1.0,
+        wavelength: 1.0,
+        phase: 0.0,
+    };
+    let n = 128;
+    let h = 1.0 / n as f64;
+    let samples: Vec<f64> = (0..n).map(|i| road.elevation(i as f64 * h)).collect();
+    let spline = PeriodicCubicSpline::new(&samples, h).unwrap();
+    let k2 = road.wavenumber().powi(2);
+    let mut e = 0.0f64;
+    for k in 0..(n * 13) {
+        let x = k as f64 / (n * 13) as f64;
+        e = e.max((spline.curvature(x) + k2 * road.elevation(x)).abs() / k2);
+    }
+    // curvature error O((Ω Δx)²); (Ω Δx)² ≈ 2.4e-3, the constant is < 1/12 + margin
+    assert!(
+        e <= (road.wavenumber() * h).powi(2) / 6.0,
+        "curvature error {e}"
+    );
+}
