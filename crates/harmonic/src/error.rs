@@ -29,7 +29,9 @@ pub enum HarmonicError {
         reason: &'static str,
     },
     /// The undamped system is driven exactly at a natural frequency: the response is unbounded.
-    #[error("the linear response is singular at angular frequency {omega} rad/s (undamped resonance)")]
+    #[error(
+        "the linear response is singular at angular frequency {omega} rad/s (undamped resonance)"
+    )]
     Resonance {
         /// Angular excitation frequency Ω [rad/s].
         omega: f64,
@@ -50,7 +52,9 @@ pub enum HarmonicError {
         r: f64,
     },
     /// The undamped (β = 0) dimensionless quarter car driven at η = 1: unbounded response.
-    #[error("undamped resonance: beta = 0 and eta = {eta}; the harmonic-balance amplitude is unbounded")]
+    #[error(
+        "undamped resonance: beta = 0 and eta = {eta}; the harmonic-balance amplitude is unbounded"
+    )]
     UndampedResonance {
         /// Frequency ratio η [-] (equal to 1 within round-off).
         eta: f64,
