@@ -4,19 +4,27 @@
 //! spacing, with
 //! - [`RoadProfile`]: what a wheel reads (elevation `u` [m] and slope `du/dx` [-]) at position
 //!   `x` [m]; the analytic [`HarmonicRoad`] and the sampled ring's interpolant implement it;
-//! - a periodic C² interpolation of the samples (see `spline`),
-//! - the tyre contact-patch filter (see `patch`),
-//! - deformation laws `Δu(N)` applied after each passage (see `deformation`),
-//! - profiles read from and written to CSV (see `io`).
+//! - [`Ring`]: the sampled periodic road that owns the profile,
+//! - a periodic C² interpolation of the samples ([`PeriodicCubicSpline`], see [`spline`]),
+//! - the tyre contact-patch filter ([`ContactPatch`], see [`patch`]),
+//! - deformation laws `Δu(N)` applied after each passage ([`DeformationLaw`]),
+//! - profiles read from and written to CSV (see [`io`]).
 //!
 //! Conventions: SI units, `u` positive upward, `x` along the direction of travel.
 
+pub mod deformation;
 mod error;
 mod harmonic;
+pub mod io;
+pub mod patch;
+mod ring;
 pub mod spline;
 
+pub use deformation::DeformationLaw;
 pub use error::RoadError;
 pub use harmonic::HarmonicRoad;
+pub use patch::ContactPatch;
+pub use ring::Ring;
 pub use spline::PeriodicCubicSpline;
 
 /// What a wheel reads from the road at position `x` [m] along the ring.
