@@ -1,0 +1,10 @@
+//! Benchmarks of the linear frequency response: one V evaluation.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn placeholder(c: &mut Criterion) {
+    c.bench_function("linear/placeholder", |b| b.iter(|| std::hint::black_box(1.0_f64).sqrt()));
+}
+
+criterion_group!(benches, placeholder);
+criterion_main!(benches);
