@@ -1,0 +1,59 @@
+//! The root error type and its mapping to the CLI's exit codes.
+
+use std::path::PathBuf;
+
+/// A bad value in a scenario: the dotted field path and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct ScenarioError {
+    /// Dotted path of the offending field, e.g. `vehicle.front.suspension.stiffness`.
+    pub path: String,
+    /// What is wrong, with the value found.
+    pub message: String,
+}
+
+impl ScenarioError {
+    /// A new error at `path`.
+    pub fn new(path: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { path: path.into(), message: message.into() }
+    }
+}
+
+/// Everything that can go wrong in washboard's root crate.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The scenario (or a `--set` override) is invalid: exit code 2.
+    #[error("{file}: {source}")]
+    Scenario {
+        /// The scenario file.
+        file: PathBuf,
+        /// The field and the problem.
+        source: ScenarioError,
+    },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A run that failed (solver error, no steady state, ...): exit code 1.
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl Error {
+    /// The CLI exit code of this error: 2 for bad input, 1 for a failed run.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Scenario { .. } => 2,
+            Error::Io { .. } | Error::Failed(_) => 1,
+        }
+    }
+
+    /// An I/O error at `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io { path: path.into(), source }
+    }
+}

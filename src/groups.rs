@@ -1,0 +1,203 @@
+//! The dimensionless groups of DESIGN.md ("Conventions"), and their inverse: setting one group
+//! on a scenario's vehicle or speed (what a `map` study varies).
+//!
+//! Quarter car (paper §3): `ω0² = c/m`, `beta = d/(m ω0)`, `zeta`, `r = R/(c û)`,
+//! `eta = v Ω_w/ω0`, `p_hat = p·c`; also `beta_hat = 2β` (the half car's `2κβ` with `κ = ω0`,
+//! `β = d/c`), the damping group a quarter-car map varies.
+//!
+//! Half car (paper §2): `κ² = c_f/m`, `β = d_f/c_f` (= `d_r/c_r` required; otherwise both are
+//! reported as `beta_hat_front`, `beta_hat_rear` and `beta_hat` is `null`), `beta_hat = 2κβ`,
+//! `eta = vΩ_w/(2κ)`, `mu = J/(m s_f²)`, `xi = c_r/c_f`, `gamma = s_r/s_f`, `p_hat = p·c_f`,
+//! `kappa` [rad/s] and `wheelbase_phase = Ω_w (s_f + s_r)` [rad], which the paper leaves unstated
+//! but V depends on.
+//!
+//! `p_hat` for the power law `Δu = p·sgn(N)|N|^k` is `p c^k û^(k−1)` (the normalised road change
+//! per normalised force `n = N/(c û)`), `null` where û is unknown. Non-finite values are `null`.
+//!
+//! The inverse ([`set_group`]): `eta` sets the speed, `mu` the inertia, `xi` the rear stiffness
+//! (rear `d_r/c_r` kept), `gamma` the rear distance (so the wheelbase phase moves with it), and
+//! `beta_hat` both dampings with `d/c` equal. No group changes `m`, `c_f` or `s_f`, so the
+//! groups commute: a map's result does not depend on the order its two axes are set.
+
+use crate::error::ScenarioError;
+use crate::scenario::{DeformationSpec, MapGroup, Scenario, VehicleSpec};
+use serde_json::{Map, Value};
+
+/// Relative tolerance for `d_r/c_r = d_f/c_f`: a few ulps of the divisions that give them.
+const RATIO_TOL: f64 = 1e-12;
+
+/// The scenario's dimensionless groups as a JSON object (see the module docs for the keys).
+pub fn dimensionless_groups(scenario: &Scenario) -> Value {
+    let wavenumber = scenario.road.wavenumber();
+    let amplitude = scenario.road.profile.amplitude();
+    let mut g = Map::new();
+    let mut put = |k: &str, v: f64| {
+        g.insert(k.to_string(), Value::from(v));
+    };
+    match &scenario.vehicle {
+        VehicleSpec::QuarterCar { car, .. } => {
+            let s = &car.suspension;
+            let omega0 = (s.stiffness / car.mass).sqrt();
+            let beta = s.damping / (car.mass * omega0);
+            put("beta", beta);
+            put("zeta", s.bilinear);
+            put("r", amplitude.map_or(f64::NAN, |u| s.friction / (s.stiffness * u)));
+            put("eta", scenario.speed * wavenumber / omega0);
+            put("p_hat", p_hat(&scenario.deformation, s.stiffness, amplitude));
+            put("beta_hat", 2.0 * beta);
+            put("omega0", omega0);
+        }
+        VehicleSpec::HalfCar { car, .. } => {
+            let (f, r) = (&car.front.suspension, &car.rear.suspension);
+            let kappa = (f.stiffness / car.mass).sqrt();
+            let beta_f = f.damping / f.stiffness;
+            let beta_r = r.damping / r.stiffness;
+            put("eta", scenario.speed * wavenumber / (2.0 * kappa));
+            put("mu", car.inertia / (car.mass * car.front.distance.powi(2)));
+            put("xi", r.stiffness / f.stiffness);
+            put("gamma", car.rear.distance / car.front.distance);
+            if (beta_f - beta_r).abs() <= RATIO_TOL * beta_f.abs().max(beta_r.abs()) {
+                put("beta_hat", 2.0 * kappa * beta_f);
+            } else {
+                put("beta_hat", f64::NAN);
+                put("beta_hat_front", 2.0 * kappa * beta_f);
+                put("beta_hat_rear", 2.0 * kappa * beta_r);
+            }
+            put("p_hat", p_hat(&scenario.deformation, f.stiffness, amplitude));
+            put("kappa", kappa);
+            put("wheelbase_phase", wavenumber * car.wheelbase());
+        }
+    }
+    Value::Object(g)
+}
+
+fn p_hat(law: &DeformationSpec, stiffness: f64, amplitude: Option<f64>) -> f64 {
+    match *law {
+        DeformationSpec::Linear { p } => p * stiffness,
+        DeformationSpec::Power { p, exponent } => amplitude
+            .map_or(f64::NAN, |u| p * stiffness.powf(exponent) * u.powf(exponent - 1.0)),
+    }
+}
+
+/// The part of a scenario that a map's groups act on: the vehicle, the speed v [m/s] and the road
+/// wavenumber Ω_w [rad/m] (which no group changes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    /// The vehicle.
+    pub vehicle: VehicleSpec,
+    /// Speed v [m/s].
+    pub speed: f64,
+    /// Road base wavenumber Ω_w = 2π/λ [rad/m].
+    pub wavenumber: f64,
+}
+
+impl OperatingPoint {
+    /// The scenario's vehicle, speed and base wavenumber.
+    pub fn of(scenario: &Scenario) -> Self {
+        Self {
+            vehicle: scenario.vehicle,
+            speed: scenario.speed,
+            wavenumber: scenario.road.wavenumber(),
+        }
+    }
+}
+
+/// The paper's symbol of a group, for plot axes (`η`, `μ`, `ξ`, `γ`, `β̂`).
+pub fn symbol(group: MapGroup) -> &'static str {
+    match group {
+        MapGroup::Eta => "η",
+        MapGroup::Mu => "μ",
+        MapGroup::Xi => "ξ",
+        MapGroup::Gamma => "γ",
+        MapGroup::BetaHat => "β̂",
+    }
+}
+
+/// The group's key in `groups` and in `map.csv` (`eta`, `mu`, `xi`, `gamma`, `beta_hat`).
+pub fn key(group: MapGroup) -> &'static str {
+    match group {
+        MapGroup::Eta => "eta",
+        MapGroup::Mu => "mu",
+        MapGroup::Xi => "xi",
+        MapGroup::Gamma => "gamma",
+        MapGroup::BetaHat => "beta_hat",
+    }
+}
+
+fn bad(path: &str, group: MapGroup, value: f64, why: &str) -> ScenarioError {
+    ScenarioError::new(path, format!("setting {} = {value}: {why}", key(group)))
+}
+
+/// Sets dimensionless `group` to `value` on `point` (see the module docs for which parameter
+/// each group moves). Errors name the parameter that would become invalid: a negative or
+/// non-finite value, a group a quarter car does not have (`mu`, `xi`, `gamma`), or a base vehicle
+/// whose reference values make the group undefined (`s_f = 0`, `c_f = 0`).
+pub fn set_group(
+    point: &mut OperatingPoint,
+    group: MapGroup,
+    value: f64,
+) -> Result<(), ScenarioError> {
+    if !(value.is_finite() && value >= 0.0) {
+        return Err(bad("study", group, value, "a group value must be finite and >= 0"));
+    }
+    let k = point.wavenumber;
+    match (&mut point.vehicle, group) {
+        (VehicleSpec::QuarterCar { car, .. }, MapGroup::Eta) => {
+            let omega0 = car.natural_frequency();
+            point.speed = value * omega0 / k;
+        }
+        (VehicleSpec::QuarterCar { car, .. }, MapGroup::BetaHat) => {
+            // β = d/(m ω0) = β̂/2.
+            car.suspension.damping = 0.5 * value * car.mass * car.natural_frequency();
+        }
+        (VehicleSpec::QuarterCar { .. }, _) => {
+            return Err(bad("vehicle.type", group, value, "a quarter car has only eta and beta_hat"));
+        }
+        (VehicleSpec::HalfCar { car, .. }, g) => {
+            let c_f = car.front.suspension.stiffness;
+            if !(c_f > 0.0 && car.front.distance > 0.0) {
+                return Err(bad(
+                    "vehicle.front",
+                    g,
+                    value,
+                    "the half-car groups need c_f > 0 and s_f > 0",
+                ));
+            }
+            let kappa = (c_f / car.mass).sqrt();
+            match g {
+                MapGroup::Eta => point.speed = value * 2.0 * kappa / k,
+                MapGroup::Mu => car.inertia = value * car.mass * car.front.distance.powi(2),
+                MapGroup::Xi => {
+                    let rear = &mut car.rear.suspension;
+                    let ratio = if rear.stiffness > 0.0 {
+                        rear.damping / rear.stiffness
+                    } else {
+                        car.front.suspension.damping / c_f
+                    };
+                    rear.stiffness = value * c_f;
+                    rear.damping = ratio * rear.stiffness;
+                }
+                MapGroup::Gamma => car.rear.distance = value * car.front.distance,
+                MapGroup::BetaHat => {
+                    let beta = value / (2.0 * kappa);
+                    car.front.suspension.damping = beta * c_f;
+                    car.rear.suspension.damping = beta * car.rear.suspension.stiffness;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Sets `group` to `value` on a whole scenario (its vehicle and speed), as [`set_group`] does.
+pub fn set_scenario_group(
+    scenario: &mut Scenario,
+    group: MapGroup,
+    value: f64,
+) -> Result<(), ScenarioError> {
+    let mut point = OperatingPoint::of(scenario);
+    set_group(&mut point, group, value)?;
+    scenario.vehicle = point.vehicle;
+    scenario.speed = point.speed;
+    Ok(())
+}

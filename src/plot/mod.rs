@@ -1,0 +1,3 @@
+//! SVG plots (plotters' SVG backend): heat maps with contour lines, line plots, waterfalls.
+
+pub mod heatmap;

@@ -1,0 +1,288 @@
+//! The `map` study: V, sgn(V − 1) or Δε of one passage over two dimensionless groups (the paper's
+//! Figs 2–4).
+//!
+//! Each grid point is the scenario with the two groups set ([`crate::groups::set_group`]), its
+//! linear passage gain `G` and `V e^{iΔε} = 1 + p G f²` (see [`super::amplification`]). Points are
+//! independent pure functions of their two group values, computed row by row (rayon over rows),
+//! so the result is bit-identical at any thread count. A point where the undamped response is
+//! singular (exact resonance) holds NaN (`null` in `summary.json`) and is counted.
+//!
+//! Summary fields: `quantity`, `x_group`, `y_group`, `x`, `y`, `values` (one row per y value, one
+//! column per x value), `min`, `max` (of the finite values), `p_hat` (= p·c_ref·f², the effective
+//! p̂), `counts` (`V > 1`, `V < 1`, `V = 1`, singular), `p_hat_critical` (the largest
+//! `−2 Re Ĝ/|Ĝ|²` over the points where both groups are > 0, with its place: above it `V > 1` at
+//! every such point), and `zero_edges` (V's range along each axis value 0, where it lies on the
+//! map).
+//!
+//! Files: `map.csv`, long format, one row per grid point, rows ordered y-major (every x for the
+//! first y, then the next y), columns `<x group>,<y group>,V,delta_eps,growth_sign`; and `map.svg`
+//! ([`crate::plot::heatmap`]).
+
+use super::amplification::{critical_p_hat, linear_p, linear_vehicle, reference_stiffness};
+use super::{RunContext, StudyOutput};
+use crate::error::Error;
+use crate::groups::{self, OperatingPoint, set_group};
+use crate::output::{Csv, OutputFile};
+use crate::plot::heatmap::{self, HeatMap, Palette};
+use crate::scenario::{Axis, MapGroup, MapQuantity, Scenario, StudySpec};
+use rayon::prelude::*;
+use serde_json::{Map, Value, json};
+use washboard_harmonic::HarmonicError;
+use washboard_harmonic::linear::{amplification, contact_patch_factor};
+
+/// One grid point's results (NaN where the response is singular).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapPoint {
+    /// Amplification V [-].
+    pub v: f64,
+    /// Phase shift Δε [rad].
+    pub delta_eps: f64,
+    /// `−2 Re Ĝ/|Ĝ|²` where `Re Ĝ < 0`, else 0: the p̂·f² above which this point amplifies.
+    pub p_hat_critical: f64,
+}
+
+impl MapPoint {
+    /// The value of `quantity` here: V, sgn(V − 1) (0 at V = 1 exactly) or Δε.
+    pub fn value(&self, quantity: MapQuantity) -> f64 {
+        match quantity {
+            MapQuantity::Amplification => self.v,
+            MapQuantity::DeltaEps => self.delta_eps,
+            MapQuantity::GrowthSign => growth_sign(self.v),
+        }
+    }
+}
+
+fn growth_sign(v: f64) -> f64 {
+    if v.is_nan() {
+        f64::NAN
+    } else if v > 1.0 {
+        1.0
+    } else if v < 1.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// How the rows are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Execution {
+    /// One thread.
+    Serial,
+    /// Rows in parallel on the current rayon pool (same result, bit for bit).
+    Parallel,
+}
+
+/// A computed map: axis values and the points, row-major with one row per y value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapGrid {
+    /// Values of the x group.
+    pub x: Vec<f64>,
+    /// Values of the y group.
+    pub y: Vec<f64>,
+    /// `points[iy · x.len() + ix]`.
+    pub points: Vec<MapPoint>,
+    /// The effective p̂ = p·c_ref·f² [-] used.
+    pub p_hat: f64,
+}
+
+impl MapGrid {
+    /// The point at column `ix`, row `iy`.
+    pub fn at(&self, ix: usize, iy: usize) -> &MapPoint {
+        &self.points[iy * self.x.len() + ix]
+    }
+
+    /// All values of `quantity`, row-major.
+    pub fn values(&self, quantity: MapQuantity) -> Vec<f64> {
+        self.points.iter().map(|p| p.value(quantity)).collect()
+    }
+}
+
+fn failed(e: impl std::fmt::Display) -> Error {
+    Error::Failed(format!("map: {e}"))
+}
+
+/// Computes the map of one passage over `x` × `y` for the scenario's vehicle, speed, road and
+/// linear deformation law (the scenario's own `study` is not read).
+pub fn compute(
+    scenario: &Scenario,
+    x: &Axis<MapGroup>,
+    y: &Axis<MapGroup>,
+    execution: Execution,
+) -> Result<MapGrid, Error> {
+    if x.group == y.group {
+        return Err(failed("the two axes must vary different groups"));
+    }
+    let p = linear_p(scenario)?;
+    let base = OperatingPoint::of(scenario);
+    linear_vehicle(&base.vehicle).map_err(failed)?;
+    let patch = contact_patch_factor(base.wavenumber, scenario.vehicle.contact_length());
+    let p_eff = p * patch * patch;
+    let c_ref = reference_stiffness(&base.vehicle);
+    let (xs, ys) = (x.values(), y.values());
+    // Setting every axis value once up front reports a bad axis before any work.
+    for (axis, values) in [(x, &xs), (y, &ys)] {
+        for &v in values.iter() {
+            set_group(&mut base.clone(), axis.group, v).map_err(failed)?;
+        }
+    }
+    let row = |iy: usize| -> Result<Vec<MapPoint>, Error> {
+        let mut row_point = base;
+        set_group(&mut row_point, y.group, ys[iy]).map_err(failed)?;
+        xs.iter()
+            .map(|&xv| {
+                let mut point = row_point;
+                set_group(&mut point, x.group, xv).map_err(failed)?;
+                let vehicle = linear_vehicle(&point.vehicle).map_err(failed)?;
+                match vehicle.passage_gain(point.speed, point.wavenumber) {
+                    Ok(g) => {
+                        let a = amplification(g, p_eff);
+                        Ok(MapPoint {
+                            v: a.v,
+                            delta_eps: a.delta_eps,
+                            p_hat_critical: critical_p_hat(g / c_ref),
+                        })
+                    }
+                    Err(HarmonicError::Resonance { .. }) => Ok(MapPoint {
+                        v: f64::NAN,
+                        delta_eps: f64::NAN,
+                        p_hat_critical: f64::NAN,
+                    }),
+                    Err(e) => Err(failed(e)),
+                }
+            })
+            .collect()
+    };
+    let rows: Vec<Vec<MapPoint>> = match execution {
+        Execution::Serial => (0..ys.len()).map(row).collect::<Result<_, _>>()?,
+        Execution::Parallel => (0..ys.len()).into_par_iter().map(row).collect::<Result<_, _>>()?,
+    };
+    Ok(MapGrid { x: xs, y: ys, points: rows.into_iter().flatten().collect(), p_hat: p_eff * c_ref })
+}
+
+fn quantity_key(q: MapQuantity) -> &'static str {
+    match q {
+        MapQuantity::Amplification => "V",
+        MapQuantity::GrowthSign => "growth_sign",
+        MapQuantity::DeltaEps => "delta_eps",
+    }
+}
+
+/// The summary fields and files of a computed map (see the module docs).
+pub fn outputs(
+    grid: &MapGrid,
+    quantity: MapQuantity,
+    x: &Axis<MapGroup>,
+    y: &Axis<MapGroup>,
+    title: &str,
+) -> Result<StudyOutput, Error> {
+    let nx = grid.x.len();
+    let values = grid.values(quantity);
+    let mut summary = Map::new();
+    summary.insert("quantity".into(), quantity_key(quantity).into());
+    summary.insert("x_group".into(), groups::key(x.group).into());
+    summary.insert("y_group".into(), groups::key(y.group).into());
+    summary.insert("x".into(), grid.x.clone().into());
+    summary.insert("y".into(), grid.y.clone().into());
+    let rows: Vec<Value> = values.chunks(nx).map(|r| Value::from(r.to_vec())).collect();
+    summary.insert("values".into(), Value::Array(rows));
+    let finite = values.iter().copied().filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    summary.insert("min".into(), Value::from(lo));
+    summary.insert("max".into(), Value::from(hi));
+    summary.insert("p_hat".into(), Value::from(grid.p_hat));
+    let count = |f: &dyn Fn(f64) -> bool| grid.points.iter().filter(|p| f(p.v)).count();
+    summary.insert(
+        "counts".into(),
+        json!({
+            "above_one": count(&|v| v > 1.0),
+            "below_one": count(&|v| v < 1.0),
+            "equal_one": count(&|v| v == 1.0),
+            "singular": count(&|v| v.is_nan()),
+        }),
+    );
+    // The critical p̂ over the points where both groups are > 0.
+    let mut crit: Option<(f64, f64, f64)> = None;
+    for (iy, &yv) in grid.y.iter().enumerate() {
+        for (ix, &xv) in grid.x.iter().enumerate() {
+            let c = grid.at(ix, iy).p_hat_critical;
+            if xv > 0.0 && yv > 0.0 && c.is_finite() && crit.is_none_or(|(best, _, _)| c > best) {
+                crit = Some((c, xv, yv));
+            }
+        }
+    }
+    summary.insert(
+        "p_hat_critical".into(),
+        crit.map_or(Value::Null, |(c, xv, yv)| json!({ "value": c, "x": xv, "y": yv })),
+    );
+    let mut edges = Map::new();
+    let range = |vs: &mut dyn Iterator<Item = f64>| {
+        let (a, b) = vs
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        json!({ "V_min": a, "V_max": b })
+    };
+    if let Some(iy) = grid.y.iter().position(|&v| v == 0.0) {
+        let mut it = (0..nx).map(|ix| grid.at(ix, iy).v);
+        edges.insert(groups::key(y.group).into(), range(&mut it));
+    }
+    if let Some(ix) = grid.x.iter().position(|&v| v == 0.0) {
+        let mut it = (0..grid.y.len()).map(|iy| grid.at(ix, iy).v);
+        edges.insert(groups::key(x.group).into(), range(&mut it));
+    }
+    summary.insert("zero_edges".into(), Value::Object(edges));
+
+    let mut csv = Csv::new([groups::key(x.group), groups::key(y.group), "V", "delta_eps", "growth_sign"]);
+    for (iy, &yv) in grid.y.iter().enumerate() {
+        for (ix, &xv) in grid.x.iter().enumerate() {
+            let p = grid.at(ix, iy);
+            csv.push(vec![xv, yv, p.v, p.delta_eps, growth_sign(p.v)]);
+        }
+    }
+
+    let v_field = grid.values(MapQuantity::Amplification);
+    let (levels, contour_field, prefix, palette, bar) = match quantity {
+        MapQuantity::Amplification => {
+            (heatmap::nice_levels(lo, hi, 8), &v_field, "", Palette::Sequential, "V")
+        }
+        MapQuantity::GrowthSign => (vec![1.0], &v_field, "V = ", Palette::Diverging, "sgn(V − 1)"),
+        MapQuantity::DeltaEps => {
+            (heatmap::nice_levels(lo, hi, 8), &values, "", Palette::Sequential, "Δε [rad]")
+        }
+    };
+    let svg = heatmap::render_svg(&HeatMap {
+        x: &grid.x,
+        y: &grid.y,
+        values: &values,
+        contour_values: contour_field,
+        levels: &levels,
+        label_every: 2,
+        label_prefix: prefix,
+        x_label: groups::symbol(x.group),
+        y_label: groups::symbol(y.group),
+        title,
+        bar_label: bar,
+        palette,
+    })?;
+    Ok(StudyOutput {
+        summary,
+        files: vec![csv.into_file("map.csv"), OutputFile::text("map.svg", svg)],
+        warnings: Vec::new(),
+    })
+}
+
+/// Runs the `map` study (rows in parallel on rayon's global pool).
+pub fn run(scenario: &Scenario, _ctx: &RunContext) -> Result<StudyOutput, Error> {
+    let StudySpec::Map { quantity, x, y } = &scenario.study else {
+        return Err(failed("the scenario's study is not a map"));
+    };
+    let grid = compute(scenario, x, y, Execution::Parallel)?;
+    let mut out = outputs(&grid, *quantity, x, y, &scenario.name)?;
+    let singular = grid.points.iter().filter(|p| p.v.is_nan()).count();
+    if singular > 0 {
+        out.warnings.push(format!(
+            "{singular} map points lie exactly on an undamped resonance (V = ∞): null in `values`"
+        ));
+    }
+    Ok(out)
+}
