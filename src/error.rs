@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 /// A bad value in a scenario: the dotted field path and what is wrong with it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{path}: {message}")]
+#[error("{}{message}", if path.is_empty() { String::new() } else { format!("{path}: ") })]
 pub struct ScenarioError {
     /// Dotted path of the offending field, e.g. `vehicle.front.suspension.stiffness`.
     pub path: String,
