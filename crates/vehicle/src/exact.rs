@@ -1078,6 +1078,7 @@ impl ExactQuarterCar {
                         self.check_zeno(events, hr, tau)?;
                         rel.mode = if fa > 0.0 { M::Slip(0) } else { M::Slip(1) };
                         if STATS {
+                            acc.stats.events += 1;
                             let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
                             self.jump(acc, f, fd);
                         }
@@ -1103,6 +1104,7 @@ impl ExactQuarterCar {
                         self.check_zeno(events, hr, tau)?;
                         rel.mode = if f1 > 0.0 { M::Slip(0) } else { M::Slip(1) };
                         if STATS {
+                            acc.stats.events += 1;
                             let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
                             self.jump(acc, f, fd);
                         }
