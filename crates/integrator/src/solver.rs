@@ -1,0 +1,702 @@
+//! The event-aware driver: adaptive steps, event location on the dense output, restarts, output.
+
+use crate::error::IntegratorError;
+use crate::method::{
+    DenseStep, Method, Stages, attempt_dop853, attempt_dopri5, dense_dop853, dense_dopri5,
+};
+use crate::roots::illinois;
+use crate::system::PiecewiseSmooth;
+use nalgebra::SVector;
+use std::collections::VecDeque;
+
+/// Integration settings. Build with [`Options::default`] and the `with_*` methods or set the
+/// fields directly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// The Runge–Kutta method (default DOPRI5).
+    pub method: Method,
+    /// Relative tolerance per step (default 1e-9: ≥ 8 correct digits in this project's studies).
+    pub rtol: f64,
+    /// Absolute tolerance per step, in the state's units (default 1e-12).
+    pub atol: f64,
+    /// First step size [s]; `None`: Hairer's automatic initial step.
+    pub initial_step: Option<f64>,
+    /// Largest step size [s]; `None`: the whole interval.
+    pub max_step: Option<f64>,
+    /// Budget of steps (accepted + rejected) per call (default 10⁷): a clear error, never a hang.
+    pub max_steps: usize,
+    /// Zeno guard: `zeno_events` events inside `zeno_window` [s] is an error (default 64 events).
+    pub zeno_events: usize,
+    /// Zeno guard window [s]; `None`: 1e-6 × the integration interval.
+    pub zeno_window: Option<f64>,
+    /// Interior points per step where switching functions are checked besides the step end
+    /// (default 3): catches two crossings within one step.
+    pub interior_checks: usize,
+    /// Width [s] of the final root bracket of an event time (default 1e-13: the dense output
+    /// is not more accurate than that anyway).
+    pub event_time_tol: f64,
+    /// Fixed step size [s] instead of adaptive steps (tests of convergence order); `None`: adaptive.
+    pub fixed_step: Option<f64>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            method: Method::Dopri5,
+            rtol: 1e-9,
+            atol: 1e-12,
+            initial_step: None,
+            max_step: None,
+            max_steps: 10_000_000,
+            zeno_events: 64,
+            zeno_window: None,
+            interior_checks: 3,
+            event_time_tol: 1e-13,
+            fixed_step: None,
+        }
+    }
+}
+
+impl Options {
+    /// These options with `method`.
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+    /// These options with the tolerances `rtol` [-] and `atol` [state units].
+    pub fn with_tolerances(mut self, rtol: f64, atol: f64) -> Self {
+        self.rtol = rtol;
+        self.atol = atol;
+        self
+    }
+    /// These options with a maximal step size [s].
+    pub fn with_max_step(mut self, h: f64) -> Self {
+        self.max_step = Some(h);
+        self
+    }
+    /// These options with fixed steps of `h` [s] (no error control; for convergence studies).
+    pub fn with_fixed_step(mut self, h: f64) -> Self {
+        self.fixed_step = Some(h);
+        self
+    }
+
+    fn validate(&self) -> Result<(), IntegratorError> {
+        let bad = |what, value| Err(IntegratorError::InvalidInput { what, value });
+        if !(self.rtol >= 0.0 && self.rtol.is_finite()) {
+            return bad("rtol must be finite and ≥ 0", self.rtol);
+        }
+        if !(self.atol >= 0.0 && self.atol.is_finite()) {
+            return bad("atol must be finite and ≥ 0", self.atol);
+        }
+        if self.rtol == 0.0 && self.atol == 0.0 {
+            return bad("rtol and atol must not both be 0", 0.0);
+        }
+        for (what, v) in [
+            ("initial_step must be > 0", self.initial_step),
+            ("max_step must be > 0", self.max_step),
+            ("fixed_step must be > 0", self.fixed_step),
+            ("zeno_window must be > 0", self.zeno_window),
+        ] {
+            if let Some(v) = v
+                && !(v > 0.0 && v.is_finite())
+            {
+                return bad(what, v);
+            }
+        }
+        if self.zeno_events < 2 {
+            return bad("zeno_events must be ≥ 2", self.zeno_events as f64);
+        }
+        Ok(())
+    }
+}
+
+/// Counters of one integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Stats {
+    /// Accepted steps (a step cut short at an event counts once).
+    pub steps: usize,
+    /// Rejected step attempts.
+    pub rejected: usize,
+    /// Evaluations of the right-hand side.
+    pub rhs_evals: usize,
+    /// Events (located switching crossings).
+    pub events: usize,
+}
+
+impl std::ops::AddAssign for Stats {
+    fn add_assign(&mut self, o: Self) {
+        self.steps += o.steps;
+        self.rejected += o.rejected;
+        self.rhs_evals += o.rhs_evals;
+        self.events += o.events;
+    }
+}
+
+/// One located event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventRecord<M> {
+    /// Crossing time [s].
+    pub t: f64,
+    /// Index of the switching function that crossed.
+    pub index: usize,
+    /// Mode before the event.
+    pub from: M,
+    /// Mode after the event.
+    pub to: M,
+}
+
+/// A smooth piece of the solution handed to observers: the dense output of one step restricted
+/// to `[t_start, t_end]`, all in one `mode`.
+#[derive(Debug, Clone, Copy)]
+pub struct Segment<'a, M, const N: usize> {
+    /// Start of the piece [s].
+    pub t_start: f64,
+    /// End of the piece [s].
+    pub t_end: f64,
+    /// The mode throughout the piece.
+    pub mode: &'a M,
+    dense: &'a DenseStep<N>,
+}
+
+impl<M, const N: usize> Segment<'_, M, N> {
+    /// State at `t ∈ [t_start, t_end]` from the step's interpolant.
+    #[inline]
+    pub fn eval(&self, t: f64) -> SVector<f64, N> {
+        self.dense.eval(t)
+    }
+}
+
+/// Receives every smooth piece of the solution, in time order, without gaps.
+pub trait Observer<M, const N: usize> {
+    /// Called once per piece.
+    fn segment(&mut self, seg: &Segment<'_, M, N>);
+}
+
+impl<M, const N: usize> Observer<M, N> for () {
+    fn segment(&mut self, _seg: &Segment<'_, M, N>) {}
+}
+
+/// Samples the solution at several sorted lists of times, from the interpolant (steps are not
+/// shortened for them). Times must lie in the integration interval.
+#[derive(Debug, Clone)]
+pub struct Sampler<'a, const N: usize> {
+    lists: Vec<&'a [f64]>,
+    next: Vec<usize>,
+    /// The sampled states, one vector per list, in the lists' order.
+    pub values: Vec<Vec<SVector<f64, N>>>,
+}
+
+impl<'a, const N: usize> Sampler<'a, N> {
+    /// A sampler for the given lists of times [s]; each list must be sorted ascending.
+    pub fn new(lists: &[&'a [f64]]) -> Result<Self, IntegratorError> {
+        for l in lists {
+            for w in l.windows(2) {
+                if w[1].total_cmp(&w[0]).is_lt() || w[1].is_nan() {
+                    return Err(IntegratorError::InvalidInput {
+                        what: "sample times must be sorted ascending",
+                        value: w[1],
+                    });
+                }
+            }
+            if let Some(x) = l.iter().find(|x| !x.is_finite()) {
+                return Err(IntegratorError::InvalidInput {
+                    what: "sample time not finite",
+                    value: *x,
+                });
+            }
+        }
+        Ok(Self {
+            lists: lists.to_vec(),
+            next: vec![0; lists.len()],
+            values: lists.iter().map(|l| Vec::with_capacity(l.len())).collect(),
+        })
+    }
+
+    pub(crate) fn check_range(&self, t0: f64, t1: f64) -> Result<(), IntegratorError> {
+        for l in &self.lists {
+            if let (Some(a), Some(b)) = (l.first(), l.last())
+                && (*a < t0 || *b > t1)
+            {
+                let value = if *a < t0 { *a } else { *b };
+                return Err(IntegratorError::InvalidInput {
+                    what: "sample time outside the integration interval",
+                    value,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// True when every requested time has been sampled.
+    pub fn is_complete(&self) -> bool {
+        self.next
+            .iter()
+            .zip(&self.lists)
+            .all(|(n, l)| *n == l.len())
+    }
+}
+
+impl<M, const N: usize> Observer<M, N> for Sampler<'_, N> {
+    fn segment(&mut self, seg: &Segment<'_, M, N>) {
+        for (k, l) in self.lists.iter().enumerate() {
+            while self.next[k] < l.len() && l[self.next[k]] <= seg.t_end {
+                self.values[k].push(seg.eval(l[self.next[k]]));
+                self.next[k] += 1;
+            }
+        }
+    }
+}
+
+/// Two observers at once.
+impl<M, const N: usize, A: Observer<M, N>, B: Observer<M, N>> Observer<M, N> for (A, B) {
+    fn segment(&mut self, seg: &Segment<'_, M, N>) {
+        self.0.segment(seg);
+        self.1.segment(seg);
+    }
+}
+
+/// Where an integration starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Start<M, const N: usize> {
+    /// Start time [s].
+    pub t: f64,
+    /// Start state.
+    pub y: SVector<f64, N>,
+    /// Start mode; `None`: [`PiecewiseSmooth::initial_mode`] decides.
+    pub mode: Option<M>,
+    /// Step size to try first [s] (e.g. the last one of a previous run); `None`: automatic.
+    pub step: Option<f64>,
+}
+
+impl<M, const N: usize> Start<M, N> {
+    /// Start at `(t, y)`, the system choosing the mode.
+    pub fn new(t: f64, y: SVector<f64, N>) -> Self {
+        Self {
+            t,
+            y,
+            mode: None,
+            step: None,
+        }
+    }
+}
+
+/// The end of an integration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution<M, const N: usize> {
+    /// End time [s] (the requested one).
+    pub t: f64,
+    /// End state.
+    pub y: SVector<f64, N>,
+    /// End mode.
+    pub mode: M,
+    /// Step size the controller proposes next [s] (warm restarts).
+    pub next_step: f64,
+    /// Counters.
+    pub stats: Stats,
+    /// Every located event, in time order.
+    pub events: Vec<EventRecord<M>>,
+}
+
+impl<M: Copy, const N: usize> Solution<M, N> {
+    /// A start at this solution's end (time, state, mode and step size).
+    pub fn restart(&self) -> Start<M, N> {
+        Start {
+            t: self.t,
+            y: self.y,
+            mode: Some(self.mode),
+            step: Some(self.next_step),
+        }
+    }
+}
+
+/// Step-size controller of Hairer's DOPRI5/DOP853 (PI control with `β`).
+struct Controller {
+    expo: f64,
+    beta: f64,
+    facc1: f64,
+    facc2: f64,
+    safe: f64,
+    fac_old: f64,
+    rejected: bool,
+}
+
+impl Controller {
+    fn new(method: Method) -> Self {
+        match method {
+            // Hairer's DOPRI5 defaults: β = 0.04, fac1 = 0.2, fac2 = 10, safe = 0.9
+            Method::Dopri5 => Self {
+                expo: 0.2 - 0.04 * 0.75,
+                beta: 0.04,
+                facc1: 1.0 / 0.2,
+                facc2: 1.0 / 10.0,
+                safe: 0.9,
+                fac_old: 1e-4,
+                rejected: false,
+            },
+            // Hairer's DOP853 defaults: β = 0, fac1 = 0.333, fac2 = 6, safe = 0.9
+            Method::Dop853 => Self {
+                expo: 1.0 / 8.0,
+                beta: 0.0,
+                facc1: 1.0 / 0.333,
+                facc2: 1.0 / 6.0,
+                safe: 0.9,
+                fac_old: 1e-4,
+                rejected: false,
+            },
+        }
+    }
+
+    /// Accept or reject a step of size `h` with error `err`; returns (accepted, proposed h).
+    fn control(&mut self, err: f64, h: f64) -> (bool, f64) {
+        if !err.is_finite() {
+            self.rejected = true;
+            return (false, 0.2 * h);
+        }
+        let fac11 = err.powf(self.expo);
+        let fac = (fac11 / self.fac_old.powf(self.beta) / self.safe).clamp(self.facc2, self.facc1);
+        if err <= 1.0 {
+            self.fac_old = err.max(1e-4);
+            let mut h_new = h / fac;
+            if self.rejected {
+                h_new = h_new.min(h);
+            }
+            self.rejected = false;
+            (true, h_new)
+        } else {
+            self.rejected = true;
+            (false, h / self.facc1.min(fac11 / self.safe))
+        }
+    }
+}
+
+fn finite<const N: usize>(y: &SVector<f64, N>) -> bool {
+    y.iter().all(|v| v.is_finite())
+}
+
+/// Initial step size after Hairer & Wanner (Solving ODEs I, §II.4), for a method of order `p`.
+fn initial_step<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>>(
+    f: &mut F,
+    t: f64,
+    y: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
+    p: u32,
+    opts: &Options,
+    h_max: f64,
+) -> f64 {
+    let sc = |i: usize| opts.atol + opts.rtol * y[i].abs();
+    let (mut d0, mut d1) = (0.0, 0.0);
+    for i in 0..N {
+        d0 += (y[i] / sc(i)).powi(2);
+        d1 += (f0[i] / sc(i)).powi(2);
+    }
+    let (d0, d1) = ((d0 / N as f64).sqrt(), (d1 / N as f64).sqrt());
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    }
+    .min(h_max);
+    let y1 = y + f0 * h0;
+    let f1 = f(t + h0, &y1);
+    let mut d2 = 0.0;
+    for i in 0..N {
+        d2 += ((f1[i] - f0[i]) / sc(i)).powi(2);
+    }
+    let d2 = (d2 / N as f64).sqrt() / h0;
+    let h1 = if d1.max(d2) <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(1.0 / (p as f64 + 1.0))
+    };
+    (100.0 * h0).min(h1).min(h_max)
+}
+
+/// Integrates `sys` from `start` to `t_end`, handing every smooth piece to `observer`.
+///
+/// Never steps across a switching surface: after every accepted step the switching functions are
+/// checked at the step end and at [`Options::interior_checks`] interior points of the dense
+/// output; at a crossing in the function's direction the root is located on the dense output
+/// (Illinois, bracket ≤ [`Options::event_time_tol`]), the step is cut there, the system chooses
+/// the new mode and the integration restarts at the crossing with the last step size.
+///
+/// # Errors
+/// [`IntegratorError`] on bad input, step-size underflow, an exhausted step budget, Zeno
+/// behaviour, or a non-finite state.
+pub fn integrate<S, O, const N: usize>(
+    sys: &S,
+    start: Start<S::Mode, N>,
+    t_end: f64,
+    opts: &Options,
+    observer: &mut O,
+) -> Result<Solution<S::Mode, N>, IntegratorError>
+where
+    S: PiecewiseSmooth<N> + ?Sized,
+    O: Observer<S::Mode, N>,
+{
+    opts.validate()?;
+    let t0 = start.t;
+    if !(t0.is_finite() && t_end.is_finite()) || t_end < t0 {
+        return Err(IntegratorError::InvalidInput {
+            what: "need finite t_start ≤ t_end",
+            value: t_end - t0,
+        });
+    }
+    if !finite(&start.y) {
+        return Err(IntegratorError::NonFiniteState { t: t0 });
+    }
+    let span = t_end - t0;
+    let h_max = opts
+        .max_step
+        .unwrap_or(span)
+        .min(span)
+        .max(f64::MIN_POSITIVE);
+    let zeno_window = opts
+        .zeno_window
+        .unwrap_or(1e-6 * span.max(f64::MIN_POSITIVE));
+    let ng = sys.num_switching();
+
+    let mut stats = Stats::default();
+    let mut events = Vec::new();
+    let mut recent: VecDeque<f64> = VecDeque::with_capacity(opts.zeno_events);
+    let mut t = t0;
+    let mut y = start.y;
+    let mut mode = start.mode.unwrap_or_else(|| sys.initial_mode(t0, &y));
+    let mut st = Stages::<N>::new();
+    let mut g_prev = vec![0.0; ng];
+    let mut g_a = vec![0.0; ng];
+    let mut g_b = vec![0.0; ng];
+    sys.switching(&mode, t, &y, &mut g_prev);
+    let mut controller = Controller::new(opts.method);
+
+    if span == 0.0 {
+        let dense = DenseStep::constant(t, y);
+        observer.segment(&Segment {
+            t_start: t,
+            t_end: t,
+            mode: &mode,
+            dense: &dense,
+        });
+        return Ok(Solution {
+            t,
+            y,
+            mode,
+            next_step: 0.0,
+            stats,
+            events,
+        });
+    }
+
+    st.k[0] = sys.rhs(&mode, t, &y);
+    stats.rhs_evals += 1;
+    let mut h = match (opts.fixed_step, start.step) {
+        (Some(h), _) => h,
+        (None, Some(h)) if h > 0.0 && h.is_finite() => h.min(h_max),
+        _ => {
+            stats.rhs_evals += 1;
+            let m = mode;
+            initial_step(
+                &mut |t, y| sys.rhs(&m, t, y),
+                t,
+                &y,
+                &st.k[0],
+                opts.method.order(),
+                opts,
+                h_max,
+            )
+        }
+    };
+    let mut attempts = 0usize;
+
+    while t < t_end {
+        attempts += 1;
+        if attempts > opts.max_steps {
+            return Err(IntegratorError::TooManySteps {
+                t,
+                max_steps: opts.max_steps,
+            });
+        }
+        let mut last = false;
+        if t + 1.01 * h >= t_end {
+            h = t_end - t;
+            last = true;
+        }
+        if h <= 10.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE) && !last {
+            return Err(IntegratorError::StepSizeUnderflow { t, h });
+        }
+        let m = mode;
+        let mut f = |tt: f64, yy: &SVector<f64, N>| sys.rhs(&m, tt, yy);
+        let att = match opts.method {
+            Method::Dopri5 => attempt_dopri5(&mut f, &mut st, t, &y, h, opts.rtol, opts.atol),
+            Method::Dop853 => attempt_dop853(&mut f, &mut st, t, &y, h, opts.rtol, opts.atol),
+        };
+        stats.rhs_evals += att.evals;
+        let (accepted, h_new) = if opts.fixed_step.is_some() {
+            (finite(&att.y_new), opts.fixed_step.unwrap_or(h))
+        } else {
+            controller.control(att.err, h)
+        };
+        if !accepted {
+            if opts.fixed_step.is_some() {
+                return Err(IntegratorError::NonFiniteState { t: t + h });
+            }
+            stats.rejected += 1;
+            h = h_new;
+            continue;
+        }
+        if !finite(&att.y_new) {
+            return Err(IntegratorError::NonFiniteState { t: t + h });
+        }
+        let t_new = if last { t_end } else { t + h };
+        let dense = match opts.method {
+            Method::Dopri5 => dense_dopri5(&st, t, &y, h),
+            Method::Dop853 => {
+                st.k[12] = f(t + h, &att.y_new);
+                stats.rhs_evals += 4;
+                dense_dop853(&mut f, &mut st, t, &y, &att.y_new, h)
+            }
+        };
+        let fsal = match opts.method {
+            Method::Dopri5 => st.k[6],
+            Method::Dop853 => st.k[12],
+        };
+        stats.steps += 1;
+
+        // event detection on [t, t_new] at interior points and the end
+        let mut found: Option<(f64, usize)> = None;
+        if ng > 0 {
+            let nchk = opts.interior_checks + 1;
+            g_a.copy_from_slice(&g_prev);
+            let mut ta = t;
+            for j in 1..=nchk {
+                let tb = if j == nchk {
+                    t_new
+                } else {
+                    t + h * (j as f64) / (nchk as f64)
+                };
+                let yb = if j == nchk { att.y_new } else { dense.eval(tb) };
+                sys.switching(&mode, tb, &yb, &mut g_b);
+                for i in 0..ng {
+                    if !g_b[i].is_finite() {
+                        return Err(IntegratorError::NonFiniteState { t: tb });
+                    }
+                    if sys.direction(&mode, i).crossed(g_a[i], g_b[i]) {
+                        let mut gi = |tt: f64| {
+                            let mut buf = [0.0; 16];
+                            let yy = dense.eval(tt);
+                            if ng <= 16 {
+                                sys.switching(&mode, tt, &yy, &mut buf[..ng]);
+                                buf[i]
+                            } else {
+                                let mut v = vec![0.0; ng];
+                                sys.switching(&mode, tt, &yy, &mut v);
+                                v[i]
+                            }
+                        };
+                        let dir = sys.direction(&mode, i);
+                        let (mut a, mut ga) = (ta, g_a[i]);
+                        let mut genuine = true;
+                        if ga == 0.0 {
+                            genuine = false;
+                            // exact zero at the start (typically right after a restart on this
+                            // surface): look for the pre-crossing sign closer and closer to ta, so
+                            // a later crossing in the same interval is not mistaken for ta itself
+                            for k in 1..=60 {
+                                let s = ta + (tb - ta) * 0.5f64.powi(k);
+                                let gs = gi(s);
+                                if gs != 0.0 && dir.crossed(gs, g_b[i]) && !dir.crossed(0.0, gs) {
+                                    a = s;
+                                    ga = gs;
+                                    genuine = true;
+                                    break;
+                                }
+                            }
+                        }
+                        if !genuine {
+                            // it only leaves zero towards the post-crossing side: the crossing at
+                            // ta was the one just handled
+                            continue;
+                        }
+                        let (_, right) = illinois(&mut gi, a, tb, ga, g_b[i], opts.event_time_tol);
+                        if found.is_none_or(|(tf, _)| right < tf) {
+                            found = Some((right, i));
+                        }
+                    }
+                }
+                if found.is_some() {
+                    break;
+                }
+                g_a.copy_from_slice(&g_b);
+                ta = tb;
+            }
+        }
+
+        match found {
+            None => {
+                observer.segment(&Segment {
+                    t_start: t,
+                    t_end: t_new,
+                    mode: &mode,
+                    dense: &dense,
+                });
+                t = t_new;
+                y = att.y_new;
+                st.k[0] = fsal;
+                g_prev.copy_from_slice(&g_b);
+                h = h_new.min(h_max);
+            }
+            Some((te, index)) => {
+                let ye = dense.eval(te);
+                observer.segment(&Segment {
+                    t_start: t,
+                    t_end: te,
+                    mode: &mode,
+                    dense: &dense,
+                });
+                let tr = sys.event(&mode, index, te, &ye);
+                stats.events += 1;
+                events.push(EventRecord {
+                    t: te,
+                    index,
+                    from: mode,
+                    to: tr.mode,
+                });
+                if recent.len() == opts.zeno_events {
+                    recent.pop_front();
+                }
+                recent.push_back(te);
+                if recent.len() == opts.zeno_events
+                    && te - recent.front().copied().unwrap_or(te) <= zeno_window
+                {
+                    return Err(IntegratorError::Zeno {
+                        t: te,
+                        events: opts.zeno_events,
+                        window: zeno_window,
+                    });
+                }
+                mode = tr.mode;
+                y = tr.state.unwrap_or(ye);
+                if !finite(&y) {
+                    return Err(IntegratorError::NonFiniteState { t: te });
+                }
+                t = te;
+                st.k[0] = sys.rhs(&mode, t, &y);
+                stats.rhs_evals += 1;
+                sys.switching(&mode, t, &y, &mut g_prev);
+                // restart with the step the controller proposed (not longer than the cut step)
+                h = if opts.fixed_step.is_some() {
+                    h
+                } else {
+                    h_new.min(h_max)
+                };
+            }
+        }
+    }
+    Ok(Solution {
+        t,
+        y,
+        mode,
+        next_step: h,
+        stats,
+        events,
+    })
+}
