@@ -9,3 +9,7 @@ pub mod linear;
 pub mod mhb;
 
 pub use error::HarmonicError;
+pub use hb1::{Hb1Solution, QuarterCarGroups, solve_hb1};
+pub use mhb::{
+    CascadeConfig, CascadeResult, HbOrder, MhbConfig, MhbSolution, MhbSolver, NewtonStats, predict_cascade,
+};
