@@ -41,9 +41,15 @@ pub fn dimensionless_groups(scenario: &Scenario) -> Value {
             let beta = s.damping / (car.mass * omega0);
             put("beta", beta);
             put("zeta", s.bilinear);
-            put("r", amplitude.map_or(f64::NAN, |u| s.friction / (s.stiffness * u)));
+            put(
+                "r",
+                amplitude.map_or(f64::NAN, |u| s.friction / (s.stiffness * u)),
+            );
             put("eta", scenario.speed * wavenumber / omega0);
-            put("p_hat", p_hat(&scenario.deformation, s.stiffness, amplitude));
+            put(
+                "p_hat",
+                p_hat(&scenario.deformation, s.stiffness, amplitude),
+            );
             put("beta_hat", 2.0 * beta);
             put("omega0", omega0);
         }
@@ -63,7 +69,10 @@ pub fn dimensionless_groups(scenario: &Scenario) -> Value {
                 put("beta_hat_front", 2.0 * kappa * beta_f);
                 put("beta_hat_rear", 2.0 * kappa * beta_r);
             }
-            put("p_hat", p_hat(&scenario.deformation, f.stiffness, amplitude));
+            put(
+                "p_hat",
+                p_hat(&scenario.deformation, f.stiffness, amplitude),
+            );
             put("kappa", kappa);
             put("wheelbase_phase", wavenumber * car.wheelbase());
         }
@@ -74,8 +83,9 @@ pub fn dimensionless_groups(scenario: &Scenario) -> Value {
 fn p_hat(law: &DeformationSpec, stiffness: f64, amplitude: Option<f64>) -> f64 {
     match *law {
         DeformationSpec::Linear { p } => p * stiffness,
-        DeformationSpec::Power { p, exponent } => amplitude
-            .map_or(f64::NAN, |u| p * stiffness.powf(exponent) * u.powf(exponent - 1.0)),
+        DeformationSpec::Power { p, exponent } => amplitude.map_or(f64::NAN, |u| {
+            p * stiffness.powf(exponent) * u.powf(exponent - 1.0)
+        }),
     }
 }
 
@@ -138,7 +148,12 @@ pub fn set_group(
     value: f64,
 ) -> Result<(), ScenarioError> {
     if !(value.is_finite() && value >= 0.0) {
-        return Err(bad("study", group, value, "a group value must be finite and >= 0"));
+        return Err(bad(
+            "study",
+            group,
+            value,
+            "a group value must be finite and >= 0",
+        ));
     }
     let k = point.wavenumber;
     match (&mut point.vehicle, group) {
@@ -151,7 +166,12 @@ pub fn set_group(
             car.suspension.damping = 0.5 * value * car.mass * car.natural_frequency();
         }
         (VehicleSpec::QuarterCar { .. }, _) => {
-            return Err(bad("vehicle.type", group, value, "a quarter car has only eta and beta_hat"));
+            return Err(bad(
+                "vehicle.type",
+                group,
+                value,
+                "a quarter car has only eta and beta_hat",
+            ));
         }
         (VehicleSpec::HalfCar { car, .. }, g) => {
             let c_f = car.front.suspension.stiffness;

@@ -54,6 +54,8 @@ pub struct HeatMap<'a> {
     pub bar_label: &'a str,
     /// Colour scale.
     pub palette: Palette,
+    /// A marked point `(x, y, text)`, e.g. the symmetric car `(1, 1, "symmetry")` of Fig. 2.
+    pub marker: Option<(f64, f64, &'a str)>,
 }
 
 /// A contour segment: two points in data coordinates.
@@ -85,7 +87,12 @@ pub fn contour_segments(x: &[f64], y: &[f64], values: &[f64], level: f64) -> Vec
             if c.iter().any(|p| p.2.is_nan()) {
                 continue;
             }
-            let above: [bool; 4] = [c[0].2 > level, c[1].2 > level, c[2].2 > level, c[3].2 > level];
+            let above: [bool; 4] = [
+                c[0].2 > level,
+                c[1].2 > level,
+                c[2].2 > level,
+                c[3].2 > level,
+            ];
             // Edge e joins corner e and e+1 (bottom, right, top, left).
             let crossing: Vec<usize> = (0..4).filter(|&e| above[e] != above[(e + 1) % 4]).collect();
             let point = |e: usize| cross(c[e], c[(e + 1) % 4]);
@@ -142,8 +149,16 @@ fn subsample(n: usize) -> Vec<usize> {
 }
 
 fn bounds(v: &[f64], i: usize) -> (f64, f64) {
-    let lo = if i == 0 { v[0] } else { 0.5 * (v[i - 1] + v[i]) };
-    let hi = if i + 1 == v.len() { v[i] } else { 0.5 * (v[i] + v[i + 1]) };
+    let lo = if i == 0 {
+        v[0]
+    } else {
+        0.5 * (v[i - 1] + v[i])
+    };
+    let hi = if i + 1 == v.len() {
+        v[i]
+    } else {
+        0.5 * (v[i] + v[i + 1])
+    };
     (lo, hi)
 }
 
@@ -166,7 +181,9 @@ pub fn render_svg(map: &HeatMap) -> Result<String, Error> {
     let xs: Vec<f64> = ix.iter().map(|&i| map.x[i]).collect();
     let ys: Vec<f64> = iy.iter().map(|&j| map.y[j]).collect();
     let pick = |field: &[f64]| -> Vec<f64> {
-        iy.iter().flat_map(|&j| ix.iter().map(move |&i| field[j * nx + i])).collect()
+        iy.iter()
+            .flat_map(|&j| ix.iter().map(move |&i| field[j * nx + i]))
+            .collect()
     };
     let vals = pick(map.values);
     let cvals = pick(map.contour_values);
@@ -190,8 +207,9 @@ pub fn render_svg(map: &HeatMap) -> Result<String, Error> {
         }
         match map.palette {
             Palette::Sequential => ViridisRGB.get_color_normalized(v, vmin, vmax),
-            Palette::Diverging => DerivedColorMap::new(&[BLUE, WHITE, RED])
-                .get_color_normalized(v, vmin, vmax),
+            Palette::Diverging => {
+                DerivedColorMap::new(&[BLUE, WHITE, RED]).get_color_normalized(v, vmin, vmax)
+            }
         }
     };
     let (x0, x1, y0, y1) = (xs[0], xs[xs.len() - 1], ys[0], ys[ys.len() - 1]);
@@ -199,7 +217,7 @@ pub fn render_svg(map: &HeatMap) -> Result<String, Error> {
     {
         let root = SVGBackend::with_string(&mut svg, (720, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
-        let (main, bar) = root.split_horizontally(610);
+        let (main, bar) = root.split_horizontally(590);
         let mut chart = ChartBuilder::on(&main)
             .caption(map.title, ("sans-serif", 18))
             .margin(12)
@@ -213,6 +231,7 @@ pub fn render_svg(map: &HeatMap) -> Result<String, Error> {
             .x_desc(map.x_label)
             .y_desc(map.y_label)
             .axis_desc_style(("sans-serif", 20))
+            .label_style(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
         let cells = (0..ys.len()).flat_map(|j| (0..xs.len()).map(move |i| (i, j)));
@@ -226,7 +245,10 @@ pub fn render_svg(map: &HeatMap) -> Result<String, Error> {
         for (n, &level) in map.levels.iter().enumerate() {
             let segs = contour_segments(&xs, &ys, &cvals, level);
             chart
-                .draw_series(segs.iter().map(|(a, b)| PathElement::new(vec![*a, *b], BLACK)))
+                .draw_series(
+                    segs.iter()
+                        .map(|(a, b)| PathElement::new(vec![*a, *b], BLACK)),
+                )
                 .map_err(plot_err)?;
             if map.label_every > 0 && n % map.label_every == 0 && !segs.is_empty() {
                 // Two labels per level, a third and two thirds along the (raster-ordered) list.
@@ -236,8 +258,29 @@ pub fn render_svg(map: &HeatMap) -> Result<String, Error> {
                 chart
                     .draw_series(at.into_iter().map(|k| {
                         let ((ax, ay), (bx, by)) = segs[k];
-                        Text::new(text.clone(), (0.5 * (ax + bx), 0.5 * (ay + by)), ("sans-serif", 12))
+                        Text::new(
+                            text.clone(),
+                            (0.5 * (ax + bx), 0.5 * (ay + by)),
+                            ("sans-serif", 12),
+                        )
                     }))
+                    .map_err(plot_err)?;
+            }
+        }
+        if let Some((mx, my, text)) = map.marker {
+            if (x0..=x1).contains(&mx) && (y0..=y1).contains(&my) {
+                chart
+                    .draw_series(std::iter::once(Circle::new((mx, my), 4, WHITE.filled())))
+                    .map_err(plot_err)?;
+                chart
+                    .draw_series(std::iter::once(Circle::new((mx, my), 4, BLACK)))
+                    .map_err(plot_err)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        text.to_string(),
+                        (mx, my),
+                        ("sans-serif", 14).into_font().color(&WHITE),
+                    )))
                     .map_err(plot_err)?;
             }
         }
@@ -247,13 +290,14 @@ pub fn render_svg(map: &HeatMap) -> Result<String, Error> {
             .margin_bottom(57)
             .margin_right(12)
             .caption(map.bar_label, ("sans-serif", 18))
-            .y_label_area_size(50)
+            .y_label_area_size(60)
             .build_cartesian_2d(0.0..1.0, vmin..vmax)
             .map_err(plot_err)?;
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
             .y_labels(6)
+            .label_style(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
         let steps = 100;

@@ -16,7 +16,9 @@ use crate::scenario::{DeformationSpec, Scenario, VehicleSpec};
 use num_complex::Complex64;
 use serde_json::{Map, Value, json};
 use washboard_harmonic::HarmonicError;
-use washboard_harmonic::linear::{Amplification, LinearVehicle, amplification, contact_patch_factor};
+use washboard_harmonic::linear::{
+    Amplification, LinearVehicle, amplification, contact_patch_factor,
+};
 
 /// The validated linear model of a scenario's vehicle (an error for nonlinear suspensions).
 pub fn linear_vehicle(vehicle: &VehicleSpec) -> Result<LinearVehicle, HarmonicError> {
@@ -48,7 +50,11 @@ pub fn linear_p(scenario: &Scenario) -> Result<f64, Error> {
 /// The smallest `p̂` (times f²) above which one passage amplifies (`V > 1`), from `Ĝ`:
 /// `|1 + p̂Ĝ|² > 1 ⟺ p̂ (2 Re Ĝ + p̂ |Ĝ|²) > 0`, so `−2 Re Ĝ/|Ĝ|²` where `Re Ĝ < 0`, else 0.
 pub fn critical_p_hat(gain_hat: Complex64) -> f64 {
-    if gain_hat.re < 0.0 { -2.0 * gain_hat.re / gain_hat.norm_sqr() } else { 0.0 }
+    if gain_hat.re < 0.0 {
+        -2.0 * gain_hat.re / gain_hat.norm_sqr()
+    } else {
+        0.0
+    }
 }
 
 /// Runs the `amplification` study.
@@ -67,9 +73,19 @@ pub fn run(scenario: &Scenario, _ctx: &RunContext) -> Result<StudyOutput, Error>
     summary.insert("V".into(), Value::from(v));
     summary.insert("delta_eps".into(), Value::from(delta_eps));
     summary.insert("gain".into(), json!({ "re": gain.re, "im": gain.im }));
-    summary.insert("gain_hat".into(), json!({ "re": gain_hat.re, "im": gain_hat.im }));
+    summary.insert(
+        "gain_hat".into(),
+        json!({ "re": gain_hat.re, "im": gain_hat.im }),
+    );
     summary.insert("contact_patch_factor".into(), Value::from(patch));
     summary.insert("omega".into(), Value::from(scenario.speed * k));
-    summary.insert("p_hat_critical".into(), Value::from(critical_p_hat(gain_hat)));
-    Ok(StudyOutput { summary, files: Vec::new(), warnings: Vec::new() })
+    summary.insert(
+        "p_hat_critical".into(),
+        Value::from(critical_p_hat(gain_hat)),
+    );
+    Ok(StudyOutput {
+        summary,
+        files: Vec::new(),
+        warnings: Vec::new(),
+    })
 }

@@ -155,9 +155,17 @@ pub fn compute(
     };
     let rows: Vec<Vec<MapPoint>> = match execution {
         Execution::Serial => (0..ys.len()).map(row).collect::<Result<_, _>>()?,
-        Execution::Parallel => (0..ys.len()).into_par_iter().map(row).collect::<Result<_, _>>()?,
+        Execution::Parallel => (0..ys.len())
+            .into_par_iter()
+            .map(row)
+            .collect::<Result<_, _>>()?,
     };
-    Ok(MapGrid { x: xs, y: ys, points: rows.into_iter().flatten().collect(), p_hat: p_eff * c_ref })
+    Ok(MapGrid {
+        x: xs,
+        y: ys,
+        points: rows.into_iter().flatten().collect(),
+        p_hat: p_eff * c_ref,
+    })
 }
 
 fn quantity_key(q: MapQuantity) -> &'static str {
@@ -187,7 +195,9 @@ pub fn outputs(
     let rows: Vec<Value> = values.chunks(nx).map(|r| Value::from(r.to_vec())).collect();
     summary.insert("values".into(), Value::Array(rows));
     let finite = values.iter().copied().filter(|v| v.is_finite());
-    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
     summary.insert("min".into(), Value::from(lo));
     summary.insert("max".into(), Value::from(hi));
     summary.insert("p_hat".into(), Value::from(grid.p_hat));
@@ -213,13 +223,18 @@ pub fn outputs(
     }
     summary.insert(
         "p_hat_critical".into(),
-        crit.map_or(Value::Null, |(c, xv, yv)| json!({ "value": c, "x": xv, "y": yv })),
+        crit.map_or(
+            Value::Null,
+            |(c, xv, yv)| json!({ "value": c, "x": xv, "y": yv }),
+        ),
     );
     let mut edges = Map::new();
     let range = |vs: &mut dyn Iterator<Item = f64>| {
         let (a, b) = vs
             .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
         json!({ "V_min": a, "V_max": b })
     };
     if let Some(iy) = grid.y.iter().position(|&v| v == 0.0) {
@@ -232,7 +247,13 @@ pub fn outputs(
     }
     summary.insert("zero_edges".into(), Value::Object(edges));
 
-    let mut csv = Csv::new([groups::key(x.group), groups::key(y.group), "V", "delta_eps", "growth_sign"]);
+    let mut csv = Csv::new([
+        groups::key(x.group),
+        groups::key(y.group),
+        "V",
+        "delta_eps",
+        "growth_sign",
+    ]);
     for (iy, &yv) in grid.y.iter().enumerate() {
         for (ix, &xv) in grid.x.iter().enumerate() {
             let p = grid.at(ix, iy);
@@ -242,13 +263,27 @@ pub fn outputs(
 
     let v_field = grid.values(MapQuantity::Amplification);
     let (levels, contour_field, prefix, palette, bar) = match quantity {
-        MapQuantity::Amplification => {
-            (heatmap::nice_levels(lo, hi, 8), &v_field, "", Palette::Sequential, "V")
-        }
-        MapQuantity::GrowthSign => (vec![1.0], &v_field, "V = ", Palette::Diverging, "sgn(V − 1)"),
-        MapQuantity::DeltaEps => {
-            (heatmap::nice_levels(lo, hi, 8), &values, "", Palette::Sequential, "Δε [rad]")
-        }
+        MapQuantity::Amplification => (
+            heatmap::nice_levels(lo, hi, 8),
+            &v_field,
+            "",
+            Palette::Sequential,
+            "V",
+        ),
+        MapQuantity::GrowthSign => (
+            vec![1.0],
+            &v_field,
+            "V = ",
+            Palette::Diverging,
+            "sgn(V − 1)",
+        ),
+        MapQuantity::DeltaEps => (
+            heatmap::nice_levels(lo, hi, 8),
+            &values,
+            "",
+            Palette::Sequential,
+            "Δε [rad]",
+        ),
     };
     let svg = heatmap::render_svg(&HeatMap {
         x: &grid.x,
@@ -263,12 +298,23 @@ pub fn outputs(
         title,
         bar_label: bar,
         palette,
+        marker: symmetric_point(x.group, y.group),
     })?;
     Ok(StudyOutput {
         summary,
         files: vec![csv.into_file("map.csv"), OutputFile::text("map.svg", svg)],
         warnings: Vec::new(),
     })
+}
+
+/// The symmetric car (ξ = γ = 1) where the axes are ξ and γ (the paper's Fig. 2 marks it).
+fn symmetric_point(x: MapGroup, y: MapGroup) -> Option<(f64, f64, &'static str)> {
+    match (x, y) {
+        (MapGroup::Xi, MapGroup::Gamma) | (MapGroup::Gamma, MapGroup::Xi) => {
+            Some((1.0, 1.0, " symmetry"))
+        }
+        _ => None,
+    }
 }
 
 /// Runs the `map` study (rows in parallel on rayon's global pool).
