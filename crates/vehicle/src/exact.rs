@@ -446,6 +446,8 @@ pub struct ExactQuarterCar {
     b: f64,
     /// m/c [s²].
     inv_b: f64,
+    /// 1/m [1/kg].
+    inv_mass: f64,
     slip: [SlipMode; 2],
     /// No events needed: ζ = 0 and R = 0 (both slip modes identical).
     smooth: bool,
@@ -558,6 +560,7 @@ impl ExactQuarterCar {
             half,
             b,
             inv_b: m / s.stiffness,
+            inv_mass: 1.0 / m,
             slip: [mode(1.0), mode(-1.0)],
             smooth: s.bilinear == 0.0 && s.friction == 0.0,
         })
@@ -802,7 +805,7 @@ impl ExactQuarterCar {
     fn slip_force(&self, k: usize, x: f64, w: f64, uddot: f64) -> (f64, f64) {
         let md = &self.slip[k];
         let f = self.stiffness * x + md.damping * w + md.friction;
-        let wdot = -f / self.mass - uddot;
+        let wdot = -f * self.inv_mass - uddot;
         (f, self.stiffness * w + md.damping * wdot)
     }
 
@@ -1185,7 +1188,7 @@ impl ExactQuarterCar {
     fn accumulate(&self, acc: &mut Acc, dt: f64, fb: f64, fdb: f64) {
         let (fa, fda) = (acc.f, acc.fd);
         acc.stats.substeps += 1;
-        acc.f2 += 0.5 * dt * (fa * fa + fb * fb) + dt * dt / 6.0 * (fa * fda - fb * fdb);
+        acc.f2 += 0.5 * dt * (fa * fa + fb * fb) + dt * dt * (1.0 / 6.0) * (fa * fda - fb * fdb);
         acc.fmin = acc.fmin.min(fb);
         if fda < 0.0 && fdb > 0.0 {
             acc.fmin = acc.fmin.min(hermite_min(fa, fda, fb, fdb, dt));
