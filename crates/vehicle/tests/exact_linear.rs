@@ -118,3 +118,37 @@ fn linear_steady_state_in_two_laps() {
         Mode::SlipPositive | Mode::SlipNegative
     ));
 }
+
+#[test]
+fn linear_force_std_and_min_match_the_phasor() {
+    // F = Re(F̂ e^{iωt}) over whole periods: time-weighted std |F̂|/√2, minimum −|F̂|.
+    let (m, c, d, v) = (1.0, 1.0, 0.2, 1.5);
+    let spline = harmonic_spline(2, 256, TAU, 1.0);
+    let exact = ExactQuarterCar::new(&fig7_linear(), v, spline.spacing()).unwrap();
+    let s = exact
+        .steady_lap(
+            RoadView::from_spline(&spline),
+            State::at_rest(0.0),
+            1e-13,
+            10,
+        )
+        .unwrap();
+    let om = v;
+    let h = cdiv((c, om * d), (c - m * om * om, om * d));
+    let mag = m * om * om * h.0.hypot(h.1);
+    // Spline error ~1e-7 of |F̂| (as above); the quadrature of F² and the Hermite minimum add
+    // O((ωh)⁴) ≈ 2e-8 relative: 5e-7 covers both.
+    assert!(
+        (s.lap.force_std - mag / 2f64.sqrt()).abs() < 5e-7 * mag,
+        "std {} vs {}",
+        s.lap.force_std,
+        mag / 2f64.sqrt()
+    );
+    assert!(
+        (s.lap.force_min + mag).abs() < 5e-7 * mag,
+        "min {} vs {}",
+        s.lap.force_min,
+        -mag
+    );
+    assert!(s.lap.force_mean.abs() < 1e-12 * mag);
+}
