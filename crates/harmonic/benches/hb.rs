@@ -12,10 +12,22 @@ use washboard_harmonic::{
 
 fn bench_hb(c: &mut Criterion) {
     // The paper's Fig. 5/7-like bilinear case and a Coulomb case.
-    let bilinear = QuarterCarGroups { beta: 0.3, zeta: 0.5, r: 0.0, eta: 1.3 };
-    let coulomb = QuarterCarGroups { beta: 0.3, zeta: 0.0, r: 0.15, eta: 1.3 };
+    let bilinear = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.5,
+        r: 0.0,
+        eta: 1.3,
+    };
+    let coulomb = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.0,
+        r: 0.15,
+        eta: 1.3,
+    };
 
-    c.bench_function("hb1_solve", |b| b.iter(|| solve_hb1(black_box(&bilinear)).unwrap()));
+    c.bench_function("hb1_solve", |b| {
+        b.iter(|| solve_hb1(black_box(&bilinear)).unwrap())
+    });
     c.bench_function("hb1_solve_and_force_harmonics_10", |b| {
         b.iter(|| solve_hb1(black_box(&coulomb)).unwrap().force_harmonics(10))
     });
@@ -25,10 +37,18 @@ fn bench_hb(c: &mut Criterion) {
     road[1] = Complex64::new(1.0, 0.0);
     let mut solver = MhbSolver::new(MhbConfig::new(h)).unwrap();
     c.bench_function("mhb_solve_h16_bilinear", |b| {
-        b.iter(|| solver.solve(black_box(&bilinear), black_box(&road), None).unwrap())
+        b.iter(|| {
+            solver
+                .solve(black_box(&bilinear), black_box(&road), None)
+                .unwrap()
+        })
     });
     c.bench_function("mhb_solve_h16_coulomb_continuation", |b| {
-        b.iter(|| solver.solve(black_box(&coulomb), black_box(&road), None).unwrap())
+        b.iter(|| {
+            solver
+                .solve(black_box(&coulomb), black_box(&road), None)
+                .unwrap()
+        })
     });
 
     let cascade = CascadeConfig {

@@ -116,7 +116,11 @@ impl QuarterCarGroups {
             return Err(invalid("beta", self.beta, "must be >= 0"));
         }
         if self.zeta.abs() > 1.0 {
-            return Err(invalid("zeta", self.zeta, "must satisfy |zeta| <= 1 (dissipative damper)"));
+            return Err(invalid(
+                "zeta",
+                self.zeta,
+                "must satisfy |zeta| <= 1 (dissipative damper)",
+            ));
         }
         if self.r < 0.0 {
             return Err(invalid("r", self.r, "must be >= 0"));
@@ -167,7 +171,12 @@ pub fn solve_hb1(groups: &QuarterCarGroups) -> Result<Hb1Solution, HarmonicError
     }
     let eps = (beta * eta * a1 + rho).atan2(detune * a1);
     let a0 = -(2.0 / PI) * zeta * beta * eta * a1;
-    Ok(Hb1Solution { groups: *groups, a0, a1, eps })
+    Ok(Hb1Solution {
+        groups: *groups,
+        a0,
+        a1,
+        eps,
+    })
 }
 
 impl Hb1Solution {
@@ -210,7 +219,10 @@ impl Hb1Solution {
         (0..=h)
             .map(|j| {
                 let m = match j {
-                    0 => Complex64::new(self.a0 + (2.0 / PI) * g.zeta * g.beta * g.eta * self.a1, 0.0),
+                    0 => Complex64::new(
+                        self.a0 + (2.0 / PI) * g.zeta * g.beta * g.eta * self.a1,
+                        0.0,
+                    ),
                     1 => Complex64::new(self.a1, self.a1 * g.beta * g.eta + 4.0 * g.r / PI),
                     j if j % 2 == 0 => {
                         let jf = j as f64;
@@ -225,11 +237,19 @@ impl Hb1Solution {
 }
 
 fn invalid(name: &'static str, value: f64, reason: &'static str) -> HarmonicError {
-    HarmonicError::InvalidParameter { name, value, reason }
+    HarmonicError::InvalidParameter {
+        name,
+        value,
+        reason,
+    }
 }
 
 fn finite(name: &'static str, value: f64) -> Result<(), HarmonicError> {
-    if value.is_finite() { Ok(()) } else { Err(invalid(name, value, "must be finite")) }
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(name, value, "must be finite"))
+    }
 }
 
 fn positive(name: &'static str, value: f64) -> Result<(), HarmonicError> {

@@ -133,7 +133,10 @@ pub struct MhbSolver {
 
 impl std::fmt::Debug for MhbSolver {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("MhbSolver").field("config", &self.config).field("n", &self.n).finish()
+        f.debug_struct("MhbSolver")
+            .field("config", &self.config)
+            .field("n", &self.n)
+            .finish()
     }
 }
 
@@ -174,12 +177,22 @@ impl MhbSolver {
         if h == 0 {
             return Err(invalid("harmonics", 0.0, "must be >= 1"));
         }
-        let n = config.time_samples.unwrap_or_else(|| (64 * h).max(256).next_power_of_two());
+        let n = config
+            .time_samples
+            .unwrap_or_else(|| (64 * h).max(256).next_power_of_two());
         if n <= 4 * h {
-            return Err(invalid("time_samples", n as f64, "must exceed 4 * harmonics"));
+            return Err(invalid(
+                "time_samples",
+                n as f64,
+                "must exceed 4 * harmonics",
+            ));
         }
         if !(config.tolerance.is_finite() && config.tolerance > 0.0) {
-            return Err(invalid("tolerance", config.tolerance, "must be finite and > 0"));
+            return Err(invalid(
+                "tolerance",
+                config.tolerance,
+                "must be finite and > 0",
+            ));
         }
         if let Some(w) = config.friction_width
             && !(w.is_finite() && w > 0.0)
@@ -187,12 +200,18 @@ impl MhbSolver {
             return Err(invalid("friction_width", w, "must be finite and > 0"));
         }
         if !(config.friction_start.is_finite() && config.friction_start > 0.0) {
-            return Err(invalid("friction_start", config.friction_start, "must be finite and > 0"));
+            return Err(invalid(
+                "friction_start",
+                config.friction_start,
+                "must be finite and > 0",
+            ));
         }
         let mut planner = FftPlanner::new();
         let inverse = planner.plan_fft_inverse(n);
         let forward = planner.plan_fft_forward(n);
-        let scratch_len = inverse.get_inplace_scratch_len().max(forward.get_inplace_scratch_len());
+        let scratch_len = inverse
+            .get_inplace_scratch_len()
+            .max(forward.get_inplace_scratch_len());
         Ok(Self {
             config,
             n,
@@ -217,7 +236,9 @@ impl MhbSolver {
 
     /// The final friction width δ_rel used (relative to max|x'|) [-].
     pub fn friction_width(&self) -> f64 {
-        self.config.friction_width.unwrap_or(8.0 * PI / self.n as f64)
+        self.config
+            .friction_width
+            .unwrap_or(8.0 * PI / self.n as f64)
     }
 
     /// Solves for the periodic steady state under the road harmonics `road` (length H + 1,
@@ -245,8 +266,15 @@ impl MhbSolver {
             }
         }
         let eta = groups.eta;
-        let forcing: Vec<Complex64> =
-            (0..=h).map(|j| if j == 0 { Complex64::new(0.0, 0.0) } else { road[j] * (j as f64 * eta).powi(2) }).collect();
+        let forcing: Vec<Complex64> = (0..=h)
+            .map(|j| {
+                if j == 0 {
+                    Complex64::new(0.0, 0.0)
+                } else {
+                    road[j] * (j as f64 * eta).powi(2)
+                }
+            })
+            .collect();
         let scale = forcing.iter().map(|f| f.norm()).fold(1e-300, f64::max);
         let tol = self.config.tolerance * scale;
 
@@ -258,10 +286,19 @@ impl MhbSolver {
             None => (pack(&self.initial_guess(groups, road)), false),
         };
 
-        let mut stats = NewtonStats { iterations: 0, continuation_steps: 0, residual: f64::INFINITY, delta: 0.0 };
+        let mut stats = NewtonStats {
+            iterations: 0,
+            continuation_steps: 0,
+            residual: f64::INFINITY,
+            delta: 0.0,
+        };
         let zb = groups.zeta * groups.beta;
         if groups.r == 0.0 {
-            let law = Law { zb, r: 0.0, delta: 1.0 };
+            let law = Law {
+                zb,
+                r: 0.0,
+                delta: 1.0,
+            };
             self.newton(groups, &forcing, law, &mut z, tol, &mut stats)?;
         } else {
             let final_rel = self.friction_width();
@@ -269,8 +306,15 @@ impl MhbSolver {
             if warm {
                 let mut zw = z.clone();
                 let delta = final_rel * self.velocity_scale(groups, &zw);
-                let law = Law { zb, r: groups.r, delta };
-                if self.newton(groups, &forcing, law, &mut zw, tol, &mut stats).is_ok() {
+                let law = Law {
+                    zb,
+                    r: groups.r,
+                    delta,
+                };
+                if self
+                    .newton(groups, &forcing, law, &mut zw, tol, &mut stats)
+                    .is_ok()
+                {
                     z = zw;
                     stats.delta = delta;
                     attempted_warm = true;
@@ -280,7 +324,11 @@ impl MhbSolver {
                 let mut rel = self.config.friction_start.max(final_rel);
                 loop {
                     let delta = rel * self.velocity_scale(groups, &z);
-                    let law = Law { zb, r: groups.r, delta };
+                    let law = Law {
+                        zb,
+                        r: groups.r,
+                        delta,
+                    };
                     self.newton(groups, &forcing, law, &mut z, tol, &mut stats)?;
                     stats.delta = delta;
                     if rel <= final_rel {
@@ -292,18 +340,27 @@ impl MhbSolver {
         }
 
         let displacement = unpack(&z, h);
-        let law = Law { zb, r: groups.r, delta: if groups.r == 0.0 { 1.0 } else { stats.delta } };
+        let law = Law {
+            zb,
+            r: groups.r,
+            delta: if groups.r == 0.0 { 1.0 } else { stats.delta },
+        };
         self.aft(groups, &displacement, law);
         let force = (0..=h)
             .map(|j| {
                 if j == 0 {
                     displacement[0] + self.g_hat[0].re
                 } else {
-                    displacement[j] * Complex64::new(1.0, j as f64 * eta * groups.beta) + 2.0 * self.g_hat[j]
+                    displacement[j] * Complex64::new(1.0, j as f64 * eta * groups.beta)
+                        + 2.0 * self.g_hat[j]
                 }
             })
             .collect();
-        Ok(MhbSolution { displacement, force, stats })
+        Ok(MhbSolution {
+            displacement,
+            force,
+            stats,
+        })
     }
 
     /// Start: hb1 scaled to the base road harmonic, linear response for j ≥ 2 (and for j = 1
@@ -318,12 +375,19 @@ impl MhbSolver {
                 }
                 let w = j as f64 * eta;
                 let l = Complex64::new(1.0 - w * w, w * groups.beta);
-                if l.norm() == 0.0 { Complex64::new(0.0, 0.0) } else { road[j] * (w * w) / l }
+                if l.norm() == 0.0 {
+                    Complex64::new(0.0, 0.0)
+                } else {
+                    road[j] * (w * w) / l
+                }
             })
             .collect();
         let amp = road[1].norm();
         if amp > 0.0 {
-            let scaled = QuarterCarGroups { r: groups.r / amp, ..*groups };
+            let scaled = QuarterCarGroups {
+                r: groups.r / amp,
+                ..*groups
+            };
             if let Ok(s) = solve_hb1(&scaled) {
                 let phase = Complex64::from_polar(1.0, road[1].arg());
                 x[1] = s.displacement_harmonic() * amp * phase;
@@ -349,7 +413,8 @@ impl MhbSolver {
             self.buf[j] += s;
             self.buf[n - j] += s.conj();
         }
-        self.inverse.process_with_scratch(&mut self.buf, &mut self.scratch);
+        self.inverse
+            .process_with_scratch(&mut self.buf, &mut self.scratch);
     }
 
     /// AFT: fills `g_hat`, `dg_hat` (two-sided, 0..=2H) for displacement harmonics x.
@@ -359,7 +424,8 @@ impl MhbSolver {
             let (g, dg) = law.eval(c.re);
             *c = Complex64::new(g, dg);
         }
-        self.forward.process_with_scratch(&mut self.buf, &mut self.scratch);
+        self.forward
+            .process_with_scratch(&mut self.buf, &mut self.scratch);
         // Two real signals packed as g + i g': split by Hermitian symmetry.
         let n = self.n;
         let inv = 1.0 / n as f64;
@@ -448,7 +514,11 @@ impl MhbSolver {
                 return Ok(());
             }
             stats.iterations += 1;
-            let step = jac.clone().lu().solve(&(-&res)).ok_or(HarmonicError::SingularJacobian { iteration: it })?;
+            let step = jac
+                .clone()
+                .lu()
+                .solve(&(-&res))
+                .ok_or(HarmonicError::SingularJacobian { iteration: it })?;
             let mut lambda = 1.0;
             loop {
                 let trial = &*z + &step * lambda;
@@ -490,11 +560,26 @@ impl MhbSolver {
         check_len("road", road.len(), h + 1)?;
         check_len("x", x.len(), h + 1)?;
         if groups.r > 0.0 && !(delta.is_finite() && delta > 0.0) {
-            return Err(invalid("delta", delta, "must be finite and > 0 with friction"));
+            return Err(invalid(
+                "delta",
+                delta,
+                "must be finite and > 0 with friction",
+            ));
         }
-        let forcing: Vec<Complex64> =
-            (0..=h).map(|j| if j == 0 { Complex64::new(0.0, 0.0) } else { road[j] * (j as f64 * groups.eta).powi(2) }).collect();
-        let law = Law { zb: groups.zeta * groups.beta, r: groups.r, delta: if groups.r == 0.0 { 1.0 } else { delta } };
+        let forcing: Vec<Complex64> = (0..=h)
+            .map(|j| {
+                if j == 0 {
+                    Complex64::new(0.0, 0.0)
+                } else {
+                    road[j] * (j as f64 * groups.eta).powi(2)
+                }
+            })
+            .collect();
+        let law = Law {
+            zb: groups.zeta * groups.beta,
+            r: groups.r,
+            delta: if groups.r == 0.0 { 1.0 } else { delta },
+        };
         let mut jac = DMatrix::zeros(2 * h + 1, 2 * h + 1);
         let res = self.residual(groups, &forcing, law, &pack(x), Some(&mut jac));
         Ok((res.iter().copied().collect(), jac))
@@ -610,7 +695,10 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
     let mut newton_iterations = Vec::with_capacity(config.vehicles);
     let mut previous: Option<Vec<Complex64>> = None;
     for vehicle in 1..=config.vehicles {
-        let fail = |e: HarmonicError| HarmonicError::CascadeFailed { vehicle, source: Box::new(e) };
+        let fail = |e: HarmonicError| HarmonicError::CascadeFailed {
+            vehicle,
+            source: Box::new(e),
+        };
         let seen: Vec<Complex64> = road.iter().zip(&transfer).map(|(u, f)| u * *f).collect();
         let force = match solver.as_mut() {
             None => {
@@ -629,13 +717,28 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
         }
         spectra.push(road.clone());
     }
-    let amplitudes = spectra.iter().map(|row| row[1..].iter().map(|c| c.norm()).collect()).collect();
-    let phases = spectra.iter().map(|row| row[1..].iter().map(|c| c.arg()).collect()).collect();
-    Ok(CascadeResult { amplitudes, phases, spectra, newton_iterations })
+    let amplitudes = spectra
+        .iter()
+        .map(|row| row[1..].iter().map(|c| c.norm()).collect())
+        .collect();
+    let phases = spectra
+        .iter()
+        .map(|row| row[1..].iter().map(|c| c.arg()).collect())
+        .collect();
+    Ok(CascadeResult {
+        amplitudes,
+        phases,
+        spectra,
+        newton_iterations,
+    })
 }
 
 /// hb1 force harmonics 0..=h for the base road harmonic `u1 = A e^{iφ}` (zero road: zero force).
-fn first_order_force(g: &QuarterCarGroups, u1: Complex64, h: usize) -> Result<Vec<Complex64>, HarmonicError> {
+fn first_order_force(
+    g: &QuarterCarGroups,
+    u1: Complex64,
+    h: usize,
+) -> Result<Vec<Complex64>, HarmonicError> {
     let amp = u1.norm();
     if amp == 0.0 {
         return Ok(vec![Complex64::new(0.0, 0.0); h + 1]);
@@ -663,16 +766,34 @@ fn pack(x: &[Complex64]) -> DVector<f64> {
 
 fn unpack(z: &DVector<f64>, h: usize) -> Vec<Complex64> {
     (0..=h)
-        .map(|j| if j == 0 { Complex64::new(z[0], 0.0) } else { Complex64::new(z[2 * j - 1], z[2 * j]) })
+        .map(|j| {
+            if j == 0 {
+                Complex64::new(z[0], 0.0)
+            } else {
+                Complex64::new(z[2 * j - 1], z[2 * j])
+            }
+        })
         .collect()
 }
 
 fn check_len(what: &'static str, got: usize, expected: usize) -> Result<(), HarmonicError> {
-    if got == expected { Ok(()) } else { Err(HarmonicError::LengthMismatch { what, expected, got }) }
+    if got == expected {
+        Ok(())
+    } else {
+        Err(HarmonicError::LengthMismatch {
+            what,
+            expected,
+            got,
+        })
+    }
 }
 
 fn invalid(name: &'static str, value: f64, reason: &'static str) -> HarmonicError {
-    HarmonicError::InvalidParameter { name, value, reason }
+    HarmonicError::InvalidParameter {
+        name,
+        value,
+        reason,
+    }
 }
 
 #[cfg(test)]
@@ -687,13 +808,28 @@ mod tests {
     fn analytic_jacobian_matches_finite_differences() {
         let h = 4;
         let mut solver = MhbSolver::new(MhbConfig::new(h)).unwrap();
-        let groups = QuarterCarGroups { beta: 0.4, zeta: 0.5, r: 0.1, eta: 1.3 };
-        let road: Vec<Complex64> = (0..=h).map(|j| Complex64::new(1.0 / (1 + j) as f64, 0.3 * j as f64)).collect();
+        let groups = QuarterCarGroups {
+            beta: 0.4,
+            zeta: 0.5,
+            r: 0.1,
+            eta: 1.3,
+        };
+        let road: Vec<Complex64> = (0..=h)
+            .map(|j| Complex64::new(1.0 / (1 + j) as f64, 0.3 * j as f64))
+            .collect();
         let x: Vec<Complex64> = (0..=h)
-            .map(|j| if j == 0 { Complex64::new(-0.1, 0.0) } else { Complex64::new(0.8 / (j * j) as f64, -0.5 / j as f64) })
+            .map(|j| {
+                if j == 0 {
+                    Complex64::new(-0.1, 0.0)
+                } else {
+                    Complex64::new(0.8 / (j * j) as f64, -0.5 / j as f64)
+                }
+            })
             .collect();
         let delta = 0.3;
-        let (_, jac) = solver.residual_and_jacobian(&groups, &road, &x, delta).unwrap();
+        let (_, jac) = solver
+            .residual_and_jacobian(&groups, &road, &x, delta)
+            .unwrap();
         let z0 = pack(&x);
         let step = 1e-7;
         let mut worst: f64 = 0.0;
@@ -702,8 +838,12 @@ mod tests {
             let mut zm = z0.clone();
             zp[col] += step;
             zm[col] -= step;
-            let (rp, _) = solver.residual_and_jacobian(&groups, &road, &unpack(&zp, h), delta).unwrap();
-            let (rm, _) = solver.residual_and_jacobian(&groups, &road, &unpack(&zm, h), delta).unwrap();
+            let (rp, _) = solver
+                .residual_and_jacobian(&groups, &road, &unpack(&zp, h), delta)
+                .unwrap();
+            let (rm, _) = solver
+                .residual_and_jacobian(&groups, &road, &unpack(&zm, h), delta)
+                .unwrap();
             for row in 0..z0.len() {
                 let fd = (rp[row] - rm[row]) / (2.0 * step);
                 worst = worst.max((fd - jac[(row, col)]).abs());
@@ -713,6 +853,9 @@ mod tests {
         // 1e-6 relative: central FD truncation O(step²) ≈ 1e-14 plus round-off 1e-16/step ≈ 1e-9,
         // plus the bilinear kink: a sample crossing zero inside ±step adds O(ζβ·N⁻¹) per sample
         // crossing, bounded by ~1e-6 here; a wrong Jacobian entry would be O(1).
-        assert!(worst <= 1e-6 * scale, "worst FD deviation {worst:e} vs scale {scale}");
+        assert!(
+            worst <= 1e-6 * scale,
+            "worst FD deviation {worst:e} vs scale {scale}"
+        );
     }
 }

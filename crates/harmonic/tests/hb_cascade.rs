@@ -2,7 +2,9 @@
 //! spectral claims for the first-order HB, and what the multi-harmonic balance changes.
 
 use num_complex::Complex64;
-use washboard_harmonic::{CascadeConfig, HarmonicError, HbOrder, MhbConfig, QuarterCarGroups, predict_cascade};
+use washboard_harmonic::{
+    CascadeConfig, HarmonicError, HbOrder, MhbConfig, QuarterCarGroups, predict_cascade,
+};
 
 fn c(re: f64, im: f64) -> Complex64 {
     Complex64::new(re, im)
@@ -14,15 +16,34 @@ fn g_lin(beta: f64, w: f64) -> Complex64 {
     c(w * w, 0.0) * c(1.0, beta * w) / c(1.0 - w * w, beta * w)
 }
 
-fn config(groups: QuarterCarGroups, p_hat: f64, vehicles: usize, harmonics: usize, order: HbOrder) -> CascadeConfig {
-    CascadeConfig { groups, p_hat, vehicles, harmonics, order, transfer: None, initial: None }
+fn config(
+    groups: QuarterCarGroups,
+    p_hat: f64,
+    vehicles: usize,
+    harmonics: usize,
+    order: HbOrder,
+) -> CascadeConfig {
+    CascadeConfig {
+        groups,
+        p_hat,
+        vehicles,
+        harmonics,
+        order,
+        transfer: None,
+        initial: None,
+    }
 }
 
 #[test]
 fn linear_cascade_is_v_to_the_k_with_k_delta_eps() {
     // Paper §2: u_K = V^{K−1} u0 cos(Ω_w x + (K−1)Δε) with the K-th vehicle meeting u_{K−1};
     // here row k is after k vehicles: A_1 = V^k, φ_1 = k·Δε, with 1 + p̂G = V e^{iΔε}.
-    let groups = QuarterCarGroups { beta: 0.4, zeta: 0.0, r: 0.0, eta: 0.9 };
+    let groups = QuarterCarGroups {
+        beta: 0.4,
+        zeta: 0.0,
+        r: 0.0,
+        eta: 0.9,
+    };
     let p_hat = 0.01;
     let k_max = 50;
     let step = c(1.0, 0.0) + g_lin(groups.beta, groups.eta) * p_hat;
@@ -34,9 +55,15 @@ fn linear_cascade_is_v_to_the_k_with_k_delta_eps() {
             let got = res.spectra[k][1];
             // 1e-11 relative: k products of a factor known to ~1e-14 (Newton tol 1e-12 per pass
             // acts on p̂·n only, i.e. 1e-14 of the road).
-            assert!((got - expect).norm() <= 1e-11 * expect.norm(), "{order:?} k = {k}");
+            assert!(
+                (got - expect).norm() <= 1e-11 * expect.norm(),
+                "{order:?} k = {k}"
+            );
             for j in 2..=4 {
-                assert!(res.amplitudes[k][j - 1] <= 1e-14, "linear: no higher harmonics");
+                assert!(
+                    res.amplitudes[k][j - 1] <= 1e-14,
+                    "linear: no higher harmonics"
+                );
             }
         }
     }
@@ -47,10 +74,19 @@ fn linear_multi_harmonic_road_with_contact_patch_factors() {
     // With factors f_j the wheel sees f_j U_j and the road receives p̂ f_j N_j, so each harmonic
     // of a linear car is multiplied per pass by 1 + p̂ f_j² G(jη).
     let h = 5;
-    let groups = QuarterCarGroups { beta: 0.3, zeta: 0.0, r: 0.0, eta: 0.7 };
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.0,
+        r: 0.0,
+        eta: 0.7,
+    };
     let p_hat = 0.02;
-    let transfer: Vec<f64> = (0..=h).map(|j| 1.0 / (1.0 + 0.1 * (j * j) as f64)).collect();
-    let initial: Vec<Complex64> = (0..=h).map(|j| Complex64::from_polar(1.0 / (1 + j) as f64, 0.4 * j as f64)).collect();
+    let transfer: Vec<f64> = (0..=h)
+        .map(|j| 1.0 / (1.0 + 0.1 * (j * j) as f64))
+        .collect();
+    let initial: Vec<Complex64> = (0..=h)
+        .map(|j| Complex64::from_polar(1.0 / (1 + j) as f64, 0.4 * j as f64))
+        .collect();
     let mut cfg = config(groups, p_hat, 20, h, HbOrder::Multi(MhbConfig::new(h)));
     cfg.transfer = Some(transfer.clone());
     cfg.initial = Some(initial.clone());
@@ -60,13 +96,21 @@ fn linear_multi_harmonic_road_with_contact_patch_factors() {
         let factor = c(1.0, 0.0) + g_lin(groups.beta, j as f64 * groups.eta) * (p_hat * f * f);
         let expect = initial[j] * factor.powu(20);
         // 1e-11 relative, as above.
-        assert!((res.spectra[20][j] - expect).norm() <= 1e-11 * expect.norm(), "harmonic {j}");
+        assert!(
+            (res.spectra[20][j] - expect).norm() <= 1e-11 * expect.norm(),
+            "harmonic {j}"
+        );
     }
 }
 
 #[test]
 fn rigid_road_does_not_change() {
-    let groups = QuarterCarGroups { beta: 0.3, zeta: 0.5, r: 0.1, eta: 1.2 };
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.5,
+        r: 0.1,
+        eta: 1.2,
+    };
     for order in [HbOrder::First, HbOrder::Multi(MhbConfig::new(6))] {
         let res = predict_cascade(&config(groups, 0.0, 5, 6, order)).unwrap();
         assert!(res.spectra.iter().all(|row| row == &res.spectra[0]));
@@ -78,15 +122,27 @@ fn the_road_goes_down_where_the_wheel_presses_harder() {
     // Slow vehicle (η = 0.3): the body follows the road, ÿ ≈ ü, so at a trough (θ = π, ü > 0)
     // F = −mÿ < 0 (pressing harder) and the first passage must lower the road there; at the
     // crest (θ = 0) it raises it. Δu(θ) = Re Σ ΔU_j e^{ijθ}.
-    let groups = QuarterCarGroups { beta: 0.2, zeta: 0.0, r: 0.0, eta: 0.3 };
+    let groups = QuarterCarGroups {
+        beta: 0.2,
+        zeta: 0.0,
+        r: 0.0,
+        eta: 0.3,
+    };
     let res = predict_cascade(&config(groups, 0.05, 1, 3, HbOrder::First)).unwrap();
     let du = |theta: f64| -> f64 {
         (1..=3)
-            .map(|j| ((res.spectra[1][j] - res.spectra[0][j]) * Complex64::from_polar(1.0, j as f64 * theta)).re)
+            .map(|j| {
+                ((res.spectra[1][j] - res.spectra[0][j])
+                    * Complex64::from_polar(1.0, j as f64 * theta))
+                .re
+            })
             .sum()
     };
     assert!(du(std::f64::consts::PI) < 0.0 && du(0.0) > 0.0);
-    assert!(res.amplitudes[1][0] > 1.0, "so the ripple grows: V > 1 at low speed");
+    assert!(
+        res.amplitudes[1][0] > 1.0,
+        "so the ripple grows: V > 1 at low speed"
+    );
 }
 
 #[test]
@@ -95,7 +151,12 @@ fn first_order_spectra_bilinear_even_coulomb_odd() {
     // Coulomb ⇒ base + odd only. Exact zeros: hb1's closed form has no such terms.
     let h = 10;
     let bil = predict_cascade(&config(
-        QuarterCarGroups { beta: 0.4, zeta: 0.6, r: 0.0, eta: 1.3 },
+        QuarterCarGroups {
+            beta: 0.4,
+            zeta: 0.6,
+            r: 0.0,
+            eta: 1.3,
+        },
         0.02,
         30,
         h,
@@ -103,7 +164,12 @@ fn first_order_spectra_bilinear_even_coulomb_odd() {
     ))
     .unwrap();
     let cou = predict_cascade(&config(
-        QuarterCarGroups { beta: 0.4, zeta: 0.0, r: 0.1, eta: 1.3 },
+        QuarterCarGroups {
+            beta: 0.4,
+            zeta: 0.0,
+            r: 0.1,
+            eta: 1.3,
+        },
         0.02,
         30,
         h,
@@ -131,7 +197,12 @@ fn multi_harmonic_bilinear_produces_odd_harmonics_coulomb_stays_odd() {
     let h = 8;
     let k = 30;
     let bil = predict_cascade(&config(
-        QuarterCarGroups { beta: 0.4, zeta: 0.6, r: 0.0, eta: 1.3 },
+        QuarterCarGroups {
+            beta: 0.4,
+            zeta: 0.6,
+            r: 0.0,
+            eta: 1.3,
+        },
         0.02,
         k,
         h,
@@ -146,7 +217,12 @@ fn multi_harmonic_bilinear_produces_odd_harmonics_coulomb_stays_odd() {
     assert!(a[2] > 1e-4, "odd harmonic 3 appears: {a:?}");
 
     let cou = predict_cascade(&config(
-        QuarterCarGroups { beta: 0.4, zeta: 0.0, r: 0.1, eta: 1.3 },
+        QuarterCarGroups {
+            beta: 0.4,
+            zeta: 0.0,
+            r: 0.1,
+            eta: 1.3,
+        },
         0.02,
         k,
         h,
@@ -163,7 +239,12 @@ fn multi_harmonic_bilinear_produces_odd_harmonics_coulomb_stays_odd() {
 
 #[test]
 fn cascade_errors_are_structured() {
-    let groups = QuarterCarGroups { beta: 0.3, zeta: 0.0, r: 1.0, eta: 0.8 };
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.0,
+        r: 1.0,
+        eta: 0.8,
+    };
     // 4r/π = 1.27 ≥ η² = 0.64: the very first vehicle sticks.
     match predict_cascade(&config(groups, 0.01, 3, 3, HbOrder::First)) {
         Err(HarmonicError::CascadeFailed { vehicle: 1, source }) => {
@@ -171,9 +252,24 @@ fn cascade_errors_are_structured() {
         }
         other => panic!("{other:?}"),
     }
-    let mut cfg = config(QuarterCarGroups { r: 0.0, ..groups }, 0.01, 3, 3, HbOrder::Multi(MhbConfig::new(4)));
-    assert!(matches!(predict_cascade(&cfg), Err(HarmonicError::LengthMismatch { .. })));
+    let mut cfg = config(
+        QuarterCarGroups { r: 0.0, ..groups },
+        0.01,
+        3,
+        3,
+        HbOrder::Multi(MhbConfig::new(4)),
+    );
+    assert!(matches!(
+        predict_cascade(&cfg),
+        Err(HarmonicError::LengthMismatch { .. })
+    ));
     cfg.order = HbOrder::First;
     cfg.transfer = Some(vec![1.0; 2]);
-    assert!(matches!(predict_cascade(&cfg), Err(HarmonicError::LengthMismatch { what: "transfer", .. })));
+    assert!(matches!(
+        predict_cascade(&cfg),
+        Err(HarmonicError::LengthMismatch {
+            what: "transfer",
+            ..
+        })
+    ));
 }

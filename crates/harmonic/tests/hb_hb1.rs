@@ -52,7 +52,10 @@ fn fourier_oracle(f: &dyn Fn(f64) -> f64, breakpoints: &[f64], h: usize) -> Vec<
 }
 
 fn max_abs_diff(a: &[Complex64], b: &[Complex64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -83,7 +86,8 @@ fn oracle_reproduces_textbook_fourier_pairs() {
     let expect: Vec<Complex64> = (0..=9)
         .map(|j| {
             if j % 2 == 1 {
-                Complex64::new(0.0, -4.0 / (PI * j as f64)) * Complex64::from_polar(1.0, -(j as f64) * a)
+                Complex64::new(0.0, -4.0 / (PI * j as f64))
+                    * Complex64::from_polar(1.0, -(j as f64) * a)
             } else {
                 Complex64::new(0.0, 0.0)
             }
@@ -96,7 +100,12 @@ fn oracle_reproduces_textbook_fourier_pairs() {
 fn zeta_does_not_change_a1_or_eps() {
     // Paper §3: "bilinear damping, i.e. ζ has no influence on the amplitude a1 and the phase
     // shift ε". In the closed form ζ enters only a0, so the equality is exact (bitwise).
-    for &(beta, r, eta) in &[(0.2, 0.0, 0.7), (0.5, 0.1, 1.3), (1.0, 0.3, 2.5), (0.05, 0.0, 1.0)] {
+    for &(beta, r, eta) in &[
+        (0.2, 0.0, 0.7),
+        (0.5, 0.1, 1.3),
+        (1.0, 0.3, 2.5),
+        (0.05, 0.0, 1.0),
+    ] {
         let base = solve_hb1(&groups(beta, 0.0, r, eta)).unwrap();
         for zeta in [-0.8, -0.3, 0.3, 0.5, 1.0] {
             let s = solve_hb1(&groups(beta, zeta, r, eta)).unwrap();
@@ -130,11 +139,19 @@ fn linear_case_is_the_frequency_response() {
         let s = solve_hb1(&groups(beta, 0.0, 0.0, eta)).unwrap();
         let x1 = Complex64::new(eta * eta, 0.0) / Complex64::new(1.0 - eta * eta, beta * eta);
         // 1e-14 relative: a handful of flops in each form, round-off only.
-        assert!((s.displacement_harmonic() - x1).norm() <= 1e-14 * x1.norm(), "{beta} {eta}");
+        assert!(
+            (s.displacement_harmonic() - x1).norm() <= 1e-14 * x1.norm(),
+            "{beta} {eta}"
+        );
         let n = s.force_harmonics(6);
         let n1 = Complex64::new(1.0, beta * eta) * x1;
         assert!((n[1] - n1).norm() <= 1e-14 * n1.norm());
-        assert!(n.iter().enumerate().filter(|(j, _)| *j != 1).all(|(_, c)| c.norm() <= 1e-15 * n1.norm()));
+        assert!(
+            n.iter()
+                .enumerate()
+                .filter(|(j, _)| *j != 1)
+                .all(|(_, c)| c.norm() <= 1e-15 * n1.norm())
+        );
         assert_eq!(s.a0, 0.0);
     }
 }
@@ -142,7 +159,11 @@ fn linear_case_is_the_frequency_response() {
 #[test]
 fn balance_equations_hold() {
     // The three balance equations of the module docs, directly.
-    for &(beta, zeta, r, eta) in &[(0.3, 0.5, 0.1, 1.2), (0.8, -0.4, 0.3, 0.9), (0.1, 1.0, 0.0, 0.5)] {
+    for &(beta, zeta, r, eta) in &[
+        (0.3, 0.5, 0.1, 1.2),
+        (0.8, -0.4, 0.3, 0.9),
+        (0.1, 1.0, 0.0, 0.5),
+    ] {
         let s = solve_hb1(&groups(beta, zeta, r, eta)).unwrap();
         let e2 = eta * eta;
         // Relative 1e-13: round-off of a quadratic's root with O(1) coefficients.
@@ -155,9 +176,12 @@ fn balance_equations_hold() {
 
 #[test]
 fn closed_form_force_harmonics_match_the_numerical_fourier_integral() {
-    for &(beta, zeta, r, eta) in
-        &[(0.3, 0.5, 0.0, 1.2), (0.3, 0.0, 0.2, 1.2), (0.8, -0.4, 0.3, 0.9), (0.5, 0.7, 0.1, 2.2)]
-    {
+    for &(beta, zeta, r, eta) in &[
+        (0.3, 0.5, 0.0, 1.2),
+        (0.3, 0.0, 0.2, 1.2),
+        (0.8, -0.4, 0.3, 0.9),
+        (0.5, 0.7, 0.1, 2.2),
+    ] {
         let s = solve_hb1(&groups(beta, zeta, r, eta)).unwrap();
         let h = 12;
         let closed = s.force_harmonics(h);
@@ -165,7 +189,10 @@ fn closed_form_force_harmonics_match_the_numerical_fourier_integral() {
         let numeric = fourier_oracle(&|t| s.force(t), &[s.eps, s.eps + PI], h);
         let scale = closed[1].norm();
         // 1e-11 relative: the oracle's accuracy (textbook-pair test above).
-        assert!(max_abs_diff(&closed, &numeric) <= 1e-11 * scale, "{closed:?}\n{numeric:?}");
+        assert!(
+            max_abs_diff(&closed, &numeric) <= 1e-11 * scale,
+            "{closed:?}\n{numeric:?}"
+        );
     }
 }
 
@@ -173,7 +200,9 @@ fn closed_form_force_harmonics_match_the_numerical_fourier_integral() {
 fn bilinear_gives_base_and_even_harmonics_coulomb_base_and_odd() {
     // Paper §3: "with bilinear damping the normal forces … contain only the base frequency and
     // even multiples whereas with Coulomb friction only the base frequency and odd multiples".
-    let bil = solve_hb1(&groups(0.4, 0.6, 0.0, 1.3)).unwrap().force_harmonics(10);
+    let bil = solve_hb1(&groups(0.4, 0.6, 0.0, 1.3))
+        .unwrap()
+        .force_harmonics(10);
     let scale = bil[1].norm();
     for (j, c) in bil.iter().enumerate() {
         if j % 2 == 1 && j > 1 {
@@ -186,7 +215,9 @@ fn bilinear_gives_base_and_even_harmonics_coulomb_base_and_odd() {
     // The mean force vanishes (n = −(x+u)'' is a second derivative); round-off only.
     assert!(bil[0].norm() <= 1e-15 * scale);
 
-    let cou = solve_hb1(&groups(0.4, 0.0, 0.2, 1.3)).unwrap().force_harmonics(10);
+    let cou = solve_hb1(&groups(0.4, 0.0, 0.2, 1.3))
+        .unwrap()
+        .force_harmonics(10);
     for (j, c) in cou.iter().enumerate() {
         if j % 2 == 0 {
             assert_eq!(c.norm(), 0.0, "even harmonic {j} of the Coulomb force");
@@ -248,12 +279,21 @@ fn from_physical_gives_the_papers_groups() {
     // R = 2 N, û = 0.1 m ⇒ r = 2/(100·0.1) = 0.2; v = 3 m/s, Ω_w = 2 rad/m ⇒ η = 6/5.
     let car = QuarterCar {
         mass: 4.0,
-        suspension: Suspension { bilinear: 0.5, friction: 2.0, ..Suspension::linear(100.0, 6.0) },
+        suspension: Suspension {
+            bilinear: 0.5,
+            friction: 2.0,
+            ..Suspension::linear(100.0, 6.0)
+        },
     };
     let g = QuarterCarGroups::from_physical(&car, 3.0, 2.0, 0.1).unwrap();
     let expect = groups(0.3, 0.5, 0.2, 1.2);
     // 1e-15 relative: one division each.
-    for (a, b) in [(g.beta, expect.beta), (g.zeta, expect.zeta), (g.r, expect.r), (g.eta, expect.eta)] {
+    for (a, b) in [
+        (g.beta, expect.beta),
+        (g.zeta, expect.zeta),
+        (g.r, expect.r),
+        (g.eta, expect.eta),
+    ] {
         assert!((a - b).abs() <= 1e-15 * b.abs());
     }
 }

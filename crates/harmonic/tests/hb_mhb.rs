@@ -23,22 +23,41 @@ fn linear_case_equals_the_exact_frequency_response_per_harmonic() {
     // ζ = r = 0: each harmonic decouples, X_j = (jη)² U_j / (1 − (jη)² + i jηβ), and
     // n = x + βx' has N_j = (1 + i jηβ) X_j. A road carrying many harmonics.
     let h = 12;
-    let groups = QuarterCarGroups { beta: 0.35, zeta: 0.0, r: 0.0, eta: 0.83 };
-    let road: Vec<Complex64> =
-        (0..=h).map(|j| if j == 0 { c(0.5, 0.0) } else { Complex64::from_polar(1.0 / j as f64, 0.7 * j as f64) }).collect();
+    let groups = QuarterCarGroups {
+        beta: 0.35,
+        zeta: 0.0,
+        r: 0.0,
+        eta: 0.83,
+    };
+    let road: Vec<Complex64> = (0..=h)
+        .map(|j| {
+            if j == 0 {
+                c(0.5, 0.0)
+            } else {
+                Complex64::from_polar(1.0 / j as f64, 0.7 * j as f64)
+            }
+        })
+        .collect();
     let mut solver = MhbSolver::new(MhbConfig::new(h)).unwrap();
     let sol = solver.solve(&groups, &road, None).unwrap();
-    for j in 1..=h {
+    for (j, u) in road.iter().enumerate().skip(1) {
         let w = j as f64 * groups.eta;
-        let x = road[j] * (w * w) / c(1.0 - w * w, w * groups.beta);
+        let x = u * (w * w) / c(1.0 - w * w, w * groups.beta);
         let n = x * c(1.0, w * groups.beta);
         // 1e-12 relative (the brief's bound): Newton is exact in one step for a linear system;
         // the residual tolerance 1e-12 and LU round-off are below it.
-        assert!((sol.displacement[j] - x).norm() <= 1e-12 * x.norm(), "x_{j}");
+        assert!(
+            (sol.displacement[j] - x).norm() <= 1e-12 * x.norm(),
+            "x_{j}"
+        );
         assert!((sol.force[j] - n).norm() <= 1e-12 * n.norm(), "n_{j}");
     }
     assert!(sol.displacement[0].norm() <= 1e-15 && sol.force[0].norm() <= 1e-15);
-    assert!(sol.stats.iterations <= 1, "linear: one Newton step, got {:?}", sol.stats);
+    assert!(
+        sol.stats.iterations <= 1,
+        "linear: one Newton step, got {:?}",
+        sol.stats
+    );
 }
 
 #[test]
@@ -50,7 +69,12 @@ fn one_harmonic_bilinear_equals_hb1_up_to_the_grid_mean_of_abs_sin() {
     // Σ_{l≠0} of its Fourier coefficients at multiples of N: |error| ≤ (4/π) Σ_{l≥1} 1/((lN)²−1)
     // ≤ (2π/3)/(N²−1), i.e. a relative error of a0 of at most (π²/3)/(N²−1).
     for &(beta, zeta, eta) in &[(0.3, 0.5, 1.2), (0.8, -0.6, 0.7), (0.1, 1.0, 2.0)] {
-        let groups = QuarterCarGroups { beta, zeta, r: 0.0, eta };
+        let groups = QuarterCarGroups {
+            beta,
+            zeta,
+            r: 0.0,
+            eta,
+        };
         let hb1 = solve_hb1(&groups).unwrap();
         let mut solver = MhbSolver::new(MhbConfig::new(1)).unwrap();
         let n = solver.time_samples() as f64;
@@ -61,7 +85,10 @@ fn one_harmonic_bilinear_equals_hb1_up_to_the_grid_mean_of_abs_sin() {
         assert!((-x1.arg() - hb1.eps).abs() <= 1e-12);
         let bound = PI * PI / 3.0 / (n * n - 1.0);
         let rel = (sol.displacement[0].re - hb1.a0).abs() / hb1.a0.abs();
-        assert!(rel <= bound, "a0 relative error {rel:e} > derived bound {bound:e}");
+        assert!(
+            rel <= bound,
+            "a0 relative error {rel:e} > derived bound {bound:e}"
+        );
     }
 }
 
@@ -71,7 +98,12 @@ fn one_harmonic_coulomb_equals_hb1_with_the_derived_regularisation_bias() {
     // tanh(sin φ/δ') (δ' = δ/(a1η)) is (4/π)(1 − π²δ'²/24 + O(δ'⁴)) (module docs), so MHB at
     // H = 1 is hb1 with r_eff = r (1 − π²δ'²/24). A fine grid (N = 4096) keeps the tanh resolved:
     // its Fourier coefficients decay like e^{−kπδ'/2}, folding at k = N is ~1e-16.
-    let groups = QuarterCarGroups { beta: 0.3, zeta: 0.0, r: 0.15, eta: 1.2 };
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.0,
+        r: 0.15,
+        eta: 1.2,
+    };
     let hb1 = solve_hb1(&groups).unwrap();
     let mut config = MhbConfig::new(1);
     config.time_samples = Some(4096);
@@ -79,12 +111,18 @@ fn one_harmonic_coulomb_equals_hb1_with_the_derived_regularisation_bias() {
     let sol = solver.solve(&groups, &base_road(1), None).unwrap();
     let a1 = sol.displacement[1].norm();
     let d = sol.stats.delta / (a1 * groups.eta);
-    let corrected = solve_hb1(&QuarterCarGroups { r: groups.r * (1.0 - PI * PI * d * d / 24.0), ..groups }).unwrap();
+    let corrected = solve_hb1(&QuarterCarGroups {
+        r: groups.r * (1.0 - PI * PI * d * d / 24.0),
+        ..groups
+    })
+    .unwrap();
     // O(δ'⁴) ≈ 1e-9 remainder (δ' ≈ 6e-3), with the grid max of |x'| used for δ (relative
     // deviation ≤ 1 − cos(π/N) ≈ 3e-7 of δ, i.e. 1e-11 of r): 1e-8 relative.
     let rel_corrected = (a1 - corrected.a1).abs() / corrected.a1;
     let rel_plain = (a1 - hb1.a1).abs() / hb1.a1;
-    println!("Coulomb H=1: delta' = {d:e}, |a1 - hb1| = {rel_plain:e}, |a1 - hb1(r_eff)| = {rel_corrected:e}");
+    println!(
+        "Coulomb H=1: delta' = {d:e}, |a1 - hb1| = {rel_plain:e}, |a1 - hb1(r_eff)| = {rel_corrected:e}"
+    );
     assert!(rel_corrected <= 1e-8, "{rel_corrected:e}");
     // The bias itself is visible and of the predicted size (≥ 10× the corrected error).
     assert!(rel_plain >= 10.0 * rel_corrected);
@@ -98,7 +136,12 @@ fn coulomb_mhb_keeps_half_wave_symmetry() {
     // x(θ + π) = −x(θ) is invariant under the odd laws x, x', tanh(x'/δ) when the road has odd
     // harmonics only: the even harmonics of x stay zero (round-off), DESIGN.md's time-domain claim.
     let h = 9;
-    let groups = QuarterCarGroups { beta: 0.3, zeta: 0.0, r: 0.1, eta: 1.1 };
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.0,
+        r: 0.1,
+        eta: 1.1,
+    };
     let mut road = base_road(h);
     road[3] = c(0.1, 0.05);
     let mut solver = MhbSolver::new(MhbConfig::new(h)).unwrap();
@@ -106,9 +149,15 @@ fn coulomb_mhb_keeps_half_wave_symmetry() {
     let scale = sol.displacement[1].norm();
     for j in (0..=h).step_by(2) {
         // 1e-13 relative: FFT round-off of a signal of order 1.
-        assert!(sol.displacement[j].norm() <= 1e-13 * scale, "even harmonic {j}");
+        assert!(
+            sol.displacement[j].norm() <= 1e-13 * scale,
+            "even harmonic {j}"
+        );
     }
-    assert!(sol.displacement[5].norm() > 1e-6 * scale, "odd higher harmonics present");
+    assert!(
+        sol.displacement[5].norm() > 1e-6 * scale,
+        "odd higher harmonics present"
+    );
 }
 
 /// Periodic steady state of x'' + βx' + ζβ|x'| + x = η² cos(ητ) (r = 0: no sticking) by RK4
@@ -116,11 +165,21 @@ fn coulomb_mhb_keeps_half_wave_symmetry() {
 /// over the last period and the change of the state over that period (periodicity residual).
 /// RK4's local error is O(step⁵) on smooth stretches and O(step³) on the two steps per period
 /// containing a kink of |x'| (the solution is C¹ in (x, x') there), so m = 2^15 gives ~1e-11.
-fn rk4_reference(g: &QuarterCarGroups, m: usize, periods: usize, h: usize) -> (Vec<Complex64>, f64) {
+fn rk4_reference(
+    g: &QuarterCarGroups,
+    m: usize,
+    periods: usize,
+    h: usize,
+) -> (Vec<Complex64>, f64) {
     let (beta, zeta, eta) = (g.beta, g.zeta, g.eta);
     let period = 2.0 * PI / eta;
     let dt = period / m as f64;
-    let f = |t: f64, x: f64, v: f64| (v, eta * eta * (eta * t).cos() - beta * v - zeta * beta * v.abs() - x);
+    let f = |t: f64, x: f64, v: f64| {
+        (
+            v,
+            eta * eta * (eta * t).cos() - beta * v - zeta * beta * v.abs() - x,
+        )
+    };
     let (mut x, mut v) = (0.0, 0.0);
     let mut start = (0.0, 0.0);
     let mut samples = Vec::with_capacity(m);
@@ -149,9 +208,15 @@ fn rk4_reference(g: &QuarterCarGroups, m: usize, periods: usize, h: usize) -> (V
             let s: Complex64 = samples
                 .iter()
                 .enumerate()
-                .map(|(n, xv)| xv * Complex64::from_polar(1.0, -(j as f64) * 2.0 * PI * n as f64 / m as f64))
+                .map(|(n, xv)| {
+                    xv * Complex64::from_polar(1.0, -(j as f64) * 2.0 * PI * n as f64 / m as f64)
+                })
                 .sum();
-            s * if j == 0 { 1.0 / m as f64 } else { 2.0 / m as f64 }
+            s * if j == 0 {
+                1.0 / m as f64
+            } else {
+                2.0 / m as f64
+            }
         })
         .collect();
     (harmonics, residual)
@@ -159,18 +224,30 @@ fn rk4_reference(g: &QuarterCarGroups, m: usize, periods: usize, h: usize) -> (V
 
 #[test]
 fn bilinear_mhb_converges_to_the_time_domain_steady_state_as_h_grows() {
-    let groups = QuarterCarGroups { beta: 0.3, zeta: 0.5, r: 0.0, eta: 1.3 };
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.5,
+        r: 0.0,
+        eta: 1.3,
+    };
     let hc = 8; // compared harmonics 0..=8
     // 120 periods: the slowest decay rate is ≥ β(1−ζ)/2 = 0.075 per unit τ, e^{−0.075·120·4.8} ≈ 1e-19,
     // and the measured periodicity residual is asserted below.
     let (xr, periodicity) = rk4_reference(&groups, 1 << 15, 120, hc);
-    assert!(periodicity < 1e-11, "reference not periodic: {periodicity:e}");
+    assert!(
+        periodicity < 1e-11,
+        "reference not periodic: {periodicity:e}"
+    );
     // Reference force from n = −(x + u)'': N_j = (jη)² (X_j + U_j), N_0 = 0 (exact for the true
     // periodic solution; avoids sampling the kinked n).
     let nr: Vec<Complex64> = (0..=hc)
         .map(|j| {
             let u = if j == 1 { 1.0 } else { 0.0 };
-            if j == 0 { c(0.0, 0.0) } else { (xr[j] + u) * (j as f64 * groups.eta).powi(2) }
+            if j == 0 {
+                c(0.0, 0.0)
+            } else {
+                (xr[j] + u) * (j as f64 * groups.eta).powi(2)
+            }
         })
         .collect();
 
@@ -198,7 +275,10 @@ fn bilinear_mhb_converges_to_the_time_domain_steady_state_as_h_grows() {
     // Monotone-ish: each error at most 1.5× the previous one (the AFT folding floor can make
     // the last steps level off), and overall a large reduction.
     for w in errors.windows(2) {
-        assert!(w[1].0 <= 1.5 * w[0].0 + 1e-10 && w[1].2 <= 1.5 * w[0].2 + 1e-10, "{errors:?}");
+        assert!(
+            w[1].0 <= 1.5 * w[0].0 + 1e-10 && w[1].2 <= 1.5 * w[0].2 + 1e-10,
+            "{errors:?}"
+        );
     }
     let (first, last) = (errors[0], errors[errors.len() - 1]);
     // Final bounds at H = 32: truncation ~ |X_33| ~ (1/33)^4 · (jump in x''') is far below;
@@ -210,17 +290,38 @@ fn bilinear_mhb_converges_to_the_time_domain_steady_state_as_h_grows() {
 
 #[test]
 fn bad_inputs_are_errors() {
-    assert!(matches!(MhbSolver::new(MhbConfig::new(0)), Err(HarmonicError::InvalidParameter { .. })));
+    assert!(matches!(
+        MhbSolver::new(MhbConfig::new(0)),
+        Err(HarmonicError::InvalidParameter { .. })
+    ));
     let mut cfg = MhbConfig::new(8);
     cfg.time_samples = Some(32);
-    assert!(matches!(MhbSolver::new(cfg), Err(HarmonicError::InvalidParameter { name: "time_samples", .. })));
+    assert!(matches!(
+        MhbSolver::new(cfg),
+        Err(HarmonicError::InvalidParameter {
+            name: "time_samples",
+            ..
+        })
+    ));
     let mut solver = MhbSolver::new(MhbConfig::new(3)).unwrap();
-    let g = QuarterCarGroups { beta: 0.3, zeta: 0.5, r: 0.0, eta: 1.0 };
+    let g = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.5,
+        r: 0.0,
+        eta: 1.0,
+    };
     assert!(matches!(
         solver.solve(&g, &base_road(2), None),
-        Err(HarmonicError::LengthMismatch { what: "road", expected: 4, got: 3 })
+        Err(HarmonicError::LengthMismatch {
+            what: "road",
+            expected: 4,
+            got: 3
+        })
     ));
     let mut road = base_road(3);
     road[2] = c(f64::NAN, 0.0);
-    assert!(matches!(solver.solve(&g, &road, None), Err(HarmonicError::InvalidParameter { .. })));
+    assert!(matches!(
+        solver.solve(&g, &road, None),
+        Err(HarmonicError::InvalidParameter { .. })
+    ));
 }
