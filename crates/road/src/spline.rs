@@ -77,23 +77,22 @@ impl PeriodicCubicSpline {
         }
         let h = spacing;
         let scale = 6.0 / (h * h);
+        let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+        let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
         let rhs: Vec<f64> = (0..n)
-            .map(|i| {
-                let prev = samples[(i + n - 1) % n];
-                let next = samples[(i + 1) % n];
-                scale * (next - 2.0 * samples[i] + prev)
-            })
+            .map(|i| scale * (samples[next(i)] - 2.0 * samples[i] + samples[prev(i)]))
             .collect();
         let m = solve_cyclic_1_4_1(&rhs);
+        let (inv_h, h_6) = (1.0 / h, h / 6.0);
         let coefficients = (0..n)
             .map(|i| {
-                let j = (i + 1) % n;
+                let j = next(i);
                 let (u0, u1, m0, m1) = (samples[i], samples[j], m[i], m[j]);
                 [
                     u0,
-                    (u1 - u0) / h - h * (2.0 * m0 + m1) / 6.0,
+                    (u1 - u0) * inv_h - h_6 * (2.0 * m0 + m1),
                     0.5 * m0,
-                    (m1 - m0) / (6.0 * h),
+                    (m1 - m0) * inv_h / 6.0,
                 ]
             })
             .collect();
@@ -136,7 +135,12 @@ impl PeriodicCubicSpline {
     /// wrapping `x` into `[0, L)`. A non-finite `x` gives `s = NaN` (and so NaN values).
     #[inline]
     pub fn locate(&self, x: f64) -> (usize, f64) {
-        let xw = x.rem_euclid(self.period);
+        // fmod is slow: skip it in the common case of x already on the ring
+        let xw = if (0.0..self.period).contains(&x) {
+            x
+        } else {
+            x.rem_euclid(self.period)
+        };
         // xw ≥ 0 (or NaN, which casts to 0); the `min` guards xw rounding up to L.
         let i = ((xw * self.inv_spacing) as usize).min(self.coefficients.len() - 1);
         (i, xw - i as f64 * self.spacing)
@@ -184,39 +188,29 @@ fn solve_cyclic_1_4_1(rhs: &[f64]) -> Vec<f64> {
     let n = rhs.len();
     // A = A' + u vᵀ with u = (γ, 0, …, 0, 1), v = (1, 0, …, 0, 1/γ); corners α = β = 1.
     let gamma = -4.0;
-    let mut diag = vec![4.0; n];
-    diag[0] -= gamma;
-    diag[n - 1] -= 1.0 / gamma;
-    // Forward elimination of the tridiagonal A' (sub = super = 1), shared by both solves.
-    let mut c_prime = vec![0.0; n];
-    let mut denom = vec![0.0; n];
-    denom[0] = diag[0];
-    c_prime[0] = 1.0 / denom[0];
+    // Forward elimination of the tridiagonal A' (sub = super = 1), shared by both solves:
+    // inv_denom[i] = 1/(diag'_i − c'_{i−1}), and c'_i = inv_denom[i] (super-diagonal 1).
+    let mut inv_denom = vec![0.0; n];
+    inv_denom[0] = 1.0 / (4.0 - gamma);
     for i in 1..n {
-        denom[i] = diag[i] - c_prime[i - 1];
-        c_prime[i] = 1.0 / denom[i];
+        let diag = if i == n - 1 { 4.0 - 1.0 / gamma } else { 4.0 };
+        inv_denom[i] = 1.0 / (diag - inv_denom[i - 1]);
     }
-    let solve = |r: &dyn Fn(usize) -> f64| -> Vec<f64> {
-        let mut y = vec![0.0; n];
-        y[0] = r(0) / denom[0];
+    let solve = |y: &mut [f64]| {
+        y[0] *= inv_denom[0];
         for i in 1..n {
-            y[i] = (r(i) - y[i - 1]) / denom[i];
+            y[i] = (y[i] - y[i - 1]) * inv_denom[i];
         }
         for i in (0..n - 1).rev() {
-            y[i] -= c_prime[i] * y[i + 1];
+            y[i] -= inv_denom[i] * y[i + 1];
         }
-        y
     };
-    let mut x = solve(&|i| rhs[i]);
-    let z = solve(&|i| {
-        if i == 0 {
-            gamma
-        } else if i == n - 1 {
-            1.0
-        } else {
-            0.0
-        }
-    });
+    let mut x = rhs.to_vec();
+    solve(&mut x);
+    let mut z = vec![0.0; n];
+    z[0] = gamma;
+    z[n - 1] = 1.0;
+    solve(&mut z);
     let fact = (x[0] + x[n - 1] / gamma) / (1.0 + z[0] + z[n - 1] / gamma);
     for (xi, zi) in x.iter_mut().zip(&z) {
         *xi -= fact * zi;
