@@ -10,7 +10,27 @@
 //! - deformation laws `Δu(N)` applied after each passage ([`DeformationLaw`]),
 //! - profiles read from and written to CSV (see [`io`]).
 //!
-//! Conventions: SI units, `u` positive upward, `x` along the direction of travel.
+//! Conventions: SI units, `u` positive upward, `x` along the direction of travel; loads `N` [N]
+//! in the convention of `washboard-vehicle` (`N < 0` presses the road down).
+//!
+//! ```
+//! use washboard_road::{ContactPatch, DeformationLaw, HarmonicRoad, Ring, RoadProfile};
+//! # fn main() -> Result<(), washboard_road::RoadError> {
+//! let road = HarmonicRoad { amplitude: 0.01, wavelength: 1.0, phase: 0.0 };
+//! let mut ring = Ring::from_harmonic(&road, 8, 256)?; // N = 2048, Δx = 1/256 m
+//! let patch = ContactPatch::new(ring.len(), ring.spacing(), 0.05)?;
+//! let mut seen = ring.snapshot();
+//! patch.apply(&mut seen)?; // what a wheel with a 5 cm patch sees
+//! let spline = washboard_road::PeriodicCubicSpline::new(&seen, ring.spacing())?;
+//! let (u, du) = (spline.elevation(0.3), spline.slope(0.3));
+//! assert!(u.abs() <= 0.01 && du.is_finite());
+//! let mut loads = vec![-100.0; ring.len()]; // cell-mean forces from a passage [N]
+//! patch.apply(&mut loads)?; // spread over the patch
+//! DeformationLaw::Linear { p: 1e-6 }.apply(&mut ring, &loads)?;
+//! assert!(ring.samples()[0] < 0.01); // pressed down
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod deformation;
 mod error;

@@ -16,6 +16,10 @@
 //! it is multiplied by `sinc(π a/(2Δx))`, the exact patch average of that cosine. This is the
 //! same wavenumber `π/Δx` that `washboard-spectrum`'s `wavenumbers` reports for bin `N/2`.
 //!
+//! Used for both (filter the samples before building the wheel's spline, filter the cell-mean
+//! loads before the deformation law), a road harmonic of wavenumber `k` passes the patch twice per
+//! passage: the linear per-pass factor becomes `1 + p̂·Ĝ(k)·sinc²(k a/2)`.
+//!
 //! `a = 0` is the paper's point contact: [`ContactPatch::apply`] is then the identity, exactly (no
 //! FFT is planned or run).
 //!

@@ -94,3 +94,79 @@ fn curvature_matches_the_harmonic_at_second_order() {
         "curvature error {e}"
     );
 }
+
+mod properties {
+    use proptest::prelude::*;
+    use washboard_road::{PeriodicCubicSpline, RoadProfile};
+
+    fn samples() -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec(-1.0f64..1.0, 3..64)
+    }
+
+    proptest! {
+        #[test]
+        fn interpolates_its_samples(u in samples(), h in 0.01f64..2.0) {
+            let s = PeriodicCubicSpline::new(&u, h).unwrap();
+            for (i, &ui) in u.iter().enumerate() {
+                // x = i·h may land at the end of interval i−1: the cubic there sums to u_i up to
+                // round-off of terms of size ≲ max|u|·(a few)
+                prop_assert!((s.elevation(i as f64 * h) - ui).abs() <= 1e-12);
+            }
+        }
+
+        #[test]
+        fn slope_is_the_derivative_of_elevation(u in samples(), t in 0.0f64..1.0) {
+            let h = 0.1;
+            let s = PeriodicCubicSpline::new(&u, h).unwrap();
+            let x = t * s.period();
+            let e = 1e-5 * h;
+            let fd = (s.elevation(x + e) - s.elevation(x - e)) / (2.0 * e);
+            // central difference: truncation e²·max|u'''|/6 with |u'''| ≲ 6·max|d| ~ 1e4 (O(1) data
+            // at Δx = 0.1), i.e. ~1e-9, plus round-off ε·max|u|/e ~ 2e-10; a knot inside
+            // [x−e, x+e] only changes u''' there, not u'. 1e-7 absolute on slopes of O(10).
+            prop_assert!((fd - s.slope(x)).abs() <= 1e-7, "{} vs {}", fd, s.slope(x));
+        }
+
+        #[test]
+        fn rotating_the_samples_shifts_the_spline(u in samples(), shift in 0usize..64, t in 0.0f64..1.0) {
+            let h = 0.25;
+            let shift = shift % u.len();
+            let mut r = u.clone();
+            r.rotate_left(shift);
+            let (s, sr) = (PeriodicCubicSpline::new(&u, h).unwrap(), PeriodicCubicSpline::new(&r, h).unwrap());
+            let x = t * s.period();
+            let xs = x + shift as f64 * h;
+            // the same interpolant (unique periodic spline), evaluated through a different wrap
+            prop_assert!((sr.elevation(x) - s.elevation(xs)).abs() <= 1e-12);
+            prop_assert!((sr.slope(x) - s.slope(xs)).abs() <= 1e-10);
+        }
+
+        #[test]
+        fn constants_are_reproduced_exactly(c in -1e3f64..1e3, n in 3usize..50) {
+            let s = PeriodicCubicSpline::new(&vec![c; n], 0.3).unwrap();
+            // zero right-hand side gives M = 0 exactly, so b = c = d = 0
+            for &[a, b, cc, d] in s.coefficients() {
+                prop_assert_eq!((a, b, cc, d), (c, 0.0, 0.0, 0.0));
+            }
+        }
+    }
+
+    #[test]
+    fn evaluation_wraps_periodically() {
+        let u = [0.0, 1.0, 0.5, -0.25, 0.1];
+        let s = PeriodicCubicSpline::new(&u, 0.2).unwrap();
+        for x in [0.03, 0.37, 0.9] {
+            for k in [-3.0, -1.0, 1.0, 1000.0] {
+                let xk = x + k * s.period();
+                // fmod is exact; the shifted x itself carries ~|k|·L·ε rounding, times slope O(10)
+                let tol = 1e-13 * (1.0 + k.abs());
+                assert!(
+                    (s.elevation(xk) - s.elevation(x)).abs() <= tol,
+                    "x={x}, k={k}"
+                );
+            }
+        }
+        assert!(s.elevation(f64::NAN).is_nan());
+        assert!(s.slope(f64::INFINITY).is_nan());
+    }
+}
