@@ -1,0 +1,344 @@
+//! The hybrid vehicle models against closed forms: the linear frequency response, Den Hartog's
+//! exact Coulomb + viscous steady state (base excitation), the locked regime, exact cell means,
+//! and the half car's decoupled special case.
+
+use nalgebra::{Matrix2, Vector2, Vector4};
+use std::f64::consts::{PI, TAU};
+use washboard_integrator::{Method, Options, Start};
+use washboard_road::HarmonicRoad;
+use washboard_vehicle::hybrid::{
+    HalfCarModel, QuarterCarModel, Regime, SteadySettings, WheelMode, harmonic_steady_state,
+};
+use washboard_vehicle::{Axle, HalfCar, QuarterCar, Suspension};
+
+fn car(d: f64, zeta: f64, r: f64) -> QuarterCar {
+    QuarterCar {
+        mass: 1.0,
+        suspension: Suspension {
+            stiffness: 1.0,
+            damping: d,
+            bilinear: zeta,
+            friction: r,
+            cubic_stiffness: 0.0,
+        },
+    }
+}
+
+fn road() -> HarmonicRoad {
+    HarmonicRoad {
+        amplitude: 1.0,
+        wavelength: TAU,
+        phase: 0.0,
+    }
+}
+
+/// Linear quarter car in relative coordinates x = y − u: `m ẍ + d ẋ + c x = −m ü = m Ω² û cos Ωt`,
+/// so `x = X cos(Ωt − ε)` with `X/û = mΩ²/√((c − mΩ²)² + (dΩ)²)`, `ε = atan2(dΩ, c − mΩ²)`, and the
+/// force `F = c x + d ẋ` has amplitude `X √(c² + (dΩ)²)`.
+#[test]
+fn linear_steady_state_matches_frequency_response() {
+    for (v, method) in [(1.5f64, Method::Dopri5), (0.7, Method::Dop853)] {
+        let q = car(0.2, 0.0, 0.0);
+        let w = v; // Ω = v·2π/λ with λ = 2π
+        let k = 1.0 - w * w;
+        let x_amp = w * w / (k * k + (0.2 * w).powi(2)).sqrt();
+        let eps = (0.2 * w).atan2(k);
+        let opts = Options::default().with_method(method);
+        let ss = harmonic_steady_state(&q, &road(), v, 3, &opts, &SteadySettings::default(), None)
+            .unwrap();
+        // 1e-8 relative: the bar; the residual 1e-10 and rtol 1e-9 stay below it
+        assert!(
+            (ss.a1 - x_amp).abs() < 1e-8 * x_amp,
+            "{method:?}: a1 {} vs {x_amp}",
+            ss.a1
+        );
+        assert!(
+            (ss.eps - eps).abs() < 1e-8,
+            "{method:?}: eps {} vs {eps}",
+            ss.eps
+        );
+        assert!(ss.a0.abs() < 1e-8 * x_amp, "a0 = {}", ss.a0);
+        let n1 = x_amp * (1.0 + (0.2 * w).powi(2)).sqrt();
+        assert!((ss.force_harmonics[1] - n1).abs() < 1e-8 * n1);
+        // a linear system has no higher harmonics: zero up to the integration error
+        assert!(ss.force_harmonics[2].abs() < 1e-8 * n1 && ss.force_harmonics[3].abs() < 1e-8 * n1);
+        assert_eq!(ss.regime, Regime::NonStop);
+        assert!(ss.residual <= 1e-10);
+    }
+}
+
+/// Den Hartog (1931) exact non-stop steady state of `m ẍ + d ẋ + c x + R sgn ẋ = F0 cos Ωt`; here
+/// `F0 = m Ω² û` (base excitation seen in relative coordinates). Derivation: see
+/// `crates/integrator/tests/integrator.rs` (`DenHartogExact`): on the upward half period
+/// `x = X cos(Ωt − φ) − R/c + h(t − τ)`, with the free motion's initial state `e` from
+/// `(Φ(T/2) + I) e = (2R/c, 0)` and the switch phase from `XΩ sin(Ωτ − φ) = e₂`; the other half
+/// follows from `x(t + T/2) = −x(t)`.
+struct DenHartogExact {
+    m: f64,
+    c: f64,
+    d: f64,
+    r: f64,
+    w: f64,
+    x_amp: f64,
+    phi: f64,
+    tau: f64,
+    e: Vector2<f64>,
+}
+
+impl DenHartogExact {
+    fn phi_matrix(&self, s: f64) -> Matrix2<f64> {
+        let w02 = self.c / self.m;
+        let delta = self.d / (2.0 * self.m);
+        let wd = (w02 - delta * delta).sqrt();
+        let (sn, cs, ex) = ((wd * s).sin(), (wd * s).cos(), (-delta * s).exp());
+        Matrix2::new(
+            ex * (cs + delta / wd * sn),
+            ex * sn / wd,
+            -ex * w02 / wd * sn,
+            ex * (cs - delta / wd * sn),
+        )
+    }
+
+    fn new(m: f64, c: f64, d: f64, r: f64, f0: f64, w: f64) -> Self {
+        let k = c - m * w * w;
+        let x_amp = f0 / (k * k + (d * w).powi(2)).sqrt();
+        let phi = (d * w).atan2(k);
+        let mut me = Self {
+            m,
+            c,
+            d,
+            r,
+            w,
+            x_amp,
+            phi,
+            tau: 0.0,
+            e: Vector2::zeros(),
+        };
+        let lhs = me.phi_matrix(PI / w) + Matrix2::identity();
+        me.e = lhs.try_inverse().unwrap() * Vector2::new(2.0 * r / c, 0.0);
+        let s = me.e[1] / (x_amp * w);
+        assert!(s.abs() <= 1.0);
+        for psi in [s.asin(), PI - s.asin()] {
+            let tau = ((psi + phi) / w).rem_euclid(TAU / w);
+            let x0 = me.e[0] + x_amp * (w * tau - phi).cos() - r / c;
+            if (f0 * (w * tau).cos() - r - c * x0) / m > 0.0 {
+                me.tau = tau;
+            }
+        }
+        me
+    }
+
+    fn x(&self, t: f64) -> f64 {
+        let half = PI / self.w;
+        let s = (t - self.tau).rem_euclid(2.0 * half);
+        let (s, sign) = if s < half { (s, 1.0) } else { (s - half, -1.0) };
+        let h = self.phi_matrix(s) * self.e;
+        sign * (self.x_amp * (self.w * (self.tau + s) - self.phi).cos() - self.r / self.c + h[0])
+    }
+
+    /// First Fourier coefficients (cos, sin) of the exact x over one period, by 40-point
+    /// Gauss–Legendre on 64 sub-intervals of each (smooth) half period: converged to round-off.
+    fn first_harmonic(&self) -> (f64, f64) {
+        let (xs, ws) = washboard_integrator::gauss_legendre(40);
+        let half = PI / self.w;
+        let (mut a, mut b) = (0.0, 0.0);
+        for p in 0..128 {
+            let lo = self.tau + p as f64 * half / 64.0;
+            let dl = half / 64.0;
+            for (xi, wi) in xs.iter().zip(&ws) {
+                let t = lo + 0.5 * dl * (xi + 1.0);
+                let x = self.x(t);
+                a += 0.5 * dl * wi * x * (self.w * t).cos();
+                b += 0.5 * dl * wi * x * (self.w * t).sin();
+            }
+        }
+        let tp = TAU / self.w;
+        (2.0 * a / tp, 2.0 * b / tp)
+    }
+}
+
+#[test]
+fn quarter_car_with_friction_is_den_hartogs_oscillator() {
+    let (d, r, v) = (0.2, 0.1, 0.8);
+    let q = car(d, 0.0, r);
+    let w = v;
+    let ex = DenHartogExact::new(1.0, 1.0, d, r, w * w, w);
+    let (ac, as_) = ex.first_harmonic();
+    let (a1, eps) = (ac.hypot(as_), as_.atan2(ac));
+    let opts = Options::default().with_method(Method::Dop853);
+    let ss =
+        harmonic_steady_state(&q, &road(), v, 5, &opts, &SteadySettings::default(), None).unwrap();
+    // the bar: 1e-8 in amplitude (relative) and phase
+    assert!((ss.a1 - a1).abs() < 1e-8 * a1, "a1 {} vs {a1}", ss.a1);
+    assert!((ss.eps - eps).abs() < 1e-8, "eps {} vs {eps}", ss.eps);
+    // half-wave symmetry: zero mean and no even force harmonics (to integration accuracy)
+    assert!(ss.a0.abs() < 1e-8);
+    assert!(ss.force_harmonics[2].abs() < 1e-8 && ss.force_harmonics[4].abs() < 1e-8);
+    assert_eq!(ss.regime, Regime::NonStop);
+}
+
+/// η² ≤ r: from x = 0 the friction needed to hold the suspension, `m Ω² û |cos Ωt|`, never
+/// exceeds R, so it stays locked (x ≡ 0, F = −m ü).
+#[test]
+fn locked_suspension_when_eta_squared_below_r() {
+    let q = car(0.2, 0.0, 0.5);
+    let v = 0.6; // η² = 0.36 ≤ r = 0.5
+    let ss = harmonic_steady_state(
+        &q,
+        &road(),
+        v,
+        3,
+        &Options::default(),
+        &SteadySettings::default(),
+        None,
+    )
+    .unwrap();
+    assert_eq!(ss.regime, Regime::Locked);
+    // in stick the body follows the road by integrating ÿ = ü: x drifts by ~rtol per period
+    assert!(
+        ss.a1 < 1e-9 && ss.a0.abs() < 1e-9,
+        "a0 {} a1 {}",
+        ss.a0,
+        ss.a1
+    );
+    // F = −m ü = m Ω² û cos Ωt: n1 = η² exactly (round-off of the quadrature only)
+    // (quadrature round-off only: F in stick is −m ü from the road, not from the state)
+    assert!((ss.force_harmonics[1] - v * v).abs() < 1e-12);
+    // first-order HB's non-stop bound 4r/π < η² fails too
+    assert!(!ss.hb1_nonstop);
+}
+
+/// Between the locked and the non-stop regime the element sticks; by the half-wave symmetry of
+/// Coulomb friction the stick phases come in pairs.
+#[test]
+fn stick_phases_come_in_pairs() {
+    let q = car(0.2, 0.0, 0.5);
+    let ss = harmonic_steady_state(
+        &q,
+        &road(),
+        0.8,
+        3,
+        &Options::default(),
+        &SteadySettings::default(),
+        None,
+    )
+    .unwrap();
+    match ss.regime {
+        Regime::StickPhases { per_period } => {
+            assert!(per_period % 2 == 0 && per_period > 0, "{per_period}")
+        }
+        other => panic!("expected stick phases, got {other:?}"),
+    }
+}
+
+/// Cell means from momentum equal the exact mean of F = c x + d ẋ over each cell in the linear
+/// steady state: `(1/Δt)∫ F dt` with `x = X cos(Ωt − ε)` in closed form.
+#[test]
+fn cell_mean_forces_are_exact_means() {
+    let (d, v) = (0.2, 1.5);
+    let q = car(d, 0.0, 0.0);
+    let rd = road();
+    let w = v;
+    let k = 1.0 - w * w;
+    let x_amp = w * w / (k * k + (d * w).powi(2)).sqrt();
+    let eps = (d * w).atan2(k);
+    // start exactly on the steady state: y = u + x, ẏ = u̇ + ẋ at t = 0
+    let y0 = Vector2::new(1.0 + x_amp * eps.cos(), x_amp * w * eps.sin());
+    let model = QuarterCarModel::new(q, &rd, v).unwrap();
+    let bounds: Vec<f64> = (0..=64).map(|i| i as f64 * 0.05).collect();
+    let p = model
+        .drive(Start::new(0.0, y0), 3.2, &bounds, &[], &Options::default())
+        .unwrap();
+    // ∫ (c x + d ẋ) dt = c X sin(Ωt − ε)/Ω + d X cos(Ωt − ε)
+    let prim = |t: f64| x_amp * ((w * t - eps).sin() / w + d * (w * t - eps).cos());
+    for (i, f) in p.cell_forces.iter().enumerate() {
+        let (a, b) = (bounds[i], bounds[i + 1]);
+        let exact = (prim(b) - prim(a)) / (b - a);
+        // 1e-8 of the force amplitude: ẏ is accurate to ~rtol, divided by Δt = 0.05
+        assert!(
+            (f - exact).abs() < 1e-8 * x_amp * 20.0,
+            "cell {i}: {f} vs {exact}"
+        );
+    }
+}
+
+/// A half car with `J = m s_f s_r` decouples (the coupling term `1/m − s_f s_r/J` of
+/// `ÿ = −A F` vanishes): each axle moves as a quarter car of mass `m s_r/L` (front) and
+/// `m s_f/L` (rear). With friction and a bilinear damper on both axles the front wheel must
+/// reproduce the quarter car driven over the road shifted by `s_f`.
+#[test]
+fn decoupled_half_car_equals_two_quarter_cars() {
+    let (m, sf, sr, v) = (2.0, 0.6, 0.9, 0.8);
+    let l = sf + sr;
+    let susp = Suspension {
+        stiffness: 1.5,
+        damping: 0.3,
+        bilinear: 0.4,
+        friction: 0.6,
+        cubic_stiffness: 0.0,
+    };
+    let hc = HalfCar {
+        mass: m,
+        inertia: m * sf * sr,
+        front: Axle {
+            distance: sf,
+            suspension: susp,
+        },
+        rear: Axle {
+            distance: sr,
+            suspension: susp,
+        },
+    };
+    let rd = road();
+    let half = HalfCarModel::new(hc, &rd, v).unwrap();
+    let shifted = HarmonicRoad {
+        phase: rd.wavenumber() * sf,
+        ..rd
+    };
+    let qc = QuarterCarModel::new(
+        QuarterCar {
+            mass: m * sr / l,
+            suspension: susp,
+        },
+        &shifted,
+        v,
+    )
+    .unwrap();
+    let opts = Options::default()
+        .with_method(Method::Dop853)
+        .with_tolerances(1e-11, 1e-14);
+    let times: Vec<f64> = (0..=200).map(|i| i as f64 * 0.1).collect();
+    let bounds: Vec<f64> = (0..=40).map(|i| i as f64 * 0.5).collect();
+    // both start at rest, 0 m: body level, wheels on a road that is not level
+    let hp = half
+        .drive(
+            Start::new(0.0, Vector4::zeros()),
+            20.0,
+            &bounds,
+            &bounds,
+            &times,
+            &opts,
+        )
+        .unwrap();
+    let qp = qc
+        .drive(
+            Start::new(0.0, Vector2::zeros()),
+            20.0,
+            &bounds,
+            &times,
+            &opts,
+        )
+        .unwrap();
+    for (h, q) in hp.samples.iter().zip(&qp.samples) {
+        let yf = h[0] + sf * h[2];
+        // 1e-8 of the road amplitude: both integrations at rtol 1e-11, events located on each
+        assert!((yf - q[0]).abs() < 1e-8, "{yf} vs {}", q[0]);
+    }
+    for (a, b) in hp.front_forces.iter().zip(&qp.cell_forces) {
+        assert!((a - b).abs() < 1e-8 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+    assert!(
+        hp.end.events.iter().any(|e| e.to[0] == WheelMode::Stick),
+        "the test must exercise sticking"
+    );
+}
