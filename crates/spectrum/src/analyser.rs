@@ -122,6 +122,25 @@ impl Analyser {
         Ok(&self.buffer)
     }
 
+    /// One-sided amplitude spectrum of `samples` for bins m = 0..=N/2 (the bins of
+    /// [`wavenumbers`]): `|c_0|` for the mean, `2|c_m|` for 0 < m < N/2, `|c_{N/2}|` at the Nyquist
+    /// bin of an even N — the amplitude of the cosine at wavenumber `k_m` [unit of the samples].
+    ///
+    /// Errors: wrong length or a non-finite sample.
+    pub fn amplitude_spectrum(&mut self, samples: &[f64]) -> Result<Vec<f64>, SpectrumError> {
+        let n = self.n_samples;
+        let c = self.coefficients(samples)?;
+        Ok((0..=n / 2)
+            .map(|m| {
+                if m == 0 || 2 * m == n {
+                    c[m].norm()
+                } else {
+                    2.0 * c[m].norm()
+                }
+            })
+            .collect())
+    }
+
     /// Harmonics j = 1..=count of `samples` (index 0 is harmonic 1).
     ///
     /// Errors: wrong length, a non-finite sample, or `count > max_harmonics()`.

@@ -13,6 +13,22 @@
 //!   `N` even) only a cosine is visible at the samples: `A_j = |c|`, `φ_j ∈ {0, π}`.
 //! - Variance is `(1/N) Σ_i (u_i − mean)² = Σ_{m≠0} |c_m|²` (Parseval).
 //!
+//!
+//! ```
+//! use washboard_spectrum::{Analyser, Tracker};
+//! # fn main() -> Result<(), washboard_spectrum::SpectrumError> {
+//! let (n_w, n) = (8, 8 * 64);
+//! let omega = std::f64::consts::TAU / 2.0; // λ = 2 m, Δx = λ/64
+//! let road: Vec<f64> = (0..n).map(|i| 0.01 * (omega * i as f64 * 2.0 / 64.0).cos()).collect();
+//! let mut analyser = Analyser::new(n, n_w)?;
+//! let mut tracker = Tracker::new(3);
+//! tracker.record(&mut analyser, &road)?; // row 0: the initial road
+//! let h = analyser.harmonics(&road, 3)?;
+//! assert!((h[0].amplitude - 0.01).abs() < 1e-15 && h[1].amplitude < 1e-15);
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! ## References
 //! - E. O. Brigham, *The Fast Fourier Transform and Its Applications*, Prentice Hall 1988,
 //!   ch. 6 (DFT of periodic sampled signals, leakage).

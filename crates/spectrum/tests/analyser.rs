@@ -119,6 +119,33 @@ fn nyquist_harmonic_uses_the_cosine_convention() {
 }
 
 #[test]
+fn amplitude_spectrum_matches_the_construction() {
+    // mean 0.2, bin 8 (harmonic 1) amplitude 1, bin 13 amplitude 0.3, Nyquist cosine 0.05
+    let mut u = profile(0.2, &[(1.0, 1.0, 0.4), (13.0 / 8.0, 0.3, -1.0)]);
+    for (i, v) in u.iter_mut().enumerate() {
+        *v += if i % 2 == 0 { 0.05 } else { -0.05 };
+    }
+    let mut an = Analyser::new(N, N_W).unwrap();
+    let a = an.amplitude_spectrum(&u).unwrap();
+    assert_eq!(a.len(), N / 2 + 1);
+    for (m, expected) in [
+        (0, 0.2),
+        (8, 1.0),
+        (13, 0.3),
+        (N / 2, 0.05),
+        (5, 0.0),
+        (200, 0.0),
+    ] {
+        // round-off as in every_other_bin_is_at_round_off
+        assert!(
+            (a[m] - expected).abs() <= 1e-14,
+            "bin {m}: {} vs {expected}",
+            a[m]
+        );
+    }
+}
+
+#[test]
 fn wavenumbers_of_the_bins() {
     let k = wavenumbers(N, dx());
     assert_eq!(k.len(), N / 2 + 1);
