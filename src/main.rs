@@ -51,8 +51,17 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Run { file, out, set, resume } => runner::load(&file, &set).and_then(|scenario| {
-            let options = RunOptions { out, resume, progress: std::io::stderr().is_terminal() };
+        Command::Run {
+            file,
+            out,
+            set,
+            resume,
+        } => runner::load(&file, &set).and_then(|scenario| {
+            let options = RunOptions {
+                out,
+                resume,
+                progress: std::io::stderr().is_terminal(),
+            };
             let report = runner::run(&scenario, &options)?;
             for warning in &report.warnings {
                 eprintln!("warning: {warning}");

@@ -17,7 +17,10 @@ pub struct OutputFile {
 impl OutputFile {
     /// A file from text.
     pub fn text(name: impl Into<String>, contents: String) -> Self {
-        Self { name: name.into(), contents: contents.into_bytes() }
+        Self {
+            name: name.into(),
+            contents: contents.into_bytes(),
+        }
     }
 }
 
@@ -45,7 +48,10 @@ pub struct Csv {
 impl Csv {
     /// An empty table with these column names.
     pub fn new<S: Into<String>>(header: impl IntoIterator<Item = S>) -> Self {
-        Self { header: header.into_iter().map(Into::into).collect(), rows: Vec::new() }
+        Self {
+            header: header.into_iter().map(Into::into).collect(),
+            rows: Vec::new(),
+        }
     }
 
     /// Appends a row.
@@ -53,7 +59,11 @@ impl Csv {
     /// # Panics
     /// When the row's length differs from the header's (a programming error).
     pub fn push(&mut self, row: Vec<f64>) {
-        assert_eq!(row.len(), self.header.len(), "CSV row length must match the header");
+        assert_eq!(
+            row.len(),
+            self.header.len(),
+            "CSV row length must match the header"
+        );
         self.rows.push(row);
     }
 
@@ -101,7 +111,10 @@ mod tests {
         let path = dir.join("summary.json");
         write_atomic(&path, b"{}").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"{}");
-        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names.len(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
     }

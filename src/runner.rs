@@ -11,16 +11,25 @@ use std::time::Instant;
 /// Reads, overrides and validates a scenario file. Relative profile paths are resolved against
 /// the scenario file's folder.
 pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, Error> {
-    let bad = |source: ScenarioError| Error::Scenario { file: path.to_path_buf(), source };
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| bad(ScenarioError::new("", format!("cannot read the scenario file: {e}"))))?;
-    let mut tree: Value = serde_json::from_str(&text).map_err(|e| {
-        bad(ScenarioError::new("", format!("not valid JSON: {e}")))
+    let bad = |source: ScenarioError| Error::Scenario {
+        file: path.to_path_buf(),
+        source,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        bad(ScenarioError::new(
+            "",
+            format!("cannot read the scenario file: {e}"),
+        ))
     })?;
+    let mut tree: Value = serde_json::from_str(&text)
+        .map_err(|e| bad(ScenarioError::new("", format!("not valid JSON: {e}"))))?;
     for assignment in overrides {
         scenario::apply_override(&mut tree, assignment).map_err(bad)?;
     }
-    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scenario");
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scenario");
     let mut scenario = scenario::from_value(tree, stem).map_err(bad)?;
     if let ProfileSpec::File { path: profile, .. } = &mut scenario.road.profile
         && profile.is_relative()
@@ -54,17 +63,28 @@ pub struct RunReport {
 }
 
 /// The summary's common fields followed by the study's own.
-fn summary(scenario: &Scenario, elapsed_s: f64, fields: Map<String, Value>, warnings: &[String]) -> Value {
+fn summary(
+    scenario: &Scenario,
+    elapsed_s: f64,
+    fields: Map<String, Value>,
+    warnings: &[String],
+) -> Value {
     let mut map = Map::new();
     map.insert("study".into(), scenario.study.kind().into());
     map.insert("name".into(), scenario.name.clone().into());
     if let Some(d) = &scenario.description {
         map.insert("description".into(), d.clone().into());
     }
-    map.insert("groups".into(), crate::groups::dimensionless_groups(scenario));
+    map.insert(
+        "groups".into(),
+        crate::groups::dimensionless_groups(scenario),
+    );
     map.insert("elapsed_s".into(), elapsed_s.into());
     map.extend(fields);
-    map.insert("warnings".into(), warnings.iter().cloned().map(Value::from).collect());
+    map.insert(
+        "warnings".into(),
+        warnings.iter().cloned().map(Value::from).collect(),
+    );
     Value::Object(map)
 }
 
@@ -72,10 +92,17 @@ fn summary(scenario: &Scenario, elapsed_s: f64, fields: Map<String, Value>, warn
 /// last, each atomically. A folder this run created is removed again if the run fails before
 /// writing anything.
 pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunReport, Error> {
-    let out_dir = options.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    let out_dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&scenario.name));
     let existed = out_dir.exists();
     std::fs::create_dir_all(&out_dir).map_err(|e| Error::io(&out_dir, e))?;
-    let ctx = RunContext { out_dir: out_dir.clone(), resume: options.resume, progress: options.progress };
+    let ctx = RunContext {
+        out_dir: out_dir.clone(),
+        resume: options.resume,
+        progress: options.progress,
+    };
     let start = Instant::now();
     let output = match studies::run(scenario, &ctx) {
         Ok(output) => output,
@@ -94,5 +121,9 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunReport, Error
     let summary = summary(scenario, elapsed_s, output.summary, &output.warnings);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::Failed(e.to_string()))?;
     write_atomic(&out_dir.join("summary.json"), text.as_bytes())?;
-    Ok(RunReport { out_dir, summary, warnings: output.warnings })
+    Ok(RunReport {
+        out_dir,
+        summary,
+        warnings: output.warnings,
+    })
 }

@@ -211,7 +211,13 @@ impl Default for SolverSpec {
     fn default() -> Self {
         // rtol 1e-9 / atol 1e-12 give ≥ 8 correct digits on the reference problems (see the
         // integrator's tests); a steady-state residual of 1e-10 lies below that.
-        Self { rtol: 1e-9, atol: 1e-12, method: SolverMethod::Auto, steady_tol: 1e-10, max_laps: 500 }
+        Self {
+            rtol: 1e-9,
+            atol: 1e-12,
+            method: SolverMethod::Auto,
+            steady_tol: 1e-10,
+            max_laps: 500,
+        }
     }
 }
 
@@ -502,15 +508,17 @@ fn join(parent: &str, child: &str) -> String {
 
 /// Deserializes `value` into `T`, naming the full dotted path of any bad field.
 fn parse_at<T: DeserializeOwned>(value: Value, path: &str) -> Result<T, ScenarioError> {
-    serde_path_to_error::deserialize(value).map_err(|e| {
-        ScenarioError::new(join(path, &e.path().to_string()), e.inner().to_string())
-    })
+    serde_path_to_error::deserialize(value)
+        .map_err(|e| ScenarioError::new(join(path, &e.path().to_string()), e.inner().to_string()))
 }
 
 /// Splits a tagged object `{ "<tag>": "kind", ... }` into its kind and the rest.
 fn split_tag(value: Value, path: &str, tag: &str) -> Result<(String, Value), ScenarioError> {
     let Value::Object(mut map) = value else {
-        return Err(ScenarioError::new(path, format!("must be an object, got {value}")));
+        return Err(ScenarioError::new(
+            path,
+            format!("must be an object, got {value}"),
+        ));
     };
     let kind = match map.remove(tag) {
         Some(Value::String(s)) => s,
@@ -528,14 +536,20 @@ fn split_tag(value: Value, path: &str, tag: &str) -> Result<(String, Value), Sce
 fn unknown_kind(path: &str, tag: &str, kind: &str, expected: &[&str]) -> ScenarioError {
     ScenarioError::new(
         join(path, tag),
-        format!("unknown {tag} `{kind}`, expected one of: {}", expected.join(", ")),
+        format!(
+            "unknown {tag} `{kind}`, expected one of: {}",
+            expected.join(", ")
+        ),
     )
 }
 
 /// Checks that a number is finite and positive.
 fn positive(path: &str, value: f64) -> Result<(), ScenarioError> {
     if !value.is_finite() || value <= 0.0 {
-        return Err(ScenarioError::new(path, format!("must be > 0, got {value}")));
+        return Err(ScenarioError::new(
+            path,
+            format!("must be > 0, got {value}"),
+        ));
     }
     Ok(())
 }
@@ -543,7 +557,10 @@ fn positive(path: &str, value: f64) -> Result<(), ScenarioError> {
 /// Checks that a number is finite and ≥ 0.
 fn non_negative(path: &str, value: f64) -> Result<(), ScenarioError> {
     if !value.is_finite() || value < 0.0 {
-        return Err(ScenarioError::new(path, format!("must be >= 0, got {value}")));
+        return Err(ScenarioError::new(
+            path,
+            format!("must be >= 0, got {value}"),
+        ));
     }
     Ok(())
 }
@@ -551,7 +568,10 @@ fn non_negative(path: &str, value: f64) -> Result<(), ScenarioError> {
 /// Checks that a number is finite.
 fn finite(path: &str, value: f64) -> Result<(), ScenarioError> {
     if !value.is_finite() {
-        return Err(ScenarioError::new(path, format!("must be a finite number, got {value}")));
+        return Err(ScenarioError::new(
+            path,
+            format!("must be a finite number, got {value}"),
+        ));
     }
     Ok(())
 }
@@ -563,7 +583,10 @@ fn suspension(raw: RawSuspension, path: &str) -> Result<Suspension, ScenarioErro
     if raw.bilinear.abs() > 1.0 {
         return Err(ScenarioError::new(
             join(path, "bilinear"),
-            format!("must lie in [-1, 1] (a damper that never pushes the wrong way), got {}", raw.bilinear),
+            format!(
+                "must lie in [-1, 1] (a damper that never pushes the wrong way), got {}",
+                raw.bilinear
+            ),
         ));
     }
     non_negative(&join(path, "friction"), raw.friction)?;
@@ -585,7 +608,10 @@ fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
             positive("vehicle.mass", raw.mass)?;
             non_negative("vehicle.contact_length", raw.contact_length)?;
             Ok(VehicleSpec::QuarterCar {
-                car: QuarterCar { mass: raw.mass, suspension: suspension(raw.suspension, "vehicle.suspension")? },
+                car: QuarterCar {
+                    mass: raw.mass,
+                    suspension: suspension(raw.suspension, "vehicle.suspension")?,
+                },
                 contact_length: raw.contact_length,
             })
         }
@@ -596,7 +622,10 @@ fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
             non_negative("vehicle.contact_length", raw.contact_length)?;
             let axle = |raw: RawAxle, path: &str| -> Result<Axle, ScenarioError> {
                 positive(&join(path, "distance"), raw.distance)?;
-                Ok(Axle { distance: raw.distance, suspension: suspension(raw.suspension, &join(path, "suspension"))? })
+                Ok(Axle {
+                    distance: raw.distance,
+                    suspension: suspension(raw.suspension, &join(path, "suspension"))?,
+                })
             };
             Ok(VehicleSpec::HalfCar {
                 car: HalfCar {
@@ -608,7 +637,12 @@ fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
                 contact_length: raw.contact_length,
             })
         }
-        other => Err(unknown_kind("vehicle", "type", other, &["quarter_car", "half_car"])),
+        other => Err(unknown_kind(
+            "vehicle",
+            "type",
+            other,
+            &["quarter_car", "half_car"],
+        )),
     }
 }
 
@@ -621,7 +655,11 @@ fn profile(value: Value) -> Result<ProfileSpec, ScenarioError> {
             positive("road.profile.wavelength", raw.wavelength)?;
             positive("road.profile.amplitude", raw.amplitude)?;
             finite("road.profile.phase", raw.phase)?;
-            Ok(ProfileSpec::Harmonic { wavelength: raw.wavelength, amplitude: raw.amplitude, phase: raw.phase })
+            Ok(ProfileSpec::Harmonic {
+                wavelength: raw.wavelength,
+                amplitude: raw.amplitude,
+                phase: raw.phase,
+            })
         }
         "file" => {
             let raw: RawFileProfile = parse_at(rest, path)?;
@@ -629,7 +667,11 @@ fn profile(value: Value) -> Result<ProfileSpec, ScenarioError> {
             if let Some(a) = raw.amplitude {
                 positive("road.profile.amplitude", a)?;
             }
-            Ok(ProfileSpec::File { path: raw.path, wavelength: raw.wavelength, amplitude: raw.amplitude })
+            Ok(ProfileSpec::File {
+                path: raw.path,
+                wavelength: raw.wavelength,
+                amplitude: raw.amplitude,
+            })
         }
         other => Err(unknown_kind(path, "type", other, &["harmonic", "file"])),
     }
@@ -651,7 +693,10 @@ fn deformation(value: Option<Value>) -> Result<DeformationSpec, ScenarioError> {
             let raw: RawPower = parse_at(rest, path)?;
             finite("deformation.p", raw.p)?;
             positive("deformation.exponent", raw.exponent)?;
-            Ok(DeformationSpec::Power { p: raw.p, exponent: raw.exponent })
+            Ok(DeformationSpec::Power {
+                p: raw.p,
+                exponent: raw.exponent,
+            })
         }
         other => Err(unknown_kind(path, "law", other, &["linear", "power"])),
     }
@@ -661,17 +706,26 @@ fn axis<G>(axis: &Axis<G>, path: &str) -> Result<(), ScenarioError> {
     finite(&join(path, "from"), axis.from)?;
     finite(&join(path, "to"), axis.to)?;
     if axis.n < 2 {
-        return Err(ScenarioError::new(join(path, "n"), format!("must be >= 2, got {}", axis.n)));
+        return Err(ScenarioError::new(
+            join(path, "n"),
+            format!("must be >= 2, got {}", axis.n),
+        ));
     }
     if axis.n > 4001 {
-        return Err(ScenarioError::new(join(path, "n"), format!("must be <= 4001, got {}", axis.n)));
+        return Err(ScenarioError::new(
+            join(path, "n"),
+            format!("must be <= 4001, got {}", axis.n),
+        ));
     }
     Ok(())
 }
 
 fn count(path: &str, value: usize, min: usize, max: usize) -> Result<(), ScenarioError> {
     if value < min || value > max {
-        return Err(ScenarioError::new(path, format!("must lie in [{min}, {max}], got {value}")));
+        return Err(ScenarioError::new(
+            path,
+            format!("must lie in [{min}, {max}], got {value}"),
+        ));
     }
     Ok(())
 }
@@ -689,39 +743,67 @@ fn study(value: Value) -> Result<StudySpec, ScenarioError> {
             axis(&raw.x, "study.x")?;
             axis(&raw.y, "study.y")?;
             if raw.x.group == raw.y.group {
-                return Err(ScenarioError::new("study.y.group", "must differ from study.x.group"));
+                return Err(ScenarioError::new(
+                    "study.y.group",
+                    "must differ from study.x.group",
+                ));
             }
-            Ok(StudySpec::Map { quantity: raw.quantity, x: raw.x, y: raw.y })
+            Ok(StudySpec::Map {
+                quantity: raw.quantity,
+                x: raw.x,
+                y: raw.y,
+            })
         }
         "steady_state" => {
             let raw: RawSteadyState = parse_at(rest, path)?;
             count("study.harmonics", raw.harmonics, 1, 256)?;
             count("study.mhb_harmonics", raw.mhb_harmonics, 1, 256)?;
-            Ok(StudySpec::SteadyState { harmonics: raw.harmonics, mhb_harmonics: raw.mhb_harmonics })
+            Ok(StudySpec::SteadyState {
+                harmonics: raw.harmonics,
+                mhb_harmonics: raw.mhb_harmonics,
+            })
         }
         "hb_validation" => {
             let raw: RawHbValidation = parse_at(rest, path)?;
             axis(&raw.x, "study.x")?;
             axis(&raw.y, "study.y")?;
             if raw.x.group == raw.y.group {
-                return Err(ScenarioError::new("study.y.group", "must differ from study.x.group"));
+                return Err(ScenarioError::new(
+                    "study.y.group",
+                    "must differ from study.x.group",
+                ));
             }
             count("study.harmonics", raw.harmonics, 1, 256)?;
             count("study.mhb_harmonics", raw.mhb_harmonics, 1, 256)?;
-            Ok(StudySpec::HbValidation { x: raw.x, y: raw.y, harmonics: raw.harmonics, mhb_harmonics: raw.mhb_harmonics })
+            Ok(StudySpec::HbValidation {
+                x: raw.x,
+                y: raw.y,
+                harmonics: raw.harmonics,
+                mhb_harmonics: raw.mhb_harmonics,
+            })
         }
         "multipass" => {
             let raw: RawMultipass = parse_at(rest, path)?;
             count("study.vehicles", raw.vehicles, 1, 100_000)?;
             count("study.harmonics", raw.harmonics, 1, 256)?;
             count("study.mhb_harmonics", raw.mhb_harmonics, 1, 256)?;
-            Ok(StudySpec::Multipass { vehicles: raw.vehicles, harmonics: raw.harmonics, mhb_harmonics: raw.mhb_harmonics })
+            Ok(StudySpec::Multipass {
+                vehicles: raw.vehicles,
+                harmonics: raw.harmonics,
+                mhb_harmonics: raw.mhb_harmonics,
+            })
         }
         other => Err(unknown_kind(
             path,
             "type",
             other,
-            &["amplification", "map", "steady_state", "hb_validation", "multipass"],
+            &[
+                "amplification",
+                "map",
+                "steady_state",
+                "hb_validation",
+                "multipass",
+            ],
         )),
     }
 }
@@ -738,12 +820,16 @@ fn combinations(s: &Scenario) -> Result<(), ScenarioError> {
                 ),
             ))
         }
-        (StudySpec::SteadyState { .. } | StudySpec::HbValidation { .. }, VehicleSpec::HalfCar { .. }) => {
-            Err(ScenarioError::new(
-                "vehicle.type",
-                format!("`{}` is a quarter-car study; got a half_car", s.study.kind()),
-            ))
-        }
+        (
+            StudySpec::SteadyState { .. } | StudySpec::HbValidation { .. },
+            VehicleSpec::HalfCar { .. },
+        ) => Err(ScenarioError::new(
+            "vehicle.type",
+            format!(
+                "`{}` is a quarter-car study; got a half_car",
+                s.study.kind()
+            ),
+        )),
         (StudySpec::SteadyState { .. } | StudySpec::HbValidation { .. }, _)
             if !matches!(s.road.profile, ProfileSpec::Harmonic { .. }) =>
         {
@@ -781,13 +867,28 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
     positive("solver.steady_tol", raw.solver.steady_tol)?;
     count("solver.max_laps", raw.solver.max_laps, 1, 1_000_000)?;
     count("road.ring_wavelengths", raw.road.ring_wavelengths, 1, 4096)?;
-    count("road.samples_per_wavelength", raw.road.samples_per_wavelength, 4, 1 << 20)?;
-    count("road.samples_per_wavelength", raw.road.samples_per_wavelength * raw.road.ring_wavelengths, 4, 1 << 24)
-        .map_err(|e| ScenarioError::new(e.path, format!("ring too large: {}", e.message)))?;
+    count(
+        "road.samples_per_wavelength",
+        raw.road.samples_per_wavelength,
+        4,
+        1 << 20,
+    )?;
+    count(
+        "road.samples_per_wavelength",
+        raw.road.samples_per_wavelength * raw.road.ring_wavelengths,
+        4,
+        1 << 24,
+    )
+    .map_err(|e| ScenarioError::new(e.path, format!("ring too large: {}", e.message)))?;
     let name = match raw.name {
-        Some(n) if n.trim().is_empty() => return Err(ScenarioError::new("name", "must not be empty")),
+        Some(n) if n.trim().is_empty() => {
+            return Err(ScenarioError::new("name", "must not be empty"));
+        }
         Some(n) if n.contains(['/', '\\']) || n == "." || n == ".." => {
-            return Err(ScenarioError::new("name", format!("must be a plain folder name, got `{n}`")));
+            return Err(ScenarioError::new(
+                "name",
+                format!("must be a plain folder name, got `{n}`"),
+            ));
         }
         Some(n) => n,
         None => default_name.to_string(),
@@ -823,9 +924,13 @@ pub fn apply_override(tree: &mut Value, assignment: &str) -> Result<(), Scenario
     };
     let path = path.trim();
     if path.is_empty() || path.split('.').any(str::is_empty) {
-        return Err(ScenarioError::new("--set", format!("bad field path `{path}`")));
+        return Err(ScenarioError::new(
+            "--set",
+            format!("bad field path `{path}`"),
+        ));
     }
-    let value: Value = serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
+    let value: Value =
+        serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
     let mut node = tree;
     let keys: Vec<&str> = path.split('.').collect();
     for (i, key) in keys.iter().enumerate() {
@@ -839,7 +944,9 @@ pub fn apply_override(tree: &mut Value, assignment: &str) -> Result<(), Scenario
             map.insert(key.to_string(), value);
             return Ok(());
         }
-        node = map.entry(key.to_string()).or_insert_with(|| Value::Object(Map::new()));
+        node = map
+            .entry(key.to_string())
+            .or_insert_with(|| Value::Object(Map::new()));
     }
     Ok(())
 }
@@ -871,7 +978,14 @@ mod tests {
         assert_eq!(s.name, "fig7");
         assert_eq!(s.solver, SolverSpec::default());
         assert_eq!(s.gravity, 9.81);
-        assert_eq!(s.study, StudySpec::Multipass { vehicles: 100, harmonics: 10, mhb_harmonics: 16 });
+        assert_eq!(
+            s.study,
+            StudySpec::Multipass {
+                vehicles: 100,
+                harmonics: 10,
+                mhb_harmonics: 16
+            }
+        );
         assert_eq!(s.road.samples(), 2048);
     }
 
@@ -881,7 +995,10 @@ mod tests {
         v["vehicle"]["suspension"]["stiffness"] = json!(-4.0);
         let e = err(v);
         assert_eq!(e.path, "vehicle.suspension.stiffness");
-        assert_eq!(e.to_string(), "vehicle.suspension.stiffness: must be > 0, got -4");
+        assert_eq!(
+            e.to_string(),
+            "vehicle.suspension.stiffness: must be > 0, got -4"
+        );
 
         let mut v = base();
         v["vehicle"]["suspension"]["stifness"] = json!(1.0);
@@ -899,7 +1016,11 @@ mod tests {
         v["study"]["type"] = json!("amplification");
         v["study"].as_object_mut().unwrap().remove("vehicles");
         v["study"].as_object_mut().unwrap().remove("harmonics");
-        assert_eq!(err(v).path, "study.type", "nonlinear vehicle in amplification");
+        assert_eq!(
+            err(v).path,
+            "study.type",
+            "nonlinear vehicle in amplification"
+        );
     }
 
     #[test]
