@@ -37,7 +37,11 @@ mod tests {
 
     #[test]
     fn slope_is_the_derivative_of_elevation() {
-        let road = HarmonicRoad { amplitude: 0.01, wavelength: 2.0, phase: 0.3 };
+        let road = HarmonicRoad {
+            amplitude: 0.01,
+            wavelength: 2.0,
+            phase: 0.3,
+        };
         let (x, h) = (0.7, 1e-6);
         let fd = (road.elevation(x + h) - road.elevation(x - h)) / (2.0 * h);
         // central difference error ~ h² u''' ≈ 1e-12·0.3; relative 1e-8 is generous and meaningful

@@ -9,7 +9,9 @@ fn benches(c: &mut Criterion) {
     let n = 8 * 256;
     let u: Vec<f64> = (0..n).map(|i| (i as f64 * 0.0245).cos()).collect();
     let mut an = Analyser::new(n, 8).unwrap();
-    c.bench_function("analyse_2048_h10", |b| b.iter(|| an.analyse(black_box(&u), 10).unwrap()));
+    c.bench_function("analyse_2048_h10", |b| {
+        b.iter(|| an.analyse(black_box(&u), 10).unwrap())
+    });
 }
 
 criterion_group!(spectrum_benches, benches);
