@@ -58,6 +58,8 @@ fn value_converges_at_fourth_order_and_slope_at_third() {
 fn error_at_256_samples_per_wavelength_matches_the_documented_size() {
     let (eu, ed) = max_errors(256, 2);
     eprintln!("256 samples/wavelength: relative error u {eu:.3e}, u' {ed:.3e}");
+    let (eu64, ed64) = max_errors(64, 2);
+    eprintln!("64 samples/wavelength: relative error u {eu64:.3e}, u' {ed64:.3e}");
     // Birkhoff & de Boor: the uniform cubic spline's leading error term at interval midpoints is
     // Δx⁴ u⁗/384, i.e. (Ω_w Δx)⁴/384 relative for a harmonic; the next term is O((Ω_w Δx)²) ≈ 6e-4
     // relative, so 1 % is a tight but safe band.
