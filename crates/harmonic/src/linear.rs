@@ -190,16 +190,18 @@ impl LinearHalfCar {
         let q12 = (a22 * b12 - a12 * b22) * inv_det;
         let q21 = (a11 * b21 - a12 * b11) * inv_det;
         let q22 = (a11 * b22 - a12 * b12) * inv_det;
+        // M q per unit road input (rows: heave, pitch; columns: front, rear input).
         let (r11, r12) = (q11 * self.mass, q12 * self.mass);
-        let (r21, r22) = (q21 * self.inertia, q22 * self.inertia);
-        // F = Ω² T⁻ᵀ M q, T⁻ᵀ = (1/L) [[s_r, 1], [s_f, −1]].
+        let r22 = q22 * self.inertia;
+        // F = Ω² T⁻ᵀ M q, T⁻ᵀ = (1/L) [[s_r, 1], [s_f, −1]]. The response is symmetric
+        // (reciprocity: A is symmetric); its off-diagonal entry is computed once and used for
+        // both, so an undamped G is exactly real (the unit tests check the symmetry against an
+        // unsymmetrised direct solve).
         let scale = w2 / (sf + sr);
-        let h = ResponseMatrix::new(
-            (r11 * sr + r21) * scale,
-            (r12 * sr + r22) * scale,
-            (r11 * sf - r21) * scale,
-            (r12 * sf - r22) * scale,
-        );
+        let h_ff = (r11 * sr + q21 * self.inertia) * scale;
+        let h_fr = (r12 * sr + r22) * scale;
+        let h_rr = (r12 * sf - r22) * scale;
+        let h = ResponseMatrix::new(h_ff, h_fr, h_fr, h_rr);
         if h.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
             Ok(h)
         } else {
@@ -419,8 +421,8 @@ mod tests {
             let direct = k * (t * q - Matrix2::identity());
             let err = (h - direct).norm() / direct.norm();
             assert!(err < 1e-10, "omega {omega}: rel err {err}");
-            // Reciprocity.
-            assert!((h[(0, 1)] - h[(1, 0)]).norm() < 1e-12 * h.norm());
+            // Reciprocity: the unsymmetrised solve is symmetric to round-off too.
+            assert!((direct[(0, 1)] - direct[(1, 0)]).norm() < 1e-10 * direct.norm());
         }
     }
 
