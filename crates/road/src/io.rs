@@ -50,9 +50,9 @@ impl Profile {
 
 /// Reads an `x,u` profile from `path` (see the module doc for the format).
 ///
-/// Errors: the file cannot be read ([`RoadError::Io`]), a malformed line ([`RoadError::Parse`],
-/// with its line), fewer than two samples, or unequal spacing ([`RoadError::UnequalSpacing`],
-/// the first offending line).
+/// Errors: the file cannot be read ([`RoadError::Io`]), a malformed line or fewer than two
+/// samples ([`RoadError::Parse`], with the line; the last line for too few samples), or unequal
+/// spacing ([`RoadError::UnequalSpacing`], the first offending line).
 pub fn read_csv(path: impl AsRef<Path>) -> Result<Profile, RoadError> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|source| RoadError::Io {
@@ -103,11 +103,10 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Profile, RoadError> {
         rows.push((line_no, values[0], values[1]));
     }
     if rows.len() < 2 {
-        return Err(RoadError::TooFewSamples {
-            what: "CSV profile",
-            min: 2,
-            got: rows.len(),
-        });
+        return Err(parse_err(
+            text.lines().count().max(1),
+            format!("a profile needs at least 2 samples, found {}", rows.len()),
+        ));
     }
     let (_, x0, _) = rows[0];
     let (last_line, x_last, _) = rows[rows.len() - 1];

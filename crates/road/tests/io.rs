@@ -69,10 +69,11 @@ fn malformed_lines_are_named() {
             other => panic!("{text:?}: unexpected {other:?}"),
         }
     }
-    assert!(matches!(
-        parse_csv("x,u\n0,1\n", p),
-        Err(RoadError::TooFewSamples { got: 1, .. })
-    ));
+    let few = parse_csv("x,u\n0,1\n", p).unwrap_err().to_string();
+    assert!(
+        few.starts_with("bad.csv:2:") && few.contains("found 1"),
+        "{few}"
+    );
     assert!(matches!(
         parse_csv("1,0\n0,0\n", p),
         Err(RoadError::Parse { line: 2, .. })
