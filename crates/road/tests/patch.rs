@@ -78,6 +78,40 @@ fn moving_average_of_a_sum_of_cosines_including_mean_and_nyquist() {
     assert!(err <= 2.25e-13, "error {err}");
 }
 
+/// Composite Simpson rule of `f` over [lo, hi] with `m` (even) subintervals.
+fn simpson(f: impl Fn(f64) -> f64, lo: f64, hi: f64, m: usize) -> f64 {
+    let h = (hi - lo) / m as f64;
+    let inner: f64 = (1..m)
+        .map(|i| f(lo + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    (f(lo) + f(hi) + inner) * h / 3.0
+}
+
+#[test]
+fn moving_average_of_a_smooth_non_harmonic_profile() {
+    // u = exp(cos(Ωx)) has every harmonic (Bessel I_m(1) amplitudes), decaying super-
+    // exponentially: at 40 samples per wavelength the aliasing error is ~I_40(1) ~ 1e-60, so the
+    // FFT filter must match the true moving average, computed here by quadrature of the function
+    let (n_w, per) = (3usize, 40usize);
+    let lambda = 0.8;
+    let (n, dx) = (n_w * per, lambda / per as f64);
+    let omega = TAU / lambda;
+    let f = |x: f64| (omega * x).cos().exp();
+    let a = 0.37 * lambda;
+    let mut u: Vec<f64> = (0..n).map(|i| f(i as f64 * dx)).collect();
+    ContactPatch::new(n, dx, a).unwrap().apply(&mut u).unwrap();
+    for (i, v) in u.iter().enumerate() {
+        let x = i as f64 * dx;
+        // Simpson with 2000 panels: mean error h⁴·max|f⁗|/180 with h = a/2000 ≈ 1.5e-4 m and
+        // |f⁗| ≲ 10·Ω⁴·e ≈ 1e5, i.e. ≲ 3e-13; 1e-11 relative leaves room for round-off
+        let exact = simpson(f, x - a / 2.0, x + a / 2.0, 2000) / a;
+        assert!(
+            (v - exact).abs() <= 1e-11 * exact,
+            "x = {x}: {v} vs {exact}"
+        );
+    }
+}
+
 #[test]
 fn a_patch_as_long_as_the_ring_leaves_the_mean() {
     // averaging over one full period gives the mean everywhere (exact for any periodic profile)
