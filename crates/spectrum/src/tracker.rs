@@ -23,6 +23,8 @@ pub struct PassChange {
 
 /// Accumulates the harmonics of the road after each pass: row 0 the initial road, row k the road
 /// after k vehicles (the road the (k+1)-th vehicle meets).
+///
+/// The phase of a harmonic whose amplitude is at round-off is noise, and so are its V and Δε.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Tracker {
     count: usize,

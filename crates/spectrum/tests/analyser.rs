@@ -254,3 +254,28 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #[test]
+    fn parseval_and_the_untracked_split(
+        u in prop::collection::vec(-1.0f64..1.0, 24..=24),
+        count in 0usize..=4,
+    ) {
+        // 24 samples, 3 ring wavelengths: harmonics 1..=4 are bins 3, 6, 9, 12 (12 = Nyquist)
+        let mut an = Analyser::new(24, 3).unwrap();
+        let res = an.analyse(&u, count).unwrap();
+        let mean = u.iter().sum::<f64>() / 24.0;
+        let var = u.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 24.0;
+        // Parseval, to round-off of 24-term sums of O(1) values
+        prop_assert!((res.mean - mean).abs() <= 1e-15 * 24.0);
+        prop_assert!((res.variance - var).abs() <= 1e-14 * (1.0 + var));
+        // tracked variance: A_j²/2 per harmonic, A²(=|c|²) at the Nyquist bin
+        let tracked: f64 = res
+            .harmonics
+            .iter()
+            .enumerate()
+            .map(|(j, h)| if j + 1 == 4 { h.amplitude.powi(2) } else { h.amplitude.powi(2) / 2.0 })
+            .sum();
+        prop_assert!((res.untracked_variance + tracked - res.variance).abs() <= 1e-14 * (1.0 + var));
+    }
+}
