@@ -11,6 +11,7 @@ use std::path::PathBuf;
 pub mod amplification;
 pub mod map;
 pub mod multipass;
+pub mod steady_state;
 
 /// What a study produces: the study-specific fields of `summary.json` and the other files.
 #[derive(Debug, Clone, Default)]
@@ -40,6 +41,7 @@ pub fn run(scenario: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> 
         StudySpec::Amplification => amplification::run(scenario, ctx),
         StudySpec::Map { .. } => map::run(scenario, ctx),
         StudySpec::Multipass { .. } => multipass::run(scenario, ctx),
+        StudySpec::SteadyState { .. } => steady_state::run(scenario, ctx),
         _ => Err(Error::Failed(format!(
             "study `{}` is not available in this build",
             scenario.study.kind()
