@@ -83,8 +83,8 @@ pub struct QuarterCarGroups {
 }
 
 impl QuarterCarGroups {
-    /// Groups of a physical quarter car at `speed` v [m/s] over a road of base wavenumber
-    /// `wavenumber` Ω_w = 2π/λ [rad/m] and amplitude `amplitude` û [m].
+    /// Groups of a physical quarter car at `speed` v \[m/s\] over a road of base wavenumber
+    /// `wavenumber` Ω_w = 2π/λ \[rad/m\] and amplitude `amplitude` û \[m\].
     pub fn from_physical(
         car: &QuarterCar,
         speed: f64,
@@ -138,7 +138,7 @@ pub struct Hb1Solution {
     pub a0: f64,
     /// Amplitude a1 [-] (normalised by û), > 0.
     pub a1: f64,
-    /// Phase lag ε [rad] of x behind the road, in `[0, π]`.
+    /// Phase lag ε \[rad\] of x behind the road, in `[0, π]`.
     pub eps: f64,
 }
 

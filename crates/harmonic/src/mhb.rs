@@ -43,6 +43,15 @@
 //! (taken as 0 at v = 0) is a valid generalised Jacobian, and Newton converges (the residual is
 //! piecewise smooth in the unknowns).
 //!
+//! ## Measured accuracy (tests/hb_mhb.rs, against RK4 steady states of the same ODE)
+//! - Bilinear damper (β = 0.3, ζ = 0.5, η = 1.3): relative error of a1 5e-3, 2e-4, 6e-5, 1e-5,
+//!   1.8e-6, 2.3e-7 for H = 1, 2, 4, 8, 16, 32 — algebraic, about H^(−2.8) (x has jumps in x'''),
+//!   limited by truncation, not by the default grid (a 16× finer grid changes it by < 30 %).
+//! - tanh-regularised friction (δ_rel = 0.3): geometric, 1.8e-6 (H = 8), 1.3e-9 (16),
+//!   3e-13 (32), because tanh is analytic. With the default width `8π/N` the transition is
+//!   much sharper and the convergence correspondingly slower; and relative to the exact `sgn`
+//!   the regularised answer is biased by `O(δ_rel²)` (1.6e-6 in a1 at N = 4096, H = 1).
+//!
 //! ## References
 //! - T. M. Cameron, J. H. Griffin, *An alternating frequency/time domain method for calculating
 //!   the steady-state response of nonlinear dynamic systems*, J. Appl. Mech. 56 (1989) 149–154.
@@ -622,11 +631,11 @@ pub struct CascadeConfig {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CascadeResult {
     /// K + 1 rows (row 0 the initial road, row k after k vehicles), H columns (harmonic 1..H):
-    /// amplitudes `A_j` [û] of `u(x) = Σ_j A_j cos(j Ω_w x + φ_j)`.
+    /// amplitudes `A_j` \[û\] of `u(x) = Σ_j A_j cos(j Ω_w x + φ_j)`.
     pub amplitudes: Vec<Vec<f64>>,
-    /// Same shape: phases `φ_j` [rad] in (−π, π] (0 where A_j = 0).
+    /// Same shape: phases `φ_j` \[rad\] in (−π, π] (0 where A_j = 0).
     pub phases: Vec<Vec<f64>>,
-    /// K + 1 rows of the complex harmonics `U_0..=U_H = A_j e^{iφ_j}` [û] (U_0 the mean level).
+    /// K + 1 rows of the complex harmonics `U_0..=U_H = A_j e^{iφ_j}` \[û\] (U_0 the mean level).
     pub spectra: Vec<Vec<Complex64>>,
     /// Newton iterations of each passage (0 for first order), length K.
     pub newton_iterations: Vec<usize>,

@@ -160,24 +160,30 @@ fn coulomb_mhb_keeps_half_wave_symmetry() {
     );
 }
 
-/// Periodic steady state of x'' + βx' + ζβ|x'| + x = η² cos(ητ) (r = 0: no sticking) by RK4
+fn no_friction(_: f64) -> f64 {
+    0.0
+}
+
+/// Periodic steady state of x'' + βx' + ζβ|x'| + r·s(x') + x = η² cos(ητ) (s smooth, or r = 0:
+/// no sticking) by RK4
 /// with `m` fixed steps per period, run for `periods` periods; returns the harmonics 0..=h of x
 /// over the last period and the change of the state over that period (periodicity residual).
 /// RK4's local error is O(step⁵) on smooth stretches and O(step³) on the two steps per period
 /// containing a kink of |x'| (the solution is C¹ in (x, x') there), so m = 2^15 gives ~1e-11.
 fn rk4_reference(
     g: &QuarterCarGroups,
+    friction: &dyn Fn(f64) -> f64,
     m: usize,
     periods: usize,
     h: usize,
 ) -> (Vec<Complex64>, f64) {
-    let (beta, zeta, eta) = (g.beta, g.zeta, g.eta);
+    let (beta, zeta, eta, r) = (g.beta, g.zeta, g.eta, g.r);
     let period = 2.0 * PI / eta;
     let dt = period / m as f64;
     let f = |t: f64, x: f64, v: f64| {
         (
             v,
-            eta * eta * (eta * t).cos() - beta * v - zeta * beta * v.abs() - x,
+            eta * eta * (eta * t).cos() - beta * v - zeta * beta * v.abs() - r * friction(v) - x,
         )
     };
     let (mut x, mut v) = (0.0, 0.0);
@@ -233,11 +239,21 @@ fn bilinear_mhb_converges_to_the_time_domain_steady_state_as_h_grows() {
     let hc = 8; // compared harmonics 0..=8
     // 120 periods: the slowest decay rate is ≥ β(1−ζ)/2 = 0.075 per unit τ, e^{−0.075·120·4.8} ≈ 1e-19,
     // and the measured periodicity residual is asserted below.
-    let (xr, periodicity) = rk4_reference(&groups, 1 << 15, 120, hc);
+    let (xr, periodicity) = rk4_reference(&groups, &no_friction, 1 << 15, 120, hc);
     assert!(
         periodicity < 1e-11,
         "reference not periodic: {periodicity:e}"
     );
+    // The oracle checks itself: halving the step changes its harmonics by the coarse run's error
+    // (RK4 with kinks: O(step³)); that must be far below the MHB errors measured (≥ 1e-7).
+    let (xr_coarse, _) = rk4_reference(&groups, &no_friction, 1 << 14, 120, hc);
+    let self_check = xr
+        .iter()
+        .zip(&xr_coarse)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    println!("reference: periodicity {periodicity:.1e}, |X(2^15) − X(2^14)| = {self_check:.1e}");
+    assert!(self_check < 1e-9, "{self_check:e}");
     // Reference force from n = −(x + u)'': N_j = (jη)² (X_j + U_j), N_0 = 0 (exact for the true
     // periodic solution; avoids sampling the kinked n).
     let nr: Vec<Complex64> = (0..=hc)
@@ -280,12 +296,78 @@ fn bilinear_mhb_converges_to_the_time_domain_steady_state_as_h_grows() {
             "{errors:?}"
         );
     }
+    // The same with a fixed fine grid (N = 2^14, folding ~(2π/3)/N² ≈ 8e-9 of the mean): this
+    // isolates the truncation error in H.
+    println!("fixed N = 16384:");
+    let mut fine = Vec::new();
+    for h in [1usize, 2, 4, 8, 16, 32] {
+        let mut config = MhbConfig::new(h);
+        config.time_samples = Some(1 << 14);
+        let mut solver = MhbSolver::new(config).unwrap();
+        let sol = solver.solve(&groups, &base_road(h), None).unwrap();
+        let e_a1 = (sol.displacement[1].norm() - xr[1].norm()).abs() / xr[1].norm();
+        let e_a0 = (sol.displacement[0].re - xr[0].re).abs() / xr[0].re.abs();
+        println!("{h:4}  16384   {e_a1:11.3e}   {e_a0:11.3e}");
+        fine.push(e_a1);
+    }
+    // Truncation: x is C² with jumps of x''' (spectrum ~ k⁻⁴); the error in a1 is measured to
+    // fall like H^(−2.8); assert at least H⁻¹ (a factor ≥ 4 from H = 8 to 32), robustly.
+    assert!(fine[5] <= fine[3] / 4.0, "{fine:?}");
     let (first, last) = (errors[0], errors[errors.len() - 1]);
-    // Final bounds at H = 32: truncation ~ |X_33| ~ (1/33)^4 · (jump in x''') is far below;
-    // what remains is the O(1/N²) folding of the kink in the AFT (N = 2048: ~1e-7) and the
-    // reference's ~1e-11.
+    // Final bounds at H = 32: the fixed-grid table shows the error is truncation, falling like
+    // H^(−2.8…−2.9) (measured 2e-7 in a1 at H = 32), not the grid's folding (the default and the
+    // N = 2^14 columns agree to 30 %); the reference's own error is ~1e-11.
     assert!(last.0 < 1e-6 && last.1 < 1e-5 && last.2 < 1e-6, "{last:?}");
     assert!(last.2 < 1e-3 * first.2);
+}
+
+#[test]
+fn coulomb_mhb_converges_to_the_regularised_time_domain_solution() {
+    // With friction the MHB claims to solve x'' + βx' + r·tanh(x'/δ) + x = η² cos θ. That ODE is
+    // smooth, so RK4 is accurate (O(step⁴)) and the MHB should converge fast in H: tanh(v/δ)
+    // is analytic in a strip of half-width ~πδ_rel/2 in θ, so its harmonics fall like
+    // e^{−kπδ_rel/2}. δ_rel = 0.3 (a wide transition, to see that convergence within H ≤ 32).
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.0,
+        r: 0.15,
+        eta: 1.2,
+    };
+    println!("   H   delta     |a1 err|/a1   max_j<=8 |X_j err|/|X_1|");
+    let mut errors = Vec::new();
+    for h in [2usize, 4, 8, 16, 32] {
+        let mut config = MhbConfig::new(h);
+        config.friction_width = Some(0.3);
+        config.time_samples = Some(4096);
+        let mut solver = MhbSolver::new(config).unwrap();
+        let sol = solver.solve(&groups, &base_road(h), None).unwrap();
+        let delta = sol.stats.delta;
+        let tanh_law = move |v: f64| (v / delta).tanh();
+        let (xr, periodicity) = rk4_reference(&groups, &tanh_law, 1 << 13, 120, 8);
+        assert!(periodicity < 1e-11, "{periodicity:e}");
+        let e_a1 = (sol.displacement[1].norm() - xr[1].norm()).abs() / xr[1].norm();
+        let e_x = (0..=8)
+            .map(|j| {
+                (if j <= h {
+                    sol.displacement[j]
+                } else {
+                    c(0.0, 0.0)
+                } - xr[j])
+                    .norm()
+            })
+            .fold(0.0, f64::max)
+            / xr[1].norm();
+        println!("{h:4}  {delta:.4}   {e_a1:11.3e}   {e_x:11.3e}");
+        errors.push(e_x);
+    }
+    // Geometric decrease. Measured: 1.8e-6 (H = 8), 1.3e-9 (16), 3e-13 (32), i.e. faster than
+    // the strip estimate e^{−kπδ_rel/2} of the neglected coefficients (3e-7 at k = 32); RK4
+    // (smooth, step T/8192) contributes ~1e-13. Bound 1e-9 at H = 32: between the strip
+    // estimate's tail and the measured value, far below the bilinear case's algebraic 2e-7.
+    for w in errors.windows(2) {
+        assert!(w[1] <= w[0], "{errors:?}");
+    }
+    assert!(errors[errors.len() - 1] < 1e-9, "{errors:?}");
 }
 
 #[test]
