@@ -30,14 +30,20 @@
 //! ## Coulomb friction
 //! `sgn` is discontinuous, so its AFT coefficients jump whenever a sample of `x'` changes sign and
 //! Newton cannot converge on it. The solver replaces `sgn(v)` by `tanh(v/δ)` and continues in δ:
-//! `δ = δ_rel · max|x'|`, with `δ_rel` halved from [`MhbConfig::friction_start`] down to
-//! [`MhbConfig::friction_width`] (default `8π/N`: four grid cells across the transition, so that
-//! tanh stays resolved by the grid). **The result is the solution of the regularised problem,
-//! not of the exact one**: for a sinusoidal `x'` the first harmonic of `tanh(v/δ)` is that of
-//! `sgn` times `1 − (π²/24) δ_rel² + O(δ_rel⁴)` (from `∫₀^∞ (1 − tanh s) s ds = π²/24`), and
-//! harmonic j is perturbed by roughly `j² δ_rel²`. It also cannot represent sticking
-//! (`x' ≡ 0` on an interval): where the true motion sticks, the MHB gives a smooth
-//! approximation of it. The δ used is reported in [`NewtonStats::delta`].
+//! `δ = δ_rel · V`, V the largest grid value of `|x'|` of the starting guess (hb1, or the
+//! frictionless linear response where hb1 sticks; a warm start's own x'), with `δ_rel` halved
+//! from [`MhbConfig::friction_start`] down to [`MhbConfig::friction_width`] (default `8π/N`:
+//! four grid cells across the transition, so that tanh stays resolved by the grid). V is fixed
+//! for the whole continuation so that δ cannot shrink with a creeping x' (that made Newton fail
+//! in most stick-slip cases). **The result is the solution of the regularised problem, not of
+//! the exact one**: for a sinusoidal `x'` the first harmonic of `tanh(v/δ)` is that of `sgn`
+//! times `1 − (π²/24) δ'² + O(δ'⁴)`, `δ' = δ/max|x'|` (from `∫₀^∞ (1 − tanh s) s ds = π²/24`),
+//! and harmonic j is perturbed by roughly `j² δ'²`. It cannot represent sticking (`x' ≡ 0` on
+//! an interval): in stick-slip regimes (`4r/π ≳ η²`) the MHB gives a smooth "creep"
+//! approximation; where the friction holds the whole period (`r ≥ η²`, locked: the exact steady
+//! state is not even unique) the regularised problem is ill-conditioned and Newton may end in
+//! [`HarmonicError::NewtonDidNotConverge`] (tests/hb_sweep.rs: 21 of 1200 sweep points, all
+//! locked; every non-stop point converges). The δ used is reported in [`NewtonStats::delta`].
 //!
 //! The bilinear term needs no regularisation: `|v|` is continuous, its derivative `sgn(v)`
 //! (taken as 0 at v = 0) is a valid generalised Jacobian, and Newton converges (the residual is
@@ -331,8 +337,11 @@ impl MhbSolver {
             }
             if !attempted_warm {
                 let mut rel = self.config.friction_start.max(final_rel);
+                // The velocity scale is fixed by the start (hb1, or the frictionless linear
+                // response where hb1 sticks), so that δ does not shrink with a creeping x'.
+                let v_scale = self.velocity_scale(groups, &z);
                 loop {
-                    let delta = rel * self.velocity_scale(groups, &z);
+                    let delta = rel * v_scale;
                     let law = Law {
                         zb,
                         r: groups.r,
