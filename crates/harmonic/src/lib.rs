@@ -11,5 +11,6 @@ pub mod mhb;
 pub use error::HarmonicError;
 pub use hb1::{Hb1Solution, QuarterCarGroups, solve_hb1};
 pub use mhb::{
-    CascadeConfig, CascadeResult, HbOrder, MhbConfig, MhbSolution, MhbSolver, NewtonStats, predict_cascade,
+    CascadeConfig, CascadeResult, FrictionModel, HbOrder, MhbConfig, MhbSolution, MhbSolver,
+    NewtonStats, predict_cascade,
 };

@@ -28,8 +28,20 @@
 //! for the mean and far less for the rest; set [`MhbConfig::time_samples`] to go finer.
 //!
 //! ## Coulomb friction
-//! `sgn` is discontinuous, so its AFT coefficients jump whenever a sample of `x'` changes sign and
-//! Newton cannot converge on it. The solver replaces `sgn(v)` by `tanh(v/δ)` and continues in δ:
+//! `sgn` is discontinuous: sampled on the grid, its AFT coefficients jump whenever a sample of
+//! `x'` changes sign, and Newton cannot converge on them. Two treatments ([`FrictionModel`]):
+//!
+//! **Exact (default).** `x'(θ)` is a trigonometric polynomial: its zeros θ_z are bracketed on
+//! the grid and refined by safeguarded Newton to round-off, and the harmonics of `sgn(x')`
+//! follow in closed form from the jumps, `ŝ_k = Σ_z Δ_z e^{−ikθ_z}/(2πik)`. The Jacobian comes
+//! from the moving zeros, `∂ sgn(x')/∂p = 2δ(x') ∂x'/∂p`, `δ(x'(θ)) = Σ_z δ(θ − θ_z)/|x''_z|`.
+//! No regularisation and no aliasing: at H = 1 this is hb1 to round-off. It describes non-stop
+//! motion (simple zeros of x'); near a double zero the Jacobian grows like `1/|x''_z|`, and where
+//! the true motion sticks Newton may fail — the solver then falls back to the regularised model
+//! (and polishes with the exact one when it can), and reports which in
+//! [`NewtonStats::exact_friction`].
+//!
+//! **Regularised.** `sgn(v)` is replaced by `tanh(v/δ)` with continuation in δ:
 //! `δ = δ_rel · V`, V the largest grid value of `|x'|` of the starting guess (hb1, or the
 //! frictionless linear response where hb1 sticks; a warm start's own x'), with `δ_rel` halved
 //! from [`MhbConfig::friction_start`] down to [`MhbConfig::friction_width`] (default `8π/N`:
@@ -91,6 +103,20 @@ pub struct MhbConfig {
     pub friction_width: Option<f64>,
     /// First δ_rel of the continuation when no initial guess is given [-]. Default 0.2.
     pub friction_start: f64,
+    /// How `sgn(x')` is balanced. Default [`FrictionModel::Exact`].
+    pub friction: FrictionModel,
+}
+
+/// Treatment of the Coulomb term `r·sgn(x')` in the AFT (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrictionModel {
+    /// Exact harmonics of `sgn(x')` from the located zeros of the trigonometric polynomial
+    /// `x'(θ)` (non-stop motion), Jacobian from the moving zeros. Where it does not converge
+    /// (stick-slip, locked) the solver falls back to [`FrictionModel::Regularised`] and says so
+    /// in [`NewtonStats::exact_friction`].
+    Exact,
+    /// `tanh(x'/δ)` with continuation in δ down to [`MhbConfig::friction_width`].
+    Regularised,
 }
 
 impl MhbConfig {
@@ -103,6 +129,7 @@ impl MhbConfig {
             max_iterations: 50,
             friction_width: None,
             friction_start: 0.2,
+            friction: FrictionModel::Exact,
         }
     }
 }
@@ -116,8 +143,12 @@ pub struct NewtonStats {
     pub continuation_steps: usize,
     /// Final residual, max-norm [-].
     pub residual: f64,
-    /// Final absolute regularisation width δ of `tanh(x'/δ)` [-] (0 when r = 0).
+    /// Final absolute regularisation width δ of `tanh(x'/δ)` [-] (0 when r = 0 or when the
+    /// friction was balanced exactly).
     pub delta: f64,
+    /// True when the returned solution balances the exact `sgn(x')` (r > 0, model `Exact`, and
+    /// Newton converged on it); false for r = 0 or a regularised answer.
+    pub exact_friction: bool,
 }
 
 /// The periodic steady state found by the multi-harmonic balance.
@@ -144,6 +175,10 @@ pub struct MhbSolver {
     g_hat: Vec<Complex64>,
     /// Two-sided harmonics 0..=2H of g'.
     dg_hat: Vec<Complex64>,
+    /// x'(θ_n) on the grid (kept for the exact friction).
+    vel: Vec<f64>,
+    /// Zeros of x' in [0, 2π) with the slope dx'/dθ there.
+    zeros: Vec<(f64, f64)>,
 }
 
 impl std::fmt::Debug for MhbSolver {
@@ -161,6 +196,8 @@ struct Law {
     zb: f64,
     r: f64,
     delta: f64,
+    /// Friction handled exactly from the zeros of x' (not sampled): the FFT part skips it.
+    exact: bool,
 }
 
 impl Law {
@@ -172,7 +209,7 @@ impl Law {
         } else {
             0.0
         };
-        let (s, ds) = if self.r == 0.0 {
+        let (s, ds) = if self.r == 0.0 || self.exact {
             (0.0, 0.0)
         } else {
             let t = (v / self.delta).tanh();
@@ -236,6 +273,8 @@ impl MhbSolver {
             scratch: vec![Complex64::new(0.0, 0.0); scratch_len],
             g_hat: vec![Complex64::new(0.0, 0.0); 2 * h + 1],
             dg_hat: vec![Complex64::new(0.0, 0.0); 2 * h + 1],
+            vel: vec![0.0; n],
+            zeros: Vec::new(),
         })
     }
 
@@ -306,62 +345,66 @@ impl MhbSolver {
             continuation_steps: 0,
             residual: f64::INFINITY,
             delta: 0.0,
+            exact_friction: false,
         };
         let zb = groups.zeta * groups.beta;
+        let exact_law = Law {
+            zb,
+            r: groups.r,
+            delta: 0.0,
+            exact: true,
+        };
         if groups.r == 0.0 {
             let law = Law {
                 zb,
                 r: 0.0,
                 delta: 1.0,
+                exact: false,
             };
             self.newton(groups, &forcing, law, &mut z, tol, &mut stats)?;
         } else {
-            let final_rel = self.friction_width();
-            let mut attempted_warm = false;
-            if warm {
-                let mut zw = z.clone();
-                let delta = final_rel * self.velocity_scale(groups, &zw);
-                let law = Law {
-                    zb,
-                    r: groups.r,
-                    delta,
-                };
+            let want_exact = self.config.friction == FrictionModel::Exact;
+            if want_exact {
+                let mut ze = z.clone();
                 if self
-                    .newton(groups, &forcing, law, &mut zw, tol, &mut stats)
+                    .newton(groups, &forcing, exact_law, &mut ze, tol, &mut stats)
                     .is_ok()
                 {
-                    z = zw;
-                    stats.delta = delta;
-                    attempted_warm = true;
+                    z = ze;
+                    stats.exact_friction = true;
                 }
             }
-            if !attempted_warm {
-                let mut rel = self.config.friction_start.max(final_rel);
-                // The velocity scale is fixed by the start (hb1, or the frictionless linear
-                // response where hb1 sticks), so that δ does not shrink with a creeping x'.
-                let v_scale = self.velocity_scale(groups, &z);
-                loop {
-                    let delta = rel * v_scale;
-                    let law = Law {
-                        zb,
-                        r: groups.r,
-                        delta,
-                    };
-                    self.newton(groups, &forcing, law, &mut z, tol, &mut stats)?;
-                    stats.delta = delta;
-                    if rel <= final_rel {
-                        break;
+            if !stats.exact_friction {
+                self.solve_regularised(groups, &forcing, zb, &mut z, warm, tol, &mut stats)?;
+                if want_exact {
+                    // Polish: the regularised solution is often inside the exact basin.
+                    let mut ze = z.clone();
+                    let mut polish = stats;
+                    if self
+                        .newton(groups, &forcing, exact_law, &mut ze, tol, &mut polish)
+                        .is_ok()
+                    {
+                        z = ze;
+                        stats = polish;
+                        stats.exact_friction = true;
                     }
-                    rel = (rel * 0.5).max(final_rel);
                 }
+            }
+            if stats.exact_friction {
+                stats.delta = 0.0;
             }
         }
 
         let displacement = unpack(&z, h);
-        let law = Law {
-            zb,
-            r: groups.r,
-            delta: if groups.r == 0.0 { 1.0 } else { stats.delta },
+        let law = if stats.exact_friction {
+            exact_law
+        } else {
+            Law {
+                zb,
+                r: groups.r,
+                delta: if groups.r == 0.0 { 1.0 } else { stats.delta },
+                exact: false,
+            }
         };
         self.aft(groups, &displacement, law);
         let force = (0..=h)
@@ -379,6 +422,52 @@ impl MhbSolver {
             force,
             stats,
         })
+    }
+
+    /// The tanh-regularised friction: warm start at the final width, else continuation.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_regularised(
+        &mut self,
+        groups: &QuarterCarGroups,
+        forcing: &[Complex64],
+        zb: f64,
+        z: &mut DVector<f64>,
+        warm: bool,
+        tol: f64,
+        stats: &mut NewtonStats,
+    ) -> Result<(), HarmonicError> {
+        let final_rel = self.friction_width();
+        let law = |delta| Law {
+            zb,
+            r: groups.r,
+            delta,
+            exact: false,
+        };
+        if warm {
+            let mut zw = z.clone();
+            let delta = final_rel * self.velocity_scale(groups, &zw);
+            if self
+                .newton(groups, forcing, law(delta), &mut zw, tol, stats)
+                .is_ok()
+            {
+                *z = zw;
+                stats.delta = delta;
+                return Ok(());
+            }
+        }
+        let mut rel = self.config.friction_start.max(final_rel);
+        // The velocity scale is fixed by the start (hb1, or the frictionless linear response
+        // where hb1 sticks), so that δ does not shrink with a creeping x'.
+        let v_scale = self.velocity_scale(groups, z);
+        loop {
+            let delta = rel * v_scale;
+            self.newton(groups, forcing, law(delta), z, tol, stats)?;
+            stats.delta = delta;
+            if rel <= final_rel {
+                return Ok(());
+            }
+            rel = (rel * 0.5).max(final_rel);
+        }
     }
 
     /// Start: hb1 scaled to the base road harmonic, linear response for j ≥ 2 (and for j = 1
@@ -438,7 +527,8 @@ impl MhbSolver {
     /// AFT: fills `g_hat`, `dg_hat` (two-sided, 0..=2H) for displacement harmonics x.
     fn aft(&mut self, groups: &QuarterCarGroups, x: &[Complex64], law: Law) {
         self.synthesise_velocity(groups.eta, x);
-        for c in self.buf.iter_mut() {
+        for (c, v) in self.buf.iter_mut().zip(self.vel.iter_mut()) {
+            *v = c.re;
             let (g, dg) = law.eval(c.re);
             *c = Complex64::new(g, dg);
         }
@@ -452,6 +542,58 @@ impl MhbSolver {
             let b = self.buf[(n - k) % n].conj();
             self.g_hat[k] = (a + b) * (0.5 * inv);
             self.dg_hat[k] = (a - b) * Complex64::new(0.0, -0.5 * inv);
+        }
+        if law.exact && law.r > 0.0 {
+            self.add_exact_friction(groups.eta, x, law.r);
+        }
+    }
+
+    /// Adds the exact harmonics of `r·sgn(x')` and of its derivative `2r·δ(x')` to `g_hat`,
+    /// `dg_hat`. With the zeros θ_z of x' (slope s_z = dx'/dθ) and jumps Δ_z = 2 sgn(s_z):
+    /// two-sided `ŝ_k = Σ_z Δ_z e^{−ikθ_z} / (2πik)` (k ≠ 0), `ŝ_0` the mean of the signs over
+    /// the intervals; `d sgn(x')/dp = 2 δ(x') ∂x'/∂p` with `δ(x'(θ)) = Σ_z δ(θ − θ_z)/|s_z|`, so
+    /// the Jacobian's kernel gains `(r/π) Σ_z e^{−ikθ_z}/|s_z|`.
+    fn add_exact_friction(&mut self, eta: f64, x: &[Complex64], r: f64) {
+        let n = self.n;
+        let cell = 2.0 * PI / n as f64;
+        self.zeros.clear();
+        for i in 0..n {
+            let (a, b) = (self.vel[i], self.vel[(i + 1) % n]);
+            if (a >= 0.0) != (b >= 0.0) {
+                let t0 = i as f64 * cell;
+                self.zeros
+                    .push(refine_zero(eta, x, t0, t0 + cell, a >= 0.0));
+            }
+        }
+        if self.zeros.is_empty() {
+            let sign = if self.vel[0] >= 0.0 { 1.0 } else { -1.0 };
+            self.g_hat[0] += r * sign;
+            return;
+        }
+        let count = self.zeros.len();
+        let mut mean = 0.0;
+        for (idx, &(t, slope)) in self.zeros.iter().enumerate() {
+            let next = if idx + 1 < count {
+                self.zeros[idx + 1].0
+            } else {
+                self.zeros[0].0 + 2.0 * PI
+            };
+            mean += slope.signum() * (next - t);
+        }
+        self.g_hat[0] += r * mean / (2.0 * PI);
+        for k in 0..=2 * self.config.harmonics {
+            let kf = k as f64;
+            let mut jump_sum = Complex64::new(0.0, 0.0);
+            let mut delta_sum = Complex64::new(0.0, 0.0);
+            for &(t, slope) in &self.zeros {
+                let e = Complex64::from_polar(1.0, -kf * t);
+                jump_sum += e * (2.0 * slope.signum());
+                delta_sum += e / slope.abs();
+            }
+            if k > 0 {
+                self.g_hat[k] += jump_sum * r / Complex64::new(0.0, 2.0 * PI * kf);
+            }
+            self.dg_hat[k] += delta_sum * (r / PI);
         }
     }
 
@@ -564,19 +706,21 @@ impl MhbSolver {
     }
 
     /// The residual vector and the analytic Jacobian at displacement harmonics `x` (length
-    /// H + 1) with friction width δ (absolute; ignored when r = 0), in the packed real layout
+    /// H + 1) with friction width `Some(δ)` (absolute; ignored when r = 0) or `None` for the
+    /// exact friction, in the packed real layout
     /// `(X_0, Re X_1, Im X_1, …)` for both rows and columns. For tests and diagnostics.
     pub fn residual_and_jacobian(
         &mut self,
         groups: &QuarterCarGroups,
         road: &[Complex64],
         x: &[Complex64],
-        delta: f64,
+        friction_delta: Option<f64>,
     ) -> Result<(Vec<f64>, DMatrix<f64>), HarmonicError> {
         groups.validate()?;
         let h = self.config.harmonics;
         check_len("road", road.len(), h + 1)?;
         check_len("x", x.len(), h + 1)?;
+        let delta = friction_delta.unwrap_or(1.0);
         if groups.r > 0.0 && !(delta.is_finite() && delta > 0.0) {
             return Err(invalid(
                 "delta",
@@ -597,6 +741,7 @@ impl MhbSolver {
             zb: groups.zeta * groups.beta,
             r: groups.r,
             delta: if groups.r == 0.0 { 1.0 } else { delta },
+            exact: friction_delta.is_none(),
         };
         let mut jac = DMatrix::zeros(2 * h + 1, 2 * h + 1);
         let res = self.residual(groups, &forcing, law, &pack(x), Some(&mut jac));
@@ -771,6 +916,51 @@ fn first_order_force(
         .collect())
 }
 
+/// x'(θ) = Re Σ i jη X_j e^{ijθ} and its slope dx'/dθ = Re Σ −j²η X_j e^{ijθ}.
+fn velocity_and_slope(eta: f64, x: &[Complex64], theta: f64) -> (f64, f64) {
+    let step = Complex64::from_polar(1.0, theta);
+    let mut e = Complex64::new(1.0, 0.0);
+    let (mut v, mut s) = (0.0, 0.0);
+    for (j, xj) in x.iter().enumerate().skip(1) {
+        e *= step;
+        let term = xj * e;
+        let jf = j as f64;
+        v -= jf * eta * term.im;
+        s -= jf * jf * eta * term.re;
+    }
+    (v, s)
+}
+
+/// The zero of x' in the grid cell [t0, t1] whose left end has sign `left_nonneg`
+/// (safeguarded Newton on the trigonometric polynomial, to round-off); returns (θ, slope).
+fn refine_zero(eta: f64, x: &[Complex64], t0: f64, t1: f64, left_nonneg: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (t0, t1);
+    let mut t = 0.5 * (lo + hi);
+    for _ in 0..100 {
+        let (v, s) = velocity_and_slope(eta, x, t);
+        if (v >= 0.0) == left_nonneg {
+            lo = t;
+        } else {
+            hi = t;
+        }
+        let newton = t - v / s;
+        let next = if s != 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        if (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(1.0)
+            || hi - lo <= 4.0 * f64::EPSILON
+        {
+            t = next;
+            break;
+        }
+        t = next;
+    }
+    let (_, s) = velocity_and_slope(eta, x, t);
+    (t, s)
+}
+
 fn pack(x: &[Complex64]) -> DVector<f64> {
     let h = x.len() - 1;
     let mut z = DVector::zeros(2 * h + 1);
@@ -819,8 +1009,9 @@ mod tests {
     use super::*;
 
     /// Central finite differences of the residual against the analytic AFT Jacobian, with the
-    /// tanh-regularised friction (smooth) plus the bilinear term, at a point where x' has simple
-    /// zeros away from the grid kinks' influence (the bilinear kink makes FD valid only to
+    /// tanh-regularised or the exact friction (smooth while the zeros of x' stay simple) plus
+    /// the bilinear term, at a point where x' has simple
+    /// zeros (a near-double zero makes the exact Jacobian grow like 1/|slope|) away from the grid kinks' influence (the bilinear kink makes FD valid only to
     /// O(step) there: a sample crossing zero within ±step changes |v| by at most step·|∂v|).
     #[test]
     fn analytic_jacobian_matches_finite_differences() {
@@ -840,40 +1031,42 @@ mod tests {
                 if j == 0 {
                     Complex64::new(-0.1, 0.0)
                 } else {
-                    Complex64::new(0.8 / (j * j) as f64, -0.5 / j as f64)
+                    Complex64::new(0.8 / (j * j) as f64, 0.05 - 0.5 / (j * j) as f64)
                 }
             })
             .collect();
-        let delta = 0.3;
-        let (_, jac) = solver
-            .residual_and_jacobian(&groups, &road, &x, delta)
-            .unwrap();
-        let z0 = pack(&x);
-        let step = 1e-7;
-        let mut worst: f64 = 0.0;
-        for col in 0..z0.len() {
-            let mut zp = z0.clone();
-            let mut zm = z0.clone();
-            zp[col] += step;
-            zm[col] -= step;
-            let (rp, _) = solver
-                .residual_and_jacobian(&groups, &road, &unpack(&zp, h), delta)
+        // Regularised (δ = 0.3) and exact friction (the moving zeros of x').
+        for delta in [Some(0.3), None] {
+            let (_, jac) = solver
+                .residual_and_jacobian(&groups, &road, &x, delta)
                 .unwrap();
-            let (rm, _) = solver
-                .residual_and_jacobian(&groups, &road, &unpack(&zm, h), delta)
-                .unwrap();
-            for row in 0..z0.len() {
-                let fd = (rp[row] - rm[row]) / (2.0 * step);
-                worst = worst.max((fd - jac[(row, col)]).abs());
+            let z0 = pack(&x);
+            let step = 1e-7;
+            let mut worst: f64 = 0.0;
+            for col in 0..z0.len() {
+                let mut zp = z0.clone();
+                let mut zm = z0.clone();
+                zp[col] += step;
+                zm[col] -= step;
+                let (rp, _) = solver
+                    .residual_and_jacobian(&groups, &road, &unpack(&zp, h), delta)
+                    .unwrap();
+                let (rm, _) = solver
+                    .residual_and_jacobian(&groups, &road, &unpack(&zm, h), delta)
+                    .unwrap();
+                for row in 0..z0.len() {
+                    let fd = (rp[row] - rm[row]) / (2.0 * step);
+                    worst = worst.max((fd - jac[(row, col)]).abs());
+                }
             }
+            let scale = jac.amax();
+            // 1e-6 relative: central FD truncation O(step²) ≈ 1e-14 plus round-off 1e-16/step ≈ 1e-9,
+            // plus the bilinear kink: a sample crossing zero inside ±step adds O(ζβ·N⁻¹) per sample
+            // crossing, bounded by ~1e-6 here; a wrong Jacobian entry would be O(1).
+            assert!(
+                worst <= 1e-6 * scale,
+                "worst FD deviation {worst:e} vs scale {scale}"
+            );
         }
-        let scale = jac.amax();
-        // 1e-6 relative: central FD truncation O(step²) ≈ 1e-14 plus round-off 1e-16/step ≈ 1e-9,
-        // plus the bilinear kink: a sample crossing zero inside ±step adds O(ζβ·N⁻¹) per sample
-        // crossing, bounded by ~1e-6 here; a wrong Jacobian entry would be O(1).
-        assert!(
-            worst <= 1e-6 * scale,
-            "worst FD deviation {worst:e} vs scale {scale}"
-        );
     }
 }

@@ -5,7 +5,9 @@
 use std::f64::consts::PI;
 
 use num_complex::Complex64;
-use washboard_harmonic::{HarmonicError, MhbConfig, MhbSolver, QuarterCarGroups, solve_hb1};
+use washboard_harmonic::{
+    FrictionModel, HarmonicError, MhbConfig, MhbSolver, QuarterCarGroups, solve_hb1,
+};
 
 fn c(re: f64, im: f64) -> Complex64 {
     Complex64::new(re, im)
@@ -107,6 +109,7 @@ fn one_harmonic_coulomb_equals_hb1_with_the_derived_regularisation_bias() {
     let hb1 = solve_hb1(&groups).unwrap();
     let mut config = MhbConfig::new(1);
     config.time_samples = Some(4096);
+    config.friction = FrictionModel::Regularised;
     let mut solver = MhbSolver::new(config).unwrap();
     let sol = solver.solve(&groups, &base_road(1), None).unwrap();
     let a1 = sol.displacement[1].norm();
@@ -129,6 +132,40 @@ fn one_harmonic_coulomb_equals_hb1_with_the_derived_regularisation_bias() {
     assert!(-sol.displacement[1].arg() - corrected.eps < 1e-8);
     // Coulomb alone gives no mean (sgn of a sinusoid has none).
     assert!(sol.displacement[0].norm() <= 1e-14);
+}
+
+#[test]
+fn one_harmonic_exact_coulomb_equals_hb1() {
+    // The exact friction model balances sgn(x') itself: at H = 1 x' is a sinusoid with two
+    // simple zeros, the first harmonic of r·sgn(x') is hb1's i·4r/π e^{−iε} and the mean is 0,
+    // so MHB(H = 1) is hb1 to round-off — with friction and bilinear damping together (the
+    // |x'| mean only differs by the grid's (π²/3)/N² as derived above, so ζ = 0 here).
+    for &(beta, r, eta) in &[(0.3, 0.15, 1.2), (0.8, 0.05, 0.7), (0.1, 0.5, 2.0)] {
+        let groups = QuarterCarGroups {
+            beta,
+            zeta: 0.0,
+            r,
+            eta,
+        };
+        let hb1 = solve_hb1(&groups).unwrap();
+        let mut solver = MhbSolver::new(MhbConfig::new(1)).unwrap();
+        let sol = solver.solve(&groups, &base_road(1), None).unwrap();
+        assert!(
+            sol.stats.exact_friction && sol.stats.delta == 0.0,
+            "{:?}",
+            sol.stats
+        );
+        let x1 = sol.displacement[1];
+        // 1e-12: Newton tolerance and round-off of the zero location (~1e-16 rad).
+        assert!(
+            (x1.norm() - hb1.a1).abs() <= 1e-12 * hb1.a1,
+            "{x1} vs {hb1:?}"
+        );
+        assert!((-x1.arg() - hb1.eps).abs() <= 1e-12);
+        assert!(sol.displacement[0].norm() <= 1e-13);
+        let n = hb1.force_harmonics(1);
+        assert!((sol.force[1] - n[1]).norm() <= 1e-12 * n[1].norm());
+    }
 }
 
 #[test]
@@ -338,6 +375,7 @@ fn coulomb_mhb_converges_to_the_regularised_time_domain_solution() {
     for h in [2usize, 4, 8, 16, 32] {
         let mut config = MhbConfig::new(h);
         config.friction_width = Some(0.3);
+        config.friction = FrictionModel::Regularised;
         config.time_samples = Some(4096);
         let mut solver = MhbSolver::new(config).unwrap();
         let sol = solver.solve(&groups, &base_road(h), None).unwrap();

@@ -45,7 +45,7 @@ fn mhb_converges_wherever_the_motion_slips() {
     let mut road = vec![Complex64::new(0.0, 0.0); h + 1];
     road[1] = Complex64::new(1.0, 0.0);
     let mut solver = MhbSolver::new(MhbConfig::new(h)).unwrap();
-    let (mut count, mut failed, mut worst) = (0, 0, 0);
+    let (mut count, mut failed, mut worst, mut exact, mut regularised_nonstop) = (0, 0, 0, 0, 0);
     for beta in BETAS {
         for zeta in ZETAS {
             for r in RS {
@@ -61,6 +61,11 @@ fn mhb_converges_wherever_the_motion_slips() {
                                     .all(|c| c.re.is_finite() && c.im.is_finite())
                             );
                             worst = worst.max(s.stats.iterations);
+                            if s.stats.exact_friction {
+                                exact += 1;
+                            } else if r > 0.0 && 4.0 * r / PI < eta * eta {
+                                regularised_nonstop += 1;
+                            }
                         }
                         Err(
                             e @ (HarmonicError::NewtonDidNotConverge { .. }
@@ -79,6 +84,7 @@ fn mhb_converges_wherever_the_motion_slips() {
         }
     }
     println!(
-        "{count} solves, {failed} structured failures (all locked), worst Newton iterations {worst}"
+        "{count} solves, {failed} structured failures (all locked), worst Newton iterations \
+         {worst}, {exact} with exact friction, {regularised_nonstop} non-stop ones regularised"
     );
 }
