@@ -7,7 +7,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use num_complex::Complex64;
 use washboard_harmonic::{
-    CascadeConfig, HbOrder, MhbConfig, MhbSolver, QuarterCarGroups, predict_cascade, solve_hb1,
+    CascadeConfig, FrictionModel, HbOrder, MhbConfig, MhbSolver, QuarterCarGroups, predict_cascade,
+    solve_hb1,
 };
 
 fn bench_hb(c: &mut Criterion) {
@@ -43,9 +44,19 @@ fn bench_hb(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    c.bench_function("mhb_solve_h16_coulomb_continuation", |b| {
+    c.bench_function("mhb_solve_h16_coulomb_exact", |b| {
         b.iter(|| {
             solver
+                .solve(black_box(&coulomb), black_box(&road), None)
+                .unwrap()
+        })
+    });
+    let mut regularised = MhbConfig::new(h);
+    regularised.friction = FrictionModel::Regularised;
+    let mut reg_solver = MhbSolver::new(regularised).unwrap();
+    c.bench_function("mhb_solve_h16_coulomb_regularised_continuation", |b| {
+        b.iter(|| {
+            reg_solver
                 .solve(black_box(&coulomb), black_box(&road), None)
                 .unwrap()
         })

@@ -65,6 +65,10 @@
 //! - Bilinear damper (β = 0.3, ζ = 0.5, η = 1.3): relative error of a1 5e-3, 2e-4, 6e-5, 1e-5,
 //!   1.8e-6, 2.3e-7 for H = 1, 2, 4, 8, 16, 32 — algebraic, about H^(−2.8) (x has jumps in x'''),
 //!   limited by truncation, not by the default grid (a 16× finer grid changes it by < 30 %).
+//! - Exact Coulomb friction (β = 0.3, r = 0.15, η = 1.2, non-stop) against an event-located
+//!   RK4: a1 error 1.4e-3, 7.3e-4, 3.7e-4, 1.8e-4, 9.2e-5 for H = 1, 3, 7, 15, 31 — only
+//!   O(1/H): x'' jumps at the zeros of x', so the truncated x' misplaces the zeros by ~1/H and
+//!   the sgn harmonics follow at first order. (hb1 = H = 1 is thus good to ~1e-3 here.)
 //! - tanh-regularised friction (δ_rel = 0.3): geometric, 1.8e-6 (H = 8), 1.3e-9 (16),
 //!   3e-13 (32), because tanh is analytic. With the default width `8π/N` the transition is
 //!   much sharper and the convergence correspondingly slower; and relative to the exact `sgn`

@@ -408,6 +408,171 @@ fn coulomb_mhb_converges_to_the_regularised_time_domain_solution() {
     assert!(errors[errors.len() - 1] < 1e-9, "{errors:?}");
 }
 
+/// Periodic steady state with exact Coulomb friction in non-stop motion: RK4 with the friction
+/// sign fixed per mode; a step whose end has the other sign of x' is redone by bisection on its
+/// length down to the crossing (to 1e-15 in τ), the mode flips and the step goes on. It asserts
+/// that the motion slips through each zero (the new mode accelerates away from x' = 0), i.e.
+/// no sticking. Returns harmonics 0..=h of x over the last period and the periodicity residual.
+fn rk4_coulomb_reference(
+    g: &QuarterCarGroups,
+    m: usize,
+    periods: usize,
+    h: usize,
+) -> (Vec<Complex64>, f64) {
+    let (beta, zeta, eta, r) = (g.beta, g.zeta, g.eta, g.r);
+    let period = 2.0 * PI / eta;
+    let dt = period / m as f64;
+    let acc = |t: f64, x: f64, v: f64, s: f64| {
+        eta * eta * (eta * t).cos() - beta * v - zeta * beta * v.abs() - r * s - x
+    };
+    let rk4 = |t: f64, x: f64, v: f64, s: f64, h: f64| {
+        let k1 = (v, acc(t, x, v, s));
+        let k2 = (
+            v + h / 2.0 * k1.1,
+            acc(t + h / 2.0, x + h / 2.0 * k1.0, v + h / 2.0 * k1.1, s),
+        );
+        let k3 = (
+            v + h / 2.0 * k2.1,
+            acc(t + h / 2.0, x + h / 2.0 * k2.0, v + h / 2.0 * k2.1, s),
+        );
+        let k4 = (v + h * k3.1, acc(t + h, x + h * k3.0, v + h * k3.1, s));
+        (
+            x + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
+            v + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),
+        )
+    };
+    let (mut x, mut v, mut s) = (0.0, 0.0, 1.0);
+    // Start slipping upwards: x'(0) = 0 with the forcing η² > r pushing it up.
+    let mut start = (0.0, 0.0);
+    let mut samples = Vec::with_capacity(m);
+    for p in 0..periods {
+        if p == periods - 1 {
+            start = (x, v);
+        }
+        for k in 0..m {
+            let t0 = (p * m + k) as f64 * dt;
+            if p == periods - 1 {
+                samples.push(x);
+            }
+            let mut t = t0;
+            let mut left = dt;
+            loop {
+                let (x1, v1) = rk4(t, x, v, s, left);
+                if v1 * s >= 0.0 {
+                    (x, v) = (x1, v1);
+                    break;
+                }
+                // Crossing inside: bisect the sub-step length for v(τ) = 0.
+                let (mut lo, mut hi) = (0.0, left);
+                while hi - lo > 1e-15 {
+                    let mid = 0.5 * (lo + hi);
+                    let (_, vm) = rk4(t, x, v, s, mid);
+                    if vm * s >= 0.0 {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                let (xc, _) = rk4(t, x, v, s, hi);
+                t += hi;
+                left -= hi;
+                x = xc;
+                v = 0.0;
+                s = -s;
+                assert!(
+                    acc(t, x, 0.0, s) * s > 0.0,
+                    "the reference sticks at t = {t}"
+                );
+            }
+        }
+    }
+    let residual = (x - start.0).abs().max((v - start.1).abs());
+    let harmonics = (0..=h)
+        .map(|j| {
+            let sum: Complex64 = samples
+                .iter()
+                .enumerate()
+                .map(|(n, xv)| {
+                    xv * Complex64::from_polar(1.0, -(j as f64) * 2.0 * PI * n as f64 / m as f64)
+                })
+                .sum();
+            sum * if j == 0 {
+                1.0 / m as f64
+            } else {
+                2.0 / m as f64
+            }
+        })
+        .collect();
+    (harmonics, residual)
+}
+
+#[test]
+fn exact_coulomb_mhb_converges_to_the_time_domain_steady_state() {
+    // Non-stop case (4r/π = 0.19 ≪ η² = 1.44; the reference asserts no sticking). Odd H only:
+    // the even harmonics vanish by half-wave symmetry.
+    let groups = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.0,
+        r: 0.15,
+        eta: 1.2,
+    };
+    let hc = 8;
+    let (xr, periodicity) = rk4_coulomb_reference(&groups, 1 << 13, 120, hc);
+    let (xr_coarse, _) = rk4_coulomb_reference(&groups, 1 << 12, 120, hc);
+    let self_check = xr
+        .iter()
+        .zip(&xr_coarse)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    println!(
+        "Coulomb reference: periodicity {periodicity:.1e}, |X(2^13) − X(2^12)| = {self_check:.1e}"
+    );
+    assert!(
+        periodicity < 1e-11 && self_check < 1e-9,
+        "{periodicity:e} {self_check:e}"
+    );
+    // Half-wave symmetry of the exact steady state (DESIGN.md): even harmonics vanish.
+    assert!(xr[2].norm() < 1e-9 * xr[1].norm() && xr[0].norm() < 1e-9);
+    println!("   H   |a1 err|/a1   max_j<=8 |X_j err|/|X_1|   exact");
+    let mut errors = Vec::new();
+    for h in [1usize, 3, 7, 15, 31] {
+        let mut solver = MhbSolver::new(MhbConfig::new(h)).unwrap();
+        let sol = solver.solve(&groups, &base_road(h), None).unwrap();
+        let e_a1 = (sol.displacement[1].norm() - xr[1].norm()).abs() / xr[1].norm();
+        let e_x = (0..=hc)
+            .map(|j| {
+                (if j <= h {
+                    sol.displacement[j]
+                } else {
+                    c(0.0, 0.0)
+                } - xr[j])
+                    .norm()
+            })
+            .fold(0.0, f64::max)
+            / xr[1].norm();
+        println!(
+            "{h:4}   {e_a1:11.3e}   {e_x:11.3e}   {}",
+            sol.stats.exact_friction
+        );
+        assert!(sol.stats.exact_friction);
+        errors.push((e_a1, e_x));
+    }
+    // Measured: 1.4e-3, 7.3e-4, 3.7e-4, 1.8e-4, 9.2e-5 in a1 for H = 1, 3, 7, 15, 31 — exactly
+    // O(1/H). That is the Galerkin rate for Coulomb friction: x'' jumps at the zeros of x', so
+    // x' has harmonics ~k⁻², the truncated x' misplaces each zero by ~Σ_{k>H} k|X_k| ~ 1/H, and
+    // sgn's harmonics move with the zeros at first order (the bilinear |x'| is continuous, the
+    // shift enters at second order: hence its faster H^(−2.8)). Assert that rate (each doubling
+    // of H+1 at least 1.8× better) and the final value with ~2× margin.
+    for w in errors.windows(2) {
+        assert!(
+            w[1].0 <= w[0].0 / 1.8 && w[1].1 <= w[0].1 / 1.8,
+            "{errors:?}"
+        );
+    }
+    let last = errors[errors.len() - 1];
+    assert!(last.0 < 2e-4 && last.1 < 2.5e-4, "{last:?}");
+}
+
 #[test]
 fn bad_inputs_are_errors() {
     assert!(matches!(
