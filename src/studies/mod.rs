@@ -9,6 +9,7 @@ use serde_json::{Map, Value};
 use std::path::PathBuf;
 
 pub mod amplification;
+pub mod hb_validation;
 pub mod map;
 pub mod multipass;
 pub mod steady_state;
@@ -42,9 +43,6 @@ pub fn run(scenario: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> 
         StudySpec::Map { .. } => map::run(scenario, ctx),
         StudySpec::Multipass { .. } => multipass::run(scenario, ctx),
         StudySpec::SteadyState { .. } => steady_state::run(scenario, ctx),
-        _ => Err(Error::Failed(format!(
-            "study `{}` is not available in this build",
-            scenario.study.kind()
-        ))),
+        StudySpec::HbValidation { .. } => hb_validation::run(scenario, ctx),
     }
 }
