@@ -21,6 +21,7 @@
 //! (`V^k`, `k·Δε`) for linear vehicles, and for the quarter car the first-order and the
 //! multi-harmonic balance applied pass by pass in the spectral domain.
 
+use super::steady_state::{integrator_options, steady_settings};
 use super::{RunContext, StudyOutput};
 use crate::error::{Error, ScenarioError};
 use crate::output::{Csv, OutputFile, write_atomic};
@@ -28,16 +29,23 @@ use crate::plot::waterfall::Waterfall;
 use crate::scenario::{
     DeformationSpec, ProfileSpec, Scenario, SolverMethod, StudySpec, VehicleSpec,
 };
+use nalgebra::{SVector, Vector2, Vector4};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use washboard_harmonic::hb1::QuarterCarGroups;
 use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
 use washboard_harmonic::mhb::{CascadeConfig, HbOrder, MhbConfig, predict_cascade};
+use washboard_integrator::{
+    Method, Options, PiecewiseSmooth, Samples, Solution, Start, integrate_sampled,
+};
 use washboard_road::{ContactPatch, DeformationLaw, HarmonicRoad, PeriodicCubicSpline, Ring};
 use washboard_spectrum::{Analyser, Harmonic, Tracker};
 use washboard_vehicle::exact::{self, ExactQuarterCar, RoadView};
-use washboard_vehicle::{QuarterCar, Suspension};
+use washboard_vehicle::hybrid::{
+    HalfCarModel, QuarterCarModel, SteadySettings, SteadyState, WheelMode, periodic_steady_state,
+};
+use washboard_vehicle::{HalfCar, QuarterCar, Suspension};
 
 /// Name of the checkpoint file in the output folder.
 pub const CHECKPOINT: &str = "checkpoint.json";
@@ -82,6 +90,8 @@ impl PassRecord {
 enum WarmState {
     /// Exact quarter car: y [m], ẏ [m/s], contact mode.
     Exact { y: f64, ydot: f64, mode: String },
+    /// General integrator: the state vector at the lap start and one contact mode per wheel.
+    General { state: Vec<f64>, modes: Vec<String> },
 }
 
 /// The resumable state of a run after some passages.
@@ -136,12 +146,68 @@ struct Passage {
     warm: WarmState,
 }
 
+fn wheel_mode_name(mode: WheelMode) -> &'static str {
+    match mode {
+        WheelMode::SlipUp => "slip_positive",
+        WheelMode::SlipDown => "slip_negative",
+        WheelMode::Stick => "stick",
+    }
+}
+
+fn wheel_mode_from(name: &str) -> Result<WheelMode, Error> {
+    Ok(match mode_from(name)? {
+        exact::Mode::SlipPositive => WheelMode::SlipUp,
+        exact::Mode::SlipNegative => WheelMode::SlipDown,
+        exact::Mode::Stick => WheelMode::Stick,
+    })
+}
+
+/// Cell crossings of one wheel during a lap: the wheel sits at `v t + offset` and crosses the
+/// boundary `(i + ½)Δx` between cells i and i+1 at `times[i]`, wrapped into `[0, T)`.
+fn crossing_times(n: usize, spacing: f64, speed: f64, offset: f64) -> Vec<f64> {
+    let length = n as f64 * spacing;
+    (0..n)
+        .map(|i| ((i as f64 + 0.5) * spacing - offset).rem_euclid(length) / speed)
+        .map(|t| if t >= length / speed { 0.0 } else { t })
+        .collect()
+}
+
+/// Mean force over every cell from a momentum-like quantity `q` sampled at the crossings: cell
+/// i lies between crossings i−1 and i (cell 0 between N−1 and 0), its mean force is
+/// `scale · Δq / Δt`. A cell whose crossing wraps through the lap end adds the lap's change
+/// `q(T) − q(0)` (zero once periodic, kept for exactness).
+fn cell_means(times: &[f64], q: &[f64], lap_change: f64, dt: f64, scale: f64) -> Vec<f64> {
+    let n = times.len();
+    (0..n)
+        .map(|i| {
+            let prev = (i + n - 1) % n;
+            let mut dq = q[i] - q[prev];
+            if times[i] <= times[prev] {
+                dq += lap_change;
+            }
+            scale * dq / dt
+        })
+        .collect()
+}
+
 /// Drives one vehicle over a rigid road to its periodic steady state.
 enum Driver {
     /// The exact per-interval propagation of the piecewise-linear quarter car.
     Exact {
         car: QuarterCar,
         propagator: ExactQuarterCar,
+    },
+    /// The event-aware adaptive integrator: any quarter car.
+    QuarterCar {
+        car: QuarterCar,
+        options: Options,
+        settings: SteadySettings,
+    },
+    /// The event-aware adaptive integrator: the half car (both wheels on the same ring).
+    HalfCar {
+        car: HalfCar,
+        options: Options,
+        settings: SteadySettings,
     },
 }
 
@@ -154,18 +220,43 @@ impl Driver {
             {
                 let propagator = ExactQuarterCar::new(car, s.speed, spacing)
                     .map_err(|e| failed("exact quarter car", e))?;
-                Ok(Driver::Exact { car: *car, propagator })
+                Ok(Driver::Exact {
+                    car: *car,
+                    propagator,
+                })
             }
-            (VehicleSpec::QuarterCar { .. }, SolverMethod::Exact) => Err(Error::Scenario {
+            (_, SolverMethod::Exact) => Err(Error::Scenario {
                 file: s.name.clone().into(),
                 source: ScenarioError::new(
                     "solver.method",
-                    "`exact` needs a piecewise-linear quarter car (cubic_stiffness = 0)",
+                    "`exact` needs a piecewise-linear quarter car (cubic_stiffness = 0); use `auto`, `dopri5` or `dop853`",
                 ),
             }),
-            _ => Err(Error::Failed(
-                "this vehicle/solver combination needs the general integrator, which is not in this build yet".into(),
-            )),
+            (VehicleSpec::QuarterCar { car, .. }, _) => Ok(Driver::QuarterCar {
+                car: *car,
+                options: integrator_options(&s.solver),
+                settings: steady_settings(&s.solver),
+            }),
+            (VehicleSpec::HalfCar { car, .. }, _) => Ok(Driver::HalfCar {
+                car: *car,
+                options: integrator_options(&s.solver),
+                settings: steady_settings(&s.solver),
+            }),
+        }
+    }
+
+    /// What drives the passages, in words.
+    fn describe(&self) -> &'static str {
+        match self {
+            Driver::Exact { .. } => {
+                "exact per-knot-interval propagation (piecewise-linear quarter car)"
+            }
+            Driver::QuarterCar { options, .. } | Driver::HalfCar { options, .. } => {
+                match options.method {
+                    Method::Dop853 => "event-aware DOP853 with dense output",
+                    _ => "event-aware DOPRI5 with dense output",
+                }
+            }
         }
     }
 
@@ -187,7 +278,7 @@ impl Driver {
                         ydot,
                         mode: mode_from(&mode)?,
                     },
-                    None => exact::State::at_rest(0.0),
+                    _ => exact::State::at_rest(0.0),
                 };
                 let steady = propagator
                     .steady_lap(
@@ -220,8 +311,198 @@ impl Driver {
                     },
                 })
             }
+            Driver::QuarterCar {
+                car,
+                options,
+                settings,
+            } => {
+                let model = QuarterCarModel::new(*car, &spline, s.speed)
+                    .map_err(|e| failed("quarter car", e))?;
+                let start = match warm {
+                    Some(WarmState::General { state, modes })
+                        if state.len() == 2 && modes.len() == 1 =>
+                    {
+                        Start {
+                            t: 0.0,
+                            y: Vector2::new(state[0], state[1]),
+                            mode: Some(wheel_mode_from(&modes[0])?),
+                            step: None,
+                        }
+                    }
+                    _ => Start::new(0.0, model.at_road(0.0)),
+                };
+                let lap = general_lap(&model, start, s, options, settings, &[0.0], vehicle)?;
+                let dt = s.road.spacing() / s.speed;
+                let ydot: Vec<f64> = lap.samples[0].iter().map(|y| y[1]).collect();
+                let lap_change = lap.solution.y[1] - lap.steady.start.y[1];
+                let loads = cell_means(&lap.times[0], &ydot, lap_change, dt, -car.mass);
+                let static_load = car.mass * s.gravity;
+                let (std, max) = spread_and_max(&loads);
+                Ok(Passage {
+                    record: PassRecord {
+                        vehicle,
+                        laps: lap.steady.periods,
+                        residual: lap.steady.residual,
+                        steps: lap.solution.stats.steps,
+                        events: lap.solution.stats.events,
+                        dynamic_load_coefficient: std / static_load,
+                        min_contact_force: static_load - max,
+                        untracked_fraction: 0.0,
+                    },
+                    loads,
+                    warm: WarmState::General {
+                        state: lap.steady.start.y.iter().copied().collect(),
+                        modes: vec![wheel_mode_name(lap.solution.mode).into()],
+                    },
+                })
+            }
+            Driver::HalfCar {
+                car,
+                options,
+                settings,
+            } => {
+                let model =
+                    HalfCarModel::new(*car, &spline, s.speed).map_err(|e| failed("half car", e))?;
+                let start = match warm {
+                    Some(WarmState::General { state, modes })
+                        if state.len() == 4 && modes.len() == 2 =>
+                    {
+                        Start {
+                            t: 0.0,
+                            y: Vector4::new(state[0], state[1], state[2], state[3]),
+                            mode: Some([wheel_mode_from(&modes[0])?, wheel_mode_from(&modes[1])?]),
+                            step: None,
+                        }
+                    }
+                    _ => Start::new(0.0, Vector4::zeros()),
+                };
+                let (sf, sr) = (car.front.distance, car.rear.distance);
+                let lap = general_lap(&model, start, s, options, settings, &[sf, -sr], vehicle)?;
+                let dt = s.road.spacing() / s.speed;
+                let wheelbase = sf + sr;
+                let (m, j) = (car.mass, car.inertia);
+                // F_f = −(m s_r z̈ + J θ̈)/L and F_r = −(m s_f z̈ − J θ̈)/L: means from Δż, Δθ̇.
+                let momentum = |k: usize, a: f64, b: f64| -> (Vec<f64>, f64) {
+                    let q = lap.samples[k].iter().map(|y| a * y[1] + b * y[3]).collect();
+                    let end = a * lap.solution.y[1] + b * lap.solution.y[3];
+                    let begin = a * lap.steady.start.y[1] + b * lap.steady.start.y[3];
+                    (q, end - begin)
+                };
+                let (qf, cf) = momentum(0, m * sr, j);
+                let (qr, cr) = momentum(1, m * sf, -j);
+                let front = cell_means(&lap.times[0], &qf, cf, dt, -1.0 / wheelbase);
+                let rear = cell_means(&lap.times[1], &qr, cr, dt, -1.0 / wheelbase);
+                let weight = car.mass * s.gravity;
+                let static_loads = [weight * sr / wheelbase, weight * sf / wheelbase];
+                let (std_f, max_f) = spread_and_max(&front);
+                let (std_r, max_r) = spread_and_max(&rear);
+                let loads = front.iter().zip(&rear).map(|(a, b)| a + b).collect();
+                Ok(Passage {
+                    record: PassRecord {
+                        vehicle,
+                        laps: lap.steady.periods,
+                        residual: lap.steady.residual,
+                        steps: lap.solution.stats.steps,
+                        events: lap.solution.stats.events,
+                        dynamic_load_coefficient: (std_f / static_loads[0])
+                            .max(std_r / static_loads[1]),
+                        min_contact_force: (static_loads[0] - max_f).min(static_loads[1] - max_r),
+                        untracked_fraction: 0.0,
+                    },
+                    loads,
+                    warm: WarmState::General {
+                        state: lap.steady.start.y.iter().copied().collect(),
+                        modes: lap
+                            .solution
+                            .mode
+                            .iter()
+                            .map(|m| wheel_mode_name(*m).to_string())
+                            .collect(),
+                    },
+                })
+            }
         }
     }
+}
+
+/// Standard deviation (about the mean) and maximum of a lap's cell-mean forces [N].
+fn spread_and_max(loads: &[f64]) -> (f64, f64) {
+    let n = loads.len() as f64;
+    let mean = loads.iter().sum::<f64>() / n;
+    let var = loads.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / n;
+    (
+        var.sqrt(),
+        loads.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    )
+}
+
+/// One recorded steady lap of the general integrator.
+struct GeneralLap<M, const N: usize> {
+    /// The periodic start.
+    steady: SteadyState<M, N>,
+    /// The end of the recorded lap.
+    solution: Solution<M, N>,
+    /// Per wheel, the state at each of its cell crossings (in boundary order).
+    samples: Samples<N>,
+    /// Per wheel, the crossing times within the lap [s] (in boundary order).
+    times: Vec<Vec<f64>>,
+}
+
+/// Drives the vehicle to its periodic steady state, then records one lap sampled at every
+/// wheel's cell crossings (`offsets`: wheel positions relative to X = v t).
+fn general_lap<S, const N: usize>(
+    model: &S,
+    start: Start<S::Mode, N>,
+    s: &Scenario,
+    options: &Options,
+    settings: &SteadySettings,
+    offsets: &[f64],
+    vehicle: usize,
+) -> Result<GeneralLap<S::Mode, N>, Error>
+where
+    S: PiecewiseSmooth<N>,
+    S::Mode: Copy + PartialEq,
+{
+    let (n, spacing) = (s.road.samples(), s.road.spacing());
+    let period = n as f64 * spacing / s.speed;
+    let steady = periodic_steady_state(model, start, period, options, settings)
+        .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
+    let t0 = steady.start.t;
+    let times: Vec<Vec<f64>> = offsets
+        .iter()
+        .map(|&o| crossing_times(n, spacing, s.speed, o))
+        .collect();
+    // The sampler needs sorted lists: sort each wheel's crossings, sample, then un-sort.
+    let orders: Vec<Vec<usize>> = times
+        .iter()
+        .map(|t| {
+            let mut idx: Vec<usize> = (0..n).collect();
+            idx.sort_by(|&a, &b| t[a].total_cmp(&t[b]));
+            idx
+        })
+        .collect();
+    let sorted: Vec<Vec<f64>> = times
+        .iter()
+        .zip(&orders)
+        .map(|(t, o)| o.iter().map(|&i| t0 + t[i]).collect())
+        .collect();
+    let lists: Vec<&[f64]> = sorted.iter().map(Vec::as_slice).collect();
+    let (solution, sampled) = integrate_sampled(model, steady.start, t0 + period, options, &lists)
+        .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
+    let mut samples: Samples<N> = Vec::with_capacity(offsets.len());
+    for (k, order) in orders.iter().enumerate() {
+        let mut unsorted = vec![SVector::<f64, N>::zeros(); n];
+        for (slot, &i) in order.iter().enumerate() {
+            unsorted[i] = sampled[k][slot];
+        }
+        samples.push(unsorted);
+    }
+    Ok(GeneralLap {
+        steady,
+        solution,
+        samples,
+        times,
+    })
 }
 
 /// The initial road ring of the scenario.
@@ -663,7 +944,7 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
     summary.insert(
         "numerics".into(),
         json!({
-            "driver": match driver { Driver::Exact { .. } => "exact per-interval propagation" },
+            "driver": driver.describe(),
             "interpolation": "periodic C2 cubic spline through the samples (as seen through the contact patch)",
             "road_load": "mean force over each cell [x_i - dx/2, x_i + dx/2] while the wheel crosses it (momentum)",
             "samples": n,

@@ -516,9 +516,21 @@ where
             });
         }
         let mut last = false;
+        // A breakpoint of the vector field ahead: end the step exactly there.
+        let mut breakpoint = None;
+        let h_proposed = h;
+        if let Some(b) = sys.next_breakpoint(t)
+            && b > t
+            && b < t_end
+            && t + 1.01 * h >= b
+        {
+            h = b - t;
+            breakpoint = Some(b);
+        }
         if t + 1.01 * h >= t_end {
             h = t_end - t;
             last = true;
+            breakpoint = None;
         }
         if h <= 10.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE) && !last {
             return Err(IntegratorError::StepSizeUnderflow { t, h });
@@ -546,7 +558,11 @@ where
         if !finite(&att.y_new) {
             return Err(IntegratorError::NonFiniteState { t: t + h });
         }
-        let t_new = if last { t_end } else { t + h };
+        let t_new = match (last, breakpoint) {
+            (true, _) => t_end,
+            (false, Some(b)) => b,
+            (false, None) => t + h,
+        };
         let dense = match opts.method {
             Method::Dopri5 => dense_dopri5(&st, t, &y, h),
             Method::Dop853 => {
@@ -642,7 +658,13 @@ where
                 y = att.y_new;
                 st.k[0] = fsal;
                 g_prev.copy_from_slice(&g_b);
-                h = h_new.min(h_max);
+                // a step shortened to reach a breakpoint keeps the controller's earlier proposal
+                h = if breakpoint.is_some() {
+                    h_new.max(h_proposed)
+                } else {
+                    h_new
+                }
+                .min(h_max);
             }
             Some((te, index)) => {
                 let ye = dense.eval(te);

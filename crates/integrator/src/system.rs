@@ -81,4 +81,12 @@ pub trait PiecewiseSmooth<const N: usize> {
 
     /// The mode to start in at `(t, y)` when the caller gives none.
     fn initial_mode(&self, t: f64, y: &SVector<f64, N>) -> Self::Mode;
+
+    /// The next time after `t` [s] where the vector field loses smoothness inside a mode (e.g.
+    /// a knot of a spline road passing under a wheel), or `None`. The integrator ends a step
+    /// there instead of stepping across it, so its error control never sees the kink.
+    /// Default: none.
+    fn next_breakpoint(&self, _t: f64) -> Option<f64> {
+        None
+    }
 }

@@ -64,6 +64,12 @@ pub enum HybridError {
 pub trait RoadCurvature: RoadProfile {
     /// Curvature `d²u/dx²` [1/m] at `x` [m].
     fn curvature(&self, x: f64) -> f64;
+
+    /// The first knot strictly after `x` [m] where `d³u/dx³` jumps (a spline's breakpoint), or
+    /// `None` for a smooth road. Integrators stop there instead of stepping across.
+    fn next_knot(&self, _x: f64) -> Option<f64> {
+        None
+    }
 }
 
 impl RoadCurvature for HarmonicRoad {
@@ -77,6 +83,37 @@ impl RoadCurvature for PeriodicCubicSpline {
     fn curvature(&self, x: f64) -> f64 {
         PeriodicCubicSpline::curvature(self, x)
     }
+
+    fn next_knot(&self, x: f64) -> Option<f64> {
+        let h = self.spacing();
+        let mut k = ((x / h).floor() + 1.0) * h;
+        if k <= x {
+            k += h;
+        }
+        Some(k)
+    }
+}
+
+/// The first time after `t` [s] when a wheel at `v t + offset` reaches a knot of `road`.
+fn next_knot_time<R: RoadCurvature + ?Sized>(
+    road: &R,
+    speed: f64,
+    offset: f64,
+    t: f64,
+) -> Option<f64> {
+    if speed <= 0.0 {
+        return None;
+    }
+    let x = speed * t + offset;
+    let mut knot = road.next_knot(x)?;
+    let mut tk = (knot - offset) / speed;
+    // a knot at (or, by rounding, just before or a few ulps after) t is the one just reached:
+    // take the following knot then
+    while tk - t <= 64.0 * f64::EPSILON * t.abs() {
+        knot = road.next_knot(knot)?;
+        tk = (knot - offset) / speed;
+    }
+    Some(tk)
 }
 
 /// Mode of one suspension element.
@@ -265,7 +302,9 @@ fn check_cells(b: &[f64]) -> Result<(), HybridError> {
             what: "need at least two boundaries (or none)",
         });
     }
-    if b.windows(2).any(|w| w[1].total_cmp(&w[0]).is_le() || w[1].is_nan()) {
+    if b.windows(2)
+        .any(|w| w[1].total_cmp(&w[0]).is_le() || w[1].is_nan())
+    {
         return Err(HybridError::InvalidCells {
             what: "boundaries must increase strictly",
         });
@@ -289,6 +328,10 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<2> for QuarterCarModel<'_, R> {
 
     fn num_switching(&self) -> usize {
         1
+    }
+
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        next_knot_time(self.road, self.speed, 0.0, t)
     }
 
     #[inline]
@@ -541,6 +584,16 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<4> for HalfCarModel<'_, R> {
 
     fn num_switching(&self) -> usize {
         2
+    }
+
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        let (sf, sr) = (self.car.front.distance, self.car.rear.distance);
+        let front = next_knot_time(self.road, self.speed, sf, t);
+        let rear = next_knot_time(self.road, self.speed, -sr, t);
+        match (front, rear) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
     }
 
     #[inline]
