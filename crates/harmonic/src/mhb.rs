@@ -797,6 +797,9 @@ pub struct CascadeResult {
     pub spectra: Vec<Vec<Complex64>>,
     /// Newton iterations of each passage (0 for first order), length K.
     pub newton_iterations: Vec<usize>,
+    /// Per passage: whether the MHB balanced the exact `sgn(x')` (false for first order, for
+    /// r = 0, and where it fell back to the regularised friction), length K.
+    pub exact_friction: Vec<bool>,
 }
 
 /// Spectral pass-by-pass prediction of the road's harmonics under K identical quarter cars.
@@ -860,6 +863,7 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
     let mut spectra = Vec::with_capacity(config.vehicles + 1);
     spectra.push(road.clone());
     let mut newton_iterations = Vec::with_capacity(config.vehicles);
+    let mut exact_friction = Vec::with_capacity(config.vehicles);
     let mut previous: Option<Vec<Complex64>> = None;
     for vehicle in 1..=config.vehicles {
         let fail = |e: HarmonicError| HarmonicError::CascadeFailed {
@@ -870,11 +874,13 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
         let force = match solver.as_mut() {
             None => {
                 newton_iterations.push(0);
+                exact_friction.push(false);
                 first_order_force(&g, seen[1], h).map_err(fail)?
             }
             Some(s) => {
                 let sol = s.solve(&g, &seen, previous.as_deref()).map_err(fail)?;
                 newton_iterations.push(sol.stats.iterations);
+                exact_friction.push(sol.stats.exact_friction);
                 previous = Some(sol.displacement);
                 sol.force
             }
@@ -897,6 +903,7 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
         phases,
         spectra,
         newton_iterations,
+        exact_friction,
     })
 }
 

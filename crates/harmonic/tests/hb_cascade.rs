@@ -229,6 +229,10 @@ fn multi_harmonic_bilinear_produces_odd_harmonics_coulomb_stays_odd() {
         HbOrder::Multi(MhbConfig::new(h)),
     ))
     .unwrap();
+    assert!(
+        cou.exact_friction.iter().all(|&e| e),
+        "non-stop: exact friction every pass"
+    );
     let a = &cou.amplitudes[k];
     for j in (2..=h).step_by(2) {
         // 1e-12: FFT round-off accumulated over 30 passes, relative to A_1 ~ 1.
