@@ -162,32 +162,51 @@ fn wheel_mode_from(name: &str) -> Result<WheelMode, Error> {
     })
 }
 
-/// Cell crossings of one wheel during a lap: the wheel sits at `v t + offset` and crosses the
-/// boundary `(i + ½)Δx` between cells i and i+1 at `times[i]`, wrapped into `[0, T)`.
-fn crossing_times(n: usize, spacing: f64, speed: f64, offset: f64) -> Vec<f64> {
+/// Times within a lap of duration `L/v` when a wheel at `v t + offset` is at the positions
+/// `i Δx + shift` (i = 0..N), wrapped into `[0, L/v)`.
+fn window_times(n: usize, spacing: f64, speed: f64, shift: f64, offset: f64) -> Vec<f64> {
     let length = n as f64 * spacing;
     (0..n)
-        .map(|i| ((i as f64 + 0.5) * spacing - offset).rem_euclid(length) / speed)
+        .map(|i| (i as f64 * spacing + shift - offset).rem_euclid(length) / speed)
         .map(|t| if t >= length / speed { 0.0 } else { t })
         .collect()
 }
 
-/// Mean force over every cell from a momentum-like quantity `q` sampled at the crossings: cell
-/// i lies between crossings i−1 and i (cell 0 between N−1 and 0), its mean force is
-/// `scale · Δq / Δt`. A cell whose crossing wraps through the lap end adds the lap's change
-/// `q(T) − q(0)` (zero once periodic, kept for exactness).
-fn cell_means(times: &[f64], q: &[f64], lap_change: f64, dt: f64, scale: f64) -> Vec<f64> {
-    let n = times.len();
-    (0..n)
+/// Mean force over each sample's load window from a momentum-like quantity `q` sampled when
+/// the wheel enters (`q_in` at `t_in`) and leaves (`q_out` at `t_out`) the window: `scale · Δq /
+/// Δt`. A window that wraps through the lap end adds the lap's change `q(T) − q(0)` (zero once
+/// periodic, kept for exactness).
+fn window_means(
+    t_in: &[f64],
+    q_in: &[f64],
+    t_out: &[f64],
+    q_out: &[f64],
+    lap_change: f64,
+    dt: f64,
+    scale: f64,
+) -> Vec<f64> {
+    (0..t_in.len())
         .map(|i| {
-            let prev = (i + n - 1) % n;
-            let mut dq = q[i] - q[prev];
-            if times[i] <= times[prev] {
+            let mut dq = q_out[i] - q_in[i];
+            if t_out[i] <= t_in[i] {
                 dq += lap_change;
             }
             scale * dq / dt
         })
         .collect()
+}
+
+/// Half-width [m] of the window over which a road sample's load is the mean wheel force: half
+/// the tyre patch (the force is spread uniformly over the patch, so sample i receives the mean
+/// force while the patch covers it — exact, no Δx in it), or half a cell `[x_i − Δx/2, x_i +
+/// Δx/2]` for point contact.
+pub fn load_half_width(s: &Scenario) -> f64 {
+    let a = s.vehicle.contact_length();
+    if a > 0.0 {
+        0.5 * a
+    } else {
+        0.5 * s.road.spacing()
+    }
 }
 
 /// Drives one vehicle over a rigid road to its periodic steady state.
@@ -289,8 +308,35 @@ impl Driver {
                     )
                     .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
                 let lap = steady.lap;
+                let a = s.vehicle.contact_length();
+                let loads = if a > 0.0 {
+                    // Mean force while the patch covers each sample: ẏ where it enters and leaves.
+                    let (n, dx, w) = (s.road.samples(), s.road.spacing(), load_half_width(s));
+                    let positions: Vec<f64> = (0..n)
+                        .map(|i| i as f64 * dx - w)
+                        .chain((0..n).map(|i| i as f64 * dx + w))
+                        .collect();
+                    let (_, trace) = propagator
+                        .trace_lap(RoadView::from_spline(&spline), lap.start_state, &positions)
+                        .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
+                    let ydot: Vec<f64> = trace.iter().map(|p| p.ydot).collect();
+                    let t_in = window_times(n, dx, s.speed, -w, 0.0);
+                    let t_out = window_times(n, dx, s.speed, w, 0.0);
+                    let change = lap.end_state.ydot - lap.start_state.ydot;
+                    window_means(
+                        &t_in,
+                        &ydot[..n],
+                        &t_out,
+                        &ydot[n..],
+                        change,
+                        2.0 * w / s.speed,
+                        -car.mass,
+                    )
+                } else {
+                    lap.loads.clone()
+                };
                 let static_load = car.mass * s.gravity;
-                let max_tension = lap.loads.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let max_tension = loads.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 let end = lap.end_state;
                 Ok(Passage {
                     record: PassRecord {
@@ -303,7 +349,7 @@ impl Driver {
                         min_contact_force: static_load - max_tension,
                         untracked_fraction: 0.0,
                     },
-                    loads: lap.loads,
+                    loads,
                     warm: WarmState::Exact {
                         y: end.y,
                         ydot: end.ydot,
@@ -331,11 +377,28 @@ impl Driver {
                     }
                     _ => Start::new(0.0, model.at_road(0.0)),
                 };
-                let lap = general_lap(&model, start, s, options, settings, &[0.0], vehicle)?;
-                let dt = s.road.spacing() / s.speed;
-                let ydot: Vec<f64> = lap.samples[0].iter().map(|y| y[1]).collect();
+                let w = load_half_width(s);
+                let lap = general_lap(
+                    &model,
+                    start,
+                    s,
+                    options,
+                    settings,
+                    &[(-w, 0.0), (w, 0.0)],
+                    vehicle,
+                )?;
+                let ydot = |k: usize| -> Vec<f64> { lap.samples[k].iter().map(|y| y[1]).collect() };
                 let lap_change = lap.solution.y[1] - lap.steady.start.y[1];
-                let loads = cell_means(&lap.times[0], &ydot, lap_change, dt, -car.mass);
+                let dt = 2.0 * w / s.speed;
+                let loads = window_means(
+                    &lap.times[0],
+                    &ydot(0),
+                    &lap.times[1],
+                    &ydot(1),
+                    lap_change,
+                    dt,
+                    -car.mass,
+                );
                 let static_load = car.mass * s.gravity;
                 let (std, max) = spread_and_max(&loads);
                 Ok(Passage {
@@ -377,21 +440,38 @@ impl Driver {
                     _ => Start::new(0.0, Vector4::zeros()),
                 };
                 let (sf, sr) = (car.front.distance, car.rear.distance);
-                let lap = general_lap(&model, start, s, options, settings, &[sf, -sr], vehicle)?;
-                let dt = s.road.spacing() / s.speed;
+                let w = load_half_width(s);
+                let windows = [(-w, sf), (w, sf), (-w, -sr), (w, -sr)];
+                let lap = general_lap(&model, start, s, options, settings, &windows, vehicle)?;
+                let dt = 2.0 * w / s.speed;
                 let wheelbase = sf + sr;
                 let (m, j) = (car.mass, car.inertia);
                 // F_f = −(m s_r z̈ + J θ̈)/L and F_r = −(m s_f z̈ − J θ̈)/L: means from Δż, Δθ̇.
-                let momentum = |k: usize, a: f64, b: f64| -> (Vec<f64>, f64) {
-                    let q = lap.samples[k].iter().map(|y| a * y[1] + b * y[3]).collect();
-                    let end = a * lap.solution.y[1] + b * lap.solution.y[3];
-                    let begin = a * lap.steady.start.y[1] + b * lap.steady.start.y[3];
-                    (q, end - begin)
+                let momentum = |k: usize, a: f64, b: f64| -> Vec<f64> {
+                    lap.samples[k].iter().map(|y| a * y[1] + b * y[3]).collect()
                 };
-                let (qf, cf) = momentum(0, m * sr, j);
-                let (qr, cr) = momentum(1, m * sf, -j);
-                let front = cell_means(&lap.times[0], &qf, cf, dt, -1.0 / wheelbase);
-                let rear = cell_means(&lap.times[1], &qr, cr, dt, -1.0 / wheelbase);
+                let change = |a: f64, b: f64| {
+                    a * (lap.solution.y[1] - lap.steady.start.y[1])
+                        + b * (lap.solution.y[3] - lap.steady.start.y[3])
+                };
+                let front = window_means(
+                    &lap.times[0],
+                    &momentum(0, m * sr, j),
+                    &lap.times[1],
+                    &momentum(1, m * sr, j),
+                    change(m * sr, j),
+                    dt,
+                    -1.0 / wheelbase,
+                );
+                let rear = window_means(
+                    &lap.times[2],
+                    &momentum(2, m * sf, -j),
+                    &lap.times[3],
+                    &momentum(3, m * sf, -j),
+                    change(m * sf, -j),
+                    dt,
+                    -1.0 / wheelbase,
+                );
                 let weight = car.mass * s.gravity;
                 let static_loads = [weight * sr / wheelbase, weight * sf / wheelbase];
                 let (std_f, max_f) = spread_and_max(&front);
@@ -442,21 +522,22 @@ struct GeneralLap<M, const N: usize> {
     steady: SteadyState<M, N>,
     /// The end of the recorded lap.
     solution: Solution<M, N>,
-    /// Per wheel, the state at each of its cell crossings (in boundary order).
+    /// Per window list, the state when the wheel is at each sample's window edge (sample order).
     samples: Samples<N>,
-    /// Per wheel, the crossing times within the lap [s] (in boundary order).
+    /// Per window list, those times within the lap [s] (sample order).
     times: Vec<Vec<f64>>,
 }
 
-/// Drives the vehicle to its periodic steady state, then records one lap sampled at every
-/// wheel's cell crossings (`offsets`: wheel positions relative to X = v t).
+/// Drives the vehicle to its periodic steady state, then records one lap sampled whenever a
+/// wheel is at `x_i + shift` for every sample i, for each `(shift, offset)` in `windows`
+/// (`offset`: the wheel's position relative to X = v t).
 fn general_lap<S, const N: usize>(
     model: &S,
     start: Start<S::Mode, N>,
     s: &Scenario,
     options: &Options,
     settings: &SteadySettings,
-    offsets: &[f64],
+    windows: &[(f64, f64)],
     vehicle: usize,
 ) -> Result<GeneralLap<S::Mode, N>, Error>
 where
@@ -468,9 +549,9 @@ where
     let steady = periodic_steady_state(model, start, period, options, settings)
         .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
     let t0 = steady.start.t;
-    let times: Vec<Vec<f64>> = offsets
+    let times: Vec<Vec<f64>> = windows
         .iter()
-        .map(|&o| crossing_times(n, spacing, s.speed, o))
+        .map(|&(shift, offset)| window_times(n, spacing, s.speed, shift, offset))
         .collect();
     // The sampler needs sorted lists: sort each wheel's crossings, sample, then un-sort.
     let orders: Vec<Vec<usize>> = times
@@ -489,7 +570,7 @@ where
     let lists: Vec<&[f64]> = sorted.iter().map(Vec::as_slice).collect();
     let (solution, sampled) = integrate_sampled(model, steady.start, t0 + period, options, &lists)
         .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
-    let mut samples: Samples<N> = Vec::with_capacity(offsets.len());
+    let mut samples: Samples<N> = Vec::with_capacity(windows.len());
     for (k, order) in orders.iter().enumerate() {
         let mut unsorted = vec![SVector::<f64, N>::zeros(); n];
         for (slot, &i) in order.iter().enumerate() {
@@ -815,9 +896,6 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
             .apply(&mut seen)
             .map_err(|e| failed("contact patch", e))?;
         let mut passage = driver.pass(s, &seen, warm.take(), vehicle)?;
-        patch
-            .apply(&mut passage.loads)
-            .map_err(|e| failed("contact patch", e))?;
         law.apply(&mut ring, &passage.loads)
             .map_err(|e| failed("deformation", e))?;
         let analysis = analyser
