@@ -129,11 +129,17 @@ pub fn compute(
     let row = |iy: usize| -> Result<Vec<MapPoint>, Error> {
         let mut row_point = base;
         set_group(&mut row_point, y.group, ys[iy]).map_err(failed)?;
+        // η moves only the speed: the row's vehicle is validated once and reused.
+        let row_vehicle = linear_vehicle(&row_point.vehicle).map_err(failed)?;
         xs.iter()
             .map(|&xv| {
                 let mut point = row_point;
                 set_group(&mut point, x.group, xv).map_err(failed)?;
-                let vehicle = linear_vehicle(&point.vehicle).map_err(failed)?;
+                let vehicle = if x.group == MapGroup::Eta {
+                    row_vehicle
+                } else {
+                    linear_vehicle(&point.vehicle).map_err(failed)?
+                };
                 match vehicle.passage_gain(point.speed, point.wavenumber) {
                     Ok(g) => {
                         let a = amplification(g, p_eff);
