@@ -707,3 +707,97 @@ pub fn run(scenario: &Scenario, _ctx: &RunContext) -> Result<StudyOutput, Error>
     )?;
     outputs(&grid, &scenario.name)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::from_value;
+
+    fn scenario() -> Scenario {
+        from_value(
+            json!({
+                "vehicle": { "type": "quarter_car", "mass": 2.0,
+                    "suspension": { "stiffness": 8.0, "damping": 0.8, "friction": 0.0 } },
+                "road": { "profile": { "type": "harmonic", "wavelength": 3.0, "amplitude": 0.5 },
+                          "ring_wavelengths": 1, "samples_per_wavelength": 64 },
+                "speed": 1.0,
+                "study": { "type": "hb_validation",
+                           "x": { "group": "eta", "from": 2.0, "to": 0.4, "n": 4 },
+                           "y": { "group": "r", "from": 0.0, "to": 0.3, "n": 3 } }
+            }),
+            "t",
+        )
+        .unwrap()
+    }
+
+    /// Setting the groups on a car with m ≠ 1, c ≠ 1, û ≠ 1 gives back exactly those groups (to
+    /// round-off of the divisions: 1e-14 relative).
+    #[test]
+    fn set_groups_round_trip() {
+        let s = scenario();
+        let (car, road) = quarter_car_on_harmonic_road(&s).unwrap();
+        let (mut c, mut v) = (car, s.speed);
+        for (g, val) in [
+            (QuarterGroup::Eta, 1.3),
+            (QuarterGroup::Beta, 0.35),
+            (QuarterGroup::Zeta, -0.4),
+            (QuarterGroup::R, 0.2),
+        ] {
+            set_quarter_group(&mut c, &mut v, &road, g, val).unwrap();
+        }
+        let groups =
+            QuarterCarGroups::from_physical(&c, v, road.wavenumber(), road.amplitude).unwrap();
+        for (got, want) in [
+            (groups.eta, 1.3),
+            (groups.beta, 0.35),
+            (groups.zeta, -0.4),
+            (groups.r, 0.2),
+        ] {
+            assert!((got - want).abs() <= 1e-14 * want.abs(), "{got} vs {want}");
+        }
+        assert!(set_quarter_group(&mut c, &mut v, &road, QuarterGroup::Eta, 0.0).is_err());
+        assert!(set_quarter_group(&mut c, &mut v, &road, QuarterGroup::Zeta, 1.5).is_err());
+        assert!(set_quarter_group(&mut c, &mut v, &road, QuarterGroup::R, f64::NAN).is_err());
+    }
+
+    /// Same bytes serially and on pools of 1 and 3 threads (points collected in index order).
+    #[test]
+    fn bit_identical_at_any_thread_count() {
+        let s = scenario();
+        let StudySpec::HbValidation { x, y, .. } = &s.study else {
+            unreachable!()
+        };
+        let csv = |grid: &ValidationGrid| outputs(grid, "t").unwrap().files[0].contents.clone();
+        let serial = csv(&compute(&s, x, y, 4, 4, Execution::Serial).unwrap());
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let par = pool.install(|| compute(&s, x, y, 4, 4, Execution::Parallel).unwrap());
+            assert_eq!(csv(&par), serial, "{threads} threads");
+        }
+    }
+
+    /// A decreasing axis is drawn (the heat map needs increasing nodes) and equal groups are an
+    /// error.
+    #[test]
+    fn decreasing_axis_and_equal_groups() {
+        let s = scenario();
+        let StudySpec::HbValidation { x, .. } = &s.study else {
+            unreachable!()
+        };
+        assert!(compute(&s, x, x, 2, 2, Execution::Serial).is_err());
+        let out = run(
+            &s,
+            &RunContext {
+                out_dir: std::env::temp_dir(),
+                resume: false,
+                progress: false,
+            },
+        )
+        .unwrap();
+        assert_eq!(out.files.len(), 3);
+        assert_eq!(out.summary["counts"]["points"], 12);
+    }
+}
