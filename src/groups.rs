@@ -17,7 +17,8 @@
 //! The inverse ([`set_group`]): `eta` sets the speed, `mu` the inertia, `xi` the rear stiffness
 //! (rear `d_r/c_r` kept), `gamma` the rear distance (so the wheelbase phase moves with it), and
 //! `beta_hat` both dampings with `d/c` equal. No group changes `m`, `c_f` or `s_f`, so the
-//! groups commute: a map's result does not depend on the order its two axes are set.
+//! groups commute (to round-off: `d_r` may differ in the last bit): a map's result does not depend
+//! on the order its two axes are set.
 
 use crate::error::ScenarioError;
 use crate::scenario::{DeformationSpec, MapGroup, Scenario, VehicleSpec};
@@ -220,4 +221,115 @@ pub fn set_scenario_group(
     scenario.vehicle = point.vehicle;
     scenario.speed = point.speed;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::from_value;
+    use serde_json::json;
+
+    fn half_car_scenario(dr: f64) -> Scenario {
+        from_value(
+            json!({
+                "vehicle": { "type": "half_car", "mass": 700.0, "inertia": 1000.0,
+                    "front": { "distance": 1.2, "suspension": { "stiffness": 25000.0, "damping": 2000.0 } },
+                    "rear": { "distance": 1.4, "suspension": { "stiffness": 22000.0, "damping": dr } } },
+                "road": { "profile": { "type": "harmonic", "wavelength": 4.0, "amplitude": 0.01 },
+                    "ring_wavelengths": 1, "samples_per_wavelength": 64 },
+                "speed": 10.0,
+                "deformation": { "law": "linear", "p": 2e-5 },
+                "study": { "type": "amplification" }
+            }),
+            "t",
+        )
+        .unwrap()
+    }
+
+    const ALL: [MapGroup; 5] = [
+        MapGroup::Eta,
+        MapGroup::Mu,
+        MapGroup::Xi,
+        MapGroup::Gamma,
+        MapGroup::BetaHat,
+    ];
+
+    /// Setting a group and reading the groups back returns the value (round-off only: a few
+    /// operations each way, 1e-12 relative) and leaves the other groups unchanged.
+    #[test]
+    fn set_then_read_back_round_trips() {
+        let base = half_car_scenario(2000.0 * 22.0 / 25.0);
+        let before = dimensionless_groups(&base);
+        for g in ALL {
+            for value in [0.3, 1.0, 1.7] {
+                let mut s = base.clone();
+                set_scenario_group(&mut s, g, value).unwrap();
+                let after = dimensionless_groups(&s);
+                let got = after[key(g)].as_f64().unwrap();
+                assert!(
+                    (got - value).abs() < 1e-12 * value,
+                    "{}: {got} vs {value}",
+                    key(g)
+                );
+                for other in ALL.iter().filter(|o| **o != g) {
+                    let (a, b) = (after[key(*other)].as_f64(), before[key(*other)].as_f64());
+                    let same = (a.unwrap() - b.unwrap()).abs() <= 1e-12 * b.unwrap().abs();
+                    assert!(same, "{} moved {}", key(g), key(*other));
+                }
+            }
+        }
+    }
+
+    /// No group moves m, c_f or s_f, so setting two groups commutes, to round-off (`d_r` is
+    /// `ratio·c_r` one way and `β·c_r` the other: 1 ulp; 1e-14 relative allows a few).
+    #[test]
+    fn groups_commute() {
+        let base = OperatingPoint::of(&half_car_scenario(1760.0));
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(b.abs());
+        for a in ALL {
+            for b in ALL.iter().copied().filter(|b| *b != a) {
+                let (mut p, mut q) = (base, base);
+                set_group(&mut p, a, 0.8).unwrap();
+                set_group(&mut p, b, 1.3).unwrap();
+                set_group(&mut q, b, 1.3).unwrap();
+                set_group(&mut q, a, 0.8).unwrap();
+                let (VehicleSpec::HalfCar { car: x, .. }, VehicleSpec::HalfCar { car: y, .. }) =
+                    (p.vehicle, q.vehicle)
+                else {
+                    panic!("half car expected")
+                };
+                let pairs = [
+                    (p.speed, q.speed),
+                    (x.inertia, y.inertia),
+                    (x.rear.distance, y.rear.distance),
+                    (x.rear.suspension.stiffness, y.rear.suspension.stiffness),
+                    (x.rear.suspension.damping, y.rear.suspension.damping),
+                    (x.front.suspension.damping, y.front.suspension.damping),
+                ];
+                assert!(
+                    pairs.iter().all(|(u, v)| close(*u, *v)),
+                    "{} then {}",
+                    key(a),
+                    key(b)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn unequal_damping_ratios_report_both() {
+        let g = dimensionless_groups(&half_car_scenario(1000.0));
+        assert!(g["beta_hat"].is_null());
+        let kappa = (25000.0f64 / 700.0).sqrt();
+        let front = g["beta_hat_front"].as_f64().unwrap();
+        assert!((front - 2.0 * kappa * 2000.0 / 25000.0).abs() < 1e-14);
+        assert!(g["beta_hat_rear"].as_f64().is_some());
+    }
+
+    #[test]
+    fn bad_values_are_errors() {
+        let mut p = OperatingPoint::of(&half_car_scenario(1760.0));
+        assert!(set_group(&mut p, MapGroup::Mu, -1.0).is_err());
+        assert!(set_group(&mut p, MapGroup::Eta, f64::NAN).is_err());
+    }
 }

@@ -520,3 +520,75 @@ fn amplification_study_rejects_nonlinear_vehicles() {
     let err = washboard::studies::amplification::run(&s, &ctx).unwrap_err();
     assert!(err.to_string().contains("linear"), "{err}");
 }
+
+#[test]
+fn amplification_study_equals_the_map_point_and_quarter_car_map_is_closed_form() {
+    // Half car: the amplification study at the fig4 scenario's own speed and the map at its η.
+    let mut s = load("fig4-amplification.json");
+    let eta = washboard::groups::dimensionless_groups(&s)["eta"]
+        .as_f64()
+        .unwrap();
+    s.study = StudySpec::Amplification;
+    let ctx = washboard::studies::RunContext {
+        out_dir: std::env::temp_dir(),
+        resume: false,
+        progress: false,
+    };
+    let out = washboard::studies::amplification::run(&s, &ctx).unwrap();
+    let v = out.summary["V"].as_f64().unwrap();
+    let axis = |group, value: f64| washboard::scenario::Axis {
+        group,
+        from: value,
+        to: value + 1.0,
+        n: 2,
+    };
+    let mu = washboard::groups::dimensionless_groups(&s)["mu"]
+        .as_f64()
+        .unwrap();
+    let grid = compute(
+        &s,
+        &axis(MapGroup::Eta, eta),
+        &axis(MapGroup::Mu, mu),
+        Execution::Serial,
+    )
+    .unwrap();
+    // η → v → η and μ → J → μ round trips: a few ulps in the inputs, 1e-12 in V.
+    assert!((grid.at(0, 0).v - v).abs() < 1e-12 * v);
+
+    // Quarter car over (η, β̂): the textbook G/c = r²(1 + 2iζr)/(1 − r² + 2iζr) with r = η and
+    // ζ = d/(2√(cm)) = β/2 = β̂/4 (β̂ = 2β on a quarter car); β̂ ≥ 0.2 keeps off the resonance.
+    let q = washboard::scenario::from_value(
+        serde_json::json!({
+            "vehicle": { "type": "quarter_car", "mass": 350.0,
+                "suspension": { "stiffness": 20000.0, "damping": 500.0 } },
+            "road": { "profile": { "type": "harmonic", "wavelength": 3.0, "amplitude": 0.01 },
+                "ring_wavelengths": 1, "samples_per_wavelength": 64 },
+            "speed": 5.0,
+            "deformation": { "law": "linear", "p": 3e-5 },
+            "study": { "type": "map", "quantity": "V",
+                "x": { "group": "eta", "from": 0.1, "to": 3.0, "n": 30 },
+                "y": { "group": "beta_hat", "from": 0.2, "to": 2.0, "n": 10 } }
+        }),
+        "q",
+    )
+    .unwrap();
+    let StudySpec::Map { x, y, .. } = &q.study else {
+        unreachable!()
+    };
+    let grid = compute(&q, x, y, Execution::Parallel).unwrap();
+    let p_hat = 3e-5 * 20000.0;
+    for (iy, &bh) in grid.y.iter().enumerate() {
+        for (ix, &r) in grid.x.iter().enumerate() {
+            let zeta = bh / 4.0;
+            let t = Complex64::new(1.0, 2.0 * zeta * r);
+            let g = t * (r * r) / Complex64::new(1.0 - r * r, 2.0 * zeta * r);
+            let want = (Complex64::new(1.0, 0.0) + g * p_hat).norm();
+            let got = grid.at(ix, iy).v;
+            // Round-off of two algebraic routes through the group inverses: 1e-12.
+            assert!(
+                (got - want).abs() < 1e-12 * want,
+                "η {r}, β̂ {bh}: {got} vs {want}"
+            );
+        }
+    }
+}

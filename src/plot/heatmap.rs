@@ -122,17 +122,20 @@ pub fn nice_levels(lo: f64, hi: f64, target: usize) -> Vec<f64> {
         return Vec::new();
     }
     let raw = (hi - lo) / target as f64;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
+    let e = raw.log10().floor() as i32;
+    // level i = i·m·10^e, formed as (i·m)/10^(−e) for e < 0 so that 1.2 is 12/10 (the
+    // correctly rounded decimal) rather than 6 × 0.2.
+    let scale = 10f64.powi(e.abs());
+    let to_value = |n: f64| if e < 0 { n / scale } else { n * scale };
+    let m = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .into_iter()
+        .find(|m| to_value(*m) >= raw)
+        .unwrap_or(10.0);
+    let step = to_value(m);
     let first = (lo / step).floor() as i64 + 1;
     (first..)
-        .map(|i| i as f64 * step)
+        .map(|i| to_value(i as f64 * m))
         .take_while(|v| *v < hi)
-        .map(|v| (v / step).round() * step)
         .collect()
 }
 
