@@ -297,7 +297,7 @@ pub fn outputs(
         values: &values,
         contour_values: contour_field,
         levels: &levels,
-        label_every: 2,
+        label_every: 1,
         label_prefix: prefix,
         x_label: groups::symbol(x.group),
         y_label: groups::symbol(y.group),
