@@ -7,10 +7,13 @@
 //!    moving average over the patch, exact as `sinc(k a/2)` on the ring's Fourier coefficients),
 //!    interpolated by a periodic C² cubic spline;
 //! 2. the vehicle runs laps until the state at the lap start repeats (warm start from the
-//!    previous vehicle's periodic state), then one lap gives the mean force of every road cell
-//!    `[x_i − Δx/2, x_i + Δx/2]` while the wheel crosses it (exact from momentum);
-//! 3. the loads are spread over the patch (the same `sinc` filter) and the deformation law adds
-//!    `Δu(N)` at every sample;
+//!    previous vehicle's periodic state), then one lap gives each sample's load: the mean wheel
+//!    force while the contact patch `[x_i − a/2, x_i + a/2]` covers sample i (the force is spread
+//!    uniformly over the patch, so this is exactly what the sample receives, and `Δx` does not
+//!    enter), or, for point contact, the mean force while the wheel crosses the cell
+//!    `[x_i − Δx/2, x_i + Δx/2]`; both exact from momentum, `−m Δẏ/Δt` (half car: from `Δż`,
+//!    `Δθ̇`), so a jumping Coulomb force needs no point sampling;
+//! 3. the deformation law adds `Δu(N)` at every sample;
 //! 4. the new road is analysed (harmonic j of the base wavenumber is FFT bin `j·n_w`).
 //!
 //! A checkpoint (`checkpoint.json`) is written atomically after every passage; `--resume`
@@ -1024,7 +1027,12 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
         json!({
             "driver": driver.describe(),
             "interpolation": "periodic C2 cubic spline through the samples (as seen through the contact patch)",
-            "road_load": "mean force over each cell [x_i - dx/2, x_i + dx/2] while the wheel crosses it (momentum)",
+            "road_load": if s.vehicle.contact_length() > 0.0 {
+                "mean wheel force while the contact patch [x_i - a/2, x_i + a/2] covers sample i (exact, from momentum)"
+            } else {
+                "mean wheel force while the wheel crosses cell [x_i - dx/2, x_i + dx/2] (exact, from momentum)"
+            },
+            "load_window": 2.0 * load_half_width(s),
             "samples": n,
             "spacing": spacing,
             "total_steps": passes.iter().map(|p| p.steps).sum::<usize>(),
