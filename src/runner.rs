@@ -21,8 +21,17 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, Error> {
             format!("cannot read the scenario file: {e}"),
         ))
     })?;
-    let mut tree: Value = serde_json::from_str(&text)
-        .map_err(|e| bad(ScenarioError::new("", format!("not valid JSON: {e}"))))?;
+    // Parsed with path tracking, so that a number JSON cannot hold (`1e999` overflows f64)
+    // names its field; `end()` rejects trailing characters as `from_str` does.
+    let not_json = |path: String, e: &serde_json::Error| {
+        bad(ScenarioError::new(path, format!("not valid JSON: {e}")))
+    };
+    let mut de = serde_json::Deserializer::from_str(&text);
+    let mut tree: Value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        not_json(if path == "." { String::new() } else { path }, e.inner())
+    })?;
+    de.end().map_err(|e| not_json(String::new(), &e))?;
     for assignment in overrides {
         scenario::apply_override(&mut tree, assignment).map_err(bad)?;
     }
