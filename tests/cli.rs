@@ -1,0 +1,773 @@
+//! End-to-end tests of the `washboard` binary (SCENARIOS.md, "The scenario contract"): every
+//! scenario in `scenarios/` checks and runs and writes the contract's files; every class of bad
+//! input exits with 2, one line on stderr naming the file and the field path, and leaves no
+//! output folder; `--set` changes the result as the physics says; `--help` works.
+//!
+//! Each test works in its own fresh folder under the system temp dir (removed at the end) and
+//! runs the binary with that folder as its working directory, so that a default `out/<name>/`
+//! would land there and not in the repository.
+
+use num_complex::Complex64;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The binary under test.
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_washboard")
+}
+
+/// The repository's scenario folder.
+fn scenarios_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
+}
+
+/// A fresh folder under the temp dir, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> Self {
+        static COUNTER: AtomicUsize = AtomicUsize::new(0);
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("washboard-cli-{tag}-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create temp dir");
+        Self(dir)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    /// Writes `contents` to `name` inside the folder and returns its path.
+    fn write(&self, name: &str, contents: &[u8]) -> PathBuf {
+        let path = self.0.join(name);
+        std::fs::write(&path, contents).expect("write temp file");
+        path
+    }
+
+    /// Writes a scenario JSON value to `name`.
+    fn scenario(&self, name: &str, value: &Value) -> PathBuf {
+        self.write(
+            name,
+            serde_json::to_string_pretty(value).unwrap().as_bytes(),
+        )
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Runs the binary with `args` in the working directory `cwd`.
+fn washboard<S: AsRef<std::ffi::OsStr>>(cwd: &Path, args: &[S]) -> Output {
+    Command::new(bin())
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("start the washboard binary")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// Every `*.json` in `scenarios/`, sorted (discovered, so scenarios added later are covered).
+fn scenario_files() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios_dir())
+        .expect("read scenarios/")
+        .map(|e| e.expect("scenario dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The dimensionless groups SCENARIOS.md requires for each vehicle type.
+fn required_groups(vehicle_type: &str) -> &'static [&'static str] {
+    match vehicle_type {
+        "quarter_car" => &["beta", "zeta", "r", "eta", "p_hat"],
+        "half_car" => &[
+            "eta",
+            "mu",
+            "xi",
+            "gamma",
+            "beta_hat",
+            "p_hat",
+            "kappa",
+            "wheelbase_phase",
+        ],
+        other => panic!("unknown vehicle type {other} in a shipped scenario"),
+    }
+}
+
+/// The files beside `summary.json` that SCENARIOS.md names for each study.
+fn contract_files(study: &str) -> &'static [&'static str] {
+    match study {
+        "amplification" => &[],
+        "map" => &["map.csv", "map.svg"],
+        "steady_state" => &["force.csv", "force.svg"],
+        "multipass" => &["cascade.csv", "cascade.svg", "road_final.csv"],
+        "hb_validation" => &["validation.csv"],
+        other => panic!("unknown study type {other} in a shipped scenario"),
+    }
+}
+
+/// `--set` overrides that keep the suite fast: they shrink the heavy studies (fewer map points,
+/// fewer vehicles) without changing what is checked here (that the study runs and writes its
+/// files). The physics of the full-size runs is tested elsewhere.
+fn shrink(study: &Value) -> Vec<String> {
+    match study["type"].as_str().unwrap_or_default() {
+        "map" | "hb_validation" => vec!["study.x.n=4".into(), "study.y.n=3".into()],
+        "multipass" => vec!["study.vehicles=3".into()],
+        _ => Vec::new(),
+    }
+}
+
+fn sets(overrides: &[String]) -> Vec<String> {
+    overrides
+        .iter()
+        .flat_map(|o| ["--set".to_string(), o.clone()])
+        .collect()
+}
+
+/// Every file name below `dir` (recursively) that ends in `.tmp`.
+fn tmp_files(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let p = entry.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.to_string_lossy().ends_with(".tmp") {
+                found.push(p);
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn scenarios_folder_is_not_empty() {
+    assert!(
+        !scenario_files().is_empty(),
+        "no scenarios in {}",
+        scenarios_dir().display()
+    );
+}
+
+/// `washboard check` on every shipped scenario: exit 0, "ok", and the groups its vehicle needs.
+#[test]
+fn every_scenario_checks() {
+    let tmp = TempDir::new("check");
+    for file in scenario_files() {
+        let raw: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap())
+            .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let out = washboard(tmp.path(), &[Path::new("check"), &file]);
+        let stdout = text(&out.stdout);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "check {}: stderr {}",
+            file.display(),
+            text(&out.stderr)
+        );
+        let (first, rest) = stdout.split_once('\n').unwrap_or((&stdout, ""));
+        assert!(first.contains("ok"), "check {}: {first}", file.display());
+        let groups: Value = serde_json::from_str(rest)
+            .unwrap_or_else(|e| panic!("check {}: groups not JSON ({e}): {rest}", file.display()));
+        for g in required_groups(raw["vehicle"]["type"].as_str().unwrap()) {
+            assert!(
+                groups.get(g).is_some(),
+                "check {}: group {g} missing in {groups}",
+                file.display()
+            );
+        }
+    }
+    assert!(
+        !tmp.path().join("out").exists(),
+        "check wrote an out/ folder"
+    );
+}
+
+/// `washboard run` on every shipped scenario (shrunk, see [`shrink`]): exit 0, the summary's
+/// common fields, the study's contract files, and no `*.tmp` left behind (every file is written
+/// to a temporary name and renamed into place).
+#[test]
+fn every_scenario_runs_and_writes_the_contract_files() {
+    let tmp = TempDir::new("run");
+    let mut failures = Vec::new();
+    for file in scenario_files() {
+        let raw: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        let study = raw["study"]["type"].as_str().unwrap().to_string();
+        let stem = file.file_stem().unwrap().to_string_lossy().into_owned();
+        let name = raw["name"].as_str().unwrap_or(&stem).to_string();
+        let out_dir = tmp.path().join(&stem);
+        let mut args = vec![
+            "run".to_string(),
+            file.display().to_string(),
+            "--out".into(),
+            out_dir.display().to_string(),
+        ];
+        args.extend(sets(&shrink(&raw["study"])));
+        let out = washboard(tmp.path(), &args);
+        if out.status.code() != Some(0) {
+            failures.push(format!(
+                "{}: exit {:?}, stderr {}",
+                file.display(),
+                out.status.code(),
+                text(&out.stderr).trim()
+            ));
+            continue;
+        }
+        let summary_path = out_dir.join("summary.json");
+        assert!(
+            text(&out.stdout).contains(&summary_path.display().to_string()),
+            "{}: stdout should name the summary: {}",
+            file.display(),
+            text(&out.stdout)
+        );
+        let summary: Value = serde_json::from_str(
+            &std::fs::read_to_string(&summary_path)
+                .unwrap_or_else(|e| panic!("{}: summary.json missing: {e}", file.display())),
+        )
+        .unwrap_or_else(|e| panic!("{}: summary.json does not parse: {e}", file.display()));
+        assert_eq!(summary["study"], json!(study), "{}", file.display());
+        assert_eq!(summary["name"], json!(name), "{}", file.display());
+        assert!(summary["groups"].is_object(), "{}", file.display());
+        for g in required_groups(raw["vehicle"]["type"].as_str().unwrap()) {
+            assert!(
+                summary["groups"].get(g).is_some(),
+                "{}: group {g}",
+                file.display()
+            );
+        }
+        let elapsed = summary["elapsed_s"].as_f64();
+        assert!(
+            elapsed.is_some_and(|t| t >= 0.0 && t.is_finite()),
+            "{}: elapsed_s {:?}",
+            file.display(),
+            summary["elapsed_s"]
+        );
+        for f in contract_files(&study) {
+            let p = out_dir.join(f);
+            let len = std::fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
+            assert!(len > 0, "{}: {f} missing or empty", file.display());
+        }
+        let leftovers = tmp_files(&out_dir);
+        assert!(
+            leftovers.is_empty(),
+            "{}: temporary files left: {leftovers:?}",
+            file.display()
+        );
+    }
+    assert!(
+        failures.is_empty(),
+        "scenarios that did not run:\n{}",
+        failures.join("\n")
+    );
+    assert!(!tmp.path().join("out").exists(), "run ignored --out");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input
+
+/// A valid linear quarter car on a harmonic road, `amplification` study.
+fn quarter_car() -> Value {
+    json!({
+        "name": "qc",
+        "vehicle": { "type": "quarter_car", "mass": 2.0,
+            "suspension": { "stiffness": 50.0, "damping": 3.0 } },
+        "road": { "profile": { "type": "harmonic", "wavelength": 4.0, "amplitude": 0.01 },
+                  "ring_wavelengths": 1, "samples_per_wavelength": 64 },
+        "speed": 1.7,
+        "deformation": { "law": "linear", "p": 0.001 },
+        "study": { "type": "amplification" }
+    })
+}
+
+/// A valid linear half car, `amplification` study.
+fn half_car() -> Value {
+    json!({
+        "name": "hc",
+        "vehicle": { "type": "half_car", "mass": 700.0, "inertia": 1000.0,
+            "front": { "distance": 1.2, "suspension": { "stiffness": 25000.0, "damping": 800.0 } },
+            "rear": { "distance": 1.4, "suspension": { "stiffness": 22000.0, "damping": 704.0 } } },
+        "road": { "profile": { "type": "harmonic", "wavelength": 4.0, "amplitude": 0.01 },
+                  "ring_wavelengths": 1, "samples_per_wavelength": 64 },
+        "speed": 10.0,
+        "deformation": { "law": "linear", "p": 2e-5 },
+        "study": { "type": "amplification" }
+    })
+}
+
+/// Asserts that `check` and `run` both reject `file` (with `overrides`) with exit 2, exactly one
+/// line on stderr that names `file_shown` and contains `needle` (the field path), and that `run`
+/// leaves neither its `--out` folder nor a default `out/` behind.
+fn assert_rejected(file: &Path, overrides: &[&str], needle: &str) {
+    let tmp = TempDir::new("bad");
+    let out_dir = tmp.path().join("result");
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let file_arg = file.display().to_string();
+    for mut args in [
+        vec!["check".to_string(), file_arg.clone()],
+        vec![
+            "run".to_string(),
+            file_arg.clone(),
+            "--out".into(),
+            out_dir.display().to_string(),
+        ],
+        vec!["run".to_string(), file_arg.clone()],
+    ] {
+        args.extend(sets(&overrides));
+        let out = washboard(tmp.path(), &args);
+        let stderr = text(&out.stderr);
+        let what = format!("washboard {}: stderr {stderr:?}", args.join(" "));
+        assert_eq!(out.status.code(), Some(2), "{what}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {what}");
+        assert!(stderr.contains(&file_arg), "names the file: {what}");
+        assert!(stderr.contains(needle), "names `{needle}`: {what}");
+        assert!(out.stdout.is_empty(), "nothing on stdout: {what}");
+        assert!(!out_dir.exists(), "left {}: {what}", out_dir.display());
+        assert!(!tmp.path().join("out").exists(), "left out/: {what}");
+    }
+}
+
+/// `base` with the JSON pointer `pointer` set to `value` (or removed when `None`).
+fn with(base: Value, pointer: &str, value: Option<Value>) -> Value {
+    let mut v = base;
+    let (parent, key) = pointer.rsplit_once('/').unwrap();
+    let obj = v
+        .pointer_mut(parent)
+        .and_then(Value::as_object_mut)
+        .unwrap_or_else(|| panic!("no object at {parent}"));
+    match value {
+        Some(x) => {
+            obj.insert(key.to_string(), x);
+        }
+        None => {
+            obj.remove(key);
+        }
+    }
+    v
+}
+
+/// Writes `value` to a temp scenario and asserts that it is rejected naming `path`.
+fn assert_bad_value(value: Value, path: &str) {
+    let tmp = TempDir::new("scenario");
+    let file = tmp.scenario("bad.json", &value);
+    assert_rejected(&file, &[], path);
+}
+
+#[test]
+fn unknown_fields_are_rejected_with_their_path() {
+    assert_bad_value(
+        with(
+            quarter_car(),
+            "/vehicle/suspension/stifness",
+            Some(json!(1.0)),
+        ),
+        "vehicle.suspension.stifness",
+    );
+    assert_bad_value(
+        with(
+            half_car(),
+            "/vehicle/front/suspension/stifness",
+            Some(json!(1.0)),
+        ),
+        "vehicle.front.suspension.stifness",
+    );
+    assert_bad_value(
+        with(quarter_car(), "/road/profile/wavelenght", Some(json!(1.0))),
+        "road.profile.wavelenght",
+    );
+    assert_bad_value(with(quarter_car(), "/bogus", Some(json!(1))), "bogus");
+}
+
+#[test]
+fn wrong_types_are_rejected_with_their_path() {
+    assert_bad_value(
+        with(quarter_car(), "/vehicle/mass", Some(json!("heavy"))),
+        "vehicle.mass",
+    );
+    assert_bad_value(
+        with(
+            half_car(),
+            "/vehicle/rear/suspension/damping",
+            Some(json!([1.0])),
+        ),
+        "vehicle.rear.suspension.damping",
+    );
+    assert_bad_value(
+        with(
+            quarter_car(),
+            "/road/samples_per_wavelength",
+            Some(json!(64.5)),
+        ),
+        "road.samples_per_wavelength",
+    );
+    assert_bad_value(with(quarter_car(), "/speed", Some(json!(null))), "speed");
+    assert_bad_value(
+        with(quarter_car(), "/vehicle", Some(json!("car"))),
+        "vehicle",
+    );
+}
+
+#[test]
+fn missing_required_fields_are_rejected_with_their_path() {
+    assert_bad_value(with(quarter_car(), "/speed", None), "speed");
+    assert_bad_value(
+        with(quarter_car(), "/vehicle/suspension/stiffness", None),
+        "stiffness",
+    );
+}
+
+#[test]
+fn non_physical_values_are_rejected_with_their_path() {
+    let cases: Vec<(Value, &str)> = vec![
+        (
+            with(quarter_car(), "/vehicle/mass", Some(json!(0.0))),
+            "vehicle.mass",
+        ),
+        (
+            with(quarter_car(), "/vehicle/mass", Some(json!(-2.0))),
+            "vehicle.mass",
+        ),
+        (
+            with(half_car(), "/vehicle/mass", Some(json!(0.0))),
+            "vehicle.mass",
+        ),
+        (
+            with(half_car(), "/vehicle/inertia", Some(json!(-1000.0))),
+            "vehicle.inertia",
+        ),
+        (
+            with(
+                quarter_car(),
+                "/vehicle/suspension/stiffness",
+                Some(json!(0.0)),
+            ),
+            "vehicle.suspension.stiffness",
+        ),
+        (
+            with(
+                half_car(),
+                "/vehicle/front/suspension/stiffness",
+                Some(json!(-25000.0)),
+            ),
+            "vehicle.front.suspension.stiffness",
+        ),
+        (
+            with(
+                half_car(),
+                "/vehicle/rear/suspension/damping",
+                Some(json!(-1.0)),
+            ),
+            "vehicle.rear.suspension.damping",
+        ),
+        (
+            with(half_car(), "/vehicle/front/distance", Some(json!(0.0))),
+            "vehicle.front.distance",
+        ),
+        (
+            with(half_car(), "/vehicle/rear/distance", Some(json!(-1.4))),
+            "vehicle.rear.distance",
+        ),
+        (
+            with(quarter_car(), "/road/profile/wavelength", Some(json!(0.0))),
+            "road.profile.wavelength",
+        ),
+        (
+            with(quarter_car(), "/road/profile/wavelength", Some(json!(-4.0))),
+            "road.profile.wavelength",
+        ),
+        (with(quarter_car(), "/speed", Some(json!(0.0))), "speed"),
+        (with(quarter_car(), "/speed", Some(json!(-1.7))), "speed"),
+        (
+            with(
+                quarter_car(),
+                "/road/samples_per_wavelength",
+                Some(json!(0)),
+            ),
+            "road.samples_per_wavelength",
+        ),
+        (
+            with(
+                quarter_car(),
+                "/road/samples_per_wavelength",
+                Some(json!(-64)),
+            ),
+            "road.samples_per_wavelength",
+        ),
+        (
+            with(quarter_car(), "/road/ring_wavelengths", Some(json!(0))),
+            "road.ring_wavelengths",
+        ),
+    ];
+    for (value, path) in cases {
+        assert_bad_value(value, path);
+    }
+}
+
+/// JSON cannot hold NaN or ∞: an overflowing literal in the file, and `NaN`/`inf` through
+/// `--set`, must still be rejected naming the field.
+#[test]
+fn non_finite_numbers_are_rejected_with_their_path() {
+    let tmp = TempDir::new("nonfinite");
+    let good = serde_json::to_string_pretty(&quarter_car()).unwrap();
+    let huge = good.replace("\"speed\": 1.7", "\"speed\": 1e999");
+    assert_ne!(huge, good, "the replacement must hit");
+    let file = tmp.write("huge.json", huge.as_bytes());
+    assert_rejected(&file, &[], "speed");
+
+    let huge = good.replace("\"stiffness\": 50.0", "\"stiffness\": -1e999");
+    assert_ne!(huge, good, "the replacement must hit");
+    let file = tmp.write("huge-stiffness.json", huge.as_bytes());
+    assert_rejected(&file, &[], "vehicle.suspension.stiffness");
+
+    let file = tmp.scenario("good.json", &quarter_car());
+    assert_rejected(&file, &["speed=NaN"], "speed");
+    assert_rejected(&file, &["speed=inf"], "speed");
+    assert_rejected(&file, &["speed=1e999"], "speed");
+    assert_rejected(&file, &["deformation.p=NaN"], "deformation.p");
+    assert_rejected(
+        &file,
+        &["vehicle.suspension.damping=-inf"],
+        "vehicle.suspension.damping",
+    );
+}
+
+#[test]
+fn missing_unreadable_and_invalid_files_are_rejected() {
+    let tmp = TempDir::new("files");
+    // Missing.
+    assert_rejected(
+        &tmp.path().join("no-such-file.json"),
+        &[],
+        "no-such-file.json",
+    );
+    // Unreadable as text: a folder, and bytes that are not UTF-8 (the tests may run as root,
+    // for whom a mode-000 file is still readable).
+    let folder = tmp.path().join("folder.json");
+    std::fs::create_dir(&folder).unwrap();
+    assert_rejected(&folder, &[], "folder.json");
+    let binary = tmp.write("binary.json", &[0xff, 0xfe, 0x00, 0x7b]);
+    assert_rejected(&binary, &[], "binary.json");
+    // Not JSON, and JSON that is not an object.
+    let broken = tmp.write("broken.json", b"{ \"name\": \"x\", ");
+    assert_rejected(&broken, &[], "JSON");
+    let trailing = serde_json::to_string(&quarter_car()).unwrap() + " }";
+    let trailing = tmp.write("trailing.json", trailing.as_bytes());
+    assert_rejected(&trailing, &[], "JSON");
+    let array = tmp.write("array.json", b"[1, 2]");
+    assert_rejected(&array, &[], "object");
+    let empty = tmp.write("empty.json", b"");
+    assert_rejected(&empty, &[], "JSON");
+}
+
+#[test]
+fn invalid_set_overrides_are_rejected() {
+    let tmp = TempDir::new("set");
+    let file = tmp.scenario("good.json", &quarter_car());
+    // No '='.
+    assert_rejected(&file, &["speed"], "--set");
+    // Empty path segments.
+    assert_rejected(&file, &["a..b=1"], "a..b");
+    assert_rejected(&file, &[".speed=1"], ".speed");
+    assert_rejected(&file, &["=1"], "--set");
+    // A field inside a number.
+    assert_rejected(&file, &["speed.x=1"], "speed");
+    assert_rejected(&file, &["vehicle.mass.value=1"], "vehicle.mass");
+    // A new field that the contract does not know is an unknown field.
+    assert_rejected(
+        &file,
+        &["vehicle.suspension.stifness=1"],
+        "vehicle.suspension.stifness",
+    );
+    // A value of the wrong type through --set.
+    assert_rejected(&file, &["vehicle.mass=heavy"], "vehicle.mass");
+}
+
+#[test]
+fn unsupported_combinations_are_rejected() {
+    // A nonlinear vehicle in `amplification`.
+    assert_bad_value(
+        with(
+            quarter_car(),
+            "/vehicle/suspension/bilinear",
+            Some(json!(0.5)),
+        ),
+        "study.type",
+    );
+    assert_bad_value(
+        with(
+            half_car(),
+            "/vehicle/rear/suspension/friction",
+            Some(json!(10.0)),
+        ),
+        "study.type",
+    );
+    // A half car in `steady_state`.
+    assert_bad_value(
+        with(
+            half_car(),
+            "/study",
+            Some(json!({ "type": "steady_state" })),
+        ),
+        "vehicle.type",
+    );
+}
+
+#[test]
+fn unknown_study_and_vehicle_types_are_rejected() {
+    assert_bad_value(
+        with(quarter_car(), "/study/type", Some(json!("amplify"))),
+        "study.type",
+    );
+    assert_bad_value(
+        with(quarter_car(), "/vehicle/type", Some(json!("bicycle"))),
+        "vehicle.type",
+    );
+    assert_bad_value(with(quarter_car(), "/vehicle/type", None), "vehicle.type");
+    assert_bad_value(
+        with(quarter_car(), "/road/profile/type", Some(json!("square"))),
+        "road.profile.type",
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// --set changes the physics
+
+/// Runs an `amplification` scenario with `overrides` and returns (V, Δε) from its summary.
+fn amplification(file: &Path, overrides: &[&str]) -> (f64, f64) {
+    let tmp = TempDir::new("amp");
+    let out_dir = tmp.path().join("result");
+    let mut args = vec![
+        "run".to_string(),
+        file.display().to_string(),
+        "--out".into(),
+        out_dir.display().to_string(),
+    ];
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    args.extend(sets(&overrides));
+    let out = washboard(tmp.path(), &args);
+    assert_eq!(out.status.code(), Some(0), "stderr {}", text(&out.stderr));
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["study"], "amplification");
+    assert!(tmp_files(&out_dir).is_empty(), "temporary files left");
+    (
+        summary["V"].as_f64().expect("V"),
+        summary["delta_eps"].as_f64().expect("delta_eps"),
+    )
+}
+
+/// Closed form for the linear quarter car `m ÿ = −F`, `F = c(y − u) + d(ẏ − u̇)`, on the road
+/// `u = û cos(Ω_w x)` driven at `x = v t`: with `u = Re(û e^{iΩt})`, `Ω = v·2π/λ`,
+/// `y = H u`, `H = (c + iΩd)/(c − mΩ² + iΩd)`, and `F = −m ÿ = mΩ² y`, so the force per unit
+/// road is `G = mΩ² (c + iΩd)/(c − mΩ² + iΩd)` [N/m]. The road after the passage is
+/// `u + p F = Re(û (1 + pG) e^{iΩ_w x})`: `V = |1 + pG|`, `Δε = arg(1 + pG)` (point contact).
+fn closed_form(m: f64, c: f64, d: f64, p: f64, v: f64, wavelength: f64) -> (f64, f64) {
+    let omega = v * std::f64::consts::TAU / wavelength;
+    let num = Complex64::new(c, omega * d);
+    let den = Complex64::new(c - m * omega * omega, omega * d);
+    let g = m * omega * omega * num / den;
+    let z = 1.0 + p * g;
+    (z.norm(), z.arg())
+}
+
+#[test]
+fn set_speed_matches_the_closed_form_amplification() {
+    let tmp = TempDir::new("physics");
+    let base = quarter_car();
+    let file = tmp.scenario("qc.json", &base);
+    let (m, c, d, p, lambda) = (2.0, 50.0, 3.0, 0.001, 4.0);
+    // Speeds below, near and above resonance (ω0 = 5 rad/s ⇔ v = ω0 λ/2π = 3.18 m/s).
+    for v in [0.4, 1.7, 3.0, 3.2, 6.5, 25.0] {
+        let set = format!("speed={v}");
+        let (vv, de) = amplification(&file, &[&set]);
+        let (v_exact, de_exact) = closed_form(m, c, d, p, v, lambda);
+        // 1e-12 relative: the closed form is a handful of complex operations (a few ulps each);
+        // any modelling difference (sign convention, wrong Ω, patch factor) is ≥ 1e-6 here.
+        assert!(
+            (vv - v_exact).abs() <= 1e-12 * v_exact,
+            "v = {v}: V {vv} vs {v_exact}"
+        );
+        assert!(
+            (de - de_exact).abs() <= 1e-12 * de_exact.abs(),
+            "v = {v}: Δε {de} vs {de_exact}"
+        );
+        // The damper makes the phase move (the paper's Δε ≠ 0 with damping).
+        assert!(de_exact != 0.0);
+    }
+    // --set of a nested field works too: the damping enters the closed form.
+    let (vv, de) = amplification(&file, &["vehicle.suspension.damping=7.5", "speed=2.2"]);
+    let (v_exact, de_exact) = closed_form(m, c, 7.5, p, 2.2, lambda);
+    assert!(
+        (vv - v_exact).abs() <= 1e-12 * v_exact,
+        "V {vv} vs {v_exact}"
+    );
+    assert!(
+        (de - de_exact).abs() <= 1e-12 * de_exact.abs(),
+        "Δε {de} vs {de_exact}"
+    );
+}
+
+#[test]
+fn set_rigid_road_gives_no_change() {
+    let tmp = TempDir::new("rigid");
+    let file = tmp.scenario("qc.json", &quarter_car());
+    // p = 0: the road does not deform, so exactly V = 1 and Δε = 0 (|1 + 0·G| = 1, arg 1 = 0).
+    for v in [0.4, 3.2, 25.0] {
+        let set = format!("speed={v}");
+        let (vv, de) = amplification(&file, &["deformation.p=0", &set]);
+        assert_eq!(vv, 1.0, "v = {v}");
+        assert_eq!(de, 0.0, "v = {v}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Arguments
+
+#[test]
+fn help_works_and_no_arguments_is_an_error() {
+    let tmp = TempDir::new("help");
+    for args in [
+        vec!["--help"],
+        vec!["-h"],
+        vec!["run", "--help"],
+        vec!["check", "--help"],
+        vec!["help", "run"],
+    ] {
+        let out = washboard(tmp.path(), &args);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+        assert!(text(&out.stdout).contains("Usage"), "{args:?}");
+    }
+    let out = washboard(tmp.path(), &["run", "--help"]);
+    for flag in ["--out", "--set", "--resume"] {
+        assert!(text(&out.stdout).contains(flag), "run --help lacks {flag}");
+    }
+    let none: [&str; 0] = [];
+    let out = washboard(tmp.path(), &none);
+    assert_eq!(out.status.code(), Some(2), "no arguments");
+    assert!(!out.stderr.is_empty(), "no arguments: usage on stderr");
+    for args in [
+        vec!["run"],
+        vec!["frobnicate"],
+        vec!["check", "--bogus", "x.json"],
+    ] {
+        let out = washboard(tmp.path(), &args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+    }
+}
