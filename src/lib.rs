@@ -21,3 +21,8 @@ pub use washboard_integrator as integrator;
 pub use washboard_road as road;
 pub use washboard_spectrum as spectrum;
 pub use washboard_vehicle as vehicle;
+
+/// The README's Rust example, compiled and run as a doctest so it cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
