@@ -152,6 +152,81 @@ fn tmp_files(dir: &Path) -> Vec<PathBuf> {
     found
 }
 
+/// `summary[key]` as an array of `len` entries (panics naming the scenario otherwise).
+fn array_of<'a>(file: &Path, summary: &'a Value, key: &str, len: usize) -> &'a Vec<Value> {
+    let a = summary[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("{}: `{key}` is not an array", file.display()));
+    assert_eq!(a.len(), len, "{}: length of `{key}`", file.display());
+    a
+}
+
+/// The study-specific summary fields of SCENARIOS.md's table, with the shapes that follow from
+/// the (shrunk) input: map `x`, `y`, `values` (y rows of x columns); multipass `amplitudes` and
+/// `phases` (K+1 rows of H columns, row 0 the initial road with base amplitude 1), `per_pass`,
+/// `short_wave`; steady_state `hb1`/`numeric` `{a0, a1, eps}`, `force_harmonics.numeric`
+/// (H+1 entries), `periodicity_residual`; amplification `V`, `delta_eps`.
+fn check_study_fields(file: &Path, raw: &Value, summary: &Value) {
+    let shrunk = {
+        let mut v = raw.clone();
+        for o in shrink(&raw["study"]) {
+            let (path, value) = o.split_once('=').unwrap();
+            let ptr = format!("/{}", path.replace('.', "/"));
+            *v.pointer_mut(&ptr).unwrap() = serde_json::from_str(value).unwrap();
+        }
+        v
+    };
+    let study = &shrunk["study"];
+    let count = |key: &str, default: u64| study[key].as_u64().unwrap_or(default) as usize;
+    let number = |v: &Value, what: &str| {
+        assert!(v.is_number(), "{}: `{what}` = {v}", file.display());
+    };
+    match study["type"].as_str().unwrap() {
+        "amplification" => {
+            number(&summary["V"], "V");
+            number(&summary["delta_eps"], "delta_eps");
+        }
+        "map" => {
+            let (nx, ny) = (
+                study["x"]["n"].as_u64().unwrap() as usize,
+                study["y"]["n"].as_u64().unwrap() as usize,
+            );
+            array_of(file, summary, "x", nx);
+            array_of(file, summary, "y", ny);
+            for row in array_of(file, summary, "values", ny) {
+                assert_eq!(row.as_array().map(Vec::len), Some(nx), "{}", file.display());
+            }
+        }
+        "multipass" => {
+            let (k, h) = (count("vehicles", 100), count("harmonics", 10));
+            for key in ["amplitudes", "phases"] {
+                for row in array_of(file, summary, key, k + 1) {
+                    assert_eq!(row.as_array().map(Vec::len), Some(h), "{}", file.display());
+                }
+            }
+            // Normalised by the initial base amplitude: row 0, harmonic 1 is 1 (to rounding
+            // of the FFT of a sampled cosine, ~1e-15).
+            let a0 = summary["amplitudes"][0][0].as_f64().unwrap();
+            assert!((a0 - 1.0).abs() <= 1e-12, "{}: {a0}", file.display());
+            assert!(!summary["per_pass"].is_null(), "{}", file.display());
+            assert!(!summary["short_wave"].is_null(), "{}", file.display());
+        }
+        "steady_state" => {
+            let h = count("harmonics", 10);
+            for part in ["hb1", "numeric"] {
+                for key in ["a0", "a1", "eps"] {
+                    number(&summary[part][key], &format!("{part}.{key}"));
+                }
+            }
+            let numeric = summary["force_harmonics"]["numeric"].as_array();
+            assert_eq!(numeric.map(Vec::len), Some(h + 1), "{}", file.display());
+            assert!(summary["force_harmonics"].get("hb1").is_some());
+            number(&summary["periodicity_residual"], "periodicity_residual");
+        }
+        _ => {}
+    }
+}
+
 #[test]
 fn scenarios_folder_is_not_empty() {
     assert!(
@@ -254,6 +329,7 @@ fn every_scenario_runs_and_writes_the_contract_files() {
             file.display(),
             summary["elapsed_s"]
         );
+        check_study_fields(&file, &raw, &summary);
         for f in contract_files(&study) {
             let p = out_dir.join(f);
             let len = std::fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
