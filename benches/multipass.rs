@@ -11,7 +11,11 @@ use washboard::studies::{RunContext, run};
 fn study(c: &mut Criterion) {
     let out = std::env::temp_dir().join(format!("washboard-bench-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
-    let ctx = RunContext { out_dir: out.clone(), resume: false, progress: false };
+    let ctx = RunContext {
+        out_dir: out.clone(),
+        resume: false,
+        progress: false,
+    };
     let load = |name: &str, sets: &[&str]| {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.json"));
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -21,12 +25,21 @@ fn study(c: &mut Criterion) {
     group.sample_size(10);
     for name in ["fig7-bilinear", "fig8-coulomb"] {
         let scenario = load(name, &[]);
-        group.bench_function(format!("{name}/100_vehicles_exact"), |b| b.iter(|| run(&scenario, &ctx).unwrap()));
+        group.bench_function(format!("{name}/100_vehicles_exact"), |b| {
+            b.iter(|| run(&scenario, &ctx).unwrap())
+        });
     }
     let exact = load("fig7-bilinear", &["study.vehicles=10"]);
-    group.bench_function("fig7-bilinear/10_vehicles_exact", |b| b.iter(|| run(&exact, &ctx).unwrap()));
-    let general = load("fig7-bilinear", &["study.vehicles=10", "solver.method=\"dopri5\""]);
-    group.bench_function("fig7-bilinear/10_vehicles_dopri5", |b| b.iter(|| run(&general, &ctx).unwrap()));
+    group.bench_function("fig7-bilinear/10_vehicles_exact", |b| {
+        b.iter(|| run(&exact, &ctx).unwrap())
+    });
+    let general = load(
+        "fig7-bilinear",
+        &["study.vehicles=10", "solver.method=\"dopri5\""],
+    );
+    group.bench_function("fig7-bilinear/10_vehicles_dopri5", |b| {
+        b.iter(|| run(&general, &ctx).unwrap())
+    });
     group.finish();
     let _ = std::fs::remove_dir_all(&out);
 }

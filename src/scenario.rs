@@ -929,8 +929,17 @@ pub fn apply_override(tree: &mut Value, assignment: &str) -> Result<(), Scenario
             format!("bad field path `{path}`"),
         ));
     }
-    let value: Value =
-        serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
+    let raw = raw.trim();
+    // JSON has no NaN or infinity: name them rather than report a string where a number belongs.
+    if let Ok(number) = raw.parse::<f64>()
+        && !number.is_finite()
+    {
+        return Err(ScenarioError::new(
+            path,
+            format!("must be a finite number, got {raw}"),
+        ));
+    }
+    let value: Value = serde_json::from_str(raw).unwrap_or_else(|_| Value::String(raw.to_string()));
     let mut node = tree;
     let keys: Vec<&str> = path.split('.').collect();
     for (i, key) in keys.iter().enumerate() {
@@ -960,7 +969,7 @@ mod tests {
         json!({
             "vehicle": { "type": "quarter_car", "mass": 1.0,
                 "suspension": { "stiffness": 1.0, "damping": 0.2, "bilinear": 0.5 } },
-            "road": { "profile": { "type": "harmonic", "wavelength": 6.283185307179586, "amplitude": 1.0 },
+            "road": { "profile": { "type": "harmonic", "wavelength": std::f64::consts::TAU, "amplitude": 1.0 },
                       "ring_wavelengths": 8, "samples_per_wavelength": 256 },
             "speed": 1.5,
             "deformation": { "law": "linear", "p": 0.01 },

@@ -48,19 +48,30 @@ fn plot_error(e: impl std::fmt::Display) -> Error {
 fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
-    let pad = if hi > lo { 0.05 * (hi - lo) } else { 0.5 * lo.abs().max(1.0) };
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1.0)
+    };
     (lo - pad, hi + pad)
 }
 
 impl LinePlot {
     /// Renders the plot as SVG text (900 × 500 px).
     pub fn to_svg(&self) -> Result<String, Error> {
-        let keep = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite() && (!self.log_y || y > 0.0);
-        let points = || self.series.iter().flat_map(|s| s.points.iter().copied().filter(keep));
+        let keep =
+            |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite() && (!self.log_y || y > 0.0);
+        let points = || {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter().copied().filter(keep))
+        };
         let (x0, x1) = padded_range(points().map(|p| p.0));
         let mut svg = String::new();
         {
@@ -75,8 +86,14 @@ impl LinePlot {
             if self.log_y {
                 let (lo, hi) = points()
                     .map(|p| p.1)
-                    .fold((f64::INFINITY, 0.0_f64), |(lo, hi), y| (lo.min(y), hi.max(y)));
-                let (lo, hi) = if lo.is_finite() { (lo / 2.0, hi * 2.0) } else { (1e-3, 1.0) };
+                    .fold((f64::INFINITY, 0.0_f64), |(lo, hi), y| {
+                        (lo.min(y), hi.max(y))
+                    });
+                let (lo, hi) = if lo.is_finite() {
+                    (lo / 2.0, hi * 2.0)
+                } else {
+                    (1e-3, 1.0)
+                };
                 let mut chart = builder
                     .build_cartesian_2d(x0..x1, (lo..hi).log_scale())
                     .map_err(plot_error)?;
@@ -104,7 +121,9 @@ impl LinePlot {
                     .map_err(plot_error)?;
             } else {
                 let (y0, y1) = padded_range(points().map(|p| p.1));
-                let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(plot_error)?;
+                let mut chart = builder
+                    .build_cartesian_2d(x0..x1, y0..y1)
+                    .map_err(plot_error)?;
                 chart
                     .configure_mesh()
                     .x_desc(&self.x_label)
@@ -119,7 +138,9 @@ impl LinePlot {
                             .draw_series(DashedLineSeries::new(pts, 8, 5, style))
                             .map_err(plot_error)?
                     } else {
-                        chart.draw_series(LineSeries::new(pts, style)).map_err(plot_error)?
+                        chart
+                            .draw_series(LineSeries::new(pts, style))
+                            .map_err(plot_error)?
                     };
                     anno.label(&s.label)
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
@@ -150,13 +171,25 @@ mod tests {
             series: vec![
                 Series {
                     label: "linear".into(),
-                    points: (0..50).map(|i| (i as f64, (i as f64 * 0.1).sin())).collect(),
-                    stroke: Stroke { color: RGBColor(150, 150, 150), width: 1, dashed: true },
+                    points: (0..50)
+                        .map(|i| (i as f64, (i as f64 * 0.1).sin()))
+                        .collect(),
+                    stroke: Stroke {
+                        color: RGBColor(150, 150, 150),
+                        width: 1,
+                        dashed: true,
+                    },
                 },
                 Series {
                     label: "numeric".into(),
-                    points: (0..50).map(|i| (i as f64, (i as f64 * 0.1).cos())).collect(),
-                    stroke: Stroke { color: BLACK, width: 2, dashed: false },
+                    points: (0..50)
+                        .map(|i| (i as f64, (i as f64 * 0.1).cos()))
+                        .collect(),
+                    stroke: Stroke {
+                        color: BLACK,
+                        width: 2,
+                        dashed: false,
+                    },
                 },
             ],
             log_y: false,

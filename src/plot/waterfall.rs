@@ -138,11 +138,7 @@ mod tests {
     #[test]
     fn renders_a_cascade() {
         let rows: Vec<Vec<f64>> = (0..=100)
-            .map(|k| {
-                (1..=10)
-                    .map(|j| 1.01f64.powi(k) * 10f64.powi(-(j as i32)))
-                    .collect()
-            })
+            .map(|k| (1..=10).map(|j| 1.01f64.powi(k) * 10f64.powi(-j)).collect())
             .collect();
         let svg = Waterfall {
             amplitudes: &rows,

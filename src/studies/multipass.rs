@@ -713,11 +713,13 @@ fn from_row(row: &[[f64; 4]]) -> Vec<Harmonic> {
         .collect()
 }
 
-/// The analytic predictions of the cascade (amplitude and phase rows 0..=K, normalised like the
-/// numerical ones), each `Ok(table)` or the reason it is not available.
+/// Amplitude and phase rows 0..=K of a cascade, normalised like the numerical ones.
+type CascadeTables = (Vec<Vec<f64>>, Vec<Vec<f64>>);
+
+/// An analytic prediction of the cascade, or the reason it is not available.
 struct Prediction {
     name: &'static str,
-    result: Result<(Vec<Vec<f64>>, Vec<Vec<f64>>), String>,
+    result: Result<CascadeTables, String>,
 }
 
 fn predictions(

@@ -24,7 +24,7 @@
 //!   ever-growing result vector and allocates its dense coefficients.
 //!
 //! So the steppers are written here (same tableaux, Hairer's controller) and `ode_solvers` stays
-//! as the reference in tests and benches (`tests/reference.rs`, `benches/steps.rs`).
+//! as the reference in tests and benches (`tests/ode_solvers_reference.rs`, `benches/steps.rs`).
 //!
 //! ## References
 //! - Dormand & Prince, J. Comput. Appl. Math. 6 (1980); Hairer, Nørsett & Wanner, *Solving

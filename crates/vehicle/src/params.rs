@@ -19,7 +19,13 @@ pub struct Suspension {
 impl Suspension {
     /// A linear spring–damper (ζ = 0, R = 0, c₃ = 0).
     pub fn linear(stiffness: f64, damping: f64) -> Self {
-        Self { stiffness, damping, bilinear: 0.0, friction: 0.0, cubic_stiffness: 0.0 }
+        Self {
+            stiffness,
+            damping,
+            bilinear: 0.0,
+            friction: 0.0,
+            cubic_stiffness: 0.0,
+        }
     }
 
     /// True when the element is linear (no bilinear part, friction or cubic term).
