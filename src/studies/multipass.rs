@@ -302,26 +302,29 @@ impl Driver {
                     },
                     _ => exact::State::at_rest(0.0),
                 };
-                let steady = propagator
-                    .steady_lap(
+                let a = s.vehicle.contact_length();
+                let (n, dx, w) = (s.road.samples(), s.road.spacing(), load_half_width(s));
+                // With a patch: ẏ where the patch enters and leaves each sample, on the periodic
+                // lap itself (the exact path probes it while driving).
+                let positions: Vec<f64> = if a > 0.0 {
+                    (0..n)
+                        .map(|i| i as f64 * dx - w)
+                        .chain((0..n).map(|i| i as f64 * dx + w))
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                let (steady, trace) = propagator
+                    .steady_trace_lap(
                         RoadView::from_spline(&spline),
                         start,
                         s.solver.steady_tol,
                         s.solver.max_laps,
+                        &positions,
                     )
                     .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
                 let lap = steady.lap;
-                let a = s.vehicle.contact_length();
                 let loads = if a > 0.0 {
-                    // Mean force while the patch covers each sample: ẏ where it enters and leaves.
-                    let (n, dx, w) = (s.road.samples(), s.road.spacing(), load_half_width(s));
-                    let positions: Vec<f64> = (0..n)
-                        .map(|i| i as f64 * dx - w)
-                        .chain((0..n).map(|i| i as f64 * dx + w))
-                        .collect();
-                    let (_, trace) = propagator
-                        .trace_lap(RoadView::from_spline(&spline), lap.start_state, &positions)
-                        .map_err(|e| failed(&format!("vehicle {vehicle}"), e))?;
                     let ydot: Vec<f64> = trace.iter().map(|p| p.ydot).collect();
                     let t_in = window_times(n, dx, s.speed, -w, 0.0);
                     let t_out = window_times(n, dx, s.speed, w, 0.0);
@@ -799,6 +802,57 @@ fn predictions(
     out
 }
 
+/// Writes checkpoints atomically on a thread of its own, so the pass loop does not wait for the
+/// disk. When it falls behind, only the newest checkpoint is written (it holds all earlier ones).
+struct CheckpointWriter {
+    sender: Option<std::sync::mpsc::Sender<Checkpoint>>,
+    handle: Option<std::thread::JoinHandle<Result<(), Error>>>,
+}
+
+impl CheckpointWriter {
+    fn spawn(path: std::path::PathBuf) -> Self {
+        let (sender, receiver) = std::sync::mpsc::channel::<Checkpoint>();
+        let handle = std::thread::spawn(move || -> Result<(), Error> {
+            while let Ok(mut newest) = receiver.recv() {
+                while let Ok(newer) = receiver.try_recv() {
+                    newest = newer;
+                }
+                let text = serde_json::to_string(&newest).map_err(|e| failed("checkpoint", e))?;
+                write_atomic(&path, text.as_bytes())?;
+            }
+            Ok(())
+        });
+        Self {
+            sender: Some(sender),
+            handle: Some(handle),
+        }
+    }
+
+    /// Queues a checkpoint; fails (with the writer's error) once the writer has failed.
+    fn save(&self, checkpoint: Checkpoint) -> Result<(), Error> {
+        let sent = self
+            .sender
+            .as_ref()
+            .map(|s| s.send(checkpoint).is_ok())
+            .unwrap_or(false);
+        if sent {
+            Ok(())
+        } else {
+            Err(Error::Failed("the checkpoint writer stopped".into()))
+        }
+    }
+
+    /// Waits until every queued checkpoint is on disk.
+    fn finish(mut self) -> Result<(), Error> {
+        drop(self.sender.take());
+        match self.handle.take().map(std::thread::JoinHandle::join) {
+            Some(Ok(result)) => result,
+            Some(Err(_)) => Err(Error::Failed("the checkpoint writer panicked".into())),
+            None => Ok(()),
+        }
+    }
+}
+
 /// Runs the multipass study.
 pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
     let StudySpec::Multipass {
@@ -895,41 +949,50 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
     bar.set_position(passes.len() as u64);
 
     let mut warnings = Vec::new();
-    for vehicle in passes.len() + 1..=vehicles {
-        let mut seen = ring.snapshot();
-        patch
-            .apply(&mut seen)
-            .map_err(|e| failed("contact patch", e))?;
-        let mut passage = driver.pass(s, &seen, warm.take(), vehicle)?;
-        law.apply(&mut ring, &passage.loads)
-            .map_err(|e| failed("deformation", e))?;
-        let analysis = analyser
-            .analyse(ring.samples(), harmonics)
-            .map_err(|e| failed("spectrum", e))?;
-        passage.record.untracked_fraction = analysis.untracked_fraction;
-        tracker
-            .push(analysis.harmonics)
-            .map_err(|e| failed("spectrum", e))?;
-        if passage.record.lift_off() {
-            let w = format!(
-                "vehicle {vehicle}: the total contact force falls to {:.6e} N < 0: the wheel would lift off and the deformation law is outside its validity",
-                passage.record.min_contact_force
-            );
-            bar.suspend(|| eprintln!("warning: {w}"));
+    // The pass loop; the checkpoint of every finished passage goes to a writer thread, which
+    // is always joined (also when a passage fails) so that no finished passage is lost.
+    let writer = CheckpointWriter::spawn(checkpoint_path.clone());
+    let mut passages = || -> Result<(), Error> {
+        for vehicle in passes.len() + 1..=vehicles {
+            let mut seen = ring.snapshot();
+            patch
+                .apply(&mut seen)
+                .map_err(|e| failed("contact patch", e))?;
+            let mut passage = driver.pass(s, &seen, warm.take(), vehicle)?;
+            law.apply(&mut ring, &passage.loads)
+                .map_err(|e| failed("deformation", e))?;
+            let analysis = analyser
+                .analyse(ring.samples(), harmonics)
+                .map_err(|e| failed("spectrum", e))?;
+            passage.record.untracked_fraction = analysis.untracked_fraction;
+            tracker
+                .push(analysis.harmonics)
+                .map_err(|e| failed("spectrum", e))?;
+            if passage.record.lift_off() {
+                let w = format!(
+                    "vehicle {vehicle}: the total contact force falls to {:.6e} N < 0: the wheel would lift off and the deformation law is outside its validity",
+                    passage.record.min_contact_force
+                );
+                bar.suspend(|| eprintln!("warning: {w}"));
+            }
+            passes.push(passage.record);
+            warm = Some(passage.warm);
+            let cp = Checkpoint {
+                fingerprint: print.clone(),
+                road: ring.snapshot(),
+                rows: tracker.rows().iter().map(|r| to_row(r)).collect(),
+                passes: passes.clone(),
+                warm: warm.clone(),
+            };
+            writer.save(cp)?;
+            bar.inc(1);
         }
-        passes.push(passage.record);
-        warm = Some(passage.warm);
-        let cp = Checkpoint {
-            fingerprint: print.clone(),
-            road: ring.snapshot(),
-            rows: tracker.rows().iter().map(|r| to_row(r)).collect(),
-            passes: passes.clone(),
-            warm: warm.clone(),
-        };
-        let text = serde_json::to_string(&cp).map_err(|e| failed("checkpoint", e))?;
-        write_atomic(&checkpoint_path, text.as_bytes())?;
-        bar.inc(1);
-    }
+        Ok(())
+    };
+    let looped = passages();
+    let written = writer.finish();
+    looped?;
+    written?;
     bar.finish_and_clear();
 
     let lift_off: Vec<usize> = passes

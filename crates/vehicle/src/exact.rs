@@ -595,6 +595,33 @@ impl ExactQuarterCar {
         start: State,
         positions: &[f64],
     ) -> Result<(Lap, Vec<TracePoint>), ExactError> {
+        let probes = self.probes(road, positions)?;
+        let mut found = Vec::with_capacity(positions.len());
+        let lap = self.drive(road, start, &mut found, Some(&probes))?;
+        Ok((lap, Self::collect_trace(found, positions.len())))
+    }
+
+    /// Like [`Self::steady_lap`], and also returns the motion of the periodic lap at the wheel
+    /// positions `positions` [m] (as [`Self::trace_lap`]), without driving an extra lap.
+    pub fn steady_trace_lap(
+        &self,
+        road: RoadView<'_>,
+        start: State,
+        tol: f64,
+        max_laps: usize,
+        positions: &[f64],
+    ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
+        let probes = self.probes(road, positions)?;
+        let (steady, found) = self.steady(road, start, tol, max_laps, Some(&probes))?;
+        Ok((steady, Self::collect_trace(found, positions.len())))
+    }
+
+    /// The probes of `positions`: (half step, time into it, index), sorted along the lap.
+    fn probes(
+        &self,
+        road: RoadView<'_>,
+        positions: &[f64],
+    ) -> Result<Vec<(usize, f64, usize)>, ExactError> {
         let length = road.ring_length();
         let mut probes: Vec<(usize, f64, usize)> = Vec::with_capacity(positions.len());
         for (k, &x) in positions.iter().enumerate() {
@@ -611,23 +638,24 @@ impl ExactQuarterCar {
             probes.push((hs, tau, k));
         }
         probes.sort_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
-        let mut out = vec![
-            TracePoint {
-                x: 0.0,
-                t: 0.0,
-                y: 0.0,
-                ydot: 0.0,
-                force: 0.0,
-                mode: Mode::Stick
-            };
-            positions.len()
-        ];
-        let mut found = Vec::with_capacity(positions.len());
-        let lap = self.drive(road, start, &mut found, Some(&probes))?;
+        Ok(probes)
+    }
+
+    /// Puts the probed points back into the order of the requested positions.
+    fn collect_trace(found: Vec<(usize, TracePoint)>, count: usize) -> Vec<TracePoint> {
+        let blank = TracePoint {
+            x: 0.0,
+            t: 0.0,
+            y: 0.0,
+            ydot: 0.0,
+            force: 0.0,
+            mode: Mode::Stick,
+        };
+        let mut out = vec![blank; count];
         for (k, p) in found {
             out[k] = p;
         }
-        Ok((lap, out))
+        out
     }
 
     /// Drives laps from `start` until the lap-start state repeats to the relative tolerance
@@ -644,6 +672,20 @@ impl ExactQuarterCar {
         tol: f64,
         max_laps: usize,
     ) -> Result<SteadyLap, ExactError> {
+        Ok(self.steady(road, start, tol, max_laps, None)?.0)
+    }
+
+    /// The steady-lap iteration of [`Self::steady_lap`], probing every lap at `probes` and
+    /// returning the probes of the periodic one.
+    #[allow(clippy::type_complexity)]
+    fn steady(
+        &self,
+        road: RoadView<'_>,
+        start: State,
+        tol: f64,
+        max_laps: usize,
+        probes: Option<&[(usize, f64, usize)]>,
+    ) -> Result<(SteadyLap, Vec<(usize, TracePoint)>), ExactError> {
         if !(tol.is_finite() && tol > 0.0) {
             return Err(ExactError::InvalidParameter {
                 name: "tolerance",
@@ -664,14 +706,34 @@ impl ExactQuarterCar {
         let mut residual = f64::INFINITY;
         let mut newton_ok = true;
         for laps in 1..=max_laps {
-            let lap = self.drive(road, z, &mut Vec::new(), None)?;
+            // Probing costs a matrix exponential per probe: probe only a lap that is likely the
+            // last (Newton converges quadratically, so after a residual below 1e-4 it usually
+            // is); a lap that converged unprobed is driven once more from the same start.
+            let probe_now = probes.filter(|_| prev_residual < 1e-4);
+            let mut found = Vec::with_capacity(probe_now.map_or(0, <[_]>::len));
+            let lap = self.drive(road, z, &mut found, probe_now)?;
             residual = Self::residual(&lap);
             if residual <= tol {
-                return Ok(SteadyLap {
-                    lap,
-                    residual,
-                    laps,
-                });
+                if let (Some(p), None) = (probes, probe_now) {
+                    found.reserve(p.len());
+                    let again = self.drive(road, z, &mut found, Some(p))?;
+                    return Ok((
+                        SteadyLap {
+                            lap: again,
+                            residual,
+                            laps,
+                        },
+                        found,
+                    ));
+                }
+                return Ok((
+                    SteadyLap {
+                        lap,
+                        residual,
+                        laps,
+                    },
+                    found,
+                ));
             }
             // A Newton step that made things worse: fall back to the previous lap's end state
             // (a plain iteration) and stop trying Newton.
@@ -861,6 +923,15 @@ impl ExactQuarterCar {
         let (mut u_end, mut ud_end) = (c0[0], v * c0[1]);
         let mut probe_idx = 0usize;
         let probes = probes.unwrap_or(&[]);
+        // Probes at the same offset into their half step share one transition matrix per slip
+        // mode (a window of fixed length on a uniform grid has two offsets): compute each once.
+        let mut hints: Vec<(f64, [Mat2; 2])> = Vec::new();
+        for &(_, tau, _) in probes {
+            if hints.len() < 8 && !hints.iter().any(|(t, _)| *t == tau) {
+                let m = |k: usize| transition(self.slip[k].a, self.b, tau);
+                hints.push((tau, [m(0), m(1)]));
+            }
+        }
         for (i, c) in coeffs.iter().enumerate() {
             if i > 0 {
                 // Carry the relative state across the knot (exact for a C¹ road; otherwise the
@@ -899,7 +970,8 @@ impl ExactQuarterCar {
                         let (f, fd) = self.force(&r, hr.p2, hr.p3, 0.0);
                         scratch.f = f;
                         scratch.fd = fd;
-                        self.advance::<false>(&mut r, &hr, 0.0, tau, &mut scratch)?;
+                        let hint = hints.iter().find(|(t, _)| *t == tau).map(|(_, m)| m);
+                        self.advance::<false>(&mut r, &hr, 0.0, tau, &mut scratch, hint)?;
                         let u = c[0]
                             + (s0 + v * tau)
                                 * (c[1] + (s0 + v * tau) * (c[2] + (s0 + v * tau) * c[3]));
@@ -920,7 +992,7 @@ impl ExactQuarterCar {
                         probe_idx += 1;
                     }
                 }
-                self.advance::<true>(&mut rel, &hr, 0.0, h, &mut acc)?;
+                self.advance::<true>(&mut rel, &hr, 0.0, h, &mut acc, None)?;
                 if half == 0 {
                     let ud_mid = v * (c[1] + dx * (c[2] + 0.75 * dx * c[3]));
                     mids[i] = ud_mid + rel.w;
@@ -973,6 +1045,7 @@ impl ExactQuarterCar {
         tau_a: f64,
         tau_b: f64,
         acc: &mut Acc,
+        hint: Option<&[Mat2; 2]>,
     ) -> Result<(), ExactError> {
         let h = self.half;
         let mut tau = tau_a;
@@ -990,10 +1063,11 @@ impl ExactQuarterCar {
                     let xi = [rel.x - e0 - e1 * tau, rel.w - e1];
                     let dt = tau_b - tau;
                     let full = tau == 0.0 && tau_b == h;
-                    let phi = if full {
-                        md.phi
-                    } else {
-                        transition(md.a, self.b, dt)
+                    // `hint`: e^{A_k (tau_b − tau_a)} of both slip modes, precomputed by the caller.
+                    let phi = match (full, hint) {
+                        (true, _) => md.phi,
+                        (false, Some(h)) if tau == tau_a => h[k],
+                        _ => transition(md.a, self.b, dt),
                     };
                     let xi1 = mat_vec(&phi, xi);
                     let w1 = xi1[1] + e1;
