@@ -475,3 +475,29 @@ fn point_contact_warns_of_short_wave_growth() {
             .any(|w| w.as_str().unwrap().contains("Nyquist"))
     );
 }
+
+#[test]
+fn measured_profile_file_runs_like_the_same_road_given_analytically() {
+    // The harmonic road written as an `x,u` CSV and read back as `road.profile.type = "file"`:
+    // f64 text round-trips exactly, so the cascade must be the same to round-off.
+    let vehicle = quarter_car_json(
+        json!({ "stiffness": 1.0, "damping": 0.2, "bilinear": 0.5 }),
+        0.5,
+    );
+    let analytic = multipass_json(vehicle, 0.8, 0.05, 5, 64, "exact");
+    let scenario = from_value(analytic.clone(), "file-a").unwrap();
+    let ring = washboard::studies::multipass::initial_ring(&scenario).unwrap();
+    let dir = out_dir("profile-file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("road.csv");
+    washboard::road::io::write_csv(&csv, &washboard::road::io::Profile::from_ring(&ring)).unwrap();
+    let mut from_file = analytic.clone();
+    from_file["road"]["profile"] = json!({ "type": "file", "path": csv, "wavelength": WAVELENGTH });
+    let a = run_json("file-a", analytic);
+    let b = run_json("file-b", from_file);
+    let (ra, rb) = (row(&a, "amplitudes", 5), row(&b, "amplitudes", 5));
+    for (x, y) in ra.iter().zip(&rb) {
+        assert!((x - y).abs() <= 1e-14 * ra[0], "{ra:?} vs {rb:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -408,16 +408,7 @@ impl Driver {
                 let static_load = car.mass * s.gravity;
                 let (std, max) = spread_and_max(&loads);
                 Ok(Passage {
-                    record: PassRecord {
-                        vehicle,
-                        laps: lap.steady.periods,
-                        residual: lap.steady.residual,
-                        steps: lap.solution.stats.steps,
-                        events: lap.solution.stats.events,
-                        dynamic_load_coefficient: std / static_load,
-                        min_contact_force: static_load - max,
-                        untracked_fraction: 0.0,
-                    },
+                    record: lap.record(vehicle, std / static_load, static_load - max),
                     loads,
                     warm: WarmState::General {
                         state: lap.steady.start.y.iter().copied().collect(),
@@ -484,17 +475,11 @@ impl Driver {
                 let (std_r, max_r) = spread_and_max(&rear);
                 let loads = front.iter().zip(&rear).map(|(a, b)| a + b).collect();
                 Ok(Passage {
-                    record: PassRecord {
+                    record: lap.record(
                         vehicle,
-                        laps: lap.steady.periods,
-                        residual: lap.steady.residual,
-                        steps: lap.solution.stats.steps,
-                        events: lap.solution.stats.events,
-                        dynamic_load_coefficient: (std_f / static_loads[0])
-                            .max(std_r / static_loads[1]),
-                        min_contact_force: (static_loads[0] - max_f).min(static_loads[1] - max_r),
-                        untracked_fraction: 0.0,
-                    },
+                        (std_f / static_loads[0]).max(std_r / static_loads[1]),
+                        (static_loads[0] - max_f).min(static_loads[1] - max_r),
+                    ),
                     loads,
                     warm: WarmState::General {
                         state: lap.steady.start.y.iter().copied().collect(),
@@ -532,6 +517,27 @@ struct GeneralLap<M, const N: usize> {
     samples: Samples<N>,
     /// Per window list, those times within the lap [s] (sample order).
     times: Vec<Vec<f64>>,
+}
+
+impl<M, const N: usize> GeneralLap<M, N> {
+    /// The passage record of this lap, with its load statistics.
+    fn record(
+        &self,
+        vehicle: usize,
+        dynamic_load_coefficient: f64,
+        min_contact_force: f64,
+    ) -> PassRecord {
+        PassRecord {
+            vehicle,
+            laps: self.steady.periods,
+            residual: self.steady.residual,
+            steps: self.solution.stats.steps,
+            events: self.solution.stats.events,
+            dynamic_load_coefficient,
+            min_contact_force,
+            untracked_fraction: 0.0,
+        }
+    }
 }
 
 /// Drives the vehicle to its periodic steady state, then records one lap sampled whenever a

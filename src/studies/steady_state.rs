@@ -3,8 +3,8 @@
 //! distorted tyre force of the paper's Figs 5–6.
 //!
 //! The numerical steady state is the event-aware integrator (Dopri5, or Dop853 on request) on
-//! the analytic road: periods `T = λ/v` from `x = 0, w = 0` until the state at a period start
-//! repeats, then one recorded period whose Fourier coefficients are integrated on the dense
+//! the analytic road: periods `T = λ/v` from the first-order HB orbit (or `x = 0, w = 0` where
+//! HB1 has no non-stop solution) until the state at a period start repeats, then one recorded period whose Fourier coefficients are integrated on the dense
 //! output. Normalisation as in the paper: `x = (y − u)/û ≈ a0 + a1 cos(Ωt + φ − ε)` for the
 //! road `û cos(Ωt + φ)`, force `n = F/(c û)`.
 
@@ -13,13 +13,14 @@ use crate::error::Error;
 use crate::output::{Csv, OutputFile};
 use crate::plot::lines::{LinePlot, Series, Stroke};
 use crate::scenario::{ProfileSpec, Scenario, SolverMethod, SolverSpec, StudySpec, VehicleSpec};
+use nalgebra::Vector2;
 use num_complex::Complex64;
 use plotters::style::RGBColor;
 use serde_json::{Value, json};
 use washboard_harmonic::hb1::{Hb1Solution, QuarterCarGroups, solve_hb1};
 use washboard_harmonic::linear::LinearQuarterCar;
 use washboard_harmonic::mhb::{MhbConfig, MhbSolution, MhbSolver};
-use washboard_integrator::{Method, Observer, Options, Segment, integrate};
+use washboard_integrator::{Method, Observer, Options, Segment, Start, integrate};
 use washboard_road::HarmonicRoad;
 use washboard_vehicle::hybrid::{
     HarmonicSteadyState, QuarterCarModel, Regime, SteadySettings, WheelMode, harmonic_steady_state,
@@ -146,6 +147,16 @@ pub fn compare(
 ) -> Result<Comparison, Error> {
     let groups = QuarterCarGroups::from_physical(car, speed, road.wavenumber(), road.amplitude)
         .map_err(|e| failed("groups", e))?;
+    let hb1 = solve_hb1(&groups).map_err(|e| e.to_string());
+    // Start on the first-order HB orbit where it exists, so that few periods are needed:
+    // x = û(a0 + a1 cos(θ − ε)), θ = Ωt + φ, at t = 0.
+    let warm = hb1.as_ref().ok().map(|h| {
+        let (amp, phi) = (road.amplitude, road.phase);
+        let omega = speed * road.wavenumber();
+        let y = amp * (phi.cos() + h.a0 + h.a1 * (phi - h.eps).cos());
+        let ydot = -amp * omega * (phi.sin() + h.a1 * (phi - h.eps).sin());
+        Start::new(0.0, Vector2::new(y, ydot))
+    });
     let numeric = harmonic_steady_state(
         car,
         road,
@@ -153,10 +164,9 @@ pub fn compare(
         harmonics,
         &integrator_options(solver),
         &steady_settings(solver),
-        None,
+        warm,
     )
     .map_err(|e| failed("time-domain steady state", e))?;
-    let hb1 = solve_hb1(&groups).map_err(|e| e.to_string());
     let mhb = MhbSolver::new(MhbConfig::new(mhb_harmonics))
         .map_err(|e| e.to_string())
         .and_then(|mut solver| {
