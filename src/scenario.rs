@@ -843,9 +843,29 @@ fn combinations(s: &Scenario) -> Result<(), ScenarioError> {
                 if !matches!(axis.group, MapGroup::Eta | MapGroup::BetaHat) {
                     return Err(ScenarioError::new(
                         path,
-                        "a quarter car has only the groups `eta` and `beta_hat` (here 2β̂ = β of the paper's §3... use a half_car for mu, xi, gamma)",
+                        "a quarter car has only the groups `eta` and `beta_hat` (β̂ = 2β); use a half_car for mu, xi, gamma",
                     ));
                 }
+            }
+            Ok(())
+        }
+        (StudySpec::Multipass { harmonics, .. }, vehicle) => {
+            let resolved = s.road.samples_per_wavelength / 2;
+            if *harmonics > resolved {
+                return Err(ScenarioError::new(
+                    "study.harmonics",
+                    format!(
+                        "at most samples_per_wavelength/2 = {resolved} harmonics are resolved, got {harmonics}"
+                    ),
+                ));
+            }
+            let piecewise_linear_quarter_car = matches!(vehicle,
+                VehicleSpec::QuarterCar { car, .. } if car.suspension.cubic_stiffness == 0.0);
+            if s.solver.method == SolverMethod::Exact && !piecewise_linear_quarter_car {
+                return Err(ScenarioError::new(
+                    "solver.method",
+                    "`exact` needs a piecewise-linear quarter car (cubic_stiffness = 0); use `auto`, `dopri5` or `dop853`",
+                ));
             }
             Ok(())
         }
@@ -1030,6 +1050,17 @@ mod tests {
             "study.type",
             "nonlinear vehicle in amplification"
         );
+    }
+
+    #[test]
+    fn multipass_combinations_are_checked_before_running() {
+        let mut v = base();
+        v["study"]["harmonics"] = json!(129);
+        assert_eq!(err(v).path, "study.harmonics", "256 samples per wavelength resolve 128");
+        let mut v = base();
+        v["vehicle"]["suspension"]["cubic_stiffness"] = json!(0.1);
+        v["solver"] = json!({ "method": "exact" });
+        assert_eq!(err(v).path, "solver.method");
     }
 
     #[test]

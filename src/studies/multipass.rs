@@ -247,13 +247,10 @@ impl Driver {
                     propagator,
                 })
             }
-            (_, SolverMethod::Exact) => Err(Error::Scenario {
-                file: s.name.clone().into(),
-                source: ScenarioError::new(
-                    "solver.method",
-                    "`exact` needs a piecewise-linear quarter car (cubic_stiffness = 0); use `auto`, `dopri5` or `dop853`",
-                ),
-            }),
+            // Refused by the scenario's validation already (solver.method).
+            (_, SolverMethod::Exact) => Err(Error::Failed(
+                "`exact` needs a piecewise-linear quarter car".into(),
+            )),
             (VehicleSpec::QuarterCar { car, .. }, _) => Ok(Driver::QuarterCar {
                 car: *car,
                 options: integrator_options(&s.solver),
@@ -873,18 +870,6 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
     };
     let n = s.road.samples();
     let spacing = s.road.spacing();
-    let max_harmonics = s.road.samples_per_wavelength / 2;
-    if harmonics > max_harmonics {
-        return Err(Error::Scenario {
-            file: s.name.clone().into(),
-            source: ScenarioError::new(
-                "study.harmonics",
-                format!(
-                    "at most samples_per_wavelength/2 = {max_harmonics} harmonics are resolved, got {harmonics}"
-                ),
-            ),
-        });
-    }
     let driver = Driver::new(s)?;
     let law = deformation_law(s);
     let patch = ContactPatch::new(n, spacing, s.vehicle.contact_length())
