@@ -959,9 +959,10 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
             tracker
                 .push(analysis.harmonics)
                 .map_err(|e| failed("spectrum", e))?;
-            if passage.record.lift_off() {
+            // The first lift-off is reported as it happens; all of them are in the summary.
+            if passage.record.lift_off() && !passes.iter().any(PassRecord::lift_off) {
                 let w = format!(
-                    "vehicle {vehicle}: the total contact force falls to {:.6e} N < 0: the wheel would lift off and the deformation law is outside its validity",
+                    "vehicle {vehicle}: the total contact force falls to {:.6e} N < 0: the wheel would lift off and the deformation law is outside its validity (every such vehicle is listed in summary.json)",
                     passage.record.min_contact_force
                 );
                 bar.suspend(|| eprintln!("warning: {w}"));
