@@ -313,24 +313,22 @@ fn coupled_car() -> HalfCar {
     }
 }
 
-/// Over 8 s the coupled car (b = −0.35) at v = 1.3 m/s sticks and slips on both wheels, with
-/// phases where both are stuck at once and events where one wheel's sticking makes the other
-/// lose its grip, so every branch of the stick formulas is used.
+/// Drives `car` from rest at `speed` over the unit harmonic road (λ = 2π m, φ = 0.3) for 8 s with
+/// the model and the reference, asserts agreement and that both wheels stick, at least once
+/// together; returns the reference's events.
 ///
 /// Tolerances: the reference's step-halving differences shrink by ≈ 2⁴ (asserted: RK4 with
 /// events located to round-off keeps order 4), so the finest run (h = 1 ms) is off by about
-/// `d₂/15`, `d₂` the difference of its last halving (measured ≈ 1e-11 m). The model runs DOP853
+/// `d₂/15`, `d₂` the difference of its last halving (measured ≈ 2e-11 m). The model runs DOP853
 /// at rtol 1e-11: its global error over ~10³ steps and ~10 restarts is ≲ 1e-9 of the unit road
 /// amplitude. So states must agree to `1e-9 + d₂` [m, m/s] (the amplitude and the speeds are of
 /// order 1), event times to 1e-7 s (a state error ≲ 1e-9 over switching rates ≳ 1e-2), and
 /// suspension forces at the samples to 1e-8 N (forces are O(1) N with O(1) gains on the state).
-#[test]
-fn coupled_half_car_sticks_like_the_reference() {
-    let car = coupled_car();
+/// Measured: state error ≈ 2e-11, force error ≈ 2e-11 (run with `--nocapture` to see them).
+fn compare(car: HalfCar, speed: f64) -> Vec<(f64, [WheelMode; 2])> {
     let (m, j, sf, sr) = (car.mass, car.inertia, car.front.distance, car.rear.distance);
     let b = 1.0 / m - sf * sr / j;
     assert!(b.abs() > 0.1, "the test is for the coupled case, b = {b}");
-    let speed = 1.3;
     let road = HarmonicRoad {
         amplitude: 1.0,
         wavelength: TAU,
@@ -381,7 +379,7 @@ fn coupled_half_car_sticks_like_the_reference() {
         ev.iter()
             .any(|e| e.1 == [SlipUp, Stick] || e.1 == [SlipDown, Stick])
     );
-    assert!(ev.iter().filter(|e| e.1 == [Stick, Stick]).count() >= 2);
+    assert!(ev.iter().any(|e| e.1 == [Stick, Stick]));
 
     let model = HalfCarModel::new(car, &road, speed).unwrap();
     let opts = Options::default()
@@ -443,4 +441,33 @@ fn coupled_half_car_sticks_like_the_reference() {
         "reference d1 {d1:e} d2 {d2:e}; {} events; model state error {worst:e} (tol {tol:e}), force error {worst_f:e}",
         ev.len()
     );
+    best.events.clone()
+}
+
+/// b = 1/m − s_f s_r/J = 1 − 0.54/0.4 = −0.35 at v = 1.3 m/s: both wheels stick repeatedly, both
+/// at once three times, and in one event the rear wheel's sticking makes the front one lose its
+/// grip (the branch that rechecks the other stuck wheel).
+#[test]
+fn coupled_half_car_negative_b_sticks_like_the_reference() {
+    let ev = compare(coupled_car(), 1.3);
+    assert!(ev.iter().filter(|e| e.1 == [Stick, Stick]).count() >= 2);
+    // an event straight from front-stuck to rear-stuck with the front slipping
+    assert!(
+        ev.windows(2).any(|w| w[0].1[0] == Stick
+            && w[0].1[1] != Stick
+            && w[1].1[0] != Stick
+            && w[1].1[1] == Stick),
+        "no event where one wheel's sticking releases the other: {ev:?}"
+    );
+}
+
+/// The same axles with J = 1 kg m²: b = 1 − 0.54 = +0.46 at v = 1.1 m/s (the coupling's other
+/// sign).
+#[test]
+fn coupled_half_car_positive_b_sticks_like_the_reference() {
+    let car = HalfCar {
+        inertia: 1.0,
+        ..coupled_car()
+    };
+    compare(car, 1.1);
 }
