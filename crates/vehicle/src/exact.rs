@@ -54,6 +54,9 @@
 //!   `z = P(z)` is tried after every lap and kept only while it reduces the residual (otherwise
 //!   the plain lap map is iterated). For the linear car the lap map is affine and the second lap
 //!   is already periodic to round-off.
+//!   When the periodic lap is probed ([`ExactQuarterCar::steady_trace_lap`]), the laps before it
+//!   skip the loads and force statistics (only the returned lap's are used; an unprobed lap that
+//!   turns out periodic is driven again), which changes no result.
 //!
 //! ## References
 //! - C. Moler, C. Van Loan, *Nineteen dubious ways to compute the exponential of a matrix,
@@ -584,7 +587,7 @@ impl ExactQuarterCar {
     /// Drives one lap from `start` (at knot 0, t = 0) and returns the cell loads, end state,
     /// counters, force statistics and the lap map's Jacobian.
     pub fn drive_lap(&self, road: RoadView<'_>, start: State) -> Result<Lap, ExactError> {
-        self.drive(road, start, &mut Vec::new(), None)
+        self.drive::<true>(road, start, &mut [], &[])
     }
 
     /// Like [`Self::drive_lap`], and also returns the motion at the wheel positions `positions`
@@ -596,9 +599,9 @@ impl ExactQuarterCar {
         positions: &[f64],
     ) -> Result<(Lap, Vec<TracePoint>), ExactError> {
         let probes = self.probes(road, positions)?;
-        let mut found = Vec::with_capacity(positions.len());
-        let lap = self.drive(road, start, &mut found, Some(&probes))?;
-        Ok((lap, Self::collect_trace(found, positions.len())))
+        let mut trace = Self::blank_trace(positions.len());
+        let lap = self.drive::<true>(road, start, &mut trace, &probes)?;
+        Ok((lap, trace))
     }
 
     /// Like [`Self::steady_lap`], and also returns the motion of the periodic lap at the wheel
@@ -612,8 +615,7 @@ impl ExactQuarterCar {
         positions: &[f64],
     ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
         let probes = self.probes(road, positions)?;
-        let (steady, found) = self.steady(road, start, tol, max_laps, Some(&probes))?;
-        Ok((steady, Self::collect_trace(found, positions.len())))
+        self.steady(road, start, tol, max_laps, Some(&probes))
     }
 
     /// The probes of `positions`: (half step, time into it, index), sorted along the lap.
@@ -623,7 +625,8 @@ impl ExactQuarterCar {
         positions: &[f64],
     ) -> Result<Vec<(usize, f64, usize)>, ExactError> {
         let length = road.ring_length();
-        let mut probes: Vec<(usize, f64, usize)> = Vec::with_capacity(positions.len());
+        let steps = 2 * road.len();
+        let mut unsorted: Vec<(usize, f64, usize)> = Vec::with_capacity(positions.len());
         for (k, &x) in positions.iter().enumerate() {
             if !x.is_finite() {
                 return Err(ExactError::InvalidParameter {
@@ -632,17 +635,44 @@ impl ExactQuarterCar {
                     requirement: "finite",
                 });
             }
-            let xw = x.rem_euclid(length);
-            let hs = ((xw / (0.5 * self.spacing)).floor() as usize).min(2 * road.len() - 1);
+            // (`rem_euclid` is an fmod call; a position already on the ring is its own remainder.)
+            let xw = if (0.0..length).contains(&x) {
+                x
+            } else {
+                x.rem_euclid(length)
+            };
+            // `xw ≥ 0`, so the truncating cast is the floor (and saturates, as `floor` would).
+            let hs = ((xw / (0.5 * self.spacing)) as usize).min(steps - 1);
             let tau = ((xw - hs as f64 * 0.5 * self.spacing) / self.speed).clamp(0.0, self.half);
-            probes.push((hs, tau, k));
+            unsorted.push((hs, tau, k));
         }
-        probes.sort_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
+        // Stable sort by (half step, time): a counting sort on the half step, then a stable
+        // sort of each half step's few probes by time (the same order as one comparison sort).
+        let mut start = vec![0usize; steps + 1];
+        for p in &unsorted {
+            start[p.0 + 1] += 1;
+        }
+        for j in 0..steps {
+            start[j + 1] += start[j];
+        }
+        let mut next = start.clone();
+        let mut probes = unsorted.clone();
+        for p in unsorted {
+            probes[next[p.0]] = p;
+            next[p.0] += 1;
+        }
+        for j in 0..steps {
+            let bucket = &mut probes[start[j]..start[j + 1]];
+            if bucket.len() > 1 {
+                bucket.sort_by(|p, q| p.1.total_cmp(&q.1));
+            }
+        }
         Ok(probes)
     }
 
-    /// Puts the probed points back into the order of the requested positions.
-    fn collect_trace(found: Vec<(usize, TracePoint)>, count: usize) -> Vec<TracePoint> {
+    /// `count` placeholder trace points, overwritten by [`Self::drive`] at each probe's index
+    /// (every probe lies on some half step, so none stays blank).
+    fn blank_trace(count: usize) -> Vec<TracePoint> {
         let blank = TracePoint {
             x: 0.0,
             t: 0.0,
@@ -651,11 +681,7 @@ impl ExactQuarterCar {
             force: 0.0,
             mode: Mode::Stick,
         };
-        let mut out = vec![blank; count];
-        for (k, p) in found {
-            out[k] = p;
-        }
-        out
+        vec![blank; count]
     }
 
     /// Drives laps from `start` until the lap-start state repeats to the relative tolerance
@@ -675,9 +701,8 @@ impl ExactQuarterCar {
         Ok(self.steady(road, start, tol, max_laps, None)?.0)
     }
 
-    /// The steady-lap iteration of [`Self::steady_lap`], probing every lap at `probes` and
-    /// returning the probes of the periodic one.
-    #[allow(clippy::type_complexity)]
+    /// The steady-lap iteration of [`Self::steady_lap`], probing the periodic lap at `probes`
+    /// and returning its trace (in the order of the probes' indices; empty without probes).
     fn steady(
         &self,
         road: RoadView<'_>,
@@ -685,7 +710,7 @@ impl ExactQuarterCar {
         tol: f64,
         max_laps: usize,
         probes: Option<&[(usize, f64, usize)]>,
-    ) -> Result<(SteadyLap, Vec<(usize, TracePoint)>), ExactError> {
+    ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
         if !(tol.is_finite() && tol > 0.0) {
             return Err(ExactError::InvalidParameter {
                 name: "tolerance",
@@ -710,13 +735,22 @@ impl ExactQuarterCar {
             // last (Newton converges quadratically, so after a residual below 1e-4 it usually
             // is); a lap that converged unprobed is driven once more from the same start.
             let probe_now = probes.filter(|_| prev_residual < 1e-4);
-            let mut found = Vec::with_capacity(probe_now.map_or(0, <[_]>::len));
-            let lap = self.drive(road, z, &mut found, probe_now)?;
+            // Loads and force statistics are only needed from the returned lap. With probes only
+            // a probed lap is returned (an unprobed one is driven again), so the others skip
+            // them; without probes any lap may be the last.
+            let full = probes.is_none() || probe_now.is_some();
+            let mut found = Self::blank_trace(probe_now.map_or(0, <[_]>::len));
+            let probe_list = probe_now.unwrap_or(&[]);
+            let lap = if full {
+                self.drive::<true>(road, z, &mut found, probe_list)?
+            } else {
+                self.drive::<false>(road, z, &mut found, probe_list)?
+            };
             residual = Self::residual(&lap);
             if residual <= tol {
                 if let (Some(p), None) = (probes, probe_now) {
-                    found.reserve(p.len());
-                    let again = self.drive(road, z, &mut found, Some(p))?;
+                    let mut found = Self::blank_trace(p.len());
+                    let again = self.drive::<true>(road, z, &mut found, p)?;
                     return Ok((
                         SteadyLap {
                             lap: again,
@@ -881,12 +915,19 @@ impl ExactQuarterCar {
         }
     }
 
-    fn drive(
+    /// Drives one lap from `start`, writing the motion at each probe `(half step, time into it,
+    /// index)` (sorted along the lap, see [`Self::probes`]) to `trace[index]`.
+    ///
+    /// `FULL`: also compute the loads, the force statistics and the counters; without it
+    /// (a lap of the steady iteration that is not returned) [`Lap::loads`] is empty, the force
+    /// statistics are NaN and the counters zero, while the end state, the Jacobian and the
+    /// scales (all the iteration needs) are the same.
+    fn drive<const FULL: bool>(
         &self,
         road: RoadView<'_>,
         start: State,
-        trace: &mut Vec<(usize, TracePoint)>,
-        probes: Option<&[(usize, f64, usize)]>,
+        trace: &mut [TracePoint],
+        probes: &[(usize, f64, usize)],
     ) -> Result<Lap, ExactError> {
         let rel_tol = 1e-12;
         if ((road.spacing() - self.spacing) / self.spacing).abs() > rel_tol {
@@ -917,12 +958,13 @@ impl ExactQuarterCar {
             fd,
             jac: IDENTITY,
         };
-        let mut mids = vec![0.0; n];
+        // ẏ at the midpoints (only for the loads of a `FULL` lap) and its maximum modulus.
+        let mut mids = if FULL { vec![0.0; n] } else { Vec::new() };
+        let mut max_v_mid = 0.0_f64;
         let mut max_x_mid = 0.0_f64;
         let mut max_u = 0.0_f64;
         let (mut u_end, mut ud_end) = (c0[0], v * c0[1]);
         let mut probe_idx = 0usize;
-        let probes = probes.unwrap_or(&[]);
         // Probes at the same offset into their half step share one transition matrix per slip
         // mode (a window of fixed length on a uniform grid has two offsets): compute each once.
         let mut hints: Vec<(f64, [Mat2; 2])> = Vec::new();
@@ -971,31 +1013,32 @@ impl ExactQuarterCar {
                         scratch.f = f;
                         scratch.fd = fd;
                         let hint = hints.iter().find(|(t, _)| *t == tau).map(|(_, m)| m);
-                        self.advance::<false>(&mut r, &hr, 0.0, tau, &mut scratch, hint)?;
+                        self.advance::<false, false>(&mut r, &hr, 0.0, tau, &mut scratch, hint)?;
                         let u = c[0]
                             + (s0 + v * tau)
                                 * (c[1] + (s0 + v * tau) * (c[2] + (s0 + v * tau) * c[3]));
                         let sl = s0 + v * tau;
                         let ud = v * (c[1] + sl * (2.0 * c[2] + 3.0 * c[3] * sl));
                         let (force, _) = self.force(&r, hr.p2, hr.p3, tau);
-                        trace.push((
-                            k,
-                            TracePoint {
-                                x: hr.x0 + v * tau,
-                                t: hr.t0 + tau,
-                                y: u + r.x,
-                                ydot: ud + if r.mode == M::Stick { 0.0 } else { r.w },
-                                force,
-                                mode: r.mode.public(),
-                            },
-                        ));
+                        trace[k] = TracePoint {
+                            x: hr.x0 + v * tau,
+                            t: hr.t0 + tau,
+                            y: u + r.x,
+                            ydot: ud + if r.mode == M::Stick { 0.0 } else { r.w },
+                            force,
+                            mode: r.mode.public(),
+                        };
                         probe_idx += 1;
                     }
                 }
-                self.advance::<true>(&mut rel, &hr, 0.0, h, &mut acc, None)?;
+                self.advance::<true, FULL>(&mut rel, &hr, 0.0, h, &mut acc, None)?;
                 if half == 0 {
                     let ud_mid = v * (c[1] + dx * (c[2] + 0.75 * dx * c[3]));
-                    mids[i] = ud_mid + rel.w;
+                    let v_mid = ud_mid + rel.w;
+                    if FULL {
+                        mids[i] = v_mid;
+                    }
+                    max_v_mid = max_v_mid.max(v_mid.abs());
                     max_x_mid = max_x_mid.max(rel.x.abs());
                 }
             }
@@ -1008,25 +1051,30 @@ impl ExactQuarterCar {
             mode: rel.mode.public(),
         };
         let cell_time = dx / v;
-        let k = -self.mass / cell_time;
-        let mut loads = Vec::with_capacity(n);
-        let mut prev = mids[n - 1];
-        for &mv in &mids {
-            loads.push(k * (mv - prev));
-            prev = mv;
-        }
         let duration = n as f64 * cell_time;
-        let force_mean = -self.mass * (end_state.ydot - start_state.ydot) / duration;
-        let var = (acc.f2 / duration - force_mean * force_mean).max(0.0);
-        let max_v_mid = mids.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+        let (loads, force_mean, force_std, force_min) = if FULL {
+            // F̄_i = −m (ẏ_{i+½} − ẏ_{i−½}) / (Δx/v), in place (backwards, so ẏ_{i−½} is still
+            // there); the cell of sample 0 takes the last midpoint as its left boundary.
+            let k = -self.mass / cell_time;
+            let last = mids[n - 1];
+            for i in (1..n).rev() {
+                mids[i] = k * (mids[i] - mids[i - 1]);
+            }
+            mids[0] = k * (mids[0] - last);
+            let force_mean = -self.mass * (end_state.ydot - start_state.ydot) / duration;
+            let var = (acc.f2 / duration - force_mean * force_mean).max(0.0);
+            (mids, force_mean, var.sqrt(), acc.fmin)
+        } else {
+            (Vec::new(), f64::NAN, f64::NAN, f64::NAN)
+        };
         let lap = Lap {
             loads,
             start_state,
             end_state,
             stats: acc.stats,
             force_mean,
-            force_std: var.sqrt(),
-            force_min: acc.fmin,
+            force_std,
+            force_min,
             duration,
             jacobian: acc.jac,
             scale_y: max_x_mid + max_u,
@@ -1036,9 +1084,9 @@ impl ExactQuarterCar {
     }
 
     /// Propagates `rel` over `[tau_a, tau_b]` of one half step, handling events.
-    /// `STATS`: accumulate statistics and the Jacobian in `acc`.
+    /// `JAC`: accumulate the Jacobian in `acc`; `FORCE`: the force statistics and counters.
     #[inline]
-    fn advance<const STATS: bool>(
+    fn advance<const JAC: bool, const FORCE: bool>(
         &self,
         rel: &mut Rel,
         hr: &HalfRoad,
@@ -1082,7 +1130,7 @@ impl ExactQuarterCar {
                             events += 1;
                             self.check_zeno(events, hr, tau)?;
                             rel.mode = M::Slip(1 - k);
-                            if STATS {
+                            if FORCE {
                                 acc.stats.events += 1;
                                 let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
                                 self.jump(acc, f, fd);
@@ -1120,26 +1168,30 @@ impl ExactQuarterCar {
                             let dt_r = tr - tau;
                             rel.x = xr;
                             rel.w = wr;
-                            if STATS {
+                            if FORCE {
                                 let uddot = 2.0 * hr.p2 + 6.0 * hr.p3 * tr;
                                 let (fb, fdb) = self.slip_force(k, xr, wr, uddot);
                                 self.accumulate(acc, dt_r, fb, fdb);
+                            }
+                            if JAC {
                                 acc.jac = mat_mul(&transition(md.a, self.b, dt_r), &acc.jac);
                             }
                             tau = tr;
                             events += 1;
                             self.check_zeno(events, hr, tau)?;
-                            self.switch_at_zero_crossing::<STATS>(rel, hr, tau, acc, k);
+                            self.switch_at_zero_crossing::<JAC, FORCE>(rel, hr, tau, acc, k);
                             from_zero = true;
                             continue;
                         }
                     }
                     rel.x = x1;
                     rel.w = w1;
-                    if STATS {
+                    if FORCE {
                         let uddot = 2.0 * hr.p2 + 6.0 * hr.p3 * tau_b;
                         let (fb, fdb) = self.slip_force(k, x1, w1, uddot);
                         self.accumulate(acc, dt, fb, fdb);
+                    }
+                    if JAC {
                         acc.jac = mat_mul(&phi, &acc.jac);
                     }
                     return Ok(());
@@ -1154,7 +1206,7 @@ impl ExactQuarterCar {
                         events += 1;
                         self.check_zeno(events, hr, tau)?;
                         rel.mode = if fa > 0.0 { M::Slip(0) } else { M::Slip(1) };
-                        if STATS {
+                        if FORCE {
                             acc.stats.events += 1;
                             let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
                             self.jump(acc, f, fd);
@@ -1171,7 +1223,7 @@ impl ExactQuarterCar {
                     };
                     let end = te.min(tau_b);
                     rel.w = 0.0;
-                    if STATS {
+                    if FORCE {
                         let (fb, fdb) = (-self.mass * (2.0 * hr.p2 + 6.0 * hr.p3 * end), f1);
                         self.accumulate(acc, end - tau, fb, fdb);
                     }
@@ -1180,7 +1232,7 @@ impl ExactQuarterCar {
                         events += 1;
                         self.check_zeno(events, hr, tau)?;
                         rel.mode = if f1 > 0.0 { M::Slip(0) } else { M::Slip(1) };
-                        if STATS {
+                        if FORCE {
                             acc.stats.events += 1;
                             let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
                             self.jump(acc, f, fd);
@@ -1209,7 +1261,7 @@ impl ExactQuarterCar {
     /// At a zero of w in slip mode `k`: the model picks stick or the slip direction; updates
     /// counters, the force accumulators and the Jacobian (saltation).
     #[inline(never)]
-    fn switch_at_zero_crossing<const STATS: bool>(
+    fn switch_at_zero_crossing<const JAC: bool, const FORCE: bool>(
         &self,
         rel: &mut Rel,
         hr: &HalfRoad,
@@ -1226,12 +1278,16 @@ impl ExactQuarterCar {
         } else {
             M::Slip(1)
         };
-        if STATS {
+        if FORCE {
             acc.stats.events += 1;
+            if new == M::Stick {
+                acc.stats.sticks += 1;
+            }
+        }
+        if JAC {
             let (f_old, _) = self.slip_force(k, rel.x, rel.w, uddot);
             match new {
                 M::Stick => {
-                    acc.stats.sticks += 1;
                     acc.jac[1] = [0.0, 0.0];
                 }
                 M::Slip(j) => {
@@ -1250,7 +1306,7 @@ impl ExactQuarterCar {
         if new == M::Stick {
             rel.w = 0.0;
         }
-        if STATS {
+        if FORCE {
             let (fnew, fdnew) = self.force(rel, hr.p2, hr.p3, tau);
             self.jump(acc, fnew, fdnew);
         }
