@@ -1056,7 +1056,11 @@ mod tests {
     fn multipass_combinations_are_checked_before_running() {
         let mut v = base();
         v["study"]["harmonics"] = json!(129);
-        assert_eq!(err(v).path, "study.harmonics", "256 samples per wavelength resolve 128");
+        assert_eq!(
+            err(v).path,
+            "study.harmonics",
+            "256 samples per wavelength resolve 128"
+        );
         let mut v = base();
         v["vehicle"]["suspension"]["cubic_stiffness"] = json!(0.1);
         v["solver"] = json!({ "method": "exact" });
