@@ -290,7 +290,7 @@ pub fn run(s: &Scenario, _ctx: &RunContext) -> Result<StudyOutput, Error> {
     .ok();
     let mut csv = Csv::new(["x", "numeric", "hb1", "mhb", "linear"]);
     let mut traces: [Vec<(f64, f64)>; 4] = Default::default();
-    for (i, (&t, &n)) in times.iter().zip(&sampler.out).enumerate() {
+    for (&t, &n) in times.iter().zip(&sampler.out) {
         let x = s.speed * (t - t0);
         let theta = num.omega * t + road.phase;
         let hb1 = cmp.hb1.as_ref().map(|h| h.force(theta)).unwrap_or(f64::NAN);
@@ -302,7 +302,6 @@ pub fn run(s: &Scenario, _ctx: &RunContext) -> Result<StudyOutput, Error> {
         let lin = linear
             .map(|g| (g * Complex64::from_polar(1.0, theta)).re)
             .unwrap_or(f64::NAN);
-        let _ = i;
         csv.push(vec![x, n, hb1, mhb, lin]);
         for (trace, value) in traces.iter_mut().zip([lin, hb1, mhb, n]) {
             trace.push((x, value));
