@@ -323,10 +323,9 @@ pub enum StudySpec {
     Multipass {
         /// Number of vehicles K.
         vehicles: usize,
-        /// Harmonics 1..H of the base wavenumber tracked.
+        /// Harmonics 1..H of the base wavenumber tracked (also the multi-harmonic balance's H in
+        /// the cascade prediction).
         harmonics: usize,
-        /// Harmonics of the multi-harmonic balance cascade prediction (quarter car).
-        mhb_harmonics: usize,
     },
 }
 
@@ -479,8 +478,6 @@ struct RawMultipass {
     vehicles: usize,
     #[serde(default = "default_harmonics")]
     harmonics: usize,
-    #[serde(default = "default_mhb_harmonics")]
-    mhb_harmonics: usize,
 }
 
 #[derive(Deserialize)]
@@ -720,6 +717,19 @@ fn axis<G>(axis: &Axis<G>, path: &str) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// Checks both axes of a two-group study: each valid, and over different groups.
+fn axes<G: PartialEq>(x: &Axis<G>, y: &Axis<G>) -> Result<(), ScenarioError> {
+    axis(x, "study.x")?;
+    axis(y, "study.y")?;
+    if x.group == y.group {
+        return Err(ScenarioError::new(
+            "study.y.group",
+            "must differ from study.x.group",
+        ));
+    }
+    Ok(())
+}
+
 fn count(path: &str, value: usize, min: usize, max: usize) -> Result<(), ScenarioError> {
     if value < min || value > max {
         return Err(ScenarioError::new(
@@ -740,14 +750,7 @@ fn study(value: Value) -> Result<StudySpec, ScenarioError> {
         }
         "map" => {
             let raw: RawMap = parse_at(rest, path)?;
-            axis(&raw.x, "study.x")?;
-            axis(&raw.y, "study.y")?;
-            if raw.x.group == raw.y.group {
-                return Err(ScenarioError::new(
-                    "study.y.group",
-                    "must differ from study.x.group",
-                ));
-            }
+            axes(&raw.x, &raw.y)?;
             Ok(StudySpec::Map {
                 quantity: raw.quantity,
                 x: raw.x,
@@ -765,14 +768,7 @@ fn study(value: Value) -> Result<StudySpec, ScenarioError> {
         }
         "hb_validation" => {
             let raw: RawHbValidation = parse_at(rest, path)?;
-            axis(&raw.x, "study.x")?;
-            axis(&raw.y, "study.y")?;
-            if raw.x.group == raw.y.group {
-                return Err(ScenarioError::new(
-                    "study.y.group",
-                    "must differ from study.x.group",
-                ));
-            }
+            axes(&raw.x, &raw.y)?;
             count("study.harmonics", raw.harmonics, 1, 256)?;
             count("study.mhb_harmonics", raw.mhb_harmonics, 1, 256)?;
             Ok(StudySpec::HbValidation {
@@ -786,11 +782,9 @@ fn study(value: Value) -> Result<StudySpec, ScenarioError> {
             let raw: RawMultipass = parse_at(rest, path)?;
             count("study.vehicles", raw.vehicles, 1, 100_000)?;
             count("study.harmonics", raw.harmonics, 1, 256)?;
-            count("study.mhb_harmonics", raw.mhb_harmonics, 1, 256)?;
             Ok(StudySpec::Multipass {
                 vehicles: raw.vehicles,
                 harmonics: raw.harmonics,
-                mhb_harmonics: raw.mhb_harmonics,
             })
         }
         other => Err(unknown_kind(
@@ -1011,8 +1005,7 @@ mod tests {
             s.study,
             StudySpec::Multipass {
                 vehicles: 100,
-                harmonics: 10,
-                mhb_harmonics: 16
+                harmonics: 10
             }
         );
         assert_eq!(s.road.samples(), 2048);
