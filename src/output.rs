@@ -67,7 +67,7 @@ impl Csv {
         self.rows.push(row);
     }
 
-    /// The table as CSV text (`{}` formatting of f64 round-trips exactly).
+    /// The table as CSV text; every f64 is written in its shortest form that reads back exactly.
     pub fn to_text(&self) -> String {
         let mut out = self.header.join(",");
         out.push('\n');
@@ -76,7 +76,14 @@ impl Csv {
                 if i > 0 {
                     out.push(',');
                 }
-                let _ = write!(out, "{v}");
+                // Shortest round-trip text; scientific outside [1e-4, 1e15) so tiny and huge
+                // values stay short (Display never uses an exponent).
+                let magnitude = v.abs();
+                if magnitude == 0.0 || (1e-4..1e15).contains(&magnitude) || !v.is_finite() {
+                    let _ = write!(out, "{v}");
+                } else {
+                    let _ = write!(out, "{v:e}");
+                }
             }
             out.push('\n');
         }
