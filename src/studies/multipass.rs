@@ -1,6 +1,6 @@
 //! The `multipass` study: K vehicles drive one after another over a periodic road ring; each
-//! passage is a steady state on the current (rigid) road, its cell-mean wheel loads deform the
-//! road, and the road's harmonics are tracked (the paper's Figs 7–8).
+//! passage is a steady state on the current (rigid) road, its window-mean wheel loads deform
+//! the road, and the road's harmonics are tracked (the paper's Figs 7–8).
 //!
 //! Per passage:
 //! 1. the wheel sees the ring through the tyre contact patch (`vehicle.contact_length`: a
@@ -74,7 +74,8 @@ pub struct PassRecord {
     /// wheel load (largest over the wheels) [-].
     pub dynamic_load_coefficient: f64,
     /// Smallest total contact force (static load minus dynamic tension) over the lap and the
-    /// wheels [N]; below zero the wheel would lift off.
+    /// wheels [N], from the load-window means (a tension peak shorter than the patch or cell is
+    /// smoothed, as the road feels it); below zero the wheel would lift off.
     pub min_contact_force: f64,
     /// Fraction of the road's variance outside the mean and the tracked harmonics [-].
     pub untracked_fraction: f64,
