@@ -893,14 +893,18 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
                 checkpoint_path.display()
             ))
         })?;
+        // A checkpoint that does not fit the scenario is bad input (exit 2), named as such.
+        let refuse = |message: String| Error::Scenario {
+            file: checkpoint_path.clone(),
+            source: ScenarioError::new("--resume", message),
+        };
         if cp.fingerprint != print {
-            return Err(Error::Failed(format!(
-                "{}: the checkpoint belongs to another scenario (only study.vehicles may change on --resume)",
-                checkpoint_path.display()
-            )));
+            return Err(refuse(
+                "the checkpoint belongs to another scenario (only study.vehicles may change on --resume)".into(),
+            ));
         }
         if cp.passes.len() > vehicles {
-            return Err(Error::Failed(format!(
+            return Err(refuse(format!(
                 "the checkpoint holds {} passages, more than study.vehicles = {vehicles}",
                 cp.passes.len()
             )));
