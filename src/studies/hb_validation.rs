@@ -413,6 +413,20 @@ pub fn compute(
     mhb_harmonics: usize,
     execution: Execution,
 ) -> Result<ValidationGrid, Error> {
+    let hidden = indicatif::ProgressBar::hidden();
+    compute_with_progress(scenario, x, y, harmonics, mhb_harmonics, execution, &hidden)
+}
+
+/// [`compute`], advancing `progress` by one per finished grid point.
+pub fn compute_with_progress(
+    scenario: &Scenario,
+    x: &Axis<QuarterGroup>,
+    y: &Axis<QuarterGroup>,
+    harmonics: usize,
+    mhb_harmonics: usize,
+    execution: Execution,
+    progress: &indicatif::ProgressBar,
+) -> Result<ValidationGrid, Error> {
     if x.group == y.group {
         return Err(failed("the two axes must vary different groups"));
     }
@@ -435,7 +449,9 @@ pub fn compute(
         let (mut c, mut v) = (car, scenario.speed);
         set_quarter_group(&mut c, &mut v, &road, y.group, ys[i / nx])?;
         set_quarter_group(&mut c, &mut v, &road, x.group, xs[i % nx])?;
-        validate_point(&c, &road, v, harmonics, mhb_harmonics, &scenario.solver)
+        let result = validate_point(&c, &road, v, harmonics, mhb_harmonics, &scenario.solver);
+        progress.inc(1);
+        result
     };
     let n = nx * ys.len();
     let points: Vec<ValidationPoint> = match execution {
@@ -687,7 +703,7 @@ pub fn outputs(grid: &ValidationGrid, name: &str) -> Result<StudyOutput, Error> 
 }
 
 /// Runs the `hb_validation` study (grid points in parallel on rayon's global pool).
-pub fn run(scenario: &Scenario, _ctx: &RunContext) -> Result<StudyOutput, Error> {
+pub fn run(scenario: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
     let StudySpec::HbValidation {
         x,
         y,
@@ -697,15 +713,28 @@ pub fn run(scenario: &Scenario, _ctx: &RunContext) -> Result<StudyOutput, Error>
     else {
         return Err(failed("the scenario's study is not hb_validation"));
     };
-    let grid = compute(
+    let points = (x.n * y.n) as u64;
+    let bar = if ctx.progress {
+        indicatif::ProgressBar::new(points)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} points, eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(scenario.name.clone());
+    let grid = compute_with_progress(
         scenario,
         x,
         y,
         *harmonics,
         *mhb_harmonics,
         Execution::Parallel,
-    )?;
-    outputs(&grid, &scenario.name)
+        &bar,
+    );
+    bar.finish_and_clear();
+    outputs(&grid?, &scenario.name)
 }
 
 #[cfg(test)]
