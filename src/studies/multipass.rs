@@ -803,6 +803,12 @@ fn predictions(
             out.push(Prediction { name, result });
         }
     }
+    if out.is_empty() {
+        out.push(Prediction {
+            name: "hb1",
+            result: Err("harmonic balance is implemented for the quarter car and the linear theory for linear vehicles; this vehicle has neither".into()),
+        });
+    }
     out
 }
 
