@@ -20,8 +20,12 @@ use washboard::runner::{RunOptions, run};
 use washboard::scenario::from_value;
 use washboard::vehicle::{Axle, HalfCar, QuarterCar, Suspension};
 
+/// A fresh folder per call: tests run in parallel and may run the same scenario.
 fn out_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("washboard-mp-{}-{tag}", std::process::id()));
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir =
+        std::env::temp_dir().join(format!("washboard-mp-{}-{call}-{tag}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }

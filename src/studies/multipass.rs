@@ -838,17 +838,20 @@ impl CheckpointWriter {
         }
     }
 
-    /// Queues a checkpoint; fails (with the writer's error) once the writer has failed.
-    fn save(&self, checkpoint: Checkpoint) -> Result<(), Error> {
+    /// Queues a checkpoint; once the writer has failed, returns its error.
+    fn save(&mut self, checkpoint: Checkpoint) -> Result<(), Error> {
         let sent = self
             .sender
             .as_ref()
-            .map(|s| s.send(checkpoint).is_ok())
-            .unwrap_or(false);
+            .is_some_and(|s| s.send(checkpoint).is_ok());
         if sent {
-            Ok(())
-        } else {
-            Err(Error::Failed("the checkpoint writer stopped".into()))
+            return Ok(());
+        }
+        drop(self.sender.take());
+        match self.handle.take().map(std::thread::JoinHandle::join) {
+            Some(Ok(Err(e))) => Err(e),
+            Some(Err(_)) => Err(Error::Failed("the checkpoint writer panicked".into())),
+            Some(Ok(Ok(()))) | None => Err(Error::Failed("the checkpoint writer stopped".into())),
         }
     }
 
@@ -953,7 +956,7 @@ pub fn run(s: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
     let mut warnings = Vec::new();
     // The pass loop; the checkpoint of every finished passage goes to a writer thread, which
     // is always joined (also when a passage fails) so that no finished passage is lost.
-    let writer = CheckpointWriter::spawn(checkpoint_path.clone());
+    let mut writer = CheckpointWriter::spawn(checkpoint_path.clone());
     let mut passages = || -> Result<(), Error> {
         for vehicle in passes.len() + 1..=vehicles {
             let mut seen = ring.snapshot();
