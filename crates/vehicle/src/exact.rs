@@ -1127,14 +1127,14 @@ impl ExactQuarterCar {
                         if ga < -noise && !from_zero {
                             // w has the other sign already (a knot of a non-C¹ road): the
                             // other slip mode holds from here.
-                            events += 1;
-                            self.check_zeno(events, hr, tau)?;
-                            rel.mode = M::Slip(1 - k);
-                            if FORCE {
-                                acc.stats.events += 1;
-                                let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
-                                self.jump(acc, f, fd);
-                            }
+                            self.enter_mode::<FORCE>(
+                                rel,
+                                M::Slip(1 - k),
+                                &mut events,
+                                hr,
+                                tau,
+                                acc,
+                            )?;
                             from_zero = true;
                             continue;
                         }
@@ -1203,14 +1203,14 @@ impl ExactQuarterCar {
                     let r = self.friction;
                     if fa.abs() > r {
                         // The friction cannot hold (a jump of ü at a knot of a non-C² road).
-                        events += 1;
-                        self.check_zeno(events, hr, tau)?;
-                        rel.mode = if fa > 0.0 { M::Slip(0) } else { M::Slip(1) };
-                        if FORCE {
-                            acc.stats.events += 1;
-                            let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
-                            self.jump(acc, f, fd);
-                        }
+                        self.enter_mode::<FORCE>(
+                            rel,
+                            if fa > 0.0 { M::Slip(0) } else { M::Slip(1) },
+                            &mut events,
+                            hr,
+                            tau,
+                            acc,
+                        )?;
                         from_zero = true;
                         continue;
                     }
@@ -1229,14 +1229,14 @@ impl ExactQuarterCar {
                     }
                     tau = end;
                     if te < tau_b {
-                        events += 1;
-                        self.check_zeno(events, hr, tau)?;
-                        rel.mode = if f1 > 0.0 { M::Slip(0) } else { M::Slip(1) };
-                        if FORCE {
-                            acc.stats.events += 1;
-                            let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
-                            self.jump(acc, f, fd);
-                        }
+                        self.enter_mode::<FORCE>(
+                            rel,
+                            if f1 > 0.0 { M::Slip(0) } else { M::Slip(1) },
+                            &mut events,
+                            hr,
+                            tau,
+                            acc,
+                        )?;
                         from_zero = true;
                         continue;
                     }
@@ -1244,6 +1244,29 @@ impl ExactQuarterCar {
                 }
             }
         }
+    }
+
+    /// A mode switch at `tau` without a jump of the state: counts the event (Zeno guard), sets
+    /// the new mode and, with `FORCE`, records the force's jump in the statistics.
+    #[inline(always)]
+    fn enter_mode<const FORCE: bool>(
+        &self,
+        rel: &mut Rel,
+        mode: M,
+        events: &mut usize,
+        hr: &HalfRoad,
+        tau: f64,
+        acc: &mut Acc,
+    ) -> Result<(), ExactError> {
+        *events += 1;
+        self.check_zeno(*events, hr, tau)?;
+        rel.mode = mode;
+        if FORCE {
+            acc.stats.events += 1;
+            let (f, fd) = self.force(rel, hr.p2, hr.p3, tau);
+            self.jump(acc, f, fd);
+        }
+        Ok(())
     }
 
     #[inline(always)]
