@@ -730,6 +730,12 @@ fn axes<G: PartialEq>(x: &Axis<G>, y: &Axis<G>) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// Checks the harmonic counts of the steady-state studies.
+fn harmonic_counts(harmonics: usize, mhb_harmonics: usize) -> Result<(), ScenarioError> {
+    count("study.harmonics", harmonics, 1, 256)?;
+    count("study.mhb_harmonics", mhb_harmonics, 1, 256)
+}
+
 fn count(path: &str, value: usize, min: usize, max: usize) -> Result<(), ScenarioError> {
     if value < min || value > max {
         return Err(ScenarioError::new(
@@ -759,8 +765,7 @@ fn study(value: Value) -> Result<StudySpec, ScenarioError> {
         }
         "steady_state" => {
             let raw: RawSteadyState = parse_at(rest, path)?;
-            count("study.harmonics", raw.harmonics, 1, 256)?;
-            count("study.mhb_harmonics", raw.mhb_harmonics, 1, 256)?;
+            harmonic_counts(raw.harmonics, raw.mhb_harmonics)?;
             Ok(StudySpec::SteadyState {
                 harmonics: raw.harmonics,
                 mhb_harmonics: raw.mhb_harmonics,
@@ -769,8 +774,7 @@ fn study(value: Value) -> Result<StudySpec, ScenarioError> {
         "hb_validation" => {
             let raw: RawHbValidation = parse_at(rest, path)?;
             axes(&raw.x, &raw.y)?;
-            count("study.harmonics", raw.harmonics, 1, 256)?;
-            count("study.mhb_harmonics", raw.mhb_harmonics, 1, 256)?;
+            harmonic_counts(raw.harmonics, raw.mhb_harmonics)?;
             Ok(StudySpec::HbValidation {
                 x: raw.x,
                 y: raw.y,
