@@ -19,7 +19,10 @@ mod params;
 
 pub use error::VehicleError;
 pub use mode::ContactMode;
-pub use params::{Axle, HalfCar, QuarterCar, Suspension};
+pub use params::{
+    Axle, ContactLaw, HalfCar, QuarterCar, Suspension, Tyre, Wheel, WheeledHalfCar,
+    WheeledQuarterCar,
+};
 pub mod exact;
 pub mod hybrid;
 pub mod steady;

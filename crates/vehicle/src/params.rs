@@ -126,3 +126,71 @@ impl HalfCar {
         self.front.distance + self.rear.distance
     }
 }
+
+/// A tyre: a linear spring–damper between the wheel and the road, `N_t = c_t δ + d_t δ̇` with the
+/// tyre compression δ [m] measured from the static equilibrium (dynamic part; see
+/// [`WheeledQuarterCar`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tyre {
+    /// Radial stiffness c_t [N/m] (> 0).
+    pub stiffness: f64,
+    /// Radial damping d_t [N s/m] (≥ 0; 0 for the usual undamped tyre).
+    pub damping: f64,
+}
+
+/// An unsprung mass (wheel, hub, brake, axle share) on its tyre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wheel {
+    /// Unsprung mass m_u [kg] (> 0).
+    pub mass: f64,
+    /// The tyre between the wheel and the road.
+    pub tyre: Tyre,
+}
+
+/// The two-mass quarter car: the body (`body.mass` is the sprung mass m_s) on the suspension
+/// `body.suspension`, which acts between the body and the wheel; the wheel (m_u) on the tyre,
+/// which alone loads the road. Coordinates: body `y_s`, wheel `y_u` [m], both from static
+/// equilibrium, positive up; `m_s ÿ_s = −F(y_s − y_u, ẏ_s − ẏ_u)`,
+/// `m_u ÿ_u = F − F_t` with the tyre's dynamic force `F_t = c_t (y_u − u) + d_t (ẏ_u − u̇)`
+/// (tension positive, as the suspension's `F`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheeledQuarterCar {
+    /// The sprung body and the suspension between body and wheel.
+    pub body: QuarterCar,
+    /// The unsprung wheel and its tyre.
+    pub wheel: Wheel,
+}
+
+impl WheeledQuarterCar {
+    /// Total mass `m_s + m_u` [kg] (the static load is this times g).
+    pub fn total_mass(&self) -> f64 {
+        self.body.mass + self.wheel.mass
+    }
+}
+
+/// The pitch-plane half car with a wheel and tyre on each axle: the body (heave z, pitch θ,
+/// `body.mass`/`body.inertia` sprung), each axle's suspension between the body point and its
+/// wheel, each tyre between its wheel and the road (4 degrees of freedom).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheeledHalfCar {
+    /// The sprung body with its two axles' suspensions and distances.
+    pub body: HalfCar,
+    /// The front wheel (at `+s_f`).
+    pub front_wheel: Wheel,
+    /// The rear wheel (at `−s_r`).
+    pub rear_wheel: Wheel,
+}
+
+/// How the wheel (or, for the lumped model, the suspension's road end) meets the road.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactLaw {
+    /// The total contact force (static load plus dynamic force) can only push: where it would
+    /// fall below zero the wheel lifts off and flies until it meets the road again.
+    #[default]
+    Unilateral,
+    /// The paper's glued contact: the road can pull the wheel (negative total force allowed).
+    Bilateral,
+}
