@@ -10,7 +10,7 @@ use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, Vehicle};
 use washboard_road::{ContactPatch, DeformationLaw, Ring};
 use washboard_spectrum::{Analyser, Harmonic};
-use washboard_vehicle::{QuarterCar, Suspension};
+use washboard_vehicle::{ContactLaw, QuarterCar, Suspension};
 
 /// The linear per-pass growth factor `|1 + p G(k) f(k)²|` at its largest over the resolved
 /// wavenumbers of the ring (bins 1..=N/2), with where it lies.
@@ -77,6 +77,8 @@ pub fn passage_config(s: &Scenario) -> PassageConfig {
         samples: s.road.samples(),
         window: LoadWindow::from_contact_length(s.vehicle.contact_length()),
         gravity: s.gravity,
+        // The drivers glue the wheel to the road today; `vehicle.contact` selects the law.
+        contact: ContactLaw::Bilateral,
         options: integrator_options(&s.solver),
         steady: steady_settings(&s.solver),
     }

@@ -3,6 +3,7 @@
 
 use crate::error::PassageError;
 use washboard_integrator::Options;
+use washboard_vehicle::ContactLaw;
 use washboard_vehicle::hybrid::SteadySettings;
 
 /// How the wheel force is turned into the load one road sample receives.
@@ -44,6 +45,9 @@ pub struct PassageConfig {
     pub window: LoadWindow,
     /// Gravitational acceleration g [m/s²] for the static wheel loads (lap statistics).
     pub gravity: f64,
+    /// How the wheels meet the road: unilateral (lift-off possible) or the paper's glued
+    /// bilateral contact.
+    pub contact: ContactLaw,
     /// Options of the event-aware integrator (general path; ignored by the exact path).
     pub options: Options,
     /// Steady-state search: relative residual at which the lap start repeats and most laps.

@@ -5,7 +5,7 @@
 use crate::config::{LoadWindow, PassageConfig};
 use crate::error::PassageError;
 use crate::general::{GeneralLap, general_lap};
-use crate::lap::{Lap, LapStats, load_statistics, window_means, window_times};
+use crate::lap::{Lap, LapStats, WheelContact, load_statistics, window_means, window_times};
 use crate::warm::WarmStart;
 use nalgebra::{Vector2, Vector4};
 use washboard_integrator::{Method, Start};
@@ -161,6 +161,7 @@ impl SteadyLapDriver for ExactDriver {
             load_statistics(&[(&loads, static_load)]);
         let end = lap.end_state;
         Ok(Lap {
+            contact: vec![WheelContact::ALWAYS],
             stats: LapStats {
                 laps: steady.laps,
                 residual: steady.residual,
@@ -252,6 +253,7 @@ impl SteadyLapDriver for QuarterCarDriver {
         let static_load = self.car.mass * config.gravity;
         let (dlc, min_contact) = load_statistics(&[(&loads, static_load)]);
         Ok(Lap {
+            contact: vec![WheelContact::ALWAYS],
             stats: lap.stats(dlc, min_contact),
             loads,
             warm: WarmStart::General {
@@ -363,6 +365,7 @@ impl SteadyLapDriver for HalfCarDriver {
         let (dlc, min_contact) = load_statistics(&[(&front, s_f), (&rear, s_r)]);
         let loads = front.iter().zip(&rear).map(|(a, b)| a + b).collect();
         Ok(Lap {
+            contact: vec![WheelContact::ALWAYS; 2],
             stats: lap.stats(dlc, min_contact),
             loads,
             warm: WarmStart::General {

@@ -33,6 +33,27 @@ pub struct LapStats {
     pub min_contact_force: f64,
 }
 
+/// Contact statistics of one wheel over the recorded lap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelContact {
+    /// Lift-offs (flights begun) within the lap [-].
+    pub flights: usize,
+    /// Fraction of the lap's duration the wheel is in contact with the road [-] (1 without
+    /// flights).
+    pub contact_fraction: f64,
+    /// Duration of the longest flight [s] (0 without flights).
+    pub longest_flight: f64,
+}
+
+impl WheelContact {
+    /// A wheel in contact throughout the lap.
+    pub const ALWAYS: WheelContact = WheelContact {
+        flights: 0,
+        contact_fraction: 1.0,
+        longest_flight: 0.0,
+    };
+}
+
 /// One steady lap: the load per road sample, the statistics and the warm start for the next
 /// vehicle.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,6 +62,8 @@ pub struct Lap {
     pub loads: Vec<f64>,
     /// Counters and statistics.
     pub stats: LapStats,
+    /// Contact statistics per wheel (front first).
+    pub contact: Vec<WheelContact>,
     /// The periodic state at the lap start, for the next vehicle.
     pub warm: WarmStart,
 }

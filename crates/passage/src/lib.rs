@@ -24,7 +24,7 @@ mod warm;
 pub use config::{LoadWindow, PassageConfig};
 pub use driver::{Driver, ExactDriver, HalfCarDriver, QuarterCarDriver, SteadyLapDriver};
 pub use error::PassageError;
-pub use lap::{Lap, LapStats};
+pub use lap::{Lap, LapStats, WheelContact};
 pub use warm::{ContactMode, WarmStart};
 
 use washboard_road::PeriodicCubicSpline;

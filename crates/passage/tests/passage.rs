@@ -8,7 +8,7 @@ use washboard_passage::{
 };
 use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::hybrid::SteadySettings;
-use washboard_vehicle::{QuarterCar, Suspension};
+use washboard_vehicle::{ContactLaw, QuarterCar, Suspension};
 
 const WAVELENGTHS: usize = 4;
 const PER_WAVELENGTH: usize = 64;
@@ -21,6 +21,7 @@ fn config(window: LoadWindow, rtol: f64) -> PassageConfig {
         samples: WAVELENGTHS * PER_WAVELENGTH,
         window,
         gravity: 9.81,
+        contact: ContactLaw::Bilateral,
         options: Options::default()
             .with_method(Method::Dop853)
             .with_tolerances(rtol, 1e-14),
