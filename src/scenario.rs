@@ -8,7 +8,7 @@
 use crate::error::ScenarioError;
 use serde::Deserialize;
 use serde_json::{Map, Value};
-use washboard_vehicle::{HalfCar, QuarterCar};
+use washboard_vehicle::{ContactLaw, HalfCar, QuarterCar, Wheel};
 
 mod parse;
 mod road;
@@ -45,17 +45,26 @@ pub struct Scenario {
 pub enum VehicleSpec {
     /// The quarter car of the paper's §3.
     QuarterCar {
-        /// Mass and suspension.
+        /// Mass and suspension (with a wheel: the sprung body and the suspension between body
+        /// and wheel).
         car: QuarterCar,
         /// Tyre contact patch length a [m] (0: point contact).
         contact_length: f64,
+        /// The unsprung wheel and its tyre (`None`: the paper's lumped model).
+        wheel: Option<Wheel>,
+        /// How the wheel meets the road (`vehicle.contact`, default unilateral).
+        contact: ContactLaw,
     },
     /// The pitch-plane half car of the paper's §2.
     HalfCar {
-        /// Mass, inertia, axles.
+        /// Mass, inertia, axles (with wheels: the sprung body).
         car: HalfCar,
         /// Tyre contact patch length a [m] (0: point contact).
         contact_length: f64,
+        /// The front and rear wheels with their tyres (`None`: the paper's lumped model).
+        wheels: Option<[Wheel; 2]>,
+        /// How the wheels meet the road (`vehicle.contact`, default unilateral).
+        contact: ContactLaw,
     },
 }
 
@@ -65,6 +74,23 @@ impl VehicleSpec {
         match self {
             VehicleSpec::QuarterCar { contact_length, .. }
             | VehicleSpec::HalfCar { contact_length, .. } => *contact_length,
+        }
+    }
+
+    /// How the wheels meet the road.
+    pub fn contact(&self) -> ContactLaw {
+        match self {
+            VehicleSpec::QuarterCar { contact, .. } | VehicleSpec::HalfCar { contact, .. } => {
+                *contact
+            }
+        }
+    }
+
+    /// True when the vehicle has wheels and tyres (the two-mass models).
+    pub fn has_wheels(&self) -> bool {
+        match self {
+            VehicleSpec::QuarterCar { wheel, .. } => wheel.is_some(),
+            VehicleSpec::HalfCar { wheels, .. } => wheels.is_some(),
         }
     }
 
@@ -78,11 +104,14 @@ impl VehicleSpec {
         }
     }
 
-    /// Total mass m [kg] carried by the wheels (static load m·g).
+    /// Total mass m [kg] carried by the wheels (static load m·g; the wheels' own masses
+    /// included).
     pub fn mass(&self) -> f64 {
         match self {
-            VehicleSpec::QuarterCar { car, .. } => car.mass,
-            VehicleSpec::HalfCar { car, .. } => car.mass,
+            VehicleSpec::QuarterCar { car, wheel, .. } => car.mass + wheel.map_or(0.0, |w| w.mass),
+            VehicleSpec::HalfCar { car, wheels, .. } => {
+                car.mass + wheels.map_or(0.0, |[f, r]| f.mass + r.mass)
+            }
         }
     }
 }

@@ -8,8 +8,31 @@ use washboard_harmonic::HarmonicError;
 use washboard_harmonic::linear::LinearVehicle;
 
 /// The validated linear model of a scenario's vehicle (an error for nonlinear suspensions).
+/// Wheeled cars: the two-mass responses of [`washboard_harmonic::linear_wheeled`] (the tyre
+/// force loads the road).
 pub fn linear_vehicle(vehicle: &VehicleSpec) -> Result<LinearVehicle, HarmonicError> {
+    use washboard_harmonic::linear_wheeled::{LinearWheeledHalfCar, LinearWheeledQuarterCar};
+    use washboard_vehicle::{WheeledHalfCar, WheeledQuarterCar};
     match vehicle {
+        VehicleSpec::QuarterCar {
+            car,
+            wheel: Some(wheel),
+            ..
+        } => LinearWheeledQuarterCar::new(&WheeledQuarterCar {
+            body: *car,
+            wheel: *wheel,
+        })
+        .map(LinearVehicle::WheeledQuarter),
+        VehicleSpec::HalfCar {
+            car,
+            wheels: Some([front_wheel, rear_wheel]),
+            ..
+        } => LinearWheeledHalfCar::new(&WheeledHalfCar {
+            body: *car,
+            front_wheel: *front_wheel,
+            rear_wheel: *rear_wheel,
+        })
+        .map(LinearVehicle::WheeledHalf),
         VehicleSpec::QuarterCar { car, .. } => LinearVehicle::quarter(car),
         VehicleSpec::HalfCar { car, .. } => LinearVehicle::half(car),
     }

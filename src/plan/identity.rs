@@ -13,13 +13,17 @@ use crate::scenario::{
     StudySpec, VehicleSpec,
 };
 use serde_json::{Value, json};
-use washboard_vehicle::Suspension;
+use washboard_vehicle::{ContactLaw, Suspension, Wheel};
 
 fn suspension(s: &Suspension) -> Value {
     json!({
         "stiffness": s.stiffness, "damping": s.damping, "bilinear": s.bilinear,
         "friction": s.friction, "cubic_stiffness": s.cubic_stiffness,
     })
+}
+
+fn wheel(w: &Wheel) -> Value {
+    json!({ "mass": w.mass, "tyre": { "stiffness": w.tyre.stiffness, "damping": w.tyre.damping } })
 }
 
 fn map_group(g: MapGroup) -> &'static str {
@@ -38,24 +42,47 @@ fn quarter_group(g: QuarterGroup) -> &'static str {
 /// The scenario's meaning as canonical JSON (see the module docs); `ring` is the resolved
 /// initial road for a file profile (its samples' digest stands for the file).
 pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
-    let vehicle = match &s.vehicle {
+    let mut vehicle = match &s.vehicle {
         VehicleSpec::QuarterCar {
             car,
             contact_length,
-        } => json!({
-            "type": "quarter_car", "mass": car.mass, "suspension": suspension(&car.suspension),
-            "contact_length": contact_length,
-        }),
+            wheel: w,
+            ..
+        } => {
+            let mut v = json!({
+                "type": "quarter_car", "mass": car.mass, "suspension": suspension(&car.suspension),
+                "contact_length": contact_length,
+            });
+            if let Some(w) = w {
+                v["wheel"] = wheel(w);
+            }
+            v
+        }
         VehicleSpec::HalfCar {
             car,
             contact_length,
-        } => json!({
-            "type": "half_car", "mass": car.mass, "inertia": car.inertia,
-            "front": { "distance": car.front.distance, "suspension": suspension(&car.front.suspension) },
-            "rear": { "distance": car.rear.distance, "suspension": suspension(&car.rear.suspension) },
-            "contact_length": contact_length,
-        }),
+            wheels,
+            ..
+        } => {
+            let mut v = json!({
+                "type": "half_car", "mass": car.mass, "inertia": car.inertia,
+                "front": { "distance": car.front.distance, "suspension": suspension(&car.front.suspension) },
+                "rear": { "distance": car.rear.distance, "suspension": suspension(&car.rear.suspension) },
+                "contact_length": contact_length,
+            });
+            if let Some([f, r]) = wheels {
+                v["front"]["wheel"] = wheel(f);
+                v["rear"]["wheel"] = wheel(r);
+            }
+            v
+        }
     };
+    // The bilateral (glued) contact was the only one before `vehicle.contact`; the unilateral
+    // default is the same motion wherever no wheel lifts off, so it stays out of the canonical
+    // form and the bilateral one is named.
+    if s.vehicle.contact() == ContactLaw::Bilateral {
+        vehicle["contact"] = json!("bilateral");
+    }
     let profile = match &s.road.profile {
         ProfileSpec::Harmonic {
             wavelength,

@@ -96,19 +96,24 @@ fn linear_p(s: &Scenario) -> Result<f64, Error> {
 }
 
 fn linear_vehicle(v: &VehicleSpec) -> Result<LinearVehicle, Error> {
-    match v {
-        VehicleSpec::QuarterCar { car, .. } => LinearVehicle::quarter(car),
-        VehicleSpec::HalfCar { car, .. } => LinearVehicle::half(car),
-    }
-    .map_err(|e| invalid("vehicle", format!("{e}")))
+    crate::compute::linear::linear_vehicle(v).map_err(|e| invalid("vehicle", format!("{e}")))
 }
 
 fn harmonic_quarter_car(
     s: &Scenario,
 ) -> Result<(washboard_vehicle::QuarterCar, HarmonicRoad), Error> {
-    let VehicleSpec::QuarterCar { car, .. } = s.vehicle else {
+    let VehicleSpec::QuarterCar { car, wheel, .. } = s.vehicle else {
         return Err(invalid("vehicle.type", "the study needs a quarter car"));
     };
+    if wheel.is_some() {
+        return Err(invalid(
+            "vehicle.wheel",
+            format!(
+                "`{}` solves the paper's lumped quarter car; drop the wheel, or use `multipass` for the two-mass car",
+                s.study.kind()
+            ),
+        ));
+    }
     let ProfileSpec::Harmonic {
         wavelength,
         amplitude,

@@ -10,7 +10,7 @@ use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, Vehicle};
 use washboard_road::{ContactPatch, DeformationLaw, Ring};
 use washboard_spectrum::{Analyser, Harmonic};
-use washboard_vehicle::{ContactLaw, QuarterCar, Suspension};
+use washboard_vehicle::{Suspension, WheeledHalfCar, WheeledQuarterCar};
 
 /// The linear per-pass growth factor `|1 + p G(k) f(k)²|` at its largest over the resolved
 /// wavenumbers of the ring (bins 1..=N/2), with where it lies.
@@ -77,8 +77,7 @@ pub fn passage_config(s: &Scenario) -> PassageConfig {
         samples: s.road.samples(),
         window: LoadWindow::from_contact_length(s.vehicle.contact_length()),
         gravity: s.gravity,
-        // The drivers glue the wheel to the road today; `vehicle.contact` selects the law.
-        contact: ContactLaw::Bilateral,
+        contact: s.vehicle.contact(),
         options: integrator_options(&s.solver),
         steady: steady_settings(&s.solver),
     }
@@ -87,19 +86,72 @@ pub fn passage_config(s: &Scenario) -> PassageConfig {
 /// The linear part of the vehicle (ζ, R, c₃ dropped) for the analytic predictions.
 pub fn linear_part(vehicle: &VehicleSpec) -> Result<LinearVehicle, String> {
     let lin = |s: &Suspension| Suspension::linear(s.stiffness, s.damping);
-    match vehicle {
-        VehicleSpec::QuarterCar { car, .. } => LinearVehicle::quarter(&QuarterCar {
-            mass: car.mass,
-            suspension: lin(&car.suspension),
-        }),
+    let mut linear = *vehicle;
+    match &mut linear {
+        VehicleSpec::QuarterCar { car, .. } => {
+            car.suspension = lin(&car.suspension);
+        }
         VehicleSpec::HalfCar { car, .. } => {
-            let mut c = *car;
-            c.front.suspension = lin(&car.front.suspension);
-            c.rear.suspension = lin(&car.rear.suspension);
-            LinearVehicle::half(&c)
+            car.front.suspension = lin(&car.front.suspension);
+            car.rear.suspension = lin(&car.rear.suspension);
         }
     }
-    .map_err(|e| format!("linear response: {e}"))
+    crate::compute::linear::linear_vehicle(&linear).map_err(|e| format!("linear response: {e}"))
+}
+
+/// The passage's vehicle of a scenario (the two-mass models where it has wheels).
+pub fn passage_vehicle(vehicle: &VehicleSpec) -> Vehicle {
+    match vehicle {
+        VehicleSpec::QuarterCar {
+            car,
+            wheel: Some(wheel),
+            ..
+        } => Vehicle::WheeledQuarterCar(WheeledQuarterCar {
+            body: *car,
+            wheel: *wheel,
+        }),
+        VehicleSpec::HalfCar {
+            car,
+            wheels: Some([front_wheel, rear_wheel]),
+            ..
+        } => Vehicle::WheeledHalfCar(WheeledHalfCar {
+            body: *car,
+            front_wheel: *front_wheel,
+            rear_wheel: *rear_wheel,
+        }),
+        VehicleSpec::QuarterCar { car, .. } => Vehicle::QuarterCar(*car),
+        VehicleSpec::HalfCar { car, .. } => Vehicle::HalfCar(*car),
+    }
+}
+
+/// Warnings about the vehicle's parameters: a tyre softer than the suspension it carries (a
+/// valid but unusual car: the tyre, not the suspension, then sets the wheel-hop mode).
+pub fn vehicle_warnings(vehicle: &VehicleSpec) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut check = |path: &str, tyre: f64, suspension: f64| {
+        if tyre < suspension {
+            out.push(format!(
+                "{path}.tyre.stiffness ({tyre} N/m) is softer than the suspension ({suspension} N/m): unusual for a road vehicle (tyres are typically 5-10 times stiffer)"
+            ));
+        }
+    };
+    match vehicle {
+        VehicleSpec::QuarterCar {
+            car,
+            wheel: Some(w),
+            ..
+        } => check("vehicle.wheel", w.tyre.stiffness, car.suspension.stiffness),
+        VehicleSpec::HalfCar {
+            car,
+            wheels: Some([f, r]),
+            ..
+        } => {
+            check("vehicle.front.wheel", f.tyre.stiffness, car.front.suspension.stiffness);
+            check("vehicle.rear.wheel", r.tyre.stiffness, car.rear.suspension.stiffness);
+        }
+        _ => {}
+    }
+    out
 }
 
 fn short_wave(s: &Scenario, linear: &LinearVehicle) -> Result<ShortWave, String> {
@@ -155,8 +207,13 @@ impl MultipassPlan {
         };
         law.validate()
             .map_err(|e| invalid("deformation", e.to_string()))?;
+        let (ring, road_warnings) = {
+            let mut w = road_warnings;
+            w.extend(vehicle_warnings(&s.vehicle));
+            (ring, w)
+        };
         let vehicle = match &s.vehicle {
-            VehicleSpec::QuarterCar { car, .. } => Vehicle::QuarterCar(*car),
+            VehicleSpec::QuarterCar { .. } => passage_vehicle(&s.vehicle),
             VehicleSpec::HalfCar { car, .. } => {
                 // The pitch equation J θ̈ = ... divides by J: a half car needs inertia here
                 // (the linear studies allow μ = 0 as a limit).
@@ -169,9 +226,19 @@ impl MultipassPlan {
                         ),
                     ));
                 }
-                Vehicle::HalfCar(*car)
+                passage_vehicle(&s.vehicle)
             }
         };
+        let loads = static_loads_of(&vehicle, s.gravity);
+        if let Some(bad) = loads.iter().find(|l| !(**l > 0.0)) {
+            return Err(invalid(
+                "gravity",
+                format!(
+                    "the vehicle never touches the road: its static wheel load is {bad} N under gravity {} m/s² (must be > 0)",
+                    s.gravity
+                ),
+            ));
+        }
         let choice = match s.solver.method {
             SolverMethod::Auto => DriverChoice::Auto,
             SolverMethod::Exact => DriverChoice::Exact,
@@ -228,5 +295,26 @@ impl MultipassPlan {
             snapshot_every,
             road_warnings,
         })
+    }
+}
+
+/// Static wheel loads [N] of `vehicle` under `gravity` (front first), before any driver is
+/// built: the weight for the quarter cars, the lever rule (plus each wheel's own weight) for
+/// the half cars.
+fn static_loads_of(vehicle: &Vehicle, gravity: f64) -> Vec<f64> {
+    let split = |car: &washboard_vehicle::HalfCar| {
+        let l = car.front.distance + car.rear.distance;
+        [
+            car.mass * gravity * car.rear.distance / l,
+            car.mass * gravity * car.front.distance / l,
+        ]
+    };
+    match vehicle {
+        Vehicle::QuarterCar(c) => vec![c.mass * gravity],
+        Vehicle::WheeledQuarterCar(c) => vec![c.total_mass() * gravity],
+        Vehicle::HalfCar(c) => split(c).to_vec(),
+        Vehicle::WheeledHalfCar(c) => {
+            washboard_vehicle::hybrid::wheeled_half_static_loads(c, gravity).to_vec()
+        }
     }
 }

@@ -6,7 +6,7 @@ use super::*;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
-use washboard_vehicle::{Axle, HalfCar, QuarterCar, Suspension};
+use washboard_vehicle::{Axle, ContactLaw, HalfCar, QuarterCar, Suspension, Tyre, Wheel};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -48,6 +48,25 @@ pub(super) struct RawQuarterCar {
     suspension: RawSuspension,
     #[serde(default)]
     contact_length: f64,
+    #[serde(default)]
+    wheel: Option<RawWheel>,
+    #[serde(default)]
+    contact: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawTyre {
+    stiffness: f64,
+    #[serde(default)]
+    damping: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawWheel {
+    mass: f64,
+    tyre: RawTyre,
 }
 
 #[derive(Deserialize)]
@@ -55,6 +74,8 @@ pub(super) struct RawQuarterCar {
 pub(super) struct RawAxle {
     distance: f64,
     suspension: RawSuspension,
+    #[serde(default)]
+    wheel: Option<RawWheel>,
 }
 
 #[derive(Deserialize)]
@@ -66,6 +87,8 @@ pub(super) struct RawHalfCar {
     rear: RawAxle,
     #[serde(default)]
     contact_length: f64,
+    #[serde(default)]
+    contact: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -253,6 +276,34 @@ pub(super) fn suspension(raw: RawSuspension, path: &str) -> Result<Suspension, S
     })
 }
 
+/// A wheel at `path` (`vehicle.wheel`, `vehicle.front.wheel`): mass and tyre stiffness > 0,
+/// tyre damping ≥ 0.
+fn wheel(raw: RawWheel, path: &str) -> Result<Wheel, ScenarioError> {
+    positive(&join(path, "mass"), raw.mass)?;
+    let tyre = join(path, "tyre");
+    positive(&join(&tyre, "stiffness"), raw.tyre.stiffness)?;
+    non_negative(&join(&tyre, "damping"), raw.tyre.damping)?;
+    Ok(Wheel {
+        mass: raw.mass,
+        tyre: Tyre {
+            stiffness: raw.tyre.stiffness,
+            damping: raw.tyre.damping,
+        },
+    })
+}
+
+/// `vehicle.contact`: "unilateral" (default) or "bilateral".
+fn contact(raw: Option<String>) -> Result<ContactLaw, ScenarioError> {
+    match raw.as_deref() {
+        None | Some("unilateral") => Ok(ContactLaw::Unilateral),
+        Some("bilateral") => Ok(ContactLaw::Bilateral),
+        Some(other) => Err(ScenarioError::new(
+            "vehicle.contact",
+            format!("must be \"unilateral\" or \"bilateral\", got \"{other}\""),
+        )),
+    }
+}
+
 pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
     let (kind, rest) = split_tag(value, "vehicle", "type")?;
     match kind.as_str() {
@@ -266,6 +317,8 @@ pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
                     suspension: suspension(raw.suspension, "vehicle.suspension")?,
                 },
                 contact_length: raw.contact_length,
+                wheel: raw.wheel.map(|w| wheel(w, "vehicle.wheel")).transpose()?,
+                contact: contact(raw.contact)?,
             })
         }
         "half_car" => {
@@ -273,21 +326,48 @@ pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
             positive("vehicle.mass", raw.mass)?;
             non_negative("vehicle.inertia", raw.inertia)?;
             non_negative("vehicle.contact_length", raw.contact_length)?;
-            let axle = |raw: RawAxle, path: &str| -> Result<Axle, ScenarioError> {
+            let axle = |raw: RawAxle, path: &str| -> Result<(Axle, Option<Wheel>), ScenarioError> {
                 positive(&join(path, "distance"), raw.distance)?;
-                Ok(Axle {
-                    distance: raw.distance,
-                    suspension: suspension(raw.suspension, &join(path, "suspension"))?,
-                })
+                let w = raw
+                    .wheel
+                    .map(|w| wheel(w, &join(path, "wheel")))
+                    .transpose()?;
+                Ok((
+                    Axle {
+                        distance: raw.distance,
+                        suspension: suspension(raw.suspension, &join(path, "suspension"))?,
+                    },
+                    w,
+                ))
+            };
+            let (front, front_wheel) = axle(raw.front, "vehicle.front")?;
+            let (rear, rear_wheel) = axle(raw.rear, "vehicle.rear")?;
+            let wheels = match (front_wheel, rear_wheel) {
+                (Some(f), Some(r)) => Some([f, r]),
+                (None, None) => None,
+                (Some(_), None) => {
+                    return Err(ScenarioError::new(
+                        "vehicle.rear.wheel",
+                        "missing: a half car has a wheel on both axles or on neither",
+                    ));
+                }
+                (None, Some(_)) => {
+                    return Err(ScenarioError::new(
+                        "vehicle.front.wheel",
+                        "missing: a half car has a wheel on both axles or on neither",
+                    ));
+                }
             };
             Ok(VehicleSpec::HalfCar {
                 car: HalfCar {
                     mass: raw.mass,
                     inertia: raw.inertia,
-                    front: axle(raw.front, "vehicle.front")?,
-                    rear: axle(raw.rear, "vehicle.rear")?,
+                    front,
+                    rear,
                 },
                 contact_length: raw.contact_length,
+                wheels,
+                contact: contact(raw.contact)?,
             })
         }
         other => Err(unknown_kind(

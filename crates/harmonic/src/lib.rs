@@ -7,6 +7,7 @@ mod error;
 pub mod hb1;
 mod hb1_cubic;
 pub mod linear;
+pub mod linear_wheeled;
 pub mod mhb;
 
 pub use error::HarmonicError;

@@ -59,7 +59,7 @@ use washboard_vehicle::{HalfCar, QuarterCar, Suspension};
 /// The 2×2 complex frequency response `H_ij = F_i / u_j` [N/m]; index 0 = front, 1 = rear.
 pub type ResponseMatrix = Matrix2<Complex64>;
 
-fn check(name: &'static str, value: f64, positive: bool) -> Result<f64, HarmonicError> {
+pub(crate) fn check(name: &'static str, value: f64, positive: bool) -> Result<f64, HarmonicError> {
     let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
     if ok {
         Ok(value)
@@ -76,7 +76,7 @@ fn check(name: &'static str, value: f64, positive: bool) -> Result<f64, Harmonic
     }
 }
 
-fn linear_element(
+pub(crate) fn linear_element(
     axle: &'static str,
     s: &Suspension,
     names: (&'static str, &'static str),
@@ -96,7 +96,7 @@ fn linear_element(
 }
 
 /// Checks speed v [m/s] (≥ 0, the vehicle drives towards +x) and wavenumber k [rad/m] (≥ 0).
-fn check_operating(speed: f64, wavenumber: f64) -> Result<(), HarmonicError> {
+pub(crate) fn check_operating(speed: f64, wavenumber: f64) -> Result<(), HarmonicError> {
     check("speed", speed, false)?;
     check("wavenumber", wavenumber, false)?;
     Ok(())
@@ -282,6 +282,10 @@ pub enum LinearVehicle {
     Quarter(LinearQuarterCar),
     /// The 2-DoF pitch-plane half car.
     Half(LinearHalfCar),
+    /// The two-mass quarter car (body, wheel, tyre): the tyre force loads the road.
+    WheeledQuarter(crate::linear_wheeled::LinearWheeledQuarterCar),
+    /// The half car with a wheel and tyre per axle (4 DoF).
+    WheeledHalf(crate::linear_wheeled::LinearWheeledHalfCar),
 }
 
 impl LinearVehicle {
@@ -300,6 +304,8 @@ impl LinearVehicle {
         match self {
             Self::Quarter(q) => q.passage_gain(speed, wavenumber),
             Self::Half(h) => h.passage_gain(speed, wavenumber),
+            Self::WheeledQuarter(q) => q.passage_gain(speed, wavenumber),
+            Self::WheeledHalf(h) => h.passage_gain(speed, wavenumber),
         }
     }
 

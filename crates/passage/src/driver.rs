@@ -7,6 +7,7 @@ use crate::error::PassageError;
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{Lap, LapStats, WheelContact, load_statistics, window_means, window_times};
 use crate::warm::WarmStart;
+use crate::wheeled::{LumpedUnilateralDriver, WheeledHalfDriver, WheeledQuarterDriver};
 use nalgebra::{Vector2, Vector4};
 use washboard_integrator::{Method, Start};
 use washboard_road::PeriodicCubicSpline;
@@ -42,14 +43,14 @@ pub trait SteadyLapDriver {
     }
 }
 
-fn general_words(config: &PassageConfig) -> &'static str {
+pub(crate) fn general_words(config: &PassageConfig) -> &'static str {
     match config.options.method {
         Method::Dop853 => "event-aware DOP853 with dense output",
         _ => "event-aware DOPRI5 with dense output",
     }
 }
 
-fn check_road(config: &PassageConfig, road: &PeriodicCubicSpline) -> Result<(), PassageError> {
+pub(crate) fn check_road(config: &PassageConfig, road: &PeriodicCubicSpline) -> Result<(), PassageError> {
     if road.len() != config.samples {
         return Err(PassageError::RoadMismatch {
             expected: config.samples,
@@ -59,16 +60,16 @@ fn check_road(config: &PassageConfig, road: &PeriodicCubicSpline) -> Result<(), 
     Ok(())
 }
 
-fn check_general(warm: &WarmStart, len: usize, wheels: usize) -> Result<(), String> {
+pub(crate) fn check_general(warm: &WarmStart, len: usize, wheels: usize) -> Result<(), String> {
     match warm {
-        WarmStart::General { state, modes } if state.len() == len && modes.len() == wheels => {
+        WarmStart::General { state, modes, .. } if state.len() == len && modes.len() == wheels => {
             if warm.is_finite() {
                 Ok(())
             } else {
                 Err("the state is not finite".into())
             }
         }
-        WarmStart::General { state, modes } => Err(format!(
+        WarmStart::General { state, modes, .. } => Err(format!(
             "holds {} state values and {} modes, this vehicle has {len} and {wheels}",
             state.len(),
             modes.len()
@@ -224,7 +225,7 @@ impl SteadyLapDriver for QuarterCarDriver {
         check_road(config, road)?;
         let model = QuarterCarModel::new(self.car, road, config.speed)?;
         let start = match warm {
-            Some(w @ WarmStart::General { state, modes }) => {
+            Some(w @ WarmStart::General { state, modes, .. }) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -259,6 +260,7 @@ impl SteadyLapDriver for QuarterCarDriver {
             warm: WarmStart::General {
                 state: lap.steady.start.y.iter().copied().collect(),
                 modes: vec![lap.solution.mode],
+                flight: Vec::new(),
             },
         })
     }
@@ -315,7 +317,7 @@ impl SteadyLapDriver for HalfCarDriver {
         let car = &self.car;
         let model = HalfCarModel::new(*car, road, config.speed)?;
         let start = match warm {
-            Some(w @ WarmStart::General { state, modes }) => {
+            Some(w @ WarmStart::General { state, modes, .. }) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -371,6 +373,7 @@ impl SteadyLapDriver for HalfCarDriver {
             warm: WarmStart::General {
                 state: lap.steady.start.y.iter().copied().collect(),
                 modes: lap.solution.mode.to_vec(),
+                flight: Vec::new(),
             },
         })
     }
@@ -399,6 +402,12 @@ pub enum Driver {
     QuarterCar(QuarterCarDriver),
     /// Event-aware integrator, half car.
     HalfCar(HalfCarDriver),
+    /// Event-aware integrator, two-mass quarter car (body, wheel, tyre).
+    WheeledQuarterCar(WheeledQuarterDriver),
+    /// Event-aware integrator, half car with wheels and tyres.
+    WheeledHalfCar(WheeledHalfDriver),
+    /// The lumped quarter car under unilateral contact (glued driver, flight re-drive).
+    LumpedUnilateral(LumpedUnilateralDriver),
 }
 
 impl Driver {
@@ -407,6 +416,9 @@ impl Driver {
             Driver::Exact(d) => d.as_ref(),
             Driver::QuarterCar(d) => d,
             Driver::HalfCar(d) => d,
+            Driver::WheeledQuarterCar(d) => d,
+            Driver::WheeledHalfCar(d) => d,
+            Driver::LumpedUnilateral(d) => d,
         }
     }
 }

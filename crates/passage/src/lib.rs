@@ -20,15 +20,17 @@ mod error;
 mod general;
 pub mod lap;
 mod warm;
+mod wheeled;
 
 pub use config::{LoadWindow, PassageConfig};
 pub use driver::{Driver, ExactDriver, HalfCarDriver, QuarterCarDriver, SteadyLapDriver};
 pub use error::PassageError;
 pub use lap::{Lap, LapStats, WheelContact};
 pub use warm::{ContactMode, WarmStart};
+pub use wheeled::{LumpedUnilateralDriver, WheeledHalfDriver, WheeledQuarterDriver};
 
 use washboard_road::PeriodicCubicSpline;
-use washboard_vehicle::{HalfCar, QuarterCar};
+use washboard_vehicle::{ContactLaw, HalfCar, QuarterCar, WheeledHalfCar, WheeledQuarterCar};
 
 /// A vehicle model a passage can drive.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,6 +39,10 @@ pub enum Vehicle {
     QuarterCar(QuarterCar),
     /// The pitch-plane half car.
     HalfCar(HalfCar),
+    /// The two-mass quarter car: body, suspension, wheel and tyre.
+    WheeledQuarterCar(WheeledQuarterCar),
+    /// The half car with a wheel and tyre on each axle.
+    WheeledHalfCar(WheeledHalfCar),
 }
 
 /// Which integration drives the laps.
@@ -59,13 +65,69 @@ pub struct Passage {
 
 impl Passage {
     /// Chooses and builds the driver for `vehicle` (checks the configuration and the vehicle).
+    ///
+    /// Lumped cars under [`ContactLaw::Bilateral`] get today's drivers (the exact path for the
+    /// piecewise-linear quarter car). The lumped quarter car under [`ContactLaw::Unilateral`]
+    /// gets the same driver wrapped in a [`LumpedUnilateralDriver`], which re-drives a lap with
+    /// lift-off on the general path with the flight mode. The lumped half car under unilateral
+    /// contact keeps the glued driver (its flight mode is not modelled: a lap with lift-off stays
+    /// glued and the campaign says so; give its axles wheels for flights). Wheeled cars get the
+    /// general drivers.
     pub fn new(
         vehicle: &Vehicle,
         config: PassageConfig,
         choice: DriverChoice,
     ) -> Result<Self, PassageError> {
         config.validate()?;
-        let driver = match (vehicle, choice) {
+        let glued = match vehicle {
+            Vehicle::WheeledQuarterCar(car) => {
+                if choice == DriverChoice::Exact {
+                    return Err(exact_refused());
+                }
+                return Ok(Self {
+                    driver: Driver::WheeledQuarterCar(WheeledQuarterDriver::new(car, &config)?),
+                    config,
+                });
+            }
+            Vehicle::WheeledHalfCar(car) => {
+                if choice == DriverChoice::Exact {
+                    return Err(exact_refused());
+                }
+                return Ok(Self {
+                    driver: Driver::WheeledHalfCar(WheeledHalfDriver::new(car, &config)?),
+                    config,
+                });
+            }
+            Vehicle::QuarterCar(_) | Vehicle::HalfCar(_) => Self::glued(vehicle, &config, choice)?,
+        };
+        let driver = match (vehicle, config.contact) {
+            (Vehicle::QuarterCar(car), ContactLaw::Unilateral) => {
+                Driver::LumpedUnilateral(LumpedUnilateralDriver::new(car, glued, &config)?)
+            }
+            (Vehicle::HalfCar(_), ContactLaw::Unilateral) => {
+                if self::lumped_static_load_positive(&glued, config.gravity) {
+                    glued
+                } else {
+                    return Err(PassageError::InvalidConfig {
+                        name: "gravity",
+                        value: config.gravity,
+                        requirement: "the static wheel loads must be positive (the vehicle must touch the road)",
+                    });
+                }
+            }
+            _ => glued,
+        };
+        Ok(Self { config, driver })
+    }
+
+    /// Today's driver of a lumped car (the glued contact).
+    fn glued(
+        vehicle: &Vehicle,
+        config: &PassageConfig,
+        choice: DriverChoice,
+    ) -> Result<Driver, PassageError> {
+        let config = *config;
+        Ok(match (vehicle, choice) {
             (Vehicle::QuarterCar(car), DriverChoice::Auto | DriverChoice::Exact)
                 if car.suspension.cubic_stiffness == 0.0 =>
             {
@@ -76,18 +138,16 @@ impl Passage {
                 Driver::Exact(Box::new(ExactDriver::new(car, &config)?))
             }
             (Vehicle::HalfCar(_), DriverChoice::Exact) => {
-                return Err(PassageError::InvalidConfig {
-                    name: "driver",
-                    value: f64::NAN,
-                    requirement: "the exact path needs a piecewise-linear quarter car",
-                });
+                return Err(exact_refused());
             }
             (Vehicle::QuarterCar(car), _) => {
                 Driver::QuarterCar(QuarterCarDriver::new(car, &config)?)
             }
             (Vehicle::HalfCar(car), _) => Driver::HalfCar(HalfCarDriver::new(car, &config)?),
-        };
-        Ok(Self { config, driver })
+            (Vehicle::WheeledQuarterCar(_) | Vehicle::WheeledHalfCar(_), _) => {
+                return Err(exact_refused());
+            }
+        })
     }
 
     /// The configuration.
@@ -130,4 +190,18 @@ impl Passage {
     pub fn exact_subintervals(&self) -> Option<usize> {
         self.driver.exact_subintervals()
     }
+}
+
+/// The exact path's refusal of a vehicle it does not cover.
+fn exact_refused() -> PassageError {
+    PassageError::InvalidConfig {
+        name: "driver",
+        value: f64::NAN,
+        requirement: "the exact path needs a piecewise-linear quarter car",
+    }
+}
+
+/// True when every static wheel load of `driver` is positive under `gravity`.
+fn lumped_static_load_positive(driver: &Driver, gravity: f64) -> bool {
+    driver.static_loads(gravity).iter().all(|&l| l > 0.0)
 }

@@ -1,0 +1,442 @@
+//! The general-path drivers of the vehicles that can leave the road: the two-mass quarter car
+//! ([`WheeledQuarterDriver`]), the wheeled half car ([`WheeledHalfDriver`]) and the lumped quarter
+//! car under unilateral contact ([`LumpedUnilateralDriver`]), with each wheel's flight
+//! statistics ([`WheelContact`]) from the recorded lap's events.
+
+use crate::config::PassageConfig;
+use crate::driver::{
+    Driver, SteadyLapDriver, check_general, check_road, general_words,
+};
+use crate::error::PassageError;
+use crate::general::{GeneralLap, general_lap};
+use crate::lap::{Lap, WheelContact, load_statistics, window_means};
+use crate::warm::WarmStart;
+use nalgebra::SVector;
+use washboard_integrator::Start;
+use washboard_road::{PeriodicCubicSpline, RoadProfile};
+use washboard_vehicle::hybrid::{
+    AxleMode, LumpedFlightModel, WheelMode, WheeledHalfModel, WheeledQuarterModel,
+    count_flights, wheeled_half_static_loads,
+};
+use washboard_vehicle::{ContactLaw, QuarterCar, WheeledHalfCar, WheeledQuarterCar};
+
+/// Per wheel, the flight statistics of a recorded lap from its start mode and events.
+fn contacts<const W: usize, const N: usize>(
+    lap: &GeneralLap<[AxleMode; W], N>,
+    period: f64,
+) -> Vec<WheelContact> {
+    let start = lap.steady.start.mode.unwrap_or(lap.solution.mode);
+    (0..W)
+        .map(|i| {
+            let c = count_flights(
+                lap.steady.start.t,
+                period,
+                start[i].flight,
+                lap.solution.events.iter().map(|e| (e.t, e.to[i].flight)),
+            );
+            WheelContact {
+                flights: c.flights,
+                contact_fraction: c.contact_fraction,
+                longest_flight: c.longest_flight,
+            }
+        })
+        .collect()
+}
+
+/// The warm start of a recorded lap (its periodic start state, its end modes and flights).
+fn warm_of<const W: usize, const N: usize>(lap: &GeneralLap<[AxleMode; W], N>) -> WarmStart {
+    WarmStart::General {
+        state: lap.steady.start.y.iter().copied().collect(),
+        modes: lap.solution.mode.iter().map(|m| m.suspension).collect(),
+        flight: lap.solution.mode.iter().map(|m| m.flight).collect(),
+    }
+}
+
+/// A general start from `warm` (checked against `len` states and `W` wheels), or `rest`.
+fn start_of<const W: usize, const N: usize>(
+    warm: Option<&WarmStart>,
+    rest: SVector<f64, N>,
+) -> Result<Start<[AxleMode; W], N>, PassageError> {
+    match warm {
+        None => Ok(Start::new(0.0, rest)),
+        Some(w @ WarmStart::General { state, modes, .. }) => {
+            check_general(w, N, W).map_err(PassageError::WarmStart)?;
+            let mut mode = [AxleMode::ground(WheelMode::SlipPositive); W];
+            for (i, m) in mode.iter_mut().enumerate() {
+                *m = AxleMode {
+                    suspension: modes[i],
+                    flight: w.flies(i),
+                };
+            }
+            Ok(Start {
+                t: 0.0,
+                y: SVector::from_iterator(state.iter().copied()),
+                mode: Some(mode),
+                step: None,
+            })
+        }
+        Some(WarmStart::Exact { y, ydot, mode }) if N == 2 && W == 1 => {
+            let mut v = SVector::<f64, N>::zeros();
+            v[0] = *y;
+            v[1] = *ydot;
+            Ok(Start {
+                t: 0.0,
+                y: v,
+                mode: Some([AxleMode::ground(*mode); W]),
+                step: None,
+            })
+        }
+        Some(WarmStart::Exact { .. }) => Err(PassageError::WarmStart(
+            "belongs to the exact path, this run uses the general integrator".into(),
+        )),
+    }
+}
+
+/// The mode of a one-wheel model as the one-wheel array the lap helpers take.
+#[derive(Debug, Clone, Copy)]
+struct OneWheel<'m, S>(&'m S);
+
+macro_rules! one_wheel {
+    ($model:ty, $n:literal) => {
+        impl<R> washboard_integrator::PiecewiseSmooth<$n> for OneWheel<'_, $model>
+        where
+            R: washboard_vehicle::hybrid::RoadCurvature + ?Sized,
+        {
+            type Mode = [AxleMode; 1];
+            fn num_switching(&self) -> usize {
+                self.0.num_switching()
+            }
+            fn fastest_rate(&self) -> Option<f64> {
+                self.0.fastest_rate()
+            }
+            fn next_breakpoint(&self, t: f64) -> Option<f64> {
+                self.0.next_breakpoint(t)
+            }
+            #[inline]
+            fn rhs(&self, m: &[AxleMode; 1], t: f64, y: &SVector<f64, $n>) -> SVector<f64, $n> {
+                self.0.rhs(&m[0], t, y)
+            }
+            #[inline]
+            fn switching(&self, m: &[AxleMode; 1], t: f64, y: &SVector<f64, $n>, g: &mut [f64]) {
+                self.0.switching(&m[0], t, y, g)
+            }
+            fn direction(&self, m: &[AxleMode; 1], i: usize) -> washboard_integrator::Direction {
+                self.0.direction(&m[0], i)
+            }
+            fn event(
+                &self,
+                m: &[AxleMode; 1],
+                i: usize,
+                t: f64,
+                y: &SVector<f64, $n>,
+            ) -> washboard_integrator::Transition<[AxleMode; 1], $n> {
+                let tr = self.0.event(&m[0], i, t, y);
+                washboard_integrator::Transition {
+                    mode: [tr.mode],
+                    state: tr.state,
+                }
+            }
+            fn events(
+                &self,
+                m: &[AxleMode; 1],
+                i: &[usize],
+                t: f64,
+                y: &SVector<f64, $n>,
+            ) -> washboard_integrator::Transition<[AxleMode; 1], $n> {
+                let tr = self.0.events(&m[0], i, t, y);
+                washboard_integrator::Transition {
+                    mode: [tr.mode],
+                    state: tr.state,
+                }
+            }
+            fn initial_mode(&self, t: f64, y: &SVector<f64, $n>) -> [AxleMode; 1] {
+                [self.0.initial_mode(t, y)]
+            }
+        }
+    };
+}
+one_wheel!(WheeledQuarterModel<'_, R>, 4);
+one_wheel!(LumpedFlightModel<'_, R>, 2);
+
+/// Window-mean tyre loads of a one-wheel lap whose total momentum is `p(y)` (`Ṗ = −F_t`).
+fn quarter_loads<const N: usize>(
+    lap: &GeneralLap<[AxleMode; 1], N>,
+    config: &PassageConfig,
+    p: impl Fn(&SVector<f64, N>) -> f64,
+) -> Vec<f64> {
+    let w = config.half_width();
+    let q = |k: usize| -> Vec<f64> { lap.samples[k].iter().map(&p).collect() };
+    window_means(
+        &lap.times[0],
+        &q(0),
+        &lap.times[1],
+        &q(1),
+        p(&lap.solution.y) - p(&lap.steady.start.y),
+        2.0 * w / config.speed,
+        -1.0,
+    )
+}
+
+/// The two-mass quarter car (body, suspension, wheel, tyre) on the event-aware integrator.
+#[derive(Debug, Clone, Copy)]
+pub struct WheeledQuarterDriver {
+    car: WheeledQuarterCar,
+    contact: ContactLaw,
+}
+
+impl WheeledQuarterDriver {
+    /// The driver; checks the car on a flat road (and its static load under unilateral
+    /// contact).
+    pub fn new(car: &WheeledQuarterCar, config: &PassageConfig) -> Result<Self, PassageError> {
+        config.validate()?;
+        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        WheeledQuarterModel::new(*car, &flat, config.speed, config.gravity, config.contact)?;
+        Ok(Self {
+            car: *car,
+            contact: config.contact,
+        })
+    }
+}
+
+impl SteadyLapDriver for WheeledQuarterDriver {
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        check_road(config, road)?;
+        let model =
+            WheeledQuarterModel::new(self.car, road, config.speed, config.gravity, self.contact)?;
+        let u0 = road.elevation(0.0);
+        let start = start_of::<1, 4>(warm, SVector::<f64, 4>::from([u0, 0.0, u0, 0.0]))?;
+        let w = config.half_width();
+        let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
+        let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
+        let loads = quarter_loads(&lap, config, |y| ms * y[1] + mu * y[3]);
+        let (dlc, min_contact) = load_statistics(&[(&loads, model.static_load())]);
+        Ok(Lap {
+            contact: contacts(&lap, config.period()),
+            stats: lap.stats(dlc, min_contact),
+            loads,
+            warm: warm_of(&lap),
+        })
+    }
+
+    fn static_loads(&self, gravity: f64) -> Vec<f64> {
+        vec![self.car.total_mass() * gravity]
+    }
+
+    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+        check_general(warm, 4, 1)
+    }
+
+    fn describe(&self, config: &PassageConfig) -> &'static str {
+        general_words(config)
+    }
+}
+
+/// The half car with a wheel and tyre per axle on the event-aware integrator.
+#[derive(Debug, Clone, Copy)]
+pub struct WheeledHalfDriver {
+    car: WheeledHalfCar,
+    contact: ContactLaw,
+}
+
+impl WheeledHalfDriver {
+    /// The driver; checks the car on a flat road (and its static loads under unilateral
+    /// contact).
+    pub fn new(car: &WheeledHalfCar, config: &PassageConfig) -> Result<Self, PassageError> {
+        config.validate()?;
+        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        WheeledHalfModel::new(*car, &flat, config.speed, config.gravity, config.contact)?;
+        Ok(Self {
+            car: *car,
+            contact: config.contact,
+        })
+    }
+}
+
+impl SteadyLapDriver for WheeledHalfDriver {
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        check_road(config, road)?;
+        let car = &self.car;
+        let model = WheeledHalfModel::new(*car, road, config.speed, config.gravity, self.contact)?;
+        let (sf, sr) = (car.body.front.distance, car.body.rear.distance);
+        let (uf, ur) = (road.elevation(sf), road.elevation(-sr));
+        // at rest: the body on the chord of the two road points, each wheel on its road point
+        let rest = SVector::<f64, 8>::from([
+            (uf * sr + ur * sf) / (sf + sr),
+            0.0,
+            (uf - ur) / (sf + sr),
+            0.0,
+            uf,
+            0.0,
+            ur,
+            0.0,
+        ]);
+        let start = start_of::<2, 8>(warm, rest)?;
+        let w = config.half_width();
+        let windows = [(-w, sf), (w, sf), (-w, -sr), (w, -sr)];
+        let lap: GeneralLap<[AxleMode; 2], 8> = general_lap(&model, start, config, &windows)?;
+        let dt = 2.0 * w / config.speed;
+        let l = sf + sr;
+        let (m, j) = (car.body.mass, car.body.inertia);
+        let (muf, mur) = (car.front_wheel.mass, car.rear_wheel.mass);
+        // each tyre's force is −dq/dt of q_f = (m s_r ż + J θ̇)/L + m_uf ẏ_uf and
+        // q_r = (m s_f ż − J θ̇)/L + m_ur ẏ_ur (the module docs of the model)
+        let qf = |y: &SVector<f64, 8>| (m * sr * y[1] + j * y[3]) / l + muf * y[5];
+        let qr = |y: &SVector<f64, 8>| (m * sf * y[1] - j * y[3]) / l + mur * y[7];
+        let means = |k: usize, q: &dyn Fn(&SVector<f64, 8>) -> f64| {
+            let a: Vec<f64> = lap.samples[k].iter().map(q).collect();
+            let b: Vec<f64> = lap.samples[k + 1].iter().map(q).collect();
+            window_means(
+                &lap.times[k],
+                &a,
+                &lap.times[k + 1],
+                &b,
+                q(&lap.solution.y) - q(&lap.steady.start.y),
+                dt,
+                -1.0,
+            )
+        };
+        let front = means(0, &qf);
+        let rear = means(2, &qr);
+        let [s_f, s_r] = model.static_loads();
+        let (dlc, min_contact) = load_statistics(&[(&front, s_f), (&rear, s_r)]);
+        let loads = front.iter().zip(&rear).map(|(a, b)| a + b).collect();
+        Ok(Lap {
+            contact: contacts(&lap, config.period()),
+            stats: lap.stats(dlc, min_contact),
+            loads,
+            warm: warm_of(&lap),
+        })
+    }
+
+    fn static_loads(&self, gravity: f64) -> Vec<f64> {
+        wheeled_half_static_loads(&self.car, gravity).to_vec()
+    }
+
+    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+        check_general(warm, 8, 2)
+    }
+
+    fn describe(&self, config: &PassageConfig) -> &'static str {
+        general_words(config)
+    }
+}
+
+/// The lumped quarter car under unilateral contact: each lap is first driven glued by the
+/// `glued` driver (the exact path or the general one, as for bilateral contact, so a run without
+/// lift-off is bit for bit the bilateral one); where that lap shows the wheel pulled
+/// (**check:** its minimum window-mean total contact force below zero, i.e. somewhere the glued
+/// road pulled the car on average over a load window), the lap is driven again on the general
+/// path with the flight mode ([`LumpedFlightModel`]), from the same warm start. A lap that
+/// starts in flight (a warm start from such a lap) is driven on the general path directly.
+///
+/// Limitation (stated here, where it is made): a pull shorter than the load window whose
+/// window mean stays compressive is not seen by the check; the glued lap is kept then.
+#[derive(Debug, Clone)]
+pub struct LumpedUnilateralDriver {
+    car: QuarterCar,
+    glued: Box<Driver>,
+}
+
+impl LumpedUnilateralDriver {
+    /// The driver over `glued` (the driver the bilateral contact would use) for `car`; checks
+    /// the static load `m g > 0`.
+    pub fn new(
+        car: &QuarterCar,
+        glued: Driver,
+        config: &PassageConfig,
+    ) -> Result<Self, PassageError> {
+        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        LumpedFlightModel::new(*car, &flat, config.speed, config.gravity)?;
+        Ok(Self {
+            car: *car,
+            glued: Box::new(glued),
+        })
+    }
+
+    /// The glued (bilateral) driver behind it.
+    pub fn glued(&self) -> &Driver {
+        &self.glued
+    }
+
+    fn flight_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        let model = LumpedFlightModel::new(self.car, road, config.speed, config.gravity)?;
+        let u0 = road.elevation(0.0);
+        let start = start_of::<1, 2>(warm, SVector::<f64, 2>::from([u0, 0.0]))?;
+        let w = config.half_width();
+        let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
+        let m = self.car.mass;
+        let loads = quarter_loads(&lap, config, |y| m * y[1]);
+        let (dlc, min_contact) = load_statistics(&[(&loads, m * config.gravity)]);
+        Ok(Lap {
+            contact: contacts(&lap, config.period()),
+            stats: lap.stats(dlc, min_contact),
+            loads,
+            warm: warm_of(&lap),
+        })
+    }
+}
+
+impl SteadyLapDriver for LumpedUnilateralDriver {
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        check_road(config, road)?;
+        let glued_warm = match warm {
+            Some(w) if w.flies(0) => return self.flight_lap(config, road, warm),
+            Some(w @ WarmStart::General { state, modes, .. })
+                if matches!(*self.glued, Driver::Exact(_)) =>
+            {
+                // a warm start from a flight lap that ends on the road: the exact path's state
+                check_general(w, 2, 1).map_err(PassageError::WarmStart)?;
+                Some(WarmStart::Exact {
+                    y: state[0],
+                    ydot: state[1],
+                    mode: modes[0],
+                })
+            }
+            w => w.cloned(),
+        };
+        let lap = self.glued.steady_lap(config, road, glued_warm.as_ref())?;
+        if lap.stats.min_contact_force < 0.0 {
+            return self.flight_lap(config, road, glued_warm.as_ref());
+        }
+        Ok(lap)
+    }
+
+    fn static_loads(&self, gravity: f64) -> Vec<f64> {
+        vec![self.car.mass * gravity]
+    }
+
+    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+        match warm {
+            WarmStart::General { .. } => check_general(warm, 2, 1),
+            w => self.glued.accepts(w),
+        }
+    }
+
+    fn describe(&self, config: &PassageConfig) -> &'static str {
+        self.glued.describe(config)
+    }
+
+    fn exact_subintervals(&self) -> Option<usize> {
+        self.glued.exact_subintervals()
+    }
+}
