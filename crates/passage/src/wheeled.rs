@@ -209,7 +209,8 @@ impl SteadyLapDriver for WheeledQuarterDriver {
         let model =
             WheeledQuarterModel::new(self.car, road, config.speed, config.gravity, self.contact)?;
         let u0 = road.elevation(0.0);
-        let start = start_of::<1, 4>(warm, SVector::<f64, 4>::from([u0, 0.0, u0, 0.0]))?;
+        let mut start = start_of::<1, 4>(warm, SVector::<f64, 4>::from([u0, 0.0, u0, 0.0]))?;
+        start.mode = start.mode.map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
         let w = config.half_width();
         let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
@@ -280,7 +281,8 @@ impl SteadyLapDriver for WheeledHalfDriver {
             ur,
             0.0,
         ]);
-        let start = start_of::<2, 8>(warm, rest)?;
+        let mut start = start_of::<2, 8>(warm, rest)?;
+        start.mode = start.mode.map(|m| model.settle_contact(0.0, &start.y, m));
         let w = config.half_width();
         let windows = [(-w, sf), (w, sf), (-w, -sr), (w, -sr)];
         let lap: GeneralLap<[AxleMode; 2], 8> = general_lap(&model, start, config, &windows)?;
@@ -376,7 +378,8 @@ impl LumpedUnilateralDriver {
     ) -> Result<Lap, PassageError> {
         let model = LumpedFlightModel::new(self.car, road, config.speed, config.gravity)?;
         let u0 = road.elevation(0.0);
-        let start = start_of::<1, 2>(warm, SVector::<f64, 2>::from([u0, 0.0]))?;
+        let mut start = start_of::<1, 2>(warm, SVector::<f64, 2>::from([u0, 0.0]))?;
+        start.mode = start.mode.map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
         let w = config.half_width();
         let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
         let m = self.car.mass;

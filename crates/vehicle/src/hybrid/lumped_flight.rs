@@ -64,6 +64,26 @@ impl<'r, R: RoadCurvature + ?Sized> LumpedFlightModel<'r, R> {
         self.static_load - self.force(mode, t, y)
     }
 
+    /// `mode` with its contact made consistent with the state (a warm start on a changed road):
+    /// a flight whose end at free length is in the road with the element pressing lands, a
+    /// contact whose force is negative lifts off.
+    pub fn settle_contact(&self, t: f64, y: &Vector2<f64>, mode: AxleMode) -> AxleMode {
+        if mode.flight {
+            let (delta, n) = self.glued(t, y);
+            if delta > 0.0 && n > 0.0 {
+                return AxleMode::ground(self.inner.initial_mode(t, y));
+            }
+            mode
+        } else if self.contact_force(&mode, t, y) < 0.0 {
+            AxleMode {
+                flight: true,
+                ..mode
+            }
+        } else {
+            mode
+        }
+    }
+
     /// `(x_free − (y − u), N)`: the end's compression [m] and the force [N] the element would
     /// carry glued, with the slip law of `sgn(w)` (spring and damper only at `w = 0`).
     fn glued(&self, t: f64, y: &Vector2<f64>) -> (f64, f64) {

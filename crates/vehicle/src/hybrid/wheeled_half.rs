@@ -177,6 +177,21 @@ impl<'r, R: RoadCurvature + ?Sized> WheeledHalfModel<'r, R> {
         f
     }
 
+    /// `mode` with each wheel's contact made consistent with the state (see
+    /// [`super::WheeledQuarterModel::settle_contact`]).
+    pub fn settle_contact(
+        &self,
+        t: f64,
+        y: &SVector<f64, 8>,
+        mut mode: [AxleMode; 2],
+    ) -> [AxleMode; 2] {
+        for (i, m) in mode.iter_mut().enumerate() {
+            let (delta, n) = self.tyre(i, t, y);
+            m.flight = self.contact == ContactLaw::Unilateral && !(delta > 0.0 && n > 0.0);
+        }
+        mode
+    }
+
     /// Friction needed at element `i` to hold `w_i = 0` (element `i` stuck in `mode`).
     fn needed(&self, mode: &[AxleMode; 2], i: usize, t: f64, y: &SVector<f64, 8>) -> f64 {
         let f = self.suspension_forces(mode, t, y);

@@ -135,6 +135,17 @@ impl<'r, R: RoadCurvature + ?Sized> WheeledQuarterModel<'r, R> {
         self.suspension_force(&stick, t, y) - self.susp().spring_force(y[0] - y[2])
     }
 
+    /// `mode` with its contact made consistent with the state (a warm start on a changed road
+    /// may find the wheel below the road in flight, or pulled on it): in contact iff `δ > 0`
+    /// and `N > 0` (always under bilateral contact).
+    pub fn settle_contact(&self, t: f64, y: &Vector4<f64>, mode: AxleMode) -> AxleMode {
+        let (delta, n) = self.tyre(t, y);
+        AxleMode {
+            flight: self.contact == ContactLaw::Unilateral && !(delta > 0.0 && n > 0.0),
+            ..mode
+        }
+    }
+
     /// The total contact force `S_w − F_t` [N] (zero in flight).
     pub fn contact_force(&self, mode: &AxleMode, t: f64, y: &Vector4<f64>) -> f64 {
         self.static_load - self.tyre_force(mode, t, y)
