@@ -56,13 +56,39 @@ pub struct PassRecord {
     pub min_contact_force: f64,
     /// Fraction of the road's variance outside the mean and the tracked harmonics [-].
     pub untracked_fraction: f64,
+    /// Flights (lift-offs) of the recorded lap, summed over the wheels (unilateral contact;
+    /// absent from a checkpoint while 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub flights: usize,
+    /// Smallest fraction of the lap a wheel spends on the road [-] (1 without flights).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub contact_fraction: f64,
+    /// Longest flight of any wheel in the lap [s] (0 without flights).
+    #[serde(default, skip_serializing_if = "is_zero_f64")]
+    pub longest_flight: f64,
+}
+
+fn is_zero(v: &usize) -> bool {
+    *v == 0
+}
+
+fn is_zero_f64(v: &f64) -> bool {
+    *v == 0.0
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 impl PassRecord {
-    /// True when the total contact force fell below zero: the wheel would lift off and the
-    /// deformation law is outside its validity.
+    /// True when a wheel left the road (a flight under unilateral contact) or the glued
+    /// contact's total force fell below zero (where it would have lifted off).
     pub fn lift_off(&self) -> bool {
-        self.min_contact_force < 0.0
+        self.min_contact_force < 0.0 || self.flights > 0
     }
 }
 
@@ -164,6 +190,9 @@ impl<'p> Campaign<'p> {
         let initial = plan.ring.samples();
         let mut metrics =
             MetricsWork::new(initial, plan.ring.spacing(), &plan.passage.static_loads())?;
+        if plan.passage.config().contact == washboard_vehicle::ContactLaw::Unilateral {
+            metrics = metrics.unilateral();
+        }
         let initial_metrics = metrics.road(initial)?;
         let band_centres = metrics.band_centres(initial)?;
         Ok(Self {
@@ -259,6 +288,17 @@ impl<'p> Campaign<'p> {
             dynamic_load_coefficient: s.dynamic_load_coefficient,
             min_contact_force: s.min_contact_force,
             untracked_fraction,
+            flights: lap.contact.iter().map(|c| c.flights).sum(),
+            contact_fraction: lap
+                .contact
+                .iter()
+                .map(|c| c.contact_fraction)
+                .fold(1.0, f64::min),
+            longest_flight: lap
+                .contact
+                .iter()
+                .map(|c| c.longest_flight)
+                .fold(0.0, f64::max),
         });
         self.state.warm = Some(lap.warm);
         Ok(&self.state.passes[vehicle - 1])
@@ -283,13 +323,30 @@ impl<'p> Campaign<'p> {
         let mut warned_growth = stop::first_large_growth(&self.state).is_some();
         while self.done() < self.plan.vehicles && self.stopped().is_none() {
             let earlier_lift_off = self.state.passes.iter().any(PassRecord::lift_off);
+            let unilateral =
+                self.plan.passage.config().contact == washboard_vehicle::ContactLaw::Unilateral;
             let record = self.pass()?;
             // The first lift-off is reported as it happens; all of them are in the result.
             if record.lift_off() && !earlier_lift_off {
-                let w = format!(
-                    "vehicle {}: the total contact force falls to {:.6e} N < 0: the wheel would lift off and the deformation law is outside its validity (every such vehicle is listed in summary.json)",
-                    record.vehicle, record.min_contact_force
-                );
+                let w = if record.flights > 0 {
+                    format!(
+                        "vehicle {}: the wheel lifts off and flies ({} flights, on the road {:.1} % of the lap, longest flight {:.3e} s; unilateral contact: the road receives nothing in flight; every such vehicle is listed in summary.json)",
+                        record.vehicle,
+                        record.flights,
+                        100.0 * record.contact_fraction,
+                        record.longest_flight
+                    )
+                } else if unilateral {
+                    format!(
+                        "vehicle {}: the total contact force falls to {:.6e} N < 0: the wheel would lift off, but this vehicle's flight is not modelled (the lumped half car stays glued; give its axles wheels, or name \"contact\": \"bilateral\" to say so) and the deformation law is outside its validity (every such vehicle is listed in summary.json)",
+                        record.vehicle, record.min_contact_force
+                    )
+                } else {
+                    format!(
+                        "vehicle {}: the total contact force falls to {:.6e} N < 0: the wheel would lift off and the deformation law is outside its validity (every such vehicle is listed in summary.json)",
+                        record.vehicle, record.min_contact_force
+                    )
+                };
                 observer.warning(&w);
             }
             let vehicle = record.vehicle;

@@ -95,6 +95,9 @@ pub struct MultipassResult {
     pub stopped: Option<Stopped>,
     /// The vehicles the scenario asked for (`vehicles` is those driven).
     pub planned_vehicles: usize,
+    /// True when `passes.csv` carries the flight columns: unilateral contact with wheels, or
+    /// with a flight in some pass (a run without either keeps today's columns).
+    pub flight_columns: bool,
 }
 
 fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> Vec<Prediction> {
@@ -133,7 +136,10 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
             result,
         });
     }
-    if let VehicleSpec::QuarterCar { car, .. } = &plan.vehicle
+    // Harmonic balance solves the paper's lumped quarter car (no wheel): omitted with a wheel.
+    if let VehicleSpec::QuarterCar {
+        car, wheel: None, ..
+    } = &plan.vehicle
         && car.suspension.cubic_stiffness == 0.0
     {
         let groups = QuarterCarGroups::from_physical(car, plan.speed, omega_w, base)
@@ -165,7 +171,7 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
     if out.is_empty() {
         out.push(Prediction {
             name: "hb1",
-            result: Err("harmonic balance is implemented for the quarter car and the linear theory for linear vehicles; this vehicle has neither".into()),
+            result: Err("harmonic balance is implemented for the lumped quarter car (no wheel) and the linear theory for linear vehicles; this vehicle has neither".into()),
         });
     }
     out
@@ -217,7 +223,20 @@ pub fn compute(
         .filter(|p| p.lift_off())
         .map(|p| p.vehicle)
         .collect();
-    if !lift_off.is_empty() {
+    let flights: Vec<usize> = passes
+        .iter()
+        .filter(|p| p.flights > 0)
+        .map(|p| p.vehicle)
+        .collect();
+    if !flights.is_empty() {
+        warnings.push(format!(
+            "{} of {} passages lift the wheel off the road and it flies (vehicles {:?}{}): the road receives nothing in flight (unilateral contact)",
+            flights.len(),
+            passes.len(),
+            &flights[..flights.len().min(10)],
+            if flights.len() > 10 { ", ..." } else { "" }
+        ));
+    } else if !lift_off.is_empty() {
         warnings.push(format!(
             "{} of {} passages lift the wheel off the road (vehicles {:?}{}): the linear law is outside its validity there",
             lift_off.len(),
@@ -258,9 +277,12 @@ pub fn compute(
         max_residual: passes.iter().map(|p| p.residual).fold(0.0, f64::max),
         exact_subintervals: plan.passage.exact_subintervals(),
     };
+    let flight_columns = config.contact == washboard_vehicle::ContactLaw::Unilateral
+        && (plan.vehicle.has_wheels() || !flights.is_empty());
     Ok(MultipassResult {
         vehicles,
         planned_vehicles: plan.vehicles,
+        flight_columns,
         snapshots,
         snapshot_every: plan.snapshot_every,
         initial_road: plan.ring.clone(),

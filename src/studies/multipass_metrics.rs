@@ -41,8 +41,18 @@ pub fn most_unstable_wavelength(r: &MultipassResult) -> Option<f64> {
 /// vehicle k and that vehicle's lap.
 fn passes_csv(r: &MultipassResult, class: &str) -> String {
     let mut out = String::from(
-        "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v\n",
+        "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v",
     );
+    // the flight columns (unilateral contact with wheels or flights; see
+    // `MultipassResult::flight_columns`): flights summed over the wheels, the smallest contact
+    // fraction and the longest flight [s] of the lap
+    let flights = r.flight_columns;
+    out.push_str(if flights {
+        ",flights,contact_fraction,longest_flight_s\n"
+    } else {
+        "\n"
+    });
+    let none: &[Option<f64>] = if flights { &[None, None, None] } else { &[] };
     let m0 = &r.initial_metrics;
     row(
         &mut out,
@@ -58,7 +68,11 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
             None,
             Some(m0.dominant_wavelength),
             None,
-        ],
+        ]
+        .iter()
+        .chain(none)
+        .copied()
+        .collect::<Vec<_>>(),
     );
     for ((p, m), v) in r.passes.iter().zip(&r.metrics).zip(&r.per_pass) {
         row(
@@ -75,7 +89,19 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
                 Some(m.contact.lift_off_fraction),
                 Some(m.road.dominant_wavelength),
                 Some(v.v),
-            ],
+            ]
+            .into_iter()
+            .chain(
+                flights
+                    .then_some([
+                        Some(p.flights as f64),
+                        Some(p.contact_fraction),
+                        Some(p.longest_flight),
+                    ])
+                    .into_iter()
+                    .flatten(),
+            )
+            .collect::<Vec<_>>(),
         );
     }
     out

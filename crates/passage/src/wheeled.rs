@@ -177,6 +177,17 @@ fn quarter_loads<const N: usize>(
     )
 }
 
+/// [`load_statistics`] of a lap that can fly: the minimum contact force is the total force
+/// (zero in flight, never below). A window wholly in flight has the total force `S − S` up to
+/// a few roundings of S (its load from momentum), so values within 1e-9 S below zero are the
+/// zero of flight and are reported as 0; a larger negative value (a pull, which the flight
+/// modes exclude) is kept as is, so a fault stays visible.
+fn unilateral_statistics(wheels: &[(&[f64], f64)]) -> (f64, f64) {
+    let (dlc, min) = load_statistics(wheels);
+    let scale = wheels.iter().map(|w| w.1).fold(0.0, f64::max);
+    (dlc, if min < 0.0 && min >= -1e-9 * scale { 0.0 } else { min })
+}
+
 /// The two-mass quarter car (body, suspension, wheel, tyre) on the event-aware integrator.
 #[derive(Debug, Clone, Copy)]
 pub struct WheeledQuarterDriver {
@@ -215,7 +226,7 @@ impl SteadyLapDriver for WheeledQuarterDriver {
         let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
         let loads = quarter_loads(&lap, config, |y| ms * y[1] + mu * y[3]);
-        let (dlc, min_contact) = load_statistics(&[(&loads, model.static_load())]);
+        let (dlc, min_contact) = unilateral_statistics(&[(&loads, model.static_load())]);
         Ok(Lap {
             contact: contacts(&lap, config.period()),
             stats: lap.stats(dlc, min_contact),
@@ -310,7 +321,7 @@ impl SteadyLapDriver for WheeledHalfDriver {
         let front = means(0, &qf);
         let rear = means(2, &qr);
         let [s_f, s_r] = model.static_loads();
-        let (dlc, min_contact) = load_statistics(&[(&front, s_f), (&rear, s_r)]);
+        let (dlc, min_contact) = unilateral_statistics(&[(&front, s_f), (&rear, s_r)]);
         let loads = front.iter().zip(&rear).map(|(a, b)| a + b).collect();
         Ok(Lap {
             contact: contacts(&lap, config.period()),
@@ -384,7 +395,7 @@ impl LumpedUnilateralDriver {
         let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
         let m = self.car.mass;
         let loads = quarter_loads(&lap, config, |y| m * y[1]);
-        let (dlc, min_contact) = load_statistics(&[(&loads, m * config.gravity)]);
+        let (dlc, min_contact) = unilateral_statistics(&[(&loads, m * config.gravity)]);
         Ok(Lap {
             contact: contacts(&lap, config.period()),
             stats: lap.stats(dlc, min_contact),
