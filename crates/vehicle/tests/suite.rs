@@ -6,6 +6,7 @@ mod exact_errors;
 mod exact_friction;
 mod exact_linear;
 mod exact_low_speed;
+mod hybrid_flight;
 mod hybrid_half_car_stick;
 mod hybrid_steady;
 mod hybrid_stiff;
