@@ -13,6 +13,7 @@ use washboard_vehicle::{ContactLaw, HalfCar, QuarterCar, Wheel};
 mod parse;
 mod road;
 pub mod stop;
+mod wheel;
 pub use parse::from_value;
 use parse::{count, finite, join, parse_at, positive, split_tag, unknown_kind};
 use road::RawRoad;

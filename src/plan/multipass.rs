@@ -318,3 +318,59 @@ fn static_loads_of(vehicle: &Vehicle, gravity: f64) -> Vec<f64> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::MultipassPlan;
+    use crate::scenario::from_value;
+    use serde_json::json;
+
+    fn scenario(gravity: f64, tyre: f64) -> crate::scenario::Scenario {
+        // `gravity` as the file gives it (the parser refuses ≤ 0)
+        from_value(
+            json!({
+                "vehicle": { "type": "quarter_car", "mass": 400.0,
+                    "suspension": { "stiffness": 2.0e4, "damping": 1.5e3 },
+                    "wheel": { "mass": 40.0, "tyre": { "stiffness": tyre } } },
+                "road": { "profile": { "type": "harmonic", "wavelength": 2.0, "amplitude": 0.003 },
+                          "ring_wavelengths": 4, "samples_per_wavelength": 64 },
+                "speed": 15.0,
+                "gravity": gravity,
+                "deformation": { "law": "linear", "p": 1e-6 },
+                "study": { "type": "multipass", "vehicles": 2, "harmonics": 4 }
+            }),
+            "x",
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_vehicle_that_never_touches_the_road_is_bad_input() {
+        // the scenario refuses gravity ≤ 0 itself (`gravity: must be > 0`); the plan's own check
+        // (static loads > 0) guards a scenario built in code
+        let mut s = scenario(9.81, 2.0e5);
+        assert!(MultipassPlan::new(&s).is_ok());
+        for g in [0.0, -9.81] {
+            s.gravity = g;
+            let Err(crate::error::Error::Invalid(e)) = MultipassPlan::new(&s) else {
+                panic!("gravity {g} accepted");
+            };
+            assert_eq!(e.path, "gravity");
+            assert!(e.message.contains("never touches the road"), "{}", e.message);
+        }
+    }
+
+    #[test]
+    fn a_tyre_softer_than_its_suspension_is_warned_about() {
+        let soft = MultipassPlan::new(&scenario(9.81, 1.0e4)).unwrap();
+        assert!(
+            soft.road_warnings
+                .iter()
+                .any(|w| w.starts_with("vehicle.wheel.tyre.stiffness")),
+            "{:?}",
+            soft.road_warnings
+        );
+        let usual = MultipassPlan::new(&scenario(9.81, 2.0e5)).unwrap();
+        assert!(usual.road_warnings.is_empty());
+    }
+}

@@ -6,7 +6,8 @@ use super::*;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
-use washboard_vehicle::{Axle, ContactLaw, HalfCar, QuarterCar, Suspension, Tyre, Wheel};
+use super::wheel::{RawWheel, contact, wheel};
+use washboard_vehicle::{Axle, HalfCar, QuarterCar, Suspension, Wheel};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,21 +53,6 @@ pub(super) struct RawQuarterCar {
     wheel: Option<RawWheel>,
     #[serde(default)]
     contact: Option<String>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawTyre {
-    stiffness: f64,
-    #[serde(default)]
-    damping: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawWheel {
-    mass: f64,
-    tyre: RawTyre,
 }
 
 #[derive(Deserialize)]
@@ -274,34 +260,6 @@ pub(super) fn suspension(raw: RawSuspension, path: &str) -> Result<Suspension, S
         friction: raw.friction,
         cubic_stiffness: raw.cubic_stiffness,
     })
-}
-
-/// A wheel at `path` (`vehicle.wheel`, `vehicle.front.wheel`): mass and tyre stiffness > 0,
-/// tyre damping ≥ 0.
-fn wheel(raw: RawWheel, path: &str) -> Result<Wheel, ScenarioError> {
-    positive(&join(path, "mass"), raw.mass)?;
-    let tyre = join(path, "tyre");
-    positive(&join(&tyre, "stiffness"), raw.tyre.stiffness)?;
-    non_negative(&join(&tyre, "damping"), raw.tyre.damping)?;
-    Ok(Wheel {
-        mass: raw.mass,
-        tyre: Tyre {
-            stiffness: raw.tyre.stiffness,
-            damping: raw.tyre.damping,
-        },
-    })
-}
-
-/// `vehicle.contact`: "unilateral" (default) or "bilateral".
-fn contact(raw: Option<String>) -> Result<ContactLaw, ScenarioError> {
-    match raw.as_deref() {
-        None | Some("unilateral") => Ok(ContactLaw::Unilateral),
-        Some("bilateral") => Ok(ContactLaw::Bilateral),
-        Some(other) => Err(ScenarioError::new(
-            "vehicle.contact",
-            format!("must be \"unilateral\" or \"bilateral\", got \"{other}\""),
-        )),
-    }
 }
 
 pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
