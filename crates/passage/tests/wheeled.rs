@@ -451,3 +451,4 @@ fn the_lumped_quarter_car_flies_under_unilateral_contact() {
     assert_eq!(a.loads, b.loads);
     let _ = LinearHalfCar::new(&h).unwrap();
 }
+
