@@ -441,12 +441,17 @@ fn resume_continues_to_the_identical_result() {
 
 #[test]
 fn lift_off_is_flagged_never_silent() {
-    // Weak gravity: the static load m g = 0.1 N is smaller than the dynamic tension.
+    // Weak gravity: the static load m g = 0.1 N is smaller than the dynamic tension. Glued
+    // (the paper's bilateral contact) the road pulls the car: a negative total force, flagged.
     let summary = run_json(
         "lift-off",
         scenario_file(
             "fig7-bilinear",
-            &[("gravity", json!(0.1)), ("study.vehicles", json!(3))],
+            &[
+                ("gravity", json!(0.1)),
+                ("study.vehicles", json!(3)),
+                ("vehicle.contact", json!("bilateral")),
+            ],
         ),
     );
     assert_eq!(summary["lift_off_vehicles"], json!([1, 2, 3]));
@@ -457,6 +462,28 @@ fn lift_off_is_flagged_never_silent() {
             .unwrap()
             .iter()
             .any(|w| w.as_str().unwrap().contains("lift"))
+    );
+    // Unilateral (the default): the wheel flies instead; the total force never falls below
+    // zero, and the flights are flagged.
+    let summary = run_json(
+        "lift-off-unilateral",
+        scenario_file(
+            "fig7-bilinear",
+            &[("gravity", json!(0.1)), ("study.vehicles", json!(3))],
+        ),
+    );
+    assert_eq!(summary["lift_off_vehicles"], json!([1, 2, 3]));
+    let first = &summary["passes"][0];
+    assert!(first["min_contact_force"].as_f64().unwrap() >= 0.0);
+    assert!(first["flights"].as_u64().unwrap() > 0);
+    let fraction = first["contact_fraction"].as_f64().unwrap();
+    assert!(fraction > 0.0 && fraction < 1.0, "{fraction}");
+    assert!(
+        summary["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("flies"))
     );
 }
 

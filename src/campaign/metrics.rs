@@ -16,9 +16,10 @@
 //!   window covers it. For a single wheel its minimum is the lap's `min_contact_force`; for a
 //!   half car it is the total over both wheels (one wheel may lift off while the total stays
 //!   positive, which `min_contact_force` reports);
-//! - *lift-off fraction* [-]: the fraction of samples whose contact force is below zero; under
-//!   unilateral contact (where it cannot be negative) the fraction whose window passed wholly in
-//!   flight: contact force below 10⁻⁹ of the static load (zero to round-off).
+//! - *lift-off fraction* [-]: the fraction of samples whose contact force is below zero (glued
+//!   contact); under unilateral contact, where the force cannot be negative, the fraction of the
+//!   ring the wheel flew over, `1 − contact_fraction` of the worst wheel (set by the campaign
+//!   from the lap's flights).
 
 use crate::error::Error;
 use serde::{Deserialize, Serialize};
@@ -70,8 +71,6 @@ pub struct MetricsWork {
     bands: BandAnalyser,
     initial_mean: f64,
     static_total: f64,
-    /// Contact force [N] below which a sample counts as lifted off (0 for the glued contact).
-    lifted_below: f64,
 }
 
 fn mean(samples: &[f64]) -> f64 {
@@ -87,16 +86,7 @@ impl MetricsWork {
             bands: BandAnalyser::new(initial.len(), spacing, BandWidth::ThirdOctave)?,
             initial_mean: mean(initial),
             static_total: static_loads.iter().sum(),
-            lifted_below: 0.0,
         })
-    }
-
-    /// Under unilateral contact: a sample is lifted off where the road carried nothing (its
-    /// contact force below 10⁻⁹ of the static load: a window-mean load from momentum is exact
-    /// to a few roundings of the static load, and a window wholly in flight carries zero).
-    pub fn unilateral(mut self) -> Self {
-        self.lifted_below = 1e-9 * self.static_total;
-        self
     }
 
     /// Centre spatial frequencies of the bands [cycles/m], in the order of
@@ -135,7 +125,7 @@ impl MetricsWork {
             let force = self.static_total - load;
             min = min.min(force);
             max = max.max(force);
-            lifted += usize::from(force < self.lifted_below);
+            lifted += usize::from(force < 0.0);
         }
         ContactMetrics {
             min,

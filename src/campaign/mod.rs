@@ -190,9 +190,6 @@ impl<'p> Campaign<'p> {
         let initial = plan.ring.samples();
         let mut metrics =
             MetricsWork::new(initial, plan.ring.spacing(), &plan.passage.static_loads())?;
-        if plan.passage.config().contact == washboard_vehicle::ContactLaw::Unilateral {
-            metrics = metrics.unilateral();
-        }
         let initial_metrics = metrics.road(initial)?;
         let band_centres = metrics.band_centres(initial)?;
         Ok(Self {
@@ -268,7 +265,19 @@ impl<'p> Campaign<'p> {
         self.state.tracker.push(analysis.harmonics)?;
         let untracked_fraction = analysis.untracked_fraction;
         let road = self.work.metrics.road(self.state.ring.samples())?;
-        let contact = self.work.metrics.contact(&lap.loads);
+        let mut contact = self.work.metrics.contact(&lap.loads);
+        if plan.passage.config().contact == washboard_vehicle::ContactLaw::Unilateral {
+            // the total force cannot fall below zero: the lifted fraction is the ring flown
+            // over (constant speed: the time fraction in flight), the worst wheel's
+            let flown = lap
+                .contact
+                .iter()
+                .map(|c| 1.0 - c.contact_fraction)
+                .fold(0.0, f64::max);
+            if flown > 0.0 {
+                contact.lift_off_fraction = flown;
+            }
+        }
         self.state.metrics.push(PassMetrics { road, contact });
         if plan
             .snapshot_every
