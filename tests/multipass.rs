@@ -464,18 +464,21 @@ fn lift_off_is_flagged_never_silent() {
             .any(|w| w.as_str().unwrap().contains("lift"))
     );
     // Unilateral (the default): the wheel flies instead; the total force never falls below
-    // zero, and the flights are flagged.
+    // zero, and the flights are flagged. At g = 1.4 (a glued pull of −0.13 N on a static load
+    // of 1.4 N) the flights are regular, once per ripple (at g = 0.1 the mass bounces on the
+    // road like a ball on a shaker: no periodic lap, refused as such).
     let summary = run_json(
         "lift-off-unilateral",
         scenario_file(
             "fig7-bilinear",
-            &[("gravity", json!(0.1)), ("study.vehicles", json!(3))],
+            &[("gravity", json!(1.4)), ("study.vehicles", json!(3))],
         ),
     );
     assert_eq!(summary["lift_off_vehicles"], json!([1, 2, 3]));
     let first = &summary["passes"][0];
     assert!(first["min_contact_force"].as_f64().unwrap() >= 0.0);
-    assert!(first["flights"].as_u64().unwrap() > 0);
+    // one flight per ripple: the ring holds 8 wavelengths
+    assert_eq!(first["flights"].as_u64().unwrap(), 8);
     let fraction = first["contact_fraction"].as_f64().unwrap();
     assert!(fraction > 0.0 && fraction < 1.0, "{fraction}");
     assert!(
