@@ -146,8 +146,16 @@ pub fn vehicle_warnings(vehicle: &VehicleSpec) -> Vec<String> {
             wheels: Some([f, r]),
             ..
         } => {
-            check("vehicle.front.wheel", f.tyre.stiffness, car.front.suspension.stiffness);
-            check("vehicle.rear.wheel", r.tyre.stiffness, car.rear.suspension.stiffness);
+            check(
+                "vehicle.front.wheel",
+                f.tyre.stiffness,
+                car.front.suspension.stiffness,
+            );
+            check(
+                "vehicle.rear.wheel",
+                r.tyre.stiffness,
+                car.rear.suspension.stiffness,
+            );
         }
         _ => {}
     }
@@ -356,7 +364,11 @@ mod tests {
                 panic!("gravity {g} accepted");
             };
             assert_eq!(e.path, "gravity");
-            assert!(e.message.contains("never touches the road"), "{}", e.message);
+            assert!(
+                e.message.contains("never touches the road"),
+                "{}",
+                e.message
+            );
         }
     }
 

@@ -2,11 +2,11 @@
 //! (every error names its dotted path) and [`from_value`], which assembles a validated
 //! [`Scenario`].
 
+use super::wheel::{RawWheel, contact, wheel};
 use super::*;
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
-use super::wheel::{RawWheel, contact, wheel};
 use washboard_vehicle::{Axle, HalfCar, QuarterCar, Suspension, Wheel};
 
 #[derive(Deserialize)]

@@ -51,7 +51,6 @@ pub(super) fn contact(raw: Option<String>) -> Result<ContactLaw, ScenarioError> 
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use crate::scenario::from_value;
@@ -78,22 +77,40 @@ mod tests {
     fn a_wheel_and_the_contact_law_are_read_with_their_defaults() {
         let s = from_value(quarter(), "x").unwrap();
         assert!(s.vehicle.has_wheels());
-        assert_eq!(s.vehicle.contact(), washboard_vehicle::ContactLaw::Unilateral);
+        assert_eq!(
+            s.vehicle.contact(),
+            washboard_vehicle::ContactLaw::Unilateral
+        );
         assert_eq!(s.vehicle.mass(), 440.0);
         let mut v = quarter();
         v["vehicle"]["contact"] = json!("bilateral");
         let s = from_value(v, "x").unwrap();
-        assert_eq!(s.vehicle.contact(), washboard_vehicle::ContactLaw::Bilateral);
+        assert_eq!(
+            s.vehicle.contact(),
+            washboard_vehicle::ContactLaw::Bilateral
+        );
     }
 
     #[test]
     fn bad_wheels_and_contact_laws_name_their_field() {
         let cases: [(&str, Value, &str); 5] = [
             ("vehicle.wheel.mass", json!(0.0), "vehicle.wheel.mass"),
-            ("vehicle.wheel.tyre.stiffness", json!(-1.0), "vehicle.wheel.tyre.stiffness"),
-            ("vehicle.wheel.tyre.damping", json!(-1.0), "vehicle.wheel.tyre.damping"),
+            (
+                "vehicle.wheel.tyre.stiffness",
+                json!(-1.0),
+                "vehicle.wheel.tyre.stiffness",
+            ),
+            (
+                "vehicle.wheel.tyre.damping",
+                json!(-1.0),
+                "vehicle.wheel.tyre.damping",
+            ),
             ("vehicle.contact", json!("glued"), "vehicle.contact"),
-            ("vehicle.wheel.tyre.stifness", json!(1.0), "vehicle.wheel.tyre.stifness"),
+            (
+                "vehicle.wheel.tyre.stifness",
+                json!(1.0),
+                "vehicle.wheel.tyre.stifness",
+            ),
         ];
         for (at, value, expect) in cases {
             let mut v = quarter();
@@ -110,7 +127,8 @@ mod tests {
     #[test]
     fn a_half_car_has_wheels_on_both_axles_or_none() {
         let axle = |d: f64, wheel: bool| {
-            let mut a = json!({ "distance": d, "suspension": { "stiffness": 3e4, "damping": 2e3 } });
+            let mut a =
+                json!({ "distance": d, "suspension": { "stiffness": 3e4, "damping": 2e3 } });
             if wheel {
                 a["wheel"] = json!({ "mass": 40.0, "tyre": { "stiffness": 2e5, "damping": 50.0 } });
             }

@@ -66,8 +66,11 @@ pub struct LinearWheeledQuarterCar {
 impl LinearWheeledQuarterCar {
     /// Validates `car`: linear suspension, masses and tyre stiffness > 0, dampings ≥ 0.
     pub fn new(car: &WheeledQuarterCar) -> Result<Self, HarmonicError> {
-        let (stiffness, damping) =
-            linear_element("quarter car", &car.body.suspension, ("stiffness", "damping"))?;
+        let (stiffness, damping) = linear_element(
+            "quarter car",
+            &car.body.suspension,
+            ("stiffness", "damping"),
+        )?;
         let (wheel_mass, tyre_stiffness, tyre_damping) = wheel(&car.wheel)?;
         Ok(Self {
             body_mass: check("mass", car.body.mass, true)?,
@@ -119,8 +122,16 @@ impl LinearWheeledHalfCar {
     /// Validates `car`: linear suspensions, masses, inertia, distances and tyre stiffnesses > 0.
     pub fn new(car: &WheeledHalfCar) -> Result<Self, HarmonicError> {
         let b = &car.body;
-        linear_element("front", &b.front.suspension, ("front stiffness", "front damping"))?;
-        linear_element("rear", &b.rear.suspension, ("rear stiffness", "rear damping"))?;
+        linear_element(
+            "front",
+            &b.front.suspension,
+            ("front stiffness", "front damping"),
+        )?;
+        linear_element(
+            "rear",
+            &b.rear.suspension,
+            ("rear stiffness", "rear damping"),
+        )?;
         check("mass", b.mass, true)?;
         check("inertia", b.inertia, true)?;
         check("front distance", b.front.distance, true)?;
@@ -165,9 +176,7 @@ impl LinearWheeledHalfCar {
         for j in 0..2 {
             let mut rhs = Vector4::<Complex64>::zeros();
             rhs[2 + j] = kt[j];
-            let q = lu
-                .solve(&rhs)
-                .ok_or(HarmonicError::Resonance { omega })?;
+            let q = lu.solve(&rhs).ok_or(HarmonicError::Resonance { omega })?;
             for i in 0..2 {
                 let u = if i == j { c(1.0, 0.0) } else { c(0.0, 0.0) };
                 h[(i, j)] = kt[i] * (q[2 + i] - u);

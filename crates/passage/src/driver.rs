@@ -50,7 +50,10 @@ pub(crate) fn general_words(config: &PassageConfig) -> &'static str {
     }
 }
 
-pub(crate) fn check_road(config: &PassageConfig, road: &PeriodicCubicSpline) -> Result<(), PassageError> {
+pub(crate) fn check_road(
+    config: &PassageConfig,
+    road: &PeriodicCubicSpline,
+) -> Result<(), PassageError> {
     if road.len() != config.samples {
         return Err(PassageError::RoadMismatch {
             expected: config.samples,

@@ -4,9 +4,7 @@
 //! statistics ([`WheelContact`]) from the recorded lap's events.
 
 use crate::config::PassageConfig;
-use crate::driver::{
-    Driver, SteadyLapDriver, check_general, check_road, general_words,
-};
+use crate::driver::{Driver, SteadyLapDriver, check_general, check_road, general_words};
 use crate::error::PassageError;
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{Lap, WheelContact, load_statistics, window_means};
@@ -15,8 +13,8 @@ use nalgebra::SVector;
 use washboard_integrator::Start;
 use washboard_road::{PeriodicCubicSpline, RoadProfile};
 use washboard_vehicle::hybrid::{
-    AxleMode, LumpedFlightModel, WheelMode, WheeledHalfModel, WheeledQuarterModel,
-    count_flights, wheeled_half_static_loads,
+    AxleMode, LumpedFlightModel, WheelMode, WheeledHalfModel, WheeledQuarterModel, count_flights,
+    wheeled_half_static_loads,
 };
 use washboard_vehicle::{ContactLaw, QuarterCar, WheeledHalfCar, WheeledQuarterCar};
 
@@ -185,7 +183,14 @@ fn quarter_loads<const N: usize>(
 fn unilateral_statistics(wheels: &[(&[f64], f64)]) -> (f64, f64) {
     let (dlc, min) = load_statistics(wheels);
     let scale = wheels.iter().map(|w| w.1).fold(0.0, f64::max);
-    (dlc, if min < 0.0 && min >= -1e-9 * scale { 0.0 } else { min })
+    (
+        dlc,
+        if min < 0.0 && min >= -1e-9 * scale {
+            0.0
+        } else {
+            min
+        },
+    )
 }
 
 /// The two-mass quarter car (body, suspension, wheel, tyre) on the event-aware integrator.
@@ -221,7 +226,9 @@ impl SteadyLapDriver for WheeledQuarterDriver {
             WheeledQuarterModel::new(self.car, road, config.speed, config.gravity, self.contact)?;
         let u0 = road.elevation(0.0);
         let mut start = start_of::<1, 4>(warm, SVector::<f64, 4>::from([u0, 0.0, u0, 0.0]))?;
-        start.mode = start.mode.map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
+        start.mode = start
+            .mode
+            .map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
         let w = config.half_width();
         let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
@@ -390,7 +397,9 @@ impl LumpedUnilateralDriver {
         let model = LumpedFlightModel::new(self.car, road, config.speed, config.gravity)?;
         let u0 = road.elevation(0.0);
         let mut start = start_of::<1, 2>(warm, SVector::<f64, 2>::from([u0, 0.0]))?;
-        start.mode = start.mode.map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
+        start.mode = start
+            .mode
+            .map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
         let w = config.half_width();
         let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
         let m = self.car.mass;

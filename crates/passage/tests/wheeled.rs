@@ -137,7 +137,11 @@ fn two_mass_quarter_car_tyre_force_follows_the_closed_form_response() {
         let car = quarter(d_t);
         let c = config(ContactLaw::Unilateral, 15.0);
         let amplitude = 2e-3;
-        let l = lap(&Vehicle::WheeledQuarterCar(car), c, &harmonic(&c, amplitude));
+        let l = lap(
+            &Vehicle::WheeledQuarterCar(car),
+            c,
+            &harmonic(&c, amplitude),
+        );
         assert_eq!(l.contact[0].flights, 0);
         let g = LinearWheeledQuarterCar::new(&car)
             .unwrap()
@@ -224,12 +228,18 @@ fn the_linear_two_mass_cascades_follow_v_to_the_k() {
             (
                 Vehicle::WheeledQuarterCar(q),
                 2e-8,
-                LinearWheeledQuarterCar::new(&q).unwrap().passage_gain(c.speed, k()).unwrap(),
+                LinearWheeledQuarterCar::new(&q)
+                    .unwrap()
+                    .passage_gain(c.speed, k())
+                    .unwrap(),
             ),
             (
                 Vehicle::WheeledHalfCar(h),
                 1e-8,
-                LinearWheeledHalfCar::new(&h).unwrap().passage_gain(c.speed, k()).unwrap(),
+                LinearWheeledHalfCar::new(&h)
+                    .unwrap()
+                    .passage_gain(c.speed, k())
+                    .unwrap(),
             ),
         ]
     };
@@ -327,12 +337,21 @@ fn the_mean_total_contact_force_is_the_weight_and_zero_in_flight() {
     let c = config(ContactLaw::Unilateral, 15.0);
     let l = lap(&Vehicle::WheeledQuarterCar(car), c, &harmonic(&c, 6e-2));
     let wheel = l.contact[0];
-    assert!(wheel.flights >= 1 && wheel.contact_fraction < 1.0, "{wheel:?}");
+    assert!(
+        wheel.flights >= 1 && wheel.contact_fraction < 1.0,
+        "{wheel:?}"
+    );
     let s = car.total_mass() * c.gravity;
     let mean = l.loads.iter().sum::<f64>() / l.loads.len() as f64;
     // round-off of N window means of size S: ~√N ε S; 1e-9 S bounds it with room
-    assert!(mean.abs() < 1e-9 * s, "mean dynamic load {mean:e} of S = {s}");
-    assert!(l.loads.iter().all(|f| *f <= s * (1.0 + 1e-10)), "the road pulled");
+    assert!(
+        mean.abs() < 1e-9 * s,
+        "mean dynamic load {mean:e} of S = {s}"
+    );
+    assert!(
+        l.loads.iter().all(|f| *f <= s * (1.0 + 1e-10)),
+        "the road pulled"
+    );
     let airborne = l
         .loads
         .iter()
@@ -406,8 +425,14 @@ fn the_cascade_saturates_once_the_wheel_hops_where_the_glued_one_keeps_growing()
     let (uni, flights) = cascade(&Vehicle::WheeledQuarterCar(car), c, &u0, p, passes);
     let cb = config(ContactLaw::Bilateral, 15.0);
     let (bi, _) = cascade(&Vehicle::WheeledQuarterCar(car), cb, &u0, p, passes);
-    let first = flights.iter().position(|&f| f > 0).expect("the wheel never hops");
-    assert!(first > 3, "flights from the start: not a growth-then-saturation case");
+    let first = flights
+        .iter()
+        .position(|&f| f > 0)
+        .expect("the wheel never hops");
+    assert!(
+        first > 3,
+        "flights from the start: not a growth-then-saturation case"
+    );
     let v = |ph: &[Complex64], j: usize| ph[j + 1].norm() / ph[j].norm();
     // before flights: the linear growth on both
     assert!((v(&uni, 0) - growth).abs() < 1e-3 * growth);
@@ -418,9 +443,17 @@ fn the_cascade_saturates_once_the_wheel_hops_where_the_glued_one_keeps_growing()
     // swings) the mean growth per pass is 1 within 1 %, and no pass grows as the glued one
     let tail = 22;
     let mean = (uni[passes].norm() / uni[passes - tail].norm()).powf(1.0 / tail as f64);
-    assert!((mean - 1.0).abs() < 0.01, "mean V over the last {tail} passes {mean}");
-    let worst = (passes - tail..passes).map(|j| v(&uni, j)).fold(0.0, f64::max);
-    assert!(worst < 1.0 + 0.6 * (growth - 1.0), "V up to {worst}, growth {growth}");
+    assert!(
+        (mean - 1.0).abs() < 0.01,
+        "mean V over the last {tail} passes {mean}"
+    );
+    let worst = (passes - tail..passes)
+        .map(|j| v(&uni, j))
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1.0 + 0.6 * (growth - 1.0),
+        "V up to {worst}, growth {growth}"
+    );
     // the wheel flies in every pass from the first flight on
     assert!(flights[first..].iter().all(|&f| f > 0));
 }
@@ -435,7 +468,11 @@ fn the_lumped_quarter_car_flies_under_unilateral_contact() {
     };
     let c = config(ContactLaw::Unilateral, 15.0);
     let u = harmonic(&c, 6e-2);
-    let glued = lap(&Vehicle::QuarterCar(car), config(ContactLaw::Bilateral, 15.0), &u);
+    let glued = lap(
+        &Vehicle::QuarterCar(car),
+        config(ContactLaw::Bilateral, 15.0),
+        &u,
+    );
     assert!(glued.stats.min_contact_force < 0.0);
     let l = lap(&Vehicle::QuarterCar(car), c, &u);
     assert!(l.contact[0].flights >= 1, "{:?}", l.contact);
@@ -447,8 +484,11 @@ fn the_lumped_quarter_car_flies_under_unilateral_contact() {
     // the lumped half car keeps its glued driver (no flight mode): unchanged by the law
     let h = half().body;
     let a = lap(&Vehicle::HalfCar(h), c, &u);
-    let b = lap(&Vehicle::HalfCar(h), config(ContactLaw::Bilateral, 15.0), &u);
+    let b = lap(
+        &Vehicle::HalfCar(h),
+        config(ContactLaw::Bilateral, 15.0),
+        &u,
+    );
     assert_eq!(a.loads, b.loads);
     let _ = LinearHalfCar::new(&h).unwrap();
 }
-

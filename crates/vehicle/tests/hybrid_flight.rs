@@ -6,11 +6,11 @@
 
 use nalgebra::{Vector2, Vector4};
 use std::f64::consts::TAU;
+use washboard_integrator::PiecewiseSmooth;
 use washboard_integrator::{Method, Options, Start, integrate};
 use washboard_road::HarmonicRoad;
 use washboard_vehicle::hybrid::{AxleMode, LumpedFlightModel, WheelMode, WheeledQuarterModel};
 use washboard_vehicle::{ContactLaw, QuarterCar, Suspension, Tyre, Wheel, WheeledQuarterCar};
-use washboard_integrator::PiecewiseSmooth;
 
 /// Bisection of `f` on `[a, b]` (a sign change) to 1e-15 s.
 fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
@@ -90,8 +90,16 @@ fn lumped_lift_off_and_landing_match_the_closed_form_and_free_fall() {
         .collect();
     // event times: the dense output's accuracy (~1e-12 of the state, over rates ~1) and the
     // root bracket (1e-13 s): 1e-9 s leaves room
-    assert!((lifts[0] - lift).abs() < 1e-9, "lift-off {} vs {lift}", lifts[0]);
-    assert!((lands[0] - land).abs() < 1e-9, "landing {} vs {land}", lands[0]);
+    assert!(
+        (lifts[0] - lift).abs() < 1e-9,
+        "lift-off {} vs {lift}",
+        lifts[0]
+    );
+    assert!(
+        (lands[0] - land).abs() < 1e-9,
+        "landing {} vs {land}",
+        lands[0]
+    );
     let flight = lands[0] - lifts[0];
     assert!((flight - (land - lift)).abs() < 2e-9);
     // in flight the element carries its static load (the road nothing), and the lap's
@@ -136,9 +144,13 @@ fn in_flight_the_two_mass_car_falls_with_the_whole_weight_and_loads_nothing() {
     let car = two_mass(150.0);
     let model = WheeledQuarterModel::new(car, &road, 15.0, 9.81, ContactLaw::Unilateral).unwrap();
     let s = car.total_mass() * 9.81;
-    for (k, mode) in [WheelMode::SlipPositive, WheelMode::SlipNegative, WheelMode::Stick]
-        .into_iter()
-        .enumerate()
+    for (k, mode) in [
+        WheelMode::SlipPositive,
+        WheelMode::SlipNegative,
+        WheelMode::Stick,
+    ]
+    .into_iter()
+    .enumerate()
     {
         let m = AxleMode {
             suspension: mode,
@@ -150,7 +162,11 @@ fn in_flight_the_two_mass_car_falls_with_the_whole_weight_and_loads_nothing() {
         let f = model.rhs(&m, t, &y);
         // total momentum: m_s ÿ_s + m_u ÿ_u = −S_w exactly (to the rounding of the sum)
         let p = car.body.mass * f[1] + car.wheel.mass * f[3];
-        assert!((p + s).abs() <= 4.0 * f64::EPSILON * s * 10.0, "{mode:?}: {p} vs {}", -s);
+        assert!(
+            (p + s).abs() <= 4.0 * f64::EPSILON * s * 10.0,
+            "{mode:?}: {p} vs {}",
+            -s
+        );
         if mode == WheelMode::Stick {
             // sticking: both masses accelerate together
             assert!((f[1] - f[3]).abs() <= 1e-12 * f[1].abs().max(1.0));
@@ -179,7 +195,10 @@ fn a_damped_tyre_releases_at_zero_force_before_its_compression_vanishes() {
         let at = integrate(&model, start, e.t, &opts, &mut ()).unwrap();
         let (delta, n) = model.tyre(e.t, &at.y);
         assert!(n.abs() < 1e-6 * s, "N at release {n}");
-        assert!(delta > 0.0, "the damped tyre releases while still compressed: δ = {delta}");
+        assert!(
+            delta > 0.0,
+            "the damped tyre releases while still compressed: δ = {delta}"
+        );
         seen += 1;
     }
     assert!(seen > 0, "no flight");

@@ -15,7 +15,7 @@
 //! zero length only when `N` recovers before the end clears the road.
 
 use super::contact::{AxleMode, contact_switch, free_length};
-use super::{HybridError, QuarterCarModel, RoadCurvature, WheelMode, positive};
+use super::{HybridError, QuarterCarModel, RoadCurvature, positive};
 use crate::QuarterCar;
 use nalgebra::{SVector, Vector2};
 use washboard_integrator::{Direction, PiecewiseSmooth, Transition};
@@ -32,7 +32,12 @@ pub struct LumpedFlightModel<'r, R: ?Sized> {
 
 impl<'r, R: RoadCurvature + ?Sized> LumpedFlightModel<'r, R> {
     /// The model; checks the car as [`QuarterCarModel::new`] and a positive static load `m g`.
-    pub fn new(car: QuarterCar, road: &'r R, speed: f64, gravity: f64) -> Result<Self, HybridError> {
+    pub fn new(
+        car: QuarterCar,
+        road: &'r R,
+        speed: f64,
+        gravity: f64,
+    ) -> Result<Self, HybridError> {
         let inner = QuarterCarModel::new(car, road, speed)?;
         let static_load = car.mass * gravity;
         positive("static load m g", static_load)?;
@@ -137,7 +142,13 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<2> for LumpedFlightModel<'_, R> 
         }
     }
 
-    fn event(&self, mode: &AxleMode, i: usize, t: f64, y: &SVector<f64, 2>) -> Transition<AxleMode, 2> {
+    fn event(
+        &self,
+        mode: &AxleMode,
+        i: usize,
+        t: f64,
+        y: &SVector<f64, 2>,
+    ) -> Transition<AxleMode, 2> {
         self.events(mode, &[i], t, y)
     }
 
@@ -184,12 +195,5 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<2> for LumpedFlightModel<'_, R> 
                 ..ground
             }
         }
-    }
-}
-
-impl WheelMode {
-    /// This mode in contact ([`AxleMode::ground`]).
-    pub fn on_ground(self) -> AxleMode {
-        AxleMode::ground(self)
     }
 }

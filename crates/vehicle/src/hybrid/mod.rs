@@ -30,11 +30,11 @@ mod quarter;
 mod wheeled_half;
 mod wheeled_quarter;
 
+pub use contact::{AxleMode, FlightCount, count_flights, free_length};
 pub use half::{HalfCarModel, HalfCarPassage, MAX_MODE_SWEEPS};
 pub use harmonic::{HarmonicSteadyState, Regime, harmonic_steady_state};
-pub use periodic::{MAX_STEPS_PER_PERIOD, SteadySettings, SteadyState, periodic_steady_state};
-pub use contact::{AxleMode, FlightCount, count_flights, free_length};
 pub use lumped_flight::LumpedFlightModel;
+pub use periodic::{MAX_STEPS_PER_PERIOD, SteadySettings, SteadyState, periodic_steady_state};
 pub use quarter::{QuarterCarModel, QuarterCarPassage};
 pub use wheeled_half::{WheeledHalfModel, wheeled_half_static_loads};
 pub use wheeled_quarter::WheeledQuarterModel;

@@ -66,10 +66,21 @@ impl<'r, R: RoadCurvature + ?Sized> WheeledHalfModel<'r, R> {
             positive("static front wheel load", static_loads[0])?;
             positive("static rear wheel load", static_loads[1])?;
         }
-        let (m, j, sf, sr) = (body.mass, body.inertia, body.front.distance, body.rear.distance);
+        let (m, j, sf, sr) = (
+            body.mass,
+            body.inertia,
+            body.front.distance,
+            body.rear.distance,
+        );
         let b = [
-            [1.0 / m + sf * sf / j + 1.0 / car.front_wheel.mass, 1.0 / m - sf * sr / j],
-            [1.0 / m - sf * sr / j, 1.0 / m + sr * sr / j + 1.0 / car.rear_wheel.mass],
+            [
+                1.0 / m + sf * sf / j + 1.0 / car.front_wheel.mass,
+                1.0 / m - sf * sr / j,
+            ],
+            [
+                1.0 / m - sf * sr / j,
+                1.0 / m + sr * sr / j + 1.0 / car.rear_wheel.mass,
+            ],
         ];
         Ok(Self {
             car,
@@ -134,7 +145,10 @@ impl<'r, R: RoadCurvature + ?Sized> WheeledHalfModel<'r, R> {
         let k = 4 + 2 * i;
         let tyre = &self.wheel(i).tyre;
         let delta = self.static_loads[i] / tyre.stiffness - (y[k] - u);
-        (delta, tyre.stiffness * delta - tyre.damping * (y[k + 1] - ud))
+        (
+            delta,
+            tyre.stiffness * delta - tyre.damping * (y[k + 1] - ud),
+        )
     }
 
     /// Dynamic tyre forces `[F_tf, F_tr]` [N] (tension positive; `S_wi` in flight).
@@ -222,7 +236,12 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<8> for WheeledHalfModel<'_, R> {
     /// of each element; the cubic stiffening is not included).
     fn fastest_rate(&self) -> Option<f64> {
         let body = &self.car.body;
-        let (m, j, sf, sr) = (body.mass, body.inertia, body.front.distance, body.rear.distance);
+        let (m, j, sf, sr) = (
+            body.mass,
+            body.inertia,
+            body.front.distance,
+            body.rear.distance,
+        );
         // generalised coordinates q = (z, θ, y_uf, y_ur): M q̈ + D q̇ + K q = 0
         let mut mass = SMatrix::<f64, 4, 4>::zeros();
         mass[(0, 0)] = m;
@@ -232,8 +251,16 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<8> for WheeledHalfModel<'_, R> {
         let mut k = SMatrix::<f64, 4, 4>::zeros();
         let mut d = SMatrix::<f64, 4, 4>::zeros();
         for (i, (s, kt, dt)) in [
-            (sf, self.car.front_wheel.tyre.stiffness, self.car.front_wheel.tyre.damping),
-            (-sr, self.car.rear_wheel.tyre.stiffness, self.car.rear_wheel.tyre.damping),
+            (
+                sf,
+                self.car.front_wheel.tyre.stiffness,
+                self.car.front_wheel.tyre.damping,
+            ),
+            (
+                -sr,
+                self.car.rear_wheel.tyre.stiffness,
+                self.car.rear_wheel.tyre.damping,
+            ),
         ]
         .into_iter()
         .enumerate()
@@ -359,7 +386,11 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<8> for WheeledHalfModel<'_, R> {
         let decide = |new: &[AxleMode; 2], i: usize| {
             let mut trial = *new;
             trial[i].suspension = WheelMode::Stick;
-            next_mode(self.susp(i), mode[i].suspension, self.needed(&trial, i, t, y))
+            next_mode(
+                self.susp(i),
+                mode[i].suspension,
+                self.needed(&trial, i, t, y),
+            )
         };
         for &i in crossed {
             if i < 2 {

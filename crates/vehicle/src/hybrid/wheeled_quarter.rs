@@ -223,7 +223,13 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<4> for WheeledQuarterModel<'_, R
         }
     }
 
-    fn event(&self, mode: &AxleMode, i: usize, t: f64, y: &SVector<f64, 4>) -> Transition<AxleMode, 4> {
+    fn event(
+        &self,
+        mode: &AxleMode,
+        i: usize,
+        t: f64,
+        y: &SVector<f64, 4>,
+    ) -> Transition<AxleMode, 4> {
         self.events(mode, &[i], t, y)
     }
 
