@@ -13,6 +13,7 @@ use washboard_vehicle::{HalfCar, QuarterCar};
 mod parse;
 mod road;
 pub mod stop;
+pub mod traffic;
 pub use parse::from_value;
 use parse::{count, finite, join, parse_at, positive, split_tag, unknown_kind};
 use road::RawRoad;
@@ -24,12 +25,16 @@ pub struct Scenario {
     pub name: String,
     /// Free text: what the scenario reproduces and which parameters were chosen.
     pub description: Option<String>,
-    /// The vehicle.
+    /// The vehicle. With `traffic`: the first class's vehicle (the reference vehicle of the
+    /// dimensionless groups and of every check of one vehicle).
     pub vehicle: VehicleSpec,
     /// The road ring.
     pub road: RoadSpec,
-    /// Vehicle speed v [m/s].
+    /// Vehicle speed v [m/s]. With `traffic`: the first class's reference speed
+    /// ([`traffic::SpeedSpec::reference`]).
     pub speed: f64,
+    /// Mixed traffic in place of the top-level `vehicle` and `speed` (`multipass` only).
+    pub traffic: Option<traffic::TrafficSpec>,
     /// The permanent deformation law Δu(N) (default: linear with p = 0, a rigid road).
     pub deformation: DeformationSpec,
     /// Solver settings.

@@ -117,9 +117,15 @@ impl MetricsWork {
     /// The contact forces of a lap with the window-mean loads `loads` [N] (tension positive,
     /// summed over the wheels).
     pub fn contact(&self, loads: &[f64]) -> ContactMetrics {
+        self.contact_with(loads, self.static_total)
+    }
+
+    /// [`Self::contact`] for a vehicle whose static wheel loads sum to `static_total` [N] (a
+    /// traffic class other than the one the calculators were planned with).
+    pub fn contact_with(&self, loads: &[f64], static_total: f64) -> ContactMetrics {
         let (mut min, mut max, mut lifted) = (f64::INFINITY, f64::NEG_INFINITY, 0usize);
         for &load in loads {
-            let force = self.static_total - load;
+            let force = static_total - load;
             min = min.min(force);
             max = max.max(force);
             lifted += usize::from(force < 0.0);

@@ -17,6 +17,7 @@
 //! 4. the new road is analysed (harmonic j of the base wavenumber is FFT bin `j·n_w`).
 
 pub mod checkpoint;
+pub mod fleet;
 pub mod metrics;
 mod observer;
 pub mod result;
@@ -73,8 +74,9 @@ pub struct CampaignState {
     pub ring: Ring,
     /// The tracked harmonics: row 0 the initial road, row k after vehicle k.
     pub tracker: Tracker,
-    /// Warm start for the next vehicle (`None` before the first).
-    pub warm: Option<WarmStart>,
+    /// Warm start per traffic class (one slot without traffic): the periodic state the last
+    /// vehicle of that class left (`None` before its first; see [`MultipassPlan::classes`]).
+    pub warm: Vec<Option<WarmStart>>,
     /// Per-passage records.
     pub passes: Vec<PassRecord>,
     /// Per-passage metrics (`metrics[k − 1]` after vehicle k).
@@ -125,6 +127,8 @@ struct Work {
     analyser: Analyser,
     /// The per-pass metrics' calculators.
     metrics: MetricsWork,
+    /// The passage of a pass whose class has a speed distribution (built per pass).
+    passage: Option<washboard_passage::Passage>,
 }
 
 /// A multipass campaign: the plan, the state and the working buffers.
@@ -144,7 +148,7 @@ impl<'p> Campaign<'p> {
         let state = CampaignState {
             ring: plan.ring.clone(),
             tracker,
-            warm: None,
+            warm: vec![None; plan.classes()],
             passes: Vec::new(),
             metrics: Vec::new(),
             snapshots: Vec::new(),
@@ -172,6 +176,7 @@ impl<'p> Campaign<'p> {
                 seen: vec![0.0; plan.ring.len()],
                 analyser,
                 metrics,
+                passage: None,
             },
             state,
             initial_metrics,
@@ -198,13 +203,13 @@ impl<'p> Campaign<'p> {
     pub fn pass(&mut self) -> Result<&PassRecord, Error> {
         let plan = self.plan;
         let vehicle = self.state.passes.len() + 1;
+        let (passage, patch, class) = plan.vehicle_for(vehicle, &mut self.work.passage)?;
         let seen = &mut self.work.seen;
         seen.copy_from_slice(self.state.ring.samples());
-        plan.patch.apply(seen)?;
+        patch.apply(seen)?;
         let spline = PeriodicCubicSpline::new(seen, plan.ring.spacing())?;
-        let lap = plan
-            .passage
-            .steady_lap(&spline, self.state.warm.as_ref())
+        let lap = passage
+            .steady_lap(&spline, self.state.warm[class].as_ref())
             .map_err(|source| Error::Vehicle {
                 vehicle,
                 diagnosis: not_periodic_diagnosis(&source, &self.state.passes, plan),
@@ -239,7 +244,13 @@ impl<'p> Campaign<'p> {
         self.state.tracker.push(analysis.harmonics)?;
         let untracked_fraction = analysis.untracked_fraction;
         let road = self.work.metrics.road(self.state.ring.samples())?;
-        let contact = self.work.metrics.contact(&lap.loads);
+        let contact = match &plan.fleet {
+            Some(fleet) => {
+                let static_total = fleet.classes[class].static_total;
+                self.work.metrics.contact_with(&lap.loads, static_total)
+            }
+            None => self.work.metrics.contact(&lap.loads),
+        };
         self.state.metrics.push(PassMetrics { road, contact });
         if plan
             .snapshot_every
@@ -260,7 +271,7 @@ impl<'p> Campaign<'p> {
             min_contact_force: s.min_contact_force,
             untracked_fraction,
         });
-        self.state.warm = Some(lap.warm);
+        self.state.warm[class] = Some(lap.warm);
         Ok(&self.state.passes[vehicle - 1])
     }
 

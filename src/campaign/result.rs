@@ -95,6 +95,8 @@ pub struct MultipassResult {
     pub stopped: Option<Stopped>,
     /// The vehicles the scenario asked for (`vehicles` is those driven).
     pub planned_vehicles: usize,
+    /// The traffic's classes and the sequence driven (`None` without `traffic`).
+    pub traffic: Option<super::fleet::TrafficResult>,
 }
 
 fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> Vec<Prediction> {
@@ -245,7 +247,13 @@ pub fn compute(
             None
         }
     };
-    let predictions = predictions(plan, &tracker.rows()[0], vehicles);
+    let predictions = match &plan.fleet {
+        // One class at one fixed speed is one vehicle: the one-vehicle predictions hold.
+        Some(f) if f.classes.len() > 1 || !f.classes[0].speed.is_fixed() => {
+            super::fleet::predictions(plan, f, &tracker.rows()[0], vehicles)
+        }
+        _ => predictions(plan, &tracker.rows()[0], vehicles),
+    };
     let config = plan.passage.config();
     let numerics = Numerics {
         driver: plan.passage.describe(),
@@ -284,5 +292,9 @@ pub fn compute(
         initial_metrics,
         metrics,
         band_centres,
+        traffic: plan
+            .fleet
+            .as_ref()
+            .map(|f| super::fleet::summary(f, vehicles)),
     })
 }

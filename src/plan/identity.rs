@@ -150,7 +150,7 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             study
         }
     };
-    json!({
+    let mut out = json!({
         "vehicle": vehicle,
         "road": { "profile": profile, "ring_wavelengths": s.road.ring_wavelengths,
                   "samples_per_wavelength": s.road.samples_per_wavelength },
@@ -160,7 +160,44 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
         "solver": { "method": method, "rtol": s.solver.rtol, "atol": s.solver.atol,
                     "steady_tol": s.solver.steady_tol, "max_laps": s.solver.max_laps },
         "study": study,
-    })
+    });
+    if let (Some(t), Value::Object(map)) = (&s.traffic, &mut out) {
+        // The classes replace the top-level vehicle and speed (which hold the first class).
+        map.remove("vehicle");
+        map.remove("speed");
+        map.insert("traffic".into(), traffic(s, t));
+    }
+    out
+}
+
+/// The canonical traffic: each class's vehicle written as the top-level one would be.
+fn traffic(s: &Scenario, t: &crate::scenario::traffic::TrafficSpec) -> Value {
+    use crate::scenario::traffic::SpeedSpec;
+    let classes: Vec<Value> = t
+        .classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let one = crate::scenario::traffic::class_scenario(s, i, c.speed.reference());
+            let speed = match c.speed {
+                SpeedSpec::Fixed(v) => json!(v),
+                SpeedSpec::Uniform { min, max } => {
+                    json!({ "distribution": "uniform", "min": min, "max": max })
+                }
+                SpeedSpec::Normal {
+                    mean,
+                    std,
+                    min,
+                    max,
+                } => {
+                    json!({ "distribution": "normal", "mean": mean, "std": std, "min": min, "max": max })
+                }
+            };
+            json!({ "name": c.name, "share": c.share, "speed": speed,
+                    "vehicle": canonical(&one, None)["vehicle"].clone() })
+        })
+        .collect();
+    json!({ "seed": t.seed, "order": t.order.name(), "classes": classes })
 }
 
 /// The canonical text of a JSON value: keys sorted at every level (whatever map type

@@ -13,6 +13,7 @@ mod digest;
 pub mod identity;
 mod multipass;
 pub mod ring;
+pub mod traffic;
 
 pub use cost::{Cost, CostItem};
 pub use multipass::{MultipassPlan, ShortWave};
@@ -214,7 +215,10 @@ impl Plan {
     /// field, or [`Error::Scenario`] naming a profile file and its field.
     pub fn with_options(scenario: &Scenario, options: PlanOptions) -> Result<Self, Error> {
         let s = scenario;
-        check_derived(s)?;
+        crate::scenario::traffic::check_each_class(s, check_derived, |e, class| match e {
+            Error::Invalid(e) => Error::Invalid(crate::scenario::traffic::under_class(e, class)),
+            other => other,
+        })?;
         let mut cost = Cost::default();
         let mut ring_samples = None;
         let study = match &s.study {
@@ -317,7 +321,10 @@ impl Plan {
                 let plan = MultipassPlan::new(s)?;
                 // The exact path splits each half knot interval where it is long against the
                 // car's periods (very low speed, very long waves): each piece is a sub-step.
-                let pieces = plan.passage.exact_subintervals().unwrap_or(1) as u128;
+                let pieces = match &plan.fleet {
+                    Some(fleet) => fleet.pieces(),
+                    None => plan.passage.exact_subintervals().unwrap_or(1),
+                } as u128;
                 cost.push(
                     if pieces > 1 {
                         "speed"

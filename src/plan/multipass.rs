@@ -2,6 +2,7 @@
 //! the short-wave report, all resolved before the first vehicle.
 
 use super::ring::initial_ring_with_warnings;
+use super::traffic::FleetPlan;
 use crate::compute::steady::{integrator_options, steady_settings};
 use crate::error::{Error, ScenarioError};
 use crate::scenario::stop::StopSpec;
@@ -67,6 +68,8 @@ pub struct MultipassPlan {
     pub snapshot_every: Option<usize>,
     /// Warnings about the initial road (a measured profile's seam), carried into the result.
     pub road_warnings: Vec<String>,
+    /// Mixed traffic (`None`: every pass is `vehicle` at `speed` through `passage` and `patch`).
+    pub fleet: Option<FleetPlan>,
 }
 
 /// The passage configuration of a scenario.
@@ -133,6 +136,36 @@ fn invalid(path: &str, message: impl Into<String>) -> Error {
     Error::Invalid(ScenarioError::new(path, message))
 }
 
+/// The passage's model of the scenario's vehicle (a half car needs inertia here).
+pub(crate) fn passage_vehicle(s: &Scenario) -> Result<Vehicle, Error> {
+    Ok(match &s.vehicle {
+        VehicleSpec::QuarterCar { car, .. } => Vehicle::QuarterCar(*car),
+        VehicleSpec::HalfCar { car, .. } => {
+            // The pitch equation J θ̈ = ... divides by J: a half car needs inertia here
+            // (the linear studies allow μ = 0 as a limit).
+            if car.inertia.is_nan() || car.inertia <= 0.0 {
+                return Err(invalid(
+                    "vehicle.inertia",
+                    format!(
+                        "must be > 0 for multipass (the pitch equation divides by it), got {}",
+                        car.inertia
+                    ),
+                ));
+            }
+            Vehicle::HalfCar(*car)
+        }
+    })
+}
+
+/// Which driver the scenario's `solver.method` asks for.
+pub(crate) fn driver_choice(s: &Scenario) -> DriverChoice {
+    match s.solver.method {
+        SolverMethod::Auto => DriverChoice::Auto,
+        SolverMethod::Exact => DriverChoice::Exact,
+        SolverMethod::Dopri5 | SolverMethod::Dop853 => DriverChoice::General,
+    }
+}
+
 impl MultipassPlan {
     /// Resolves the multipass study of `s` (errors are bad input, naming the field).
     pub fn new(s: &Scenario) -> Result<Self, Error> {
@@ -155,28 +188,8 @@ impl MultipassPlan {
         };
         law.validate()
             .map_err(|e| invalid("deformation", e.to_string()))?;
-        let vehicle = match &s.vehicle {
-            VehicleSpec::QuarterCar { car, .. } => Vehicle::QuarterCar(*car),
-            VehicleSpec::HalfCar { car, .. } => {
-                // The pitch equation J θ̈ = ... divides by J: a half car needs inertia here
-                // (the linear studies allow μ = 0 as a limit).
-                if car.inertia.is_nan() || car.inertia <= 0.0 {
-                    return Err(invalid(
-                        "vehicle.inertia",
-                        format!(
-                            "must be > 0 for multipass (the pitch equation divides by it), got {}",
-                            car.inertia
-                        ),
-                    ));
-                }
-                Vehicle::HalfCar(*car)
-            }
-        };
-        let choice = match s.solver.method {
-            SolverMethod::Auto => DriverChoice::Auto,
-            SolverMethod::Exact => DriverChoice::Exact,
-            SolverMethod::Dopri5 | SolverMethod::Dop853 => DriverChoice::General,
-        };
+        let vehicle = passage_vehicle(s)?;
+        let choice = driver_choice(s);
         let passage = Passage::new(&vehicle, passage_config(s), choice)
             .map_err(|e| invalid("vehicle", e.to_string()))?;
         if passage.static_loads().iter().any(|l| !l.is_finite()) {
@@ -227,6 +240,50 @@ impl MultipassPlan {
             stop,
             snapshot_every,
             road_warnings,
+            fleet: match &s.traffic {
+                Some(t) => Some(FleetPlan::new(s, t, vehicles)?),
+                None => None,
+            },
         })
+    }
+
+    /// Warm-start slots: one per traffic class (each vehicle starts from the periodic state the
+    /// previous vehicle of its own class left: the closest start there is, because another
+    /// class's state belongs to another mass, another speed or even another driver), 1 without
+    /// traffic.
+    pub fn classes(&self) -> usize {
+        self.fleet.as_ref().map_or(1, |f| f.classes.len())
+    }
+
+    /// The passage, the contact patch and the class (warm-start slot) of pass `pass`
+    /// (1-based, at most [`Self::vehicles`]); a passage built for this pass (a speed
+    /// distribution) lives in `slot`.
+    pub fn vehicle_for<'a>(
+        &'a self,
+        pass: usize,
+        slot: &'a mut Option<Passage>,
+    ) -> Result<(&'a Passage, &'a ContactPatch, usize), Error> {
+        let Some(fleet) = &self.fleet else {
+            return Ok((&self.passage, &self.patch, 0));
+        };
+        let draw = fleet.sequence.get(pass - 1).ok_or_else(|| {
+            Error::Failed(format!(
+                "pass {pass} lies beyond the planned traffic sequence"
+            ))
+        })?;
+        let class = &fleet.classes[draw.class];
+        Ok((
+            class.passage_at(draw.speed, slot)?,
+            &class.patch,
+            draw.class,
+        ))
+    }
+
+    /// The passage of class `class` at its fixed (or reference) speed: the warm-start check of
+    /// a checkpoint.
+    pub fn class_passage(&self, class: usize) -> &Passage {
+        self.fleet
+            .as_ref()
+            .map_or(&self.passage, |f| &f.classes[class].passage)
     }
 }

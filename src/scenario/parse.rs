@@ -13,9 +13,10 @@ use washboard_vehicle::{Axle, HalfCar, QuarterCar, Suspension};
 pub(super) struct RawScenario {
     name: Option<String>,
     description: Option<String>,
-    vehicle: Value,
+    vehicle: Option<Value>,
     road: RawRoad,
-    speed: f64,
+    speed: Option<f64>,
+    traffic: Option<Value>,
     deformation: Option<Value>,
     #[serde(default)]
     solver: SolverSpec,
@@ -436,6 +437,26 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
 
 /// Checks combinations of fields that are each valid alone.
 pub(super) fn combinations(s: &Scenario) -> Result<(), ScenarioError> {
+    if s.traffic.is_some() {
+        if !matches!(s.study, StudySpec::Multipass { .. }) {
+            return Err(ScenarioError::new(
+                "traffic",
+                format!(
+                    "`{}` takes one vehicle at one speed (top-level `vehicle` and `speed`); `traffic` is for `multipass`",
+                    s.study.kind()
+                ),
+            ));
+        }
+        return super::traffic::check_each_class(
+            s,
+            one_vehicle_combinations,
+            super::traffic::under_class,
+        );
+    }
+    one_vehicle_combinations(s)
+}
+
+fn one_vehicle_combinations(s: &Scenario) -> Result<(), ScenarioError> {
     match (&s.study, &s.vehicle) {
         (StudySpec::Amplification | StudySpec::Map { .. }, v) if !v.is_linear() => {
             Err(ScenarioError::new(
@@ -499,6 +520,38 @@ pub(super) fn combinations(s: &Scenario) -> Result<(), ScenarioError> {
     }
 }
 
+/// The top-level `vehicle` and `speed`, or `traffic` in their place (never both): the vehicle's
+/// JSON (still to parse), the speed (with traffic: the first class's reference speed) and the
+/// traffic.
+#[allow(clippy::type_complexity)]
+fn vehicle_and_speed(
+    vehicle: Option<Value>,
+    speed: Option<f64>,
+    traffic: Option<Value>,
+) -> Result<(Option<Value>, f64, Option<super::traffic::TrafficSpec>), ScenarioError> {
+    let Some(traffic) = traffic else {
+        let speed = speed.ok_or_else(|| ScenarioError::new("speed", "missing field `speed`"))?;
+        positive("speed", speed)?;
+        if vehicle.is_none() {
+            return Err(ScenarioError::new("vehicle", "missing field `vehicle`"));
+        }
+        return Ok((vehicle, speed, None));
+    };
+    for (given, field) in [(vehicle.is_some(), "vehicle"), (speed.is_some(), "speed")] {
+        if given {
+            return Err(ScenarioError::new(
+                field,
+                format!(
+                    "not allowed beside `traffic`: each traffic class has its own {field} (remove one of them)"
+                ),
+            ));
+        }
+    }
+    let traffic = super::traffic::parse_traffic(traffic)?;
+    let speed = traffic.classes[0].speed.reference();
+    Ok((None, speed, Some(traffic)))
+}
+
 /// Parses and validates a scenario from its JSON tree. `default_name` (the file stem) is used
 /// when the scenario has no `name`.
 pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, ScenarioError> {
@@ -517,7 +570,7 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
         ));
     }
     let raw: RawScenario = parse_at(value, "")?;
-    positive("speed", raw.speed)?;
+    let (vehicle_value, speed, traffic) = vehicle_and_speed(raw.vehicle, raw.speed, raw.traffic)?;
     positive("gravity", raw.gravity)?;
     positive("solver.rtol", raw.solver.rtol)?;
     positive("solver.atol", raw.solver.atol)?;
@@ -540,9 +593,14 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
     let scenario = Scenario {
         name,
         description: raw.description,
-        vehicle: vehicle(raw.vehicle)?,
+        vehicle: match (vehicle_value, &traffic) {
+            (Some(v), _) => vehicle(v)?,
+            (None, Some(t)) => t.classes[0].vehicle,
+            (None, None) => unreachable!("vehicle_and_speed requires one of them"),
+        },
         road: road::road_spec(raw.road.profile, geometry)?,
-        speed: raw.speed,
+        speed,
+        traffic,
         deformation: deformation(raw.deformation)?,
         solver: raw.solver,
         gravity: raw.gravity,

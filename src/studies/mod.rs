@@ -17,6 +17,7 @@ pub mod hb_validation;
 pub mod map;
 pub mod multipass;
 pub mod multipass_metrics;
+pub mod multipass_traffic;
 pub mod steady_state;
 
 /// What a study produces: the study-specific fields of `summary.json` and the other files.

@@ -99,6 +99,9 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         );
     }
     summary.insert("passes".into(), json!(r.passes));
+    if let Some(t) = &r.traffic {
+        super::multipass_traffic::insert(&mut summary, t);
+    }
     summary.insert("lift_off_vehicles".into(), json!(r.lift_off_vehicles));
     summary.insert("predictions".into(), Value::Object(prediction_json));
     let n = &r.numerics;

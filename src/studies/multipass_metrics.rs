@@ -11,14 +11,13 @@ use crate::plot::metrics::{MetricsPlot, Panel};
 use crate::plot::spectrum::SpectrumPlot;
 use std::fmt::Write as _;
 
-/// A CSV table of a text column `class` among numbers (numbers as [`write_number`] writes them;
-/// a missing value is empty).
-fn row(out: &mut String, class: &str, before: &[f64], after: &[Option<f64>]) {
-    for (i, v) in before.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        write_number(out, *v);
+/// A CSV row: the vehicle, its speed, a text column `class`, then numbers (numbers as
+/// [`write_number`] writes them; a missing value is empty).
+fn row(out: &mut String, class: &str, vehicle: usize, speed: Option<f64>, after: &[Option<f64>]) {
+    write_number(out, vehicle as f64);
+    out.push(',');
+    if let Some(v) = speed {
+        write_number(out, v);
     }
     let _ = write!(out, ",{class}");
     for v in after {
@@ -38,7 +37,9 @@ pub fn most_unstable_wavelength(r: &MultipassResult) -> Option<f64> {
 }
 
 /// `passes.csv`: row 0 the initial road (its load columns empty), row k the road after
-/// vehicle k and that vehicle's lap.
+/// vehicle k and that vehicle's lap. `speed` and `class` are the vehicle's: with traffic the
+/// pass's class name and drawn speed (the initial row's speed is then empty and its class
+/// `initial`); without, the one vehicle's speed and type on every row.
 fn passes_csv(r: &MultipassResult, class: &str) -> String {
     let mut out = String::from(
         "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v\n",
@@ -47,7 +48,8 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
     row(
         &mut out,
         "initial",
-        &[0.0, r.speed],
+        0,
+        r.traffic.is_none().then_some(r.speed),
         &[
             Some(m0.iri),
             Some(m0.rms),
@@ -61,10 +63,15 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
         ],
     );
     for ((p, m), v) in r.passes.iter().zip(&r.metrics).zip(&r.per_pass) {
+        let (class, speed) = match &r.traffic {
+            Some(t) => (t.class_name(p.vehicle), t.sequence[p.vehicle - 1].speed),
+            None => (class, r.speed),
+        };
         row(
             &mut out,
             class,
-            &[p.vehicle as f64, r.speed],
+            p.vehicle,
+            Some(speed),
             &[
                 Some(m.road.iri),
                 Some(m.road.rms),
