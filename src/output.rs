@@ -98,9 +98,28 @@ pub const STUDY_FILES: &[&str] = &[
     "spectrum.svg",
     "spectrum.png",
     "roads.csv",
+    crate::studies::road_crg::FINAL,
     crate::campaign::checkpoint::CHECKPOINT,
     crate::campaign::checkpoint::CHECKPOINT_ROWS,
 ];
+
+/// Numbered output files (`<prefix><digits><suffix>`, e.g. the road snapshots
+/// `road_000500.crg`): stale ones — those this run does not write — are removed like the
+/// [`STUDY_FILES`]; files that do not match exactly are never touched.
+pub const NUMBERED_STUDY_FILES: &[(&str, &str)] = &[(
+    crate::studies::road_crg::SNAPSHOT_PREFIX,
+    crate::studies::road_crg::SNAPSHOT_SUFFIX,
+)];
+
+/// True when `name` is `<prefix><one or more digits><suffix>` for one of
+/// [`NUMBERED_STUDY_FILES`].
+pub fn is_numbered_study_file(name: &str) -> bool {
+    NUMBERED_STUDY_FILES.iter().any(|(prefix, suffix)| {
+        name.strip_prefix(prefix)
+            .and_then(|rest| rest.strip_suffix(suffix))
+            .is_some_and(|digits| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+    })
+}
 
 /// Files a study writes into the folder itself while it runs (not through
 /// [`OutputDir::write_outputs`]): kept when the outputs are written.
@@ -201,6 +220,17 @@ impl OutputDir {
         for &stale in STUDY_FILES {
             if !kept.contains(&stale) && !files.iter().any(|f| f.name == stale) {
                 remove_if_present(&self.dir.join(stale))?;
+            }
+        }
+        let entries = std::fs::read_dir(&self.dir).map_err(|e| Error::io(&self.dir, e))?;
+        for entry in entries.flatten() {
+            let name = entry.file_name();
+            let Some(name) = name.to_str() else { continue };
+            if is_numbered_study_file(name)
+                && !files.iter().any(|f| f.name == name)
+                && entry.file_type().is_ok_and(|t| t.is_file())
+            {
+                remove_if_present(&entry.path())?;
             }
         }
         for file in files {

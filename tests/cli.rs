@@ -116,6 +116,7 @@ fn contract_files(study: &str) -> &'static [&'static str] {
             "cascade.svg",
             "cascade.png",
             "road_final.csv",
+            "road.crg",
         ],
         "hb_validation" => &[
             "validation.csv",

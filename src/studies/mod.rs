@@ -18,6 +18,7 @@ pub mod map;
 pub mod multipass;
 pub mod multipass_metrics;
 pub mod multipass_traffic;
+pub mod road_crg;
 pub mod steady_state;
 
 /// What a study produces: the study-specific fields of `summary.json` and the other files.

@@ -157,6 +157,7 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         OutputFile::text("road_final.csv", road_csv),
     ];
     files.extend(super::multipass_metrics::files(r, name, &r.class)?);
+    files.extend(super::road_crg::files(r, name)?);
     Ok(StudyOutput {
         summary,
         files,
