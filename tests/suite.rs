@@ -13,6 +13,7 @@ mod road_profiles;
 mod road_scenarios;
 mod stop_conditions;
 mod sweep;
+mod traffic;
 
 /// A test file not listed in its crate's `tests/suite.rs` would silently never run (every crate
 /// sets `autotests = false`): every `tests/*.rs` file of the workspace is a module of its suite,

@@ -21,7 +21,8 @@
 //!
 //! # Cyclic order
 //! Largest deficit first (a Bresenham-like apportionment): pass n takes the class i with the
-//! largest `n·sᵢ − cᵢ`, cᵢ its passes among the first n − 1 (ties: the first class). Every
+//! largest `n·sᵢ − cᵢ`, cᵢ its passes among the first n − 1 (ties, to [`CYCLIC_TIE`]: the first
+//! class). Every
 //! deficit stays above −1 (the chosen one had the largest, at least 1/m of the sum 1, before
 //! losing 1), so `cᵢ(n) < n·sᵢ + 1`: when all `D·sᵢ` are whole (shares 0.7/0.2/0.1, D = 10),
 //! `cᵢ(D) ≤ D·sᵢ` with the counts summing to D gives `cᵢ(D) = D·sᵢ` exactly, the deficits
@@ -39,6 +40,11 @@ use washboard_road::ContactPatch;
 /// Most rejected normal draws for one speed before the campaign gives up (the interval holds
 /// at least 10⁻³ of the mass, so the chance of reaching this is below e⁻¹⁰⁰⁰).
 pub const MAX_REJECTIONS: usize = 1_000_000;
+
+/// Deficits closer than this count as equal in the cyclic order (the rounding of `n·sᵢ` for
+/// n ≤ 10⁵ passes is below 10⁻¹¹; a deficit never comes closer than 1/D to another one that is
+/// not equal in exact arithmetic, for any cycle D below 10⁹).
+pub const CYCLIC_TIE: f64 = 1e-9;
 
 /// One pass of the sequence: its class and speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -192,7 +198,9 @@ pub fn sequence(traffic: &TrafficSpec, passes: usize) -> Result<Vec<Draw>, Error
                 let mut best_deficit = f64::NEG_INFINITY;
                 for (i, s) in shares.iter().enumerate() {
                     let deficit = n * s - counts[i] as f64;
-                    if deficit > best_deficit {
+                    // Exact ties (0.7·10 − 7 = 0.2·10 − 2) come out of the rounding of n·sᵢ a
+                    // few ulps apart: within CYCLIC_TIE they are ties, and the first class wins.
+                    if deficit > best_deficit + CYCLIC_TIE {
                         (best, best_deficit) = (i, deficit);
                     }
                 }

@@ -1,0 +1,692 @@
+//! Mixed traffic (`traffic`, issue 10 item 4) and the OpenCRG road files.
+//!
+//! References, independent of the code under test: a one-class fleet is the one-vehicle run
+//! (bit for bit); thread counts and re-runs change nothing; the cyclic order's counts over a
+//! full cycle are the shares times the cycle (exact integers); random order's class counts are
+//! binomial (4σ band); the truncated normal's moments by Simpson quadrature of its density; the
+//! linear cascade of a fleet is the product of each pass's factor `1 + p G f²` computed here
+//! from the frequency response; the OpenCRG files parse back to the road written.
+
+use num_complex::Complex64;
+use serde_json::{Value, json};
+use std::f64::consts::TAU;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use washboard::harmonic::linear::{LinearVehicle, contact_patch_factor};
+use washboard::plan::traffic::{Draw, sequence};
+use washboard::runner::{RunOptions, run};
+use washboard::scenario::from_value;
+use washboard::scenario::traffic::TrafficSpec;
+use washboard::vehicle::{QuarterCar, Suspension};
+
+const WAVELENGTH: f64 = TAU;
+
+/// A fresh folder per call (tests run in parallel).
+fn out_dir(tag: &str) -> PathBuf {
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir =
+        std::env::temp_dir().join(format!("washboard-tr-{}-{call}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn run_into(scenario: &Value, dir: &Path, resume: bool) -> Value {
+    let s = from_value(scenario.clone(), "traffic").expect("valid scenario");
+    run(
+        &s,
+        &RunOptions {
+            out: Some(dir.to_path_buf()),
+            resume,
+            ..Default::default()
+        },
+    )
+    .expect("run")
+    .summary
+}
+
+fn quarter_car(mass: f64, damping: f64, bilinear: f64) -> Value {
+    json!({ "type": "quarter_car", "mass": mass,
+            "suspension": { "stiffness": 1.0, "damping": damping, "bilinear": bilinear },
+            "contact_length": 0.5 })
+}
+
+/// A multipass scenario on a harmonic ring without vehicle and speed.
+fn base(vehicles: usize, p: f64) -> Value {
+    json!({
+        "name": "t",
+        "road": { "profile": { "type": "harmonic", "wavelength": WAVELENGTH, "amplitude": 1.0 },
+                  "ring_wavelengths": 4, "samples_per_wavelength": 128 },
+        "deformation": { "law": "linear", "p": p },
+        "study": { "type": "multipass", "vehicles": vehicles, "harmonics": 4 }
+    })
+}
+
+fn with_traffic(mut v: Value, traffic: Value) -> Value {
+    v["traffic"] = traffic;
+    v
+}
+
+fn traffic_spec(traffic: Value) -> TrafficSpec {
+    from_value(with_traffic(base(1, 0.01), traffic), "t")
+        .expect("valid traffic")
+        .traffic
+        .expect("has traffic")
+}
+
+fn two_classes(order: &str, shares: [f64; 2]) -> Value {
+    json!({ "seed": 11, "order": order, "classes": [
+        { "name": "car", "share": shares[0], "vehicle": quarter_car(1.0, 0.2, 0.5), "speed": 0.8 },
+        { "name": "truck", "share": shares[1], "vehicle": quarter_car(2.5, 0.4, 0.0),
+          "speed": { "distribution": "normal", "mean": 0.7, "std": 0.05, "min": 0.6, "max": 0.8 } } ] })
+}
+
+/// The files of a folder, by name (the lock and temporaries never remain).
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (
+                e.file_name().into_string().unwrap(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// `passes.csv` without the columns that name the vehicle (speed, class).
+fn without_vehicle_columns(text: &[u8]) -> Vec<String> {
+    String::from_utf8(text.to_vec())
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            let mut kept = vec![cells[0]];
+            kept.extend(&cells[3..]);
+            kept.join(",")
+        })
+        .collect()
+}
+
+#[test]
+fn a_one_class_fleet_equals_the_single_vehicle_run_bit_for_bit() {
+    // The bilinear car of Fig. 7 (exact driver, warm starts matter), 12 vehicles with snapshots.
+    let mut single = base(12, 0.01);
+    single["vehicle"] = quarter_car(1.0, 0.2, 0.5);
+    single["speed"] = json!(0.8);
+    single["study"]["snapshot_every"] = json!(4);
+    let mut fleet = single.clone();
+    let vehicle = fleet.as_object_mut().unwrap().remove("vehicle").unwrap();
+    fleet.as_object_mut().unwrap().remove("speed");
+    fleet["traffic"] = json!({ "seed": 5, "classes": [
+        { "name": "car", "share": 1.0, "vehicle": vehicle, "speed": 0.8 } ] });
+    let (d1, d2) = (out_dir("single"), out_dir("fleet"));
+    let s1 = run_into(&single, &d1, false);
+    let s2 = run_into(&fleet, &d2, false);
+    let (f1, f2) = (files(&d1), files(&d2));
+    let names = |f: &[(String, Vec<u8>)]| f.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&f1), names(&f2), "the same files");
+    for ((name, a), (_, b)) in f1.iter().zip(&f2) {
+        match name.as_str() {
+            // The run identity differs (traffic is part of it); the state does not.
+            "checkpoint.json" => {
+                let (a, b): (Value, Value) = (
+                    serde_json::from_slice(a).unwrap(),
+                    serde_json::from_slice(b).unwrap(),
+                );
+                for key in ["format", "passes", "road", "warm"] {
+                    assert_eq!(a[key], b[key], "checkpoint.json {key}");
+                }
+            }
+            "passes.csv" => assert_eq!(
+                without_vehicle_columns(a),
+                without_vehicle_columns(b),
+                "passes.csv beside speed and class"
+            ),
+            "summary.json" => {}
+            _ => assert!(a == b, "{name} differs"),
+        }
+    }
+    // The summary: every field of the single run, bit for bit, beside the traffic's own.
+    for (key, value) in s1.as_object().unwrap() {
+        match key.as_str() {
+            "elapsed_s" => {}
+            "passes" => {
+                let mut stripped = s2["passes"].clone();
+                for entry in stripped.as_array_mut().unwrap() {
+                    let entry = entry.as_object_mut().unwrap();
+                    assert_eq!(entry.remove("class"), Some(json!("car")));
+                    assert_eq!(entry.remove("speed"), Some(json!(0.8)));
+                }
+                assert_eq!(value, &stripped, "summary passes");
+            }
+            _ => assert_eq!(value, &s2[key], "summary {key}"),
+        }
+    }
+    assert_eq!(s2["traffic"]["classes"][0]["passes"], json!(12));
+    let _ = std::fs::remove_dir_all(&d1);
+    let _ = std::fs::remove_dir_all(&d2);
+}
+
+#[test]
+fn the_run_is_the_same_on_one_and_two_threads_and_on_a_rerun() {
+    let scenario = with_traffic(base(8, 0.01), two_classes("random", [0.6, 0.4]));
+    let mut results = Vec::new();
+    for threads in [1, 2, 1] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let dir = out_dir(&format!("threads{threads}"));
+        let summary = pool.install(|| run_into(&scenario, &dir, false));
+        let road = std::fs::read(dir.join("road_final.csv")).unwrap();
+        let passes = std::fs::read(dir.join("passes.csv")).unwrap();
+        results.push((
+            summary["passes"].clone(),
+            summary["amplitudes"].clone(),
+            road,
+            passes,
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    assert!(results[0] == results[1], "1 and 2 threads differ");
+    assert!(results[0] == results[2], "a re-run differs");
+    // Both classes drove (seed 11): the check is not vacuous.
+    let classes: Vec<&str> = results[0]
+        .0
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["class"].as_str().unwrap())
+        .collect();
+    assert!(
+        classes.contains(&"car") && classes.contains(&"truck"),
+        "{classes:?}"
+    );
+    // The sequence in rayon pools of 1 and 2 threads, and its prefix independent of the length.
+    let spec = traffic_spec(two_classes("random", [0.6, 0.4]));
+    let in_pool = |threads: usize| -> Vec<Draw> {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| sequence(&spec, 500).unwrap())
+    };
+    let one = in_pool(1);
+    assert!(one == in_pool(2));
+    assert!(sequence(&spec, 200).unwrap()[..] == one[..200]);
+}
+
+#[test]
+fn resume_regenerates_the_sequence_and_continues_bit_for_bit() {
+    let scenario = |vehicles: usize| {
+        let mut v = with_traffic(base(vehicles, 0.01), two_classes("random", [0.5, 0.5]));
+        v["name"] = json!("resume");
+        v
+    };
+    let (full, part) = (out_dir("resume-full"), out_dir("resume-part"));
+    let s_full = run_into(&scenario(14), &full, false);
+    run_into(&scenario(6), &part, false);
+    let s_resumed = run_into(&scenario(14), &part, true);
+    for key in ["amplitudes", "phases", "per_pass", "passes", "traffic"] {
+        assert_eq!(s_full[key], s_resumed[key], "{key} after --resume");
+    }
+    for f in ["road_final.csv", "passes.csv", "road.crg"] {
+        assert!(
+            std::fs::read(full.join(f)).unwrap() == std::fs::read(part.join(f)).unwrap(),
+            "{f} after --resume"
+        );
+    }
+    // The checkpoint holds one warm start per class.
+    let state: Value =
+        serde_json::from_slice(&std::fs::read(part.join("checkpoint.json")).unwrap()).unwrap();
+    assert_eq!(state["warm"].as_array().unwrap().len(), 2);
+    let _ = std::fs::remove_dir_all(&full);
+    let _ = std::fs::remove_dir_all(&part);
+}
+
+fn shares_traffic(order: &str, seed: u64, shares: &[f64]) -> TrafficSpec {
+    let classes: Vec<Value> = shares
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            json!({ "name": format!("c{i}"), "share": s,
+                              "vehicle": quarter_car(1.0, 0.2, 0.0), "speed": 0.8 })
+        })
+        .collect();
+    traffic_spec(json!({ "seed": seed, "order": order, "classes": classes }))
+}
+
+fn counts(draws: &[Draw], classes: usize) -> Vec<usize> {
+    let mut c = vec![0; classes];
+    for d in draws {
+        c[d.class] += 1;
+    }
+    c
+}
+
+#[test]
+fn cyclic_order_realises_the_shares_exactly_over_every_full_cycle() {
+    // (shares, cycle D with every D·share whole)
+    let cases: [(&[f64], usize); 4] = [
+        (&[0.9, 0.1], 10),
+        (&[0.5, 0.3, 0.2], 10),
+        (&[0.7, 0.2, 0.1], 10),
+        (&[0.25, 0.375, 0.125, 0.25], 8),
+    ];
+    for (shares, cycle) in cases {
+        let spec = shares_traffic("cyclic", 0, shares);
+        let draws = sequence(&spec, 7 * cycle).unwrap();
+        for block in draws.chunks(cycle) {
+            let expected: Vec<usize> = shares
+                .iter()
+                .map(|s| (s * cycle as f64).round() as usize)
+                .collect();
+            assert_eq!(
+                counts(block, shares.len()),
+                expected,
+                "{shares:?}: one cycle"
+            );
+        }
+        // The pattern repeats with the cycle, and every prefix stays within one pass of n·share.
+        for k in cycle..draws.len() {
+            assert_eq!(
+                draws[k].class,
+                draws[k - cycle].class,
+                "{shares:?}: period {cycle}"
+            );
+        }
+        for n in 1..=draws.len() {
+            let c = counts(&draws[..n], shares.len());
+            for (i, s) in shares.iter().enumerate() {
+                let off = c[i] as f64 - n as f64 * s;
+                assert!(
+                    off.abs() < 1.0,
+                    "{shares:?}: after {n} passes class {i} is off by {off}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn random_order_frequencies_lie_in_the_binomial_four_sigma_band() {
+    let n = 20_000;
+    for (seed, shares) in [
+        (1, vec![0.9, 0.1]),
+        (2, vec![0.5, 0.3, 0.2]),
+        (3, vec![0.05, 0.95]),
+    ] {
+        let spec = shares_traffic("random", seed, &shares);
+        let c = counts(&sequence(&spec, n).unwrap(), shares.len());
+        for (i, s) in shares.iter().enumerate() {
+            let expected = n as f64 * s;
+            let sigma = (n as f64 * s * (1.0 - s)).sqrt();
+            let off = c[i] as f64 - expected;
+            assert!(
+                off.abs() <= 4.0 * sigma,
+                "seed {seed} {shares:?}: class {i} drawn {} times, expected {expected} ± 4·{sigma:.1}",
+                c[i]
+            );
+        }
+    }
+}
+
+/// ∫ f over [a, b] by composite Simpson with `n` (even) intervals.
+fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let h = (b - a) / n as f64;
+    let mut sum = f(a) + f(b);
+    for i in 1..n {
+        sum += f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    sum * h / 3.0
+}
+
+#[test]
+fn truncated_normal_speeds_have_the_truncated_moments() {
+    // Asymmetric truncation: the mean moves off 20 and the spread shrinks.
+    let (mu, sd, lo, hi) = (20.0, 4.0, 14.0, 30.0);
+    let spec = traffic_spec(json!({ "seed": 9, "classes": [
+        { "name": "car", "share": 1.0, "vehicle": quarter_car(1.0, 0.2, 0.0),
+          "speed": { "distribution": "normal", "mean": mu, "std": sd, "min": lo, "max": hi } } ] }));
+    let n = 100_000;
+    let speeds: Vec<f64> = sequence(&spec, n)
+        .unwrap()
+        .iter()
+        .map(|d| d.speed)
+        .collect();
+    assert!(speeds.iter().all(|v| (lo..=hi).contains(v)));
+    // Moments of the truncated density by quadrature (the density's own formula, no CDF):
+    // 20 000 Simpson intervals integrate these smooth integrands to ~1e-15.
+    let pdf = |x: f64| (-0.5 * ((x - mu) / sd).powi(2)).exp();
+    let z = simpson(pdf, lo, hi, 20_000);
+    let mean = simpson(|x| x * pdf(x), lo, hi, 20_000) / z;
+    let var = simpson(|x| (x - mean).powi(2) * pdf(x), lo, hi, 20_000) / z;
+    let m4 = simpson(|x| (x - mean).powi(4) * pdf(x), lo, hi, 20_000) / z;
+    assert!(
+        (mean - mu).abs() > 0.1,
+        "the truncation must move the mean: {mean}"
+    );
+    let sample_mean = speeds.iter().sum::<f64>() / n as f64;
+    let sample_var = speeds
+        .iter()
+        .map(|v| (v - sample_mean).powi(2))
+        .sum::<f64>()
+        / (n - 1) as f64;
+    // 4 standard errors: σ/√n for the mean, √((μ₄ − σ⁴)/n) for the variance.
+    let se_mean = (var / n as f64).sqrt();
+    let se_var = ((m4 - var * var) / n as f64).sqrt();
+    assert!(
+        (sample_mean - mean).abs() <= 4.0 * se_mean,
+        "mean {sample_mean} against {mean} ± 4·{se_mean:.2e}"
+    );
+    assert!(
+        (sample_var - var).abs() <= 4.0 * se_var,
+        "variance {sample_var} against {var} ± 4·{se_var:.2e}"
+    );
+    // Uniform speeds: mean (a+b)/2, variance (b−a)²/12.
+    let spec = traffic_spec(json!({ "seed": 4, "classes": [
+        { "name": "car", "share": 1.0, "vehicle": quarter_car(1.0, 0.2, 0.0),
+          "speed": { "distribution": "uniform", "min": 10.0, "max": 16.0 } } ] }));
+    let speeds: Vec<f64> = sequence(&spec, n)
+        .unwrap()
+        .iter()
+        .map(|d| d.speed)
+        .collect();
+    let m = speeds.iter().sum::<f64>() / n as f64;
+    let se = (36.0 / 12.0 / n as f64).sqrt();
+    assert!((m - 13.0).abs() <= 4.0 * se, "uniform mean {m}");
+    assert!(speeds.iter().all(|v| (10.0..=16.0).contains(v)));
+}
+
+#[test]
+fn a_linear_fleet_follows_the_product_of_its_passes_factors() {
+    let traffic = json!({ "seed": 3, "order": "random", "classes": [
+        { "name": "light", "share": 0.5, "vehicle": quarter_car(1.0, 0.2, 0.0), "speed": 0.8 },
+        { "name": "heavy", "share": 0.5, "vehicle": quarter_car(2.0, 0.3, 0.0),
+          "speed": { "distribution": "uniform", "min": 0.6, "max": 0.9 } } ] });
+    let p = 0.01;
+    let scenario = with_traffic(base(12, p), traffic);
+    let dir = out_dir("linear");
+    let summary = run_into(&scenario, &dir, false);
+    let _ = std::fs::remove_dir_all(&dir);
+    let k_w = TAU / WAVELENGTH;
+    let f = contact_patch_factor(k_w, 0.5);
+    let mut product = Complex64::new(1.0, 0.0);
+    let passes = summary["passes"].as_array().unwrap();
+    let mut heavy = 0;
+    for (k, pass) in passes.iter().enumerate() {
+        let (mass, damping) = match pass["class"].as_str().unwrap() {
+            "light" => (1.0, 0.2),
+            _ => {
+                heavy += 1;
+                (2.0, 0.3)
+            }
+        };
+        let car = QuarterCar {
+            mass,
+            suspension: Suspension::linear(1.0, damping),
+        };
+        let g = LinearVehicle::quarter(&car)
+            .unwrap()
+            .passage_gain(pass["speed"].as_f64().unwrap(), k_w)
+            .unwrap();
+        product *= Complex64::new(1.0, 0.0) + g * (p * f * f);
+        let amp = summary["amplitudes"][k + 1][0].as_f64().unwrap();
+        // 1e-6 relative, as for one vehicle (tests/multipass.rs): the spline's interpolation
+        // error of what the wheel sees, (Ω_w Δx)⁴/384 ≈ 2e-8 at 128 samples, times p|G|.
+        assert!(
+            (amp - product.norm()).abs() <= 1e-6 * product.norm(),
+            "vehicle {}: A = {amp}, product of factors {}",
+            k + 1,
+            product.norm()
+        );
+        let predicted = summary["predictions"]["linear"]["amplitudes"][k + 1][0]
+            .as_f64()
+            .unwrap();
+        assert!((predicted - product.norm()).abs() <= 1e-12 * product.norm());
+    }
+    assert!(heavy > 0 && heavy < passes.len(), "both classes drove");
+    assert!((product.norm() - 1.0).abs() > 1e-3, "a visible change");
+    assert!(summary["predictions"]["hb1"]["error"].is_string());
+}
+
+/// The numbers of an OpenCRG LDFI file's data part and its `$ROAD_CRG` values.
+fn parse_crg(text: &str) -> (std::collections::HashMap<String, f64>, Vec<Vec<f64>>) {
+    let (header, data) = text
+        .split_once("$$$$\n")
+        .expect("the header ends with $$$$");
+    let mut values = std::collections::HashMap::new();
+    let road = header
+        .split_once("$ROAD_CRG\n")
+        .and_then(|(_, rest)| rest.split_once("\n$\n"))
+        .expect("a $ROAD_CRG section")
+        .0;
+    for line in road.lines() {
+        if let Some((k, v)) = line.split_once('=') {
+            values.insert(k.trim().to_string(), v.trim().parse::<f64>().unwrap());
+        }
+    }
+    let rows = data
+        .lines()
+        .map(|l| {
+            assert!(l.len() <= 80, "an LDFI record holds at most 80 characters");
+            assert_eq!(l.len() % 20, 0, "20-character number fields");
+            (0..l.len() / 20)
+                .map(|i| l[20 * i..20 * i + 20].trim().parse::<f64>().unwrap())
+                .collect()
+        })
+        .collect();
+    (values, rows)
+}
+
+/// `x, u` columns of a CSV with a header.
+fn csv_columns(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse::<f64>().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn the_opencrg_files_hold_the_final_road_and_every_snapshot() {
+    let mut scenario = with_traffic(base(6, 0.02), two_classes("cyclic", [0.5, 0.5]));
+    scenario["study"]["snapshot_every"] = json!(3);
+    let dir = out_dir("crg");
+    run_into(&scenario, &dir, false);
+    let roads = csv_columns(&std::fs::read_to_string(dir.join("roads.csv")).unwrap());
+    let fin = csv_columns(&std::fs::read_to_string(dir.join("road_final.csv")).unwrap());
+    let n = fin.len();
+    let check = |file: &str, column: &dyn Fn(usize) -> f64| {
+        let (values, rows) = parse_crg(&std::fs::read_to_string(dir.join(file)).unwrap());
+        let dx = values["REFERENCE_LINE_INCREMENT"];
+        assert_eq!(values["REFERENCE_LINE_START_U"], 0.0);
+        assert!((values["REFERENCE_LINE_END_U"] - n as f64 * dx).abs() <= 1e-12 * n as f64 * dx);
+        assert_eq!(
+            rows.len(),
+            n + 1,
+            "{file}: N + 1 cross sections (the seam repeated)"
+        );
+        for (i, r) in rows.iter().enumerate() {
+            let u = column(i % n);
+            // 13 significant digits written: relative 5e-13 of the value (plus the smallest
+            // scale of the road, for samples near zero).
+            let tol = 5e-13 * u.abs() + 1e-15;
+            assert!(
+                r.len() == 2 && r.iter().all(|z| (z - u).abs() <= tol),
+                "{file} row {i}: {r:?} vs {u}"
+            );
+        }
+    };
+    check("road.crg", &|i| fin[i][1]);
+    check("road_000003.crg", &|i| roads[i][2]);
+    check("road_000006.crg", &|i| roads[i][3]);
+    assert!(!dir.join("road_000000.crg").exists());
+    // A later run without snapshots removes the stale snapshot files, and nothing else.
+    std::fs::write(dir.join("road_notes.crg"), "mine").unwrap();
+    scenario["study"]
+        .as_object_mut()
+        .unwrap()
+        .remove("snapshot_every");
+    run_into(&scenario, &dir, false);
+    assert!(!dir.join("road_000003.crg").exists() && !dir.join("road_000006.crg").exists());
+    assert!(dir.join("road.crg").exists() && dir.join("road_notes.crg").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Runs `check` and `run` on `scenario` through the CLI: exit 2, one line naming `path`,
+/// nothing written.
+fn assert_rejected(scenario: &Value, path: &str) {
+    let dir = out_dir("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.json");
+    std::fs::write(&file, serde_json::to_string_pretty(scenario).unwrap()).unwrap();
+    let out_folder = dir.join("result");
+    for args in [
+        vec!["check".to_string(), file.display().to_string()],
+        vec![
+            "run".into(),
+            file.display().to_string(),
+            "--out".into(),
+            out_folder.display().to_string(),
+        ],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_washboard"))
+            .args(&args)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(&format!(": {path}: ")),
+            "{args:?} names `{path}`: {stderr}"
+        );
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(!out_folder.exists(), "nothing written: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_traffic_is_rejected_naming_the_field() {
+    let good = with_traffic(base(3, 0.01), two_classes("random", [0.6, 0.4]));
+    let set = |pointer: &str, value: Value| {
+        let mut v = good.clone();
+        *v.pointer_mut(pointer)
+            .unwrap_or_else(|| panic!("{pointer}")) = value;
+        v
+    };
+    let cases = [
+        (
+            set("/traffic/classes/1/share", json!(0.39)),
+            "traffic.classes",
+        ),
+        (
+            set("/traffic/classes/1/share", json!(0.4 + 2e-9)),
+            "traffic.classes",
+        ),
+        (
+            set("/traffic/classes/0/share", json!(0.0)),
+            "traffic.classes[0].share",
+        ),
+        (
+            set("/traffic/classes/0/share", json!(-0.6)),
+            "traffic.classes[0].share",
+        ),
+        (
+            set("/traffic/classes/1/name", json!("car")),
+            "traffic.classes[1].name",
+        ),
+        (
+            set("/traffic/classes/0/name", json!(" ")),
+            "traffic.classes[0].name",
+        ),
+        (
+            set("/traffic/classes/0/name", json!("a,b")),
+            "traffic.classes[0].name",
+        ),
+        (
+            set("/traffic/classes/1/speed/min", json!(0.9)),
+            "traffic.classes[1].speed.min",
+        ),
+        (
+            set("/traffic/classes/1/speed/min", json!(0.0)),
+            "traffic.classes[1].speed.min",
+        ),
+        (
+            set("/traffic/classes/1/speed/std", json!(0.0)),
+            "traffic.classes[1].speed.std",
+        ),
+        (
+            set("/traffic/classes/1/speed/std", json!(-1.0)),
+            "traffic.classes[1].speed.std",
+        ),
+        (
+            set("/traffic/classes/0/speed", json!(-0.8)),
+            "traffic.classes[0].speed",
+        ),
+        (
+            set("/traffic/classes/0/speed", json!(0.0)),
+            "traffic.classes[0].speed",
+        ),
+        (
+            set(
+                "/traffic/classes/1/speed",
+                json!({ "distribution": "uniform", "min": 2.0, "max": 1.0 }),
+            ),
+            "traffic.classes[1].speed.min",
+        ),
+        (
+            set(
+                "/traffic/classes/1/speed",
+                json!({ "distribution": "uniform", "min": -1.0, "max": 1.0 }),
+            ),
+            "traffic.classes[1].speed.min",
+        ),
+        (
+            set(
+                "/traffic/classes/1/speed",
+                json!({ "distribution": "gamma", "min": 1.0, "max": 2.0 }),
+            ),
+            "traffic.classes[1].speed.distribution",
+        ),
+        // [min, max] far in the tail: rejection would never end.
+        (
+            set(
+                "/traffic/classes/1/speed",
+                json!({ "distribution": "normal", "mean": 0.7, "std": 0.01, "min": 0.9, "max": 1.0 }),
+            ),
+            "traffic.classes[1].speed",
+        ),
+        (set("/traffic/order", json!("cylic")), "traffic.order"),
+        (set("/traffic/classes", json!([])), "traffic.classes"),
+        (
+            set("/traffic/classes/0/vehicle/mass", json!(-1.0)),
+            "traffic.classes[0].vehicle.mass",
+        ),
+    ];
+    for (scenario, path) in cases {
+        assert_rejected(&scenario, path);
+    }
+    let mut unknown = good.clone();
+    unknown["traffic"]["classes"][1]["vehicle"]["suspension"]["stifness"] = json!(1.0);
+    assert_rejected(&unknown, "traffic.classes[1].vehicle.suspension.stifness");
+    // traffic beside the top-level vehicle or speed
+    let mut both = good.clone();
+    both["speed"] = json!(0.8);
+    assert_rejected(&both, "speed");
+    let mut both = good.clone();
+    both["vehicle"] = quarter_car(1.0, 0.2, 0.0);
+    assert_rejected(&both, "vehicle");
+    // studies of one vehicle refuse traffic, naming it
+    let mut amplification = good.clone();
+    amplification["study"] = json!({ "type": "amplification" });
+    assert_rejected(&amplification, "traffic");
+    let mut steady = good;
+    steady["study"] = json!({ "type": "steady_state" });
+    assert_rejected(&steady, "traffic");
+}
