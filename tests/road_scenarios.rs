@@ -64,12 +64,19 @@ fn column(dir: &Path, file: &str, name: &str) -> Vec<f64> {
 /// Emergence: on the ISO 8608 road under one vehicle type with the linear law, the dominant
 /// wavelength ends within one third-octave band of the linear theory's most unstable one, which
 /// it was not at the start. Shrunk to a 50 m ring at 0.1 m and a stronger law (p = 1e-7) so the
-/// wave emerges within 1500 passes.
+/// wave emerges within 1500 passes. One vehicle type: the scenario's car alone at 15 m/s (a
+/// one-class fleet at a fixed speed is the one-vehicle run bit for bit, tests/traffic.rs).
 #[test]
 fn the_most_unstable_wavelength_emerges_from_a_random_road() {
     let s = shipped(
         "gravel-road-random",
         &[
+            (
+                "traffic",
+                json!({ "classes": [{ "name": "car", "share": 1.0, "speed": 15.0,
+                    "vehicle": { "type": "quarter_car", "mass": 300.0, "contact_length": 0.2,
+                        "suspension": { "stiffness": 30000.0, "damping": 1500.0 } } }] }),
+            ),
             ("road.length", json!(50.0)),
             ("road.spacing", json!(0.1)),
             ("deformation.p", json!(1e-7)),

@@ -37,6 +37,9 @@ pub struct TrafficResult {
     pub classes: Vec<ClassSummary>,
     /// Class and speed of each pass driven (`sequence[k − 1]` for vehicle k).
     pub sequence: Vec<Draw>,
+    /// True for one class at one fixed speed (one vehicle: its own predictions and short-wave
+    /// report hold).
+    pub one_vehicle: bool,
 }
 
 impl TrafficResult {
@@ -64,6 +67,7 @@ pub fn summary(fleet: &FleetPlan, vehicles: usize) -> TrafficResult {
         order: fleet.order.name(),
         classes,
         sequence,
+        one_vehicle: fleet.is_one_vehicle(),
     }
 }
 

@@ -249,7 +249,7 @@ pub fn compute(
     };
     let predictions = match &plan.fleet {
         // One class at one fixed speed is one vehicle: the one-vehicle predictions hold.
-        Some(f) if f.classes.len() > 1 || !f.classes[0].speed.is_fixed() => {
+        Some(f) if !f.is_one_vehicle() => {
             super::fleet::predictions(plan, f, &tracker.rows()[0], vehicles)
         }
         _ => predictions(plan, &tracker.rows()[0], vehicles),

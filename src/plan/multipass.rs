@@ -219,7 +219,7 @@ impl MultipassPlan {
             .as_ref()
             .map_err(Clone::clone)
             .and_then(|l| short_wave(s, l));
-        Ok(Self {
+        Self {
             vehicles,
             harmonics,
             ring_wavelengths: s.road.ring_wavelengths,
@@ -240,11 +240,23 @@ impl MultipassPlan {
             stop,
             snapshot_every,
             road_warnings,
-            fleet: match &s.traffic {
-                Some(t) => Some(FleetPlan::new(s, t, vehicles)?),
-                None => None,
-            },
-        })
+            fleet: None,
+        }
+        .with_traffic(s, vehicles)
+    }
+
+    /// The plan with the traffic of `s` (if any) planned; a mixed fleet's short-wave report is
+    /// the fleet's ([`super::traffic::short_wave`]).
+    fn with_traffic(mut self, s: &Scenario, vehicles: usize) -> Result<Self, Error> {
+        let Some(t) = &s.traffic else {
+            return Ok(self);
+        };
+        let fleet = FleetPlan::new(s, t, vehicles)?;
+        if !fleet.is_one_vehicle() {
+            self.short_wave = super::traffic::short_wave(s, &fleet);
+        }
+        self.fleet = Some(fleet);
+        Ok(self)
     }
 
     /// Warm-start slots: one per traffic class (each vehicle starts from the periodic state the

@@ -15,6 +15,14 @@ pub fn insert(summary: &mut Map<String, Value>, t: &TrafficResult) {
             }
         }
     }
+    if !t.one_vehicle {
+        if let Some(Value::Object(short_wave)) = summary.get_mut("short_wave") {
+            short_wave.insert(
+                "traffic".into(),
+                json!("the share-weighted geometric mean of the classes' growth factors, each class at its reference speed (fixed speed, uniform midpoint or normal mean)"),
+            );
+        }
+    }
     let classes: Vec<Value> = t
         .classes
         .iter()
