@@ -216,7 +216,16 @@ fn resume_validates_every_checkpoint_field() {
     );
     corrupt(
         &|s| {
-            s["warm"] = json!({ "general": { "state": [0.0, 0.0], "modes": ["stick"] } });
+            s["warm"] = json!([{ "general": { "state": [0.0, 0.0], "modes": ["stick"] } }]);
+            rows.clone()
+        },
+        "warm[0]",
+    );
+    // One warm start per traffic class: this run has one.
+    corrupt(
+        &|s| {
+            let slot = s["warm"][0].clone();
+            s["warm"] = json!([slot.clone(), slot]);
             rows.clone()
         },
         "warm",
