@@ -105,6 +105,16 @@ fn required_groups(vehicle_type: &str) -> &'static [&'static str] {
     }
 }
 
+/// The type of the vehicle the groups describe: the top-level one, or with `traffic` the first
+/// class's (docs/scenarios.md).
+fn vehicle_type(raw: &Value) -> &str {
+    let vehicle = match raw.get("traffic") {
+        Some(t) => &t["classes"][0]["vehicle"],
+        None => &raw["vehicle"],
+    };
+    vehicle["type"].as_str().unwrap()
+}
+
 /// The files beside `summary.json` that docs/scenarios.md names for each study.
 fn contract_files(study: &str) -> &'static [&'static str] {
     match study {
@@ -268,7 +278,7 @@ fn every_scenario_checks() {
         assert!(first.contains("ok"), "check {}: {first}", file.display());
         let groups: Value = serde_json::from_str(rest)
             .unwrap_or_else(|e| panic!("check {}: groups not JSON ({e}): {rest}", file.display()));
-        for g in required_groups(raw["vehicle"]["type"].as_str().unwrap()) {
+        for g in required_groups(vehicle_type(&raw)) {
             assert!(
                 groups.get(g).is_some(),
                 "check {}: group {g} missing in {groups}",
@@ -327,7 +337,7 @@ fn every_scenario_runs_and_writes_the_contract_files() {
         assert_eq!(summary["study"], json!(study), "{}", file.display());
         assert_eq!(summary["name"], json!(name), "{}", file.display());
         assert!(summary["groups"].is_object(), "{}", file.display());
-        for g in required_groups(raw["vehicle"]["type"].as_str().unwrap()) {
+        for g in required_groups(vehicle_type(&raw)) {
             assert!(
                 summary["groups"].get(g).is_some(),
                 "{}: group {g}",
