@@ -94,9 +94,9 @@ impl std::fmt::Debug for ClassPlan {
 
 impl ClassPlan {
     /// The class's passage at `speed` [m/s]: its own for a fixed speed, else built into `slot`
-    /// (a speed distribution: one passage configuration per pass; building one costs a few
-    /// microseconds against the milliseconds of a pass, see benches/multipass.rs, so it is not
-    /// cached — continuous speeds never repeat).
+    /// (a speed distribution: one passage configuration per pass; building one costs about
+    /// 0.3 µs against the milliseconds of a pass, benches/traffic.rs, so it is not cached —
+    /// continuous speeds never repeat).
     pub fn passage_at<'a>(
         &'a self,
         speed: f64,

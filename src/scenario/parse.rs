@@ -596,7 +596,7 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
         vehicle: match (vehicle_value, &traffic) {
             (Some(v), _) => vehicle(v)?,
             (None, Some(t)) => t.classes[0].vehicle,
-            (None, None) => unreachable!("vehicle_and_speed requires one of them"),
+            (None, None) => return Err(ScenarioError::new("vehicle", "missing field `vehicle`")),
         },
         road: road::road_spec(raw.road.profile, geometry)?,
         speed,
