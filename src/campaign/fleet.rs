@@ -78,7 +78,7 @@ fn linear(
     p: f64,
     initial: &[Harmonic],
     vehicles: usize,
-) -> Result<(Vec<Vec<f64>>, Vec<Vec<f64>>), String> {
+) -> Result<washboard_harmonic::CascadeTables, String> {
     if let Some(c) = fleet.classes.iter().find(|c| !c.vehicle.is_linear()) {
         return Err(format!(
             "the linear cascade needs every traffic class linear; `{}` is not",

@@ -233,7 +233,7 @@ fn speed(value: Value, path: &str) -> Result<SpeedSpec, ScenarioError> {
             bounds(raw.min, raw.max, false)?;
             let mass = normal_cdf((raw.max - raw.mean) / raw.std)
                 - normal_cdf((raw.min - raw.mean) / raw.std);
-            if !(mass >= MIN_TRUNCATED_MASS) {
+            if mass.is_nan() || mass < MIN_TRUNCATED_MASS {
                 return Err(ScenarioError::new(
                     path,
                     format!(
