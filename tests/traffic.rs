@@ -690,3 +690,45 @@ fn bad_traffic_is_rejected_naming_the_field() {
     steady["study"] = json!({ "type": "steady_state" });
     assert_rejected(&steady, "traffic");
 }
+
+#[test]
+fn a_fleet_of_a_quarter_car_and_a_half_car_keeps_each_class_its_driver_and_static_load() {
+    // Exact path (quarter car, 1 kg) and the general integrator (half car, 3 kg) alternating
+    // (cyclic 1/2, 1/2): each pass starts from its own class's warm start and reports its
+    // contact forces about its own static load m·g. The road is 1 mm high, so the dynamic loads
+    // (stiffness 1 N/m: ~1e-3 N) are far below 1 % of the static ones (9.81 N and 29.43 N).
+    let half = json!({ "type": "half_car", "mass": 3.0, "inertia": 1.2, "contact_length": 0.4,
+        "front": { "distance": 1.1, "suspension": { "stiffness": 1.0, "damping": 0.2 } },
+        "rear": { "distance": 1.4, "suspension": { "stiffness": 1.2, "damping": 0.24 } } });
+    let mut scenario = with_traffic(
+        base(6, 0.01),
+        json!({ "order": "cyclic", "classes": [
+            { "name": "quarter", "share": 0.5, "vehicle": quarter_car(1.0, 0.2, 0.0), "speed": 0.8 },
+            { "name": "half", "share": 0.5, "vehicle": half, "speed": 0.7 } ] }),
+    );
+    scenario["road"]["profile"]["amplitude"] = json!(1e-3);
+    let dir = out_dir("mixed-types");
+    let summary = run_into(&scenario, &dir, false);
+    let passes = std::fs::read_to_string(dir.join("passes.csv")).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    for (k, line) in passes.lines().skip(2).enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        let (class, weight) = if k % 2 == 0 {
+            ("quarter", 1.0 * 9.81)
+        } else {
+            ("half", 3.0 * 9.81)
+        };
+        assert_eq!(cells[2], class, "pass {}", k + 1);
+        for column in [7, 8] {
+            let force: f64 = cells[column].parse().unwrap();
+            assert!(
+                (force - weight).abs() <= 0.01 * weight,
+                "pass {} ({class}): contact force {force} N against m·g = {weight} N",
+                k + 1
+            );
+        }
+    }
+    let state = &summary["passes"];
+    assert_eq!(state.as_array().unwrap().len(), 6);
+    assert_eq!(summary["traffic"]["classes"][1]["passes"], json!(3));
+}
