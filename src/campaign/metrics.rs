@@ -100,6 +100,16 @@ impl MetricsWork {
 
     /// The metrics of the road `samples` [m].
     pub fn road(&mut self, samples: &[f64]) -> Result<RoadMetrics, Error> {
+        self.road_with(samples, Vec::new())
+    }
+
+    /// [`Self::road`] with the band PSDs written into `bands` (cleared first; no allocation
+    /// when it has room for every band).
+    pub fn road_with(
+        &mut self,
+        samples: &[f64],
+        mut bands: Vec<Option<f64>>,
+    ) -> Result<RoadMetrics, Error> {
         let iri = self.iri.compute(samples)?;
         let m = mean(samples);
         let rms =
@@ -110,7 +120,11 @@ impl MetricsWork {
             rms,
             settlement: self.initial_mean - m,
             dominant_wavelength: analysis.dominant_wavelength,
-            bands: analysis.bands.iter().map(|b| b.psd).collect(),
+            bands: {
+                bands.clear();
+                bands.extend(analysis.bands.iter().map(|b| b.psd));
+                bands
+            },
         })
     }
 

@@ -29,9 +29,9 @@ use crate::error::Error;
 use crate::plan::MultipassPlan;
 use metrics::{MetricsWork, PassMetrics, RoadMetrics};
 use serde::{Deserialize, Serialize};
-use washboard_passage::WarmStart;
-use washboard_road::{PeriodicCubicSpline, Ring};
-use washboard_spectrum::{Analyser, Tracker};
+use washboard_passage::{Lap, PassageWork, WarmStart};
+use washboard_road::{PatchWork, PeriodicCubicSpline, Ring};
+use washboard_spectrum::{Analyser, Analysis, Harmonic, Tracker};
 
 /// What one passage reports besides its loads.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -117,14 +117,31 @@ fn not_periodic_diagnosis(
     message
 }
 
-/// Buffers reused by every passage (allocated once).
+/// Buffers reused by every passage (allocated once, or sized by the first passage), and the
+/// storage of the state's per-pass rows reserved for every remaining vehicle: after the first
+/// passage a pass allocates nothing on the exact path (`tests/campaign_alloc.rs`).
 struct Work {
     /// The road as the wheel sees it (through the patch).
     seen: Vec<f64>,
+    /// The contact patch's FFT buffers.
+    patch: PatchWork,
+    /// The wheel's spline of `seen`, refitted in place each passage (`None` before the first).
+    spline: Option<PeriodicCubicSpline>,
+    /// The passage's lap buffers.
+    passage: PassageWork,
+    /// The last passage's lap (its loads' storage reused).
+    lap: Lap,
     /// The FFT analyser and its buffers.
     analyser: Analyser,
+    /// The last analysis of the road (its harmonics' storage reused).
+    analysis: Analysis,
     /// The per-pass metrics' calculators.
     metrics: MetricsWork,
+    /// Tracker rows for the remaining vehicles, each with room for the tracked harmonics
+    /// (reserved with the records; a row moves into the tracker at its passage).
+    rows: Vec<Vec<Harmonic>>,
+    /// Band PSD rows for the remaining vehicles' metrics, each with room for every band.
+    bands: Vec<Vec<Option<f64>>>,
 }
 
 /// A multipass campaign: the plan, the state and the working buffers.
@@ -160,18 +177,38 @@ impl<'p> Campaign<'p> {
         let remaining = plan.vehicles.saturating_sub(state.passes.len());
         state.passes.reserve(remaining);
         state.metrics.reserve(remaining);
+        state.tracker.reserve(remaining);
         let analyser = Analyser::new(plan.ring.len(), plan.ring_wavelengths)?;
         let initial = plan.ring.samples();
         let mut metrics =
             MetricsWork::new(initial, plan.ring.spacing(), &plan.passage.static_loads())?;
         let initial_metrics = metrics.road(initial)?;
         let band_centres = metrics.band_centres(initial)?;
+        let rows = (0..remaining)
+            .map(|_| Vec::with_capacity(plan.harmonics))
+            .collect();
+        let bands = (0..remaining)
+            .map(|_| Vec::with_capacity(band_centres.len()))
+            .collect();
         Ok(Self {
             plan,
             work: Work {
                 seen: vec![0.0; plan.ring.len()],
+                patch: PatchWork::default(),
+                spline: None,
+                passage: PassageWork::new(),
+                lap: Lap::empty(),
                 analyser,
+                analysis: Analysis {
+                    mean: 0.0,
+                    harmonics: Vec::with_capacity(plan.harmonics),
+                    variance: 0.0,
+                    untracked_variance: 0.0,
+                    untracked_fraction: 0.0,
+                },
                 metrics,
+                rows,
+                bands,
             },
             state,
             initial_metrics,
@@ -198,18 +235,30 @@ impl<'p> Campaign<'p> {
     pub fn pass(&mut self) -> Result<&PassRecord, Error> {
         let plan = self.plan;
         let vehicle = self.state.passes.len() + 1;
-        let seen = &mut self.work.seen;
+        let work = &mut self.work;
+        let seen = &mut work.seen;
         seen.copy_from_slice(self.state.ring.samples());
-        plan.patch.apply(seen)?;
-        let spline = PeriodicCubicSpline::new(seen, plan.ring.spacing())?;
-        let lap = plan
-            .passage
-            .steady_lap(&spline, self.state.warm.as_ref())
+        plan.patch.apply_with(seen, &mut work.patch)?;
+        let spline = match &mut work.spline {
+            Some(spline) => {
+                spline.refit(seen)?;
+                spline
+            }
+            none => none.insert(PeriodicCubicSpline::new(seen, plan.ring.spacing())?),
+        };
+        plan.passage
+            .steady_lap_into(
+                spline,
+                self.state.warm.as_ref(),
+                &mut work.passage,
+                &mut work.lap,
+            )
             .map_err(|source| Error::Vehicle {
                 vehicle,
                 diagnosis: not_periodic_diagnosis(&source, &self.state.passes, plan),
                 source,
             })?;
+        let lap = &mut work.lap;
         // Loads or road increments overflow when the road has blown up over the passes (a growth
         // factor above 1 compounded far past any physical validity) or when the vehicle's forces
         // are out of range from the start: say which, with the cure, not only the sample.
@@ -232,14 +281,17 @@ impl<'p> Campaign<'p> {
                 };
                 Error::Failed(format!("vehicle {vehicle}: {e}: {why}"))
             })?;
-        let analysis = self
-            .work
-            .analyser
-            .analyse(self.state.ring.samples(), plan.harmonics)?;
-        self.state.tracker.push(analysis.harmonics)?;
+        let analysis = &mut work.analysis;
+        work.analyser
+            .analyse_into(self.state.ring.samples(), plan.harmonics, analysis)?;
+        let mut row = work.rows.pop().unwrap_or_default();
+        row.clear();
+        row.extend_from_slice(&analysis.harmonics);
+        self.state.tracker.push(row)?;
         let untracked_fraction = analysis.untracked_fraction;
-        let road = self.work.metrics.road(self.state.ring.samples())?;
-        let contact = self.work.metrics.contact(&lap.loads);
+        let bands = work.bands.pop().unwrap_or_default();
+        let road = work.metrics.road_with(self.state.ring.samples(), bands)?;
+        let contact = work.metrics.contact(&lap.loads);
         self.state.metrics.push(PassMetrics { road, contact });
         if plan
             .snapshot_every
@@ -260,7 +312,12 @@ impl<'p> Campaign<'p> {
             min_contact_force: s.min_contact_force,
             untracked_fraction,
         });
-        self.state.warm = Some(lap.warm);
+        // The next vehicle's warm start; the previous one goes back to the lap's storage (a
+        // general path's state vectors are reused by a driver that writes them in place).
+        match &mut self.state.warm {
+            Some(warm) => std::mem::swap(warm, &mut lap.warm),
+            None => self.state.warm = Some(lap.warm.clone()),
+        }
         Ok(&self.state.passes[vehicle - 1])
     }
 

@@ -5,8 +5,12 @@
 use crate::config::{LoadWindow, PassageConfig};
 use crate::error::PassageError;
 use crate::general::{GeneralLap, general_lap};
-use crate::lap::{Lap, LapStats, WheelContact, load_statistics, window_means, window_times};
+use crate::lap::{
+    Lap, LapStats, WheelContact, load_statistics, window_means, window_means_into,
+    window_times_into,
+};
 use crate::warm::WarmStart;
+use crate::work::PassageWork;
 use nalgebra::{Vector2, Vector4};
 use washboard_integrator::{Method, Start};
 use washboard_road::PeriodicCubicSpline;
@@ -25,6 +29,22 @@ pub trait SteadyLapDriver {
         road: &PeriodicCubicSpline,
         warm: Option<&WarmStart>,
     ) -> Result<Lap, PassageError>;
+
+    /// [`Self::steady_lap`] into `lap`, with `work` as reusable storage: the same lap, and on a
+    /// driver that overrides it (the exact path) no allocation once `work` and `lap` have held
+    /// one lap of this road. The default calls [`Self::steady_lap`] (allocating as it does).
+    fn steady_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        let _ = work;
+        *lap = self.steady_lap(config, road, warm)?;
+        Ok(())
+    }
 
     /// The static load of each wheel [N] under gravity `g` [m/s²] (front first).
     fn static_loads(&self, gravity: f64) -> Vec<f64>;
@@ -109,6 +129,19 @@ impl SteadyLapDriver for ExactDriver {
         road: &PeriodicCubicSpline,
         warm: Option<&WarmStart>,
     ) -> Result<Lap, PassageError> {
+        let mut lap = Lap::empty();
+        self.steady_lap_into(config, road, warm, &mut PassageWork::new(), &mut lap)?;
+        Ok(lap)
+    }
+
+    fn steady_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
         check_road(config, road)?;
         let start = match warm {
             Some(WarmStart::Exact { y, ydot, mode }) => exact::State {
@@ -121,62 +154,73 @@ impl SteadyLapDriver for ExactDriver {
         };
         let (n, dx, w) = (config.samples, config.spacing, config.half_width());
         let patch = matches!(config.window, LoadWindow::Patch { .. });
+        let PassageWork {
+            exact: lap_work,
+            positions,
+            ydot,
+            t_in,
+            t_out,
+        } = work;
         // With a patch: ẏ where the patch starts and stops covering each sample, probed on the
         // periodic lap itself. Point contact: the exact path's own cell means are the loads.
-        let positions: Vec<f64> = if patch {
-            (0..n)
-                .map(|i| i as f64 * dx - w)
-                .chain((0..n).map(|i| i as f64 * dx + w))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let (steady, trace) = self.propagator.steady_trace_lap(
+        positions.clear();
+        if patch {
+            positions.extend(
+                (0..n)
+                    .map(|i| i as f64 * dx - w)
+                    .chain((0..n).map(|i| i as f64 * dx + w)),
+            );
+        }
+        self.propagator.steady_trace_lap_into(
             RoadView::from_spline(road),
             start,
             config.steady.tol,
             config.steady.max_periods,
-            &positions,
+            positions,
+            lap_work,
         )?;
-        let lap = steady.lap;
-        let loads = if patch {
-            let ydot: Vec<f64> = trace.iter().map(|p| p.ydot).collect();
-            let t_in = window_times(n, dx, config.speed, -w, 0.0);
-            let t_out = window_times(n, dx, config.speed, w, 0.0);
-            let change = lap.end_state.ydot - lap.start_state.ydot;
-            window_means(
-                &t_in,
+        let steady = lap_work.steady();
+        let periodic = &steady.lap;
+        if patch {
+            ydot.clear();
+            ydot.extend(lap_work.trace().iter().map(|p| p.ydot));
+            window_times_into(t_in, n, dx, config.speed, -w, 0.0);
+            window_times_into(t_out, n, dx, config.speed, w, 0.0);
+            let change = periodic.end_state.ydot - periodic.start_state.ydot;
+            window_means_into(
+                &mut lap.loads,
+                t_in,
                 &ydot[..n],
-                &t_out,
+                t_out,
                 &ydot[n..],
                 change,
                 2.0 * w / config.speed,
                 -self.car.mass,
-            )
+            );
         } else {
-            lap.loads
-        };
+            lap.loads.clear();
+            lap.loads.extend_from_slice(&periodic.loads);
+        }
         let static_load = self.car.mass * config.gravity;
         let (dynamic_load_coefficient, min_contact_force) =
-            load_statistics(&[(&loads, static_load)]);
-        let end = lap.end_state;
-        Ok(Lap {
-            contact: vec![WheelContact::ALWAYS],
-            stats: LapStats {
-                laps: steady.laps,
-                residual: steady.residual,
-                steps: lap.stats.substeps,
-                events: lap.stats.events,
-                dynamic_load_coefficient,
-                min_contact_force,
-            },
-            loads,
-            warm: WarmStart::Exact {
-                y: end.y,
-                ydot: end.ydot,
-                mode: end.mode,
-            },
-        })
+            load_statistics(&[(&lap.loads, static_load)]);
+        let end = periodic.end_state;
+        lap.contact.clear();
+        lap.contact.push(WheelContact::ALWAYS);
+        lap.stats = LapStats {
+            laps: steady.laps,
+            residual: steady.residual,
+            steps: periodic.stats.substeps,
+            events: periodic.stats.events,
+            dynamic_load_coefficient,
+            min_contact_force,
+        };
+        lap.warm = WarmStart::Exact {
+            y: end.y,
+            ydot: end.ydot,
+            mode: end.mode,
+        };
+        Ok(())
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {
@@ -419,6 +463,17 @@ impl SteadyLapDriver for Driver {
         warm: Option<&WarmStart>,
     ) -> Result<Lap, PassageError> {
         self.inner().steady_lap(config, road, warm)
+    }
+
+    fn steady_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        self.inner().steady_lap_into(config, road, warm, work, lap)
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {

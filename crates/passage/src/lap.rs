@@ -68,14 +68,54 @@ pub struct Lap {
     pub warm: WarmStart,
 }
 
+impl Lap {
+    /// A placeholder lap (no loads, no wheels, a zero exact warm start) for
+    /// [`crate::SteadyLapDriver::steady_lap_into`] to overwrite.
+    pub fn empty() -> Self {
+        Self {
+            loads: Vec::new(),
+            stats: LapStats {
+                laps: 0,
+                residual: f64::NAN,
+                steps: 0,
+                events: 0,
+                dynamic_load_coefficient: f64::NAN,
+                min_contact_force: f64::NAN,
+            },
+            contact: Vec::new(),
+            warm: WarmStart::Exact {
+                y: 0.0,
+                ydot: 0.0,
+                mode: crate::ContactMode::SlipNegative,
+            },
+        }
+    }
+}
+
 /// Times within a lap of duration `N Δx / v` when a wheel at `v t + offset` is at the positions
 /// `i Δx + shift` (i = 0..N), wrapped into `[0, N Δx / v)`.
 pub fn window_times(n: usize, spacing: f64, speed: f64, shift: f64, offset: f64) -> Vec<f64> {
+    let mut times = Vec::with_capacity(n);
+    window_times_into(&mut times, n, spacing, speed, shift, offset);
+    times
+}
+
+/// [`window_times`] into `times` (its storage reused).
+pub fn window_times_into(
+    times: &mut Vec<f64>,
+    n: usize,
+    spacing: f64,
+    speed: f64,
+    shift: f64,
+    offset: f64,
+) {
     let length = n as f64 * spacing;
-    (0..n)
-        .map(|i| (i as f64 * spacing + shift - offset).rem_euclid(length) / speed)
-        .map(|t| if t >= length / speed { 0.0 } else { t })
-        .collect()
+    times.clear();
+    times.extend(
+        (0..n)
+            .map(|i| (i as f64 * spacing + shift - offset).rem_euclid(length) / speed)
+            .map(|t| if t >= length / speed { 0.0 } else { t }),
+    );
 }
 
 /// Mean force over each sample's load window from a momentum-like quantity `q` sampled when the
@@ -91,15 +131,31 @@ pub fn window_means(
     dt: f64,
     scale: f64,
 ) -> Vec<f64> {
-    (0..t_in.len())
-        .map(|i| {
-            let mut dq = q_out[i] - q_in[i];
-            if t_out[i] <= t_in[i] {
-                dq += lap_change;
-            }
-            scale * dq / dt
-        })
-        .collect()
+    let mut means = Vec::with_capacity(t_in.len());
+    window_means_into(&mut means, t_in, q_in, t_out, q_out, lap_change, dt, scale);
+    means
+}
+
+/// [`window_means`] into `means` (its storage reused).
+#[allow(clippy::too_many_arguments)]
+pub fn window_means_into(
+    means: &mut Vec<f64>,
+    t_in: &[f64],
+    q_in: &[f64],
+    t_out: &[f64],
+    q_out: &[f64],
+    lap_change: f64,
+    dt: f64,
+    scale: f64,
+) {
+    means.clear();
+    means.extend((0..t_in.len()).map(|i| {
+        let mut dq = q_out[i] - q_in[i];
+        if t_out[i] <= t_in[i] {
+            dq += lap_change;
+        }
+        scale * dq / dt
+    }));
 }
 
 /// Standard deviation (about the mean) and maximum of one wheel's window-mean loads [N].

@@ -12,7 +12,8 @@
 //!   [`ExactDriver`], [`QuarterCarDriver`] and [`HalfCarDriver`], dispatched by [`Driver`]);
 //! - [`Lap`], [`LapStats`]: the loads and the statistics, each defined once (see [`lap`]: the
 //!   dynamic load coefficient is the spread of the window-mean loads on every path);
-//! - [`WarmStart`], [`ContactMode`]: the serialisable state handed to the next vehicle.
+//! - [`WarmStart`], [`ContactMode`]: the serialisable state handed to the next vehicle;
+//! - [`PassageWork`]: the buffers [`Passage::steady_lap_into`] reuses from lap to lap.
 
 mod config;
 mod driver;
@@ -20,12 +21,14 @@ mod error;
 mod general;
 pub mod lap;
 mod warm;
+mod work;
 
 pub use config::{LoadWindow, PassageConfig};
 pub use driver::{Driver, ExactDriver, HalfCarDriver, QuarterCarDriver, SteadyLapDriver};
 pub use error::PassageError;
 pub use lap::{Lap, LapStats, WheelContact};
 pub use warm::{ContactMode, WarmStart};
+pub use work::PassageWork;
 
 use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::{HalfCar, QuarterCar};
@@ -108,6 +111,20 @@ impl Passage {
         warm: Option<&WarmStart>,
     ) -> Result<Lap, PassageError> {
         self.driver.steady_lap(&self.config, road, warm)
+    }
+
+    /// [`Self::steady_lap`] into `lap`, reusing `work` and `lap`'s storage (see
+    /// [`SteadyLapDriver::steady_lap_into`]: no allocation on the exact path once both have held
+    /// one lap of this road).
+    pub fn steady_lap_into(
+        &self,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        self.driver
+            .steady_lap_into(&self.config, road, warm, work, lap)
     }
 
     /// Checks that `warm` could start this passage's driver.

@@ -79,7 +79,9 @@ impl DeformationLaw {
                 got: loads.len(),
             });
         }
-        let mut updated = Vec::with_capacity(loads.len());
+        // Two sweeps, no buffer: check every new sample first (the ring stays unchanged on
+        // error), then write them (the increment is a pure function of the load, so the second
+        // sweep computes the same values).
         for (index, (&load, &u)) in loads.iter().zip(ring.samples()).enumerate() {
             if !load.is_finite() {
                 return Err(RoadError::NonFinite {
@@ -88,13 +90,13 @@ impl DeformationLaw {
                     value: load,
                 });
             }
-            let new = u + self.increment(load);
-            if !new.is_finite() {
+            if !(u + self.increment(load)).is_finite() {
                 return Err(RoadError::NonFiniteIncrement { index, load });
             }
-            updated.push(new);
         }
-        ring.samples_mut().copy_from_slice(&updated);
+        for (u, &load) in ring.samples_mut().iter_mut().zip(loads) {
+            *u += self.increment(load);
+        }
         Ok(())
     }
 }

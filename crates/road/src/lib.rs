@@ -54,7 +54,7 @@ pub use harmonic::HarmonicRoad;
 pub use import::{JoinReport, LengthUnit, MeasuredProfile};
 pub use iri::Iri;
 pub use iso8608::{Iso8608Road, RoughnessClass};
-pub use patch::ContactPatch;
+pub use patch::{ContactPatch, PatchWork};
 pub use ring::Ring;
 pub use spline::PeriodicCubicSpline;
 

@@ -157,10 +157,20 @@ impl ContactPatch {
     }
 
     /// Replaces `samples` (road elevations [m] or loads [N] at the ring's samples) by their patch
-    /// average. Allocates one complex buffer of N plus FFT scratch per call.
+    /// average. Allocates one complex buffer of N plus FFT scratch per call (see
+    /// [`ContactPatch::apply_with`] for the allocation-free form).
     ///
     /// Errors: `samples.len() != N`.
     pub fn apply(&self, samples: &mut [f64]) -> Result<(), RoadError> {
+        self.apply_with(samples, &mut PatchWork::default())
+    }
+
+    /// [`ContactPatch::apply`] with the complex buffer and the FFT scratch kept in `work`
+    /// (sized on the first call, reused after: no allocation per call). The result is the same,
+    /// bit for bit.
+    ///
+    /// Errors: `samples.len() != N`.
+    pub fn apply_with(&self, samples: &mut [f64], work: &mut PatchWork) -> Result<(), RoadError> {
         if samples.len() != self.n_samples {
             return Err(RoadError::LengthMismatch {
                 what: "contact patch samples",
@@ -171,18 +181,29 @@ impl ContactPatch {
         let Some(plan) = &self.plan else {
             return Ok(());
         };
-        let mut buffer: Vec<Complex64> = samples.iter().map(|&u| Complex64::new(u, 0.0)).collect();
-        let mut scratch = vec![Complex64::new(0.0, 0.0); plan.scratch_len];
-        plan.forward.process_with_scratch(&mut buffer, &mut scratch);
+        let (buffer, scratch) = (&mut work.buffer, &mut work.scratch);
+        buffer.clear();
+        buffer.extend(samples.iter().map(|&u| Complex64::new(u, 0.0)));
+        scratch.clear();
+        scratch.resize(plan.scratch_len, Complex64::new(0.0, 0.0));
+        plan.forward.process_with_scratch(buffer, scratch);
         for (z, f) in buffer.iter_mut().zip(&plan.factors) {
             *z *= *f;
         }
-        plan.inverse.process_with_scratch(&mut buffer, &mut scratch);
-        for (u, z) in samples.iter_mut().zip(&buffer) {
+        plan.inverse.process_with_scratch(buffer, scratch);
+        for (u, z) in samples.iter_mut().zip(buffer.iter()) {
             *u = z.re;
         }
         Ok(())
     }
+}
+
+/// The buffers of [`ContactPatch::apply_with`]: one complex buffer of N and the FFT scratch,
+/// empty until the first call.
+#[derive(Debug, Clone, Default)]
+pub struct PatchWork {
+    buffer: Vec<Complex64>,
+    scratch: Vec<Complex64>,
 }
 
 /// Signed frequency of FFT bin `m` of `n`: `m` for `m ≤ n/2`, `m − n` above (the Nyquist bin of

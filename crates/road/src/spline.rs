@@ -53,13 +53,8 @@ impl PeriodicCubicSpline {
     /// Errors: fewer than [`Self::MIN_SAMPLES`] samples, a non-finite sample, or a spacing that is
     /// not positive and finite.
     pub fn new(samples: &[f64], spacing: f64) -> Result<Self, RoadError> {
-        let n = samples.len();
-        if n < Self::MIN_SAMPLES {
-            return Err(RoadError::TooFewSamples {
-                what: "periodic cubic spline",
-                min: Self::MIN_SAMPLES,
-                got: n,
-            });
+        if samples.len() < Self::MIN_SAMPLES {
+            check_samples(samples)?;
         }
         if !(spacing.is_finite() && spacing > 0.0) {
             return Err(RoadError::InvalidParameter {
@@ -68,40 +63,54 @@ impl PeriodicCubicSpline {
                 reason: "must be positive and finite",
             });
         }
-        if let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(RoadError::NonFinite {
-                what: "sample",
-                index,
-                value,
-            });
-        }
-        let h = spacing;
+        let mut spline = Self {
+            spacing,
+            inv_spacing: 1.0 / spacing,
+            period: 0.0,
+            coefficients: Vec::new(),
+        };
+        spline.refit(samples)?;
+        Ok(spline)
+    }
+
+    /// Refits the spline in place through new `samples` [m] at the same spacing (the number of
+    /// samples may change): the same coefficients as [`Self::new`], bit for bit, without
+    /// allocating when the number of samples does not grow (the coefficient rows are the solver's
+    /// workspace).
+    ///
+    /// Errors: fewer than [`Self::MIN_SAMPLES`] samples or a non-finite sample; the spline is
+    /// unchanged then.
+    pub fn refit(&mut self, samples: &[f64]) -> Result<(), RoadError> {
+        check_samples(samples)?;
+        let n = samples.len();
+        let h = self.spacing;
         let scale = 6.0 / (h * h);
         let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
         let prev = |i: usize| if i == 0 { n - 1 } else { i - 1 };
-        let rhs: Vec<f64> = (0..n)
-            .map(|i| scale * (samples[next(i)] - 2.0 * samples[i] + samples[prev(i)]))
-            .collect();
-        let m = solve_cyclic_1_4_1(&rhs);
+        let rows = &mut self.coefficients;
+        rows.resize(n, [0.0; 4]);
+        // Column 2 holds the right-hand side, then the knot second derivatives M_i.
+        for (i, row) in rows.iter_mut().enumerate() {
+            row[2] = scale * (samples[next(i)] - 2.0 * samples[i] + samples[prev(i)]);
+        }
+        solve_cyclic_1_4_1_in_place(rows);
         let (inv_h, h_6) = (1.0 / h, h / 6.0);
-        let coefficients = (0..n)
-            .map(|i| {
-                let j = next(i);
-                let (u0, u1, m0, m1) = (samples[i], samples[j], m[i], m[j]);
-                [
-                    u0,
-                    (u1 - u0) * inv_h - h_6 * (2.0 * m0 + m1),
-                    0.5 * m0,
-                    (m1 - m0) * inv_h / 6.0,
-                ]
-            })
-            .collect();
-        Ok(Self {
-            spacing: h,
-            inv_spacing: 1.0 / h,
-            period: n as f64 * h,
-            coefficients,
-        })
+        // Row i needs M_i and M_{i+1}: ascending, row i + 1 still holds its M when row i is
+        // written, except for the last row, which needs M_0 (kept aside).
+        let m_first = rows[0][2];
+        for i in 0..n {
+            let j = next(i);
+            let (m0, m1) = (rows[i][2], if j == 0 { m_first } else { rows[j][2] });
+            let (u0, u1) = (samples[i], samples[j]);
+            rows[i] = [
+                u0,
+                (u1 - u0) * inv_h - h_6 * (2.0 * m0 + m1),
+                0.5 * m0,
+                (m1 - m0) * inv_h / 6.0,
+            ];
+        }
+        self.period = n as f64 * h;
+        Ok(())
     }
 
     /// Knot spacing Δx [m].
@@ -182,40 +191,72 @@ impl RoadProfile for PeriodicCubicSpline {
     }
 }
 
+/// Checks the samples of a spline: at least [`PeriodicCubicSpline::MIN_SAMPLES`], all finite.
+fn check_samples(samples: &[f64]) -> Result<(), RoadError> {
+    let n = samples.len();
+    if n < PeriodicCubicSpline::MIN_SAMPLES {
+        return Err(RoadError::TooFewSamples {
+            what: "periodic cubic spline",
+            min: PeriodicCubicSpline::MIN_SAMPLES,
+            got: n,
+        });
+    }
+    if let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(RoadError::NonFinite {
+            what: "sample",
+            index,
+            value,
+        });
+    }
+    Ok(())
+}
+
 /// Solves the cyclic system `x_{i−1} + 4 x_i + x_{i+1} = r_i` (indices mod N, N ≥ 3) by the
 /// Thomas algorithm with a Sherman–Morrison correction (Numerical Recipes §2.7.2).
+#[cfg(test)]
 fn solve_cyclic_1_4_1(rhs: &[f64]) -> Vec<f64> {
-    let n = rhs.len();
+    let mut rows: Vec<[f64; 4]> = rhs.iter().map(|&r| [0.0, 0.0, r, 0.0]).collect();
+    solve_cyclic_1_4_1_in_place(&mut rows);
+    rows.iter().map(|row| row[2]).collect()
+}
+
+/// [`solve_cyclic_1_4_1`] in place on rows of four: `rows[i][2]` holds `r_i` on entry and `x_i`
+/// on exit; columns 0 and 1 are scratch (the elimination's pivots and the Sherman–Morrison
+/// vector), column 3 is left alone. N ≥ 3.
+fn solve_cyclic_1_4_1_in_place(rows: &mut [[f64; 4]]) {
+    const PIVOT: usize = 0;
+    const Z: usize = 1;
+    const X: usize = 2;
+    let n = rows.len();
     // A = A' + u vᵀ with u = (γ, 0, …, 0, 1), v = (1, 0, …, 0, 1/γ); corners α = β = 1.
     let gamma = -4.0;
     // Forward elimination of the tridiagonal A' (sub = super = 1), shared by both solves:
     // inv_denom[i] = 1/(diag'_i − c'_{i−1}), and c'_i = inv_denom[i] (super-diagonal 1).
-    let mut inv_denom = vec![0.0; n];
-    inv_denom[0] = 1.0 / (4.0 - gamma);
+    rows[0][PIVOT] = 1.0 / (4.0 - gamma);
     for i in 1..n {
         let diag = if i == n - 1 { 4.0 - 1.0 / gamma } else { 4.0 };
-        inv_denom[i] = 1.0 / (diag - inv_denom[i - 1]);
+        rows[i][PIVOT] = 1.0 / (diag - rows[i - 1][PIVOT]);
     }
-    let solve = |y: &mut [f64]| {
-        y[0] *= inv_denom[0];
+    let solve = |rows: &mut [[f64; 4]], col: usize| {
+        rows[0][col] *= rows[0][PIVOT];
         for i in 1..n {
-            y[i] = (y[i] - y[i - 1]) * inv_denom[i];
+            rows[i][col] = (rows[i][col] - rows[i - 1][col]) * rows[i][PIVOT];
         }
         for i in (0..n - 1).rev() {
-            y[i] -= inv_denom[i] * y[i + 1];
+            rows[i][col] -= rows[i][PIVOT] * rows[i + 1][col];
         }
     };
-    let mut x = rhs.to_vec();
-    solve(&mut x);
-    let mut z = vec![0.0; n];
-    z[0] = gamma;
-    z[n - 1] = 1.0;
-    solve(&mut z);
-    let fact = (x[0] + x[n - 1] / gamma) / (1.0 + z[0] + z[n - 1] / gamma);
-    for (xi, zi) in x.iter_mut().zip(&z) {
-        *xi -= fact * zi;
+    solve(rows, X);
+    for row in rows.iter_mut() {
+        row[Z] = 0.0;
     }
-    x
+    rows[0][Z] = gamma;
+    rows[n - 1][Z] = 1.0;
+    solve(rows, Z);
+    let fact = (rows[0][X] + rows[n - 1][X] / gamma) / (1.0 + rows[0][Z] + rows[n - 1][Z] / gamma);
+    for row in rows.iter_mut() {
+        row[X] -= fact * row[Z];
+    }
 }
 
 #[cfg(test)]
@@ -254,6 +295,32 @@ mod tests {
             assert!(((b + 2.0 * c * h + 3.0 * d * h * h) - b1).abs() * h <= tol);
             assert!(((2.0 * c + 6.0 * d * h) - 2.0 * c1).abs() * h * h <= tol);
         }
+    }
+
+    #[test]
+    fn refit_gives_the_coefficients_of_a_new_spline_and_keeps_them_on_error() {
+        let h = 0.25;
+        let first: Vec<f64> = (0..13).map(|i| (i as f64 * 0.7).sin()).collect();
+        let second: Vec<f64> = (0..13).map(|i| ((i * i) % 5) as f64 - 2.0).collect();
+        let shorter: Vec<f64> = second[..9].to_vec();
+        let mut s = PeriodicCubicSpline::new(&first, h).unwrap();
+        // The same arithmetic in the same order: equal bit for bit, not within a tolerance.
+        for samples in [&second, &shorter, &first] {
+            s.refit(samples).unwrap();
+            assert_eq!(s, PeriodicCubicSpline::new(samples, h).unwrap());
+        }
+        let before = s.clone();
+        let mut bad = first.clone();
+        bad[4] = f64::INFINITY;
+        assert!(matches!(
+            s.refit(&bad),
+            Err(RoadError::NonFinite { index: 4, .. })
+        ));
+        assert!(matches!(
+            s.refit(&first[..2]),
+            Err(RoadError::TooFewSamples { got: 2, .. })
+        ));
+        assert_eq!(s, before);
     }
 
     #[test]

@@ -156,6 +156,27 @@ impl Analyser {
     ///
     /// Errors: as [`Analyser::harmonics`].
     pub fn analyse(&mut self, samples: &[f64], count: usize) -> Result<Analysis, SpectrumError> {
+        let mut analysis = Analysis {
+            mean: 0.0,
+            harmonics: Vec::with_capacity(count),
+            variance: 0.0,
+            untracked_variance: 0.0,
+            untracked_fraction: 0.0,
+        };
+        self.analyse_into(samples, count, &mut analysis)?;
+        Ok(analysis)
+    }
+
+    /// [`Analyser::analyse`] into `analysis`, reusing its harmonics' storage (no allocation once
+    /// it holds `count`); the same values bit for bit. On error `analysis` is unchanged.
+    ///
+    /// Errors: as [`Analyser::harmonics`].
+    pub fn analyse_into(
+        &mut self,
+        samples: &[f64],
+        count: usize,
+        analysis: &mut Analysis,
+    ) -> Result<(), SpectrumError> {
         let max = self.max_harmonics();
         if count > max {
             return Err(SpectrumError::TooManyHarmonics {
@@ -167,22 +188,21 @@ impl Analyser {
         }
         let (n, n_w) = (self.n_samples, self.ring_wavelengths);
         let c = self.coefficients(samples)?;
-        let harmonics = (1..=count)
-            .map(|j| {
-                let coefficient = c[j * n_w];
-                let nyquist = 2 * j * n_w == n;
-                let amplitude = if nyquist {
-                    coefficient.norm()
-                } else {
-                    2.0 * coefficient.norm()
-                };
-                Harmonic {
-                    amplitude,
-                    phase: phase_of(coefficient),
-                    coefficient,
-                }
-            })
-            .collect();
+        analysis.harmonics.clear();
+        analysis.harmonics.extend((1..=count).map(|j| {
+            let coefficient = c[j * n_w];
+            let nyquist = 2 * j * n_w == n;
+            let amplitude = if nyquist {
+                coefficient.norm()
+            } else {
+                2.0 * coefficient.norm()
+            };
+            Harmonic {
+                amplitude,
+                phase: phase_of(coefficient),
+                coefficient,
+            }
+        }));
         let tracked_limit = count * n_w;
         let (mut variance, mut untracked) = (0.0, 0.0);
         for (m, z) in c.iter().enumerate().skip(1) {
@@ -198,13 +218,11 @@ impl Analyser {
         } else {
             0.0
         };
-        Ok(Analysis {
-            mean: c[0].re,
-            harmonics,
-            variance,
-            untracked_variance: untracked,
-            untracked_fraction: fraction,
-        })
+        analysis.mean = c[0].re;
+        analysis.variance = variance;
+        analysis.untracked_variance = untracked;
+        analysis.untracked_fraction = fraction;
+        Ok(())
     }
 }
 

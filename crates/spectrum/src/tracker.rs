@@ -40,6 +40,12 @@ impl Tracker {
         }
     }
 
+    /// Reserves room for `additional` more rows (the outer list; each row is the caller's
+    /// vector), so pushing them does not regrow it.
+    pub fn reserve(&mut self, additional: usize) {
+        self.rows.reserve(additional);
+    }
+
     /// Number of tracked harmonics.
     pub fn count(&self) -> usize {
         self.count

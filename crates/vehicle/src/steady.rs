@@ -99,10 +99,34 @@ impl fmt::Display for NonConvergence {
     }
 }
 
-/// The residuals of a steady-state search, one per lap.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// Residuals a [`ResidualHistory`] keeps: enough for [`HISTORY_REPORTED`] and for the
+/// [`STALL_LAPS`] + 1 of [`ResidualHistory::diagnose`].
+const WINDOW: usize = if HISTORY_REPORTED > STALL_LAPS + 1 {
+    HISTORY_REPORTED
+} else {
+    STALL_LAPS + 1
+};
+
+/// The residuals of a steady-state search, one per lap: the last few kept in a fixed window
+/// (no allocation per search or lap), the earlier ones by their minimum.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ResidualHistory {
-    residuals: Vec<f64>,
+    /// The last `min(laps, WINDOW)` residuals, lap `k` at `k % WINDOW`.
+    window: [f64; WINDOW],
+    /// Laps recorded.
+    laps: usize,
+    /// Minimum of the residuals before the last [`STALL_LAPS`] (∞ while there are none).
+    before_min: f64,
+}
+
+impl Default for ResidualHistory {
+    fn default() -> Self {
+        Self {
+            window: [0.0; WINDOW],
+            laps: 0,
+            before_min: f64::INFINITY,
+        }
+    }
 }
 
 impl ResidualHistory {
@@ -113,31 +137,40 @@ impl ResidualHistory {
 
     /// Records the residual of one more lap.
     pub fn push(&mut self, residual: f64) {
-        self.residuals.push(residual);
+        self.window[self.laps % WINDOW] = residual;
+        self.laps += 1;
+        // The lap that just left the last STALL_LAPS (still in the window: WINDOW > STALL_LAPS).
+        if self.laps > STALL_LAPS {
+            let left = self.get(self.laps - 1 - STALL_LAPS);
+            self.before_min = self.before_min.min(left);
+        }
+    }
+
+    /// Residual of lap `k` (0-based), one of the last `WINDOW`.
+    fn get(&self, k: usize) -> f64 {
+        debug_assert!(k < self.laps && k + WINDOW >= self.laps);
+        self.window[k % WINDOW]
+    }
+
+    /// The last `count` residuals (at most those kept), oldest first.
+    fn last(&self, count: usize) -> impl Iterator<Item = f64> + '_ {
+        let count = count.min(self.laps).min(WINDOW);
+        (self.laps - count..self.laps).map(|k| self.get(k))
     }
 
     /// The last [`HISTORY_REPORTED`] residuals, oldest first.
     pub fn recent(&self) -> Vec<f64> {
-        let n = self.residuals.len();
-        self.residuals[n.saturating_sub(HISTORY_REPORTED)..].to_vec()
+        self.last(HISTORY_REPORTED).collect()
     }
 
     /// True when the last [`STALL_LAPS`] residuals did not fall below half the smallest one
     /// before them (no progress), with at least one earlier lap to compare with.
     pub fn no_progress(&self) -> bool {
-        let n = self.residuals.len();
-        if n <= STALL_LAPS {
+        if self.laps <= STALL_LAPS {
             return false;
         }
-        let before = self.residuals[..n - STALL_LAPS]
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-        let recent = self.residuals[n - STALL_LAPS..]
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-        recent >= 0.5 * before
+        let recent = self.last(STALL_LAPS).fold(f64::INFINITY, f64::min);
+        recent >= 0.5 * self.before_min
     }
 
     /// True when the search has stalled at its round-off floor `floor`: no progress over
@@ -145,9 +178,9 @@ impl ResidualHistory {
     pub fn stalled_at_floor(&self, floor: f64) -> bool {
         self.no_progress()
             && self
-                .residuals
-                .last()
-                .is_some_and(|r| *r <= FLOOR_FACTOR * floor)
+                .last(1)
+                .next()
+                .is_some_and(|r| r <= FLOOR_FACTOR * floor)
     }
 
     /// Why the search did not reach `tolerance` (given the floor estimate `floor`): the mean
@@ -155,8 +188,7 @@ impl ResidualHistory {
     /// residuals (robust against the wobble of a rotating residual's ∞-norm) tells a residual
     /// still falling from one that is not.
     pub fn diagnose(&self, tolerance: f64, floor: f64) -> NonConvergence {
-        let all = self.residuals.len();
-        let recent: Vec<f64> = self.residuals[all.saturating_sub(STALL_LAPS + 1)..].to_vec();
+        let recent: Vec<f64> = self.last(STALL_LAPS + 1).collect();
         let n = recent.len();
         if n < 3 || recent.iter().any(|r| !(*r > 0.0 && r.is_finite())) {
             return NonConvergence::TooFewLaps;
@@ -196,6 +228,49 @@ mod tests {
             h.push(x);
         }
         h
+    }
+
+    #[test]
+    fn the_fixed_window_answers_as_the_whole_history_would() {
+        // Residuals that fall, stall and jump (a seeded LCG: deterministic, no dependency).
+        let mut state = 12345u64;
+        let mut all = Vec::new();
+        let mut h = ResidualHistory::new();
+        for lap in 0..60 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let noise = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let r = if lap < 20 {
+                0.7f64.powi(lap)
+            } else {
+                1e-6 * (0.5 + noise)
+            };
+            all.push(r);
+            h.push(r);
+            let n = all.len();
+            // The definitions on the whole list (what the window replaces).
+            let expected_no_progress = n > STALL_LAPS && {
+                let before = all[..n - STALL_LAPS]
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                let recent = all[n - STALL_LAPS..]
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                recent >= 0.5 * before
+            };
+            assert_eq!(h.no_progress(), expected_no_progress, "lap {lap}");
+            assert_eq!(
+                h.recent(),
+                all[n.saturating_sub(HISTORY_REPORTED)..].to_vec()
+            );
+            assert_eq!(
+                h.stalled_at_floor(2e-7),
+                expected_no_progress && r <= FLOOR_FACTOR * 2e-7
+            );
+        }
     }
 
     #[test]

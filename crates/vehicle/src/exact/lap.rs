@@ -95,6 +95,21 @@ impl ExactQuarterCar {
         trace: &mut [TracePoint],
         probes: &[(usize, f64, usize)],
     ) -> Result<Lap, ExactError> {
+        let mut lap = Lap::blank();
+        self.drive_into::<FULL>(road, start, trace, probes, &mut lap)?;
+        Ok(lap)
+    }
+
+    /// [`Self::drive`] into `lap`, reusing its loads' storage (no allocation once it holds N);
+    /// every field is overwritten (on error `lap` holds no meaningful lap).
+    pub(super) fn drive_into<const FULL: bool>(
+        &self,
+        road: RoadView<'_>,
+        start: State,
+        trace: &mut [TracePoint],
+        probes: &[(usize, f64, usize)],
+        lap: &mut Lap,
+    ) -> Result<(), ExactError> {
         let rel_tol = 1e-12;
         if ((road.spacing() - self.spacing) / self.spacing).abs() > rel_tol {
             return Err(ExactError::SpacingMismatch {
@@ -127,7 +142,11 @@ impl ExactQuarterCar {
             noise_w2: 0.0,
         };
         // ẏ at the midpoints (only for the loads of a `FULL` lap) and its maximum modulus.
-        let mut mids = if FULL { vec![0.0; n] } else { Vec::new() };
+        let mids = &mut lap.loads;
+        mids.clear();
+        if FULL {
+            mids.resize(n, 0.0);
+        }
         let mut max_v_mid = 0.0_f64;
         let mut max_x_mid = 0.0_f64;
         let mut max_u = 0.0_f64;
@@ -135,13 +154,19 @@ impl ExactQuarterCar {
         let mut probe_idx = 0usize;
         // Probes at the same offset into their half step share one transition matrix per slip
         // mode (a window of fixed length on a uniform grid has two offsets): compute each once.
-        let mut hints: Vec<(f64, [Mat2; 2])> = Vec::new();
+        // (At most 8 kept, in a fixed array: no allocation per lap.)
+        let mut hint_store = [(0.0, [IDENTITY; 2]); 8];
+        let mut hint_count = 0usize;
         for &(_, tau, _) in probes {
-            if hints.len() < 8 && !hints.iter().any(|(t, _)| *t == tau) {
+            if hint_count < hint_store.len()
+                && !hint_store[..hint_count].iter().any(|(t, _)| *t == tau)
+            {
                 let m = |k: usize| transition(self.slip[k].a, self.b, tau);
-                hints.push((tau, [m(0), m(1)]));
+                hint_store[hint_count] = (tau, [m(0), m(1)]);
+                hint_count += 1;
             }
         }
+        let hints: &[(f64, [Mat2; 2])] = &hint_store[..hint_count];
         for (i, c) in coeffs.iter().enumerate() {
             if i > 0 {
                 // Carry the relative state across the knot (exact for a C¹ road; otherwise the
@@ -222,7 +247,7 @@ impl ExactQuarterCar {
         };
         let cell_time = dx / v;
         let duration = n as f64 * cell_time;
-        let (loads, force_mean, force_std, force_min) = if FULL {
+        let (force_mean, force_std, force_min) = if FULL {
             // F̄_i = −m (ẏ_{i+½} − ẏ_{i−½}) / (Δx/v), in place (backwards, so ẏ_{i−½} is still
             // there); the cell of sample 0 takes the last midpoint as its left boundary.
             let k = -self.mass / cell_time;
@@ -233,12 +258,13 @@ impl ExactQuarterCar {
             mids[0] = k * (mids[0] - last);
             let force_mean = -self.mass * (end_state.ydot - start_state.ydot) / duration;
             let var = (acc.f2 / duration - force_mean * force_mean).max(0.0);
-            (mids, force_mean, var.sqrt(), acc.fmin)
+            (force_mean, var.sqrt(), acc.fmin)
         } else {
-            (Vec::new(), f64::NAN, f64::NAN, f64::NAN)
+            (f64::NAN, f64::NAN, f64::NAN)
         };
         acc.stats.subintervals = self.sub;
-        let lap = Lap {
+        let loads = std::mem::take(&mut lap.loads);
+        *lap = Lap {
             loads,
             start_state,
             end_state,
@@ -253,6 +279,6 @@ impl ExactQuarterCar {
             round_off_floor: Self::relative(acc.noise_x2.sqrt(), max_x_mid + max_u)
                 .max(Self::relative(acc.noise_w2.sqrt(), max_v_mid)),
         };
-        Ok(lap)
+        Ok(())
     }
 }

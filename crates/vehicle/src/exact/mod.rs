@@ -267,6 +267,27 @@ pub struct Lap {
     pub round_off_floor: f64,
 }
 
+impl Lap {
+    /// A placeholder lap (no loads, zero states) for [`Lap`]-reusing drivers to overwrite.
+    pub(crate) fn blank() -> Self {
+        let rest = State::at_rest(0.0);
+        Self {
+            loads: Vec::new(),
+            start_state: rest,
+            end_state: rest,
+            stats: LapStats::default(),
+            force_mean: f64::NAN,
+            force_std: f64::NAN,
+            force_min: f64::NAN,
+            duration: 0.0,
+            jacobian: [[0.0; 2]; 2],
+            scale_y: 0.0,
+            scale_ydot: 0.0,
+            round_off_floor: 0.0,
+        }
+    }
+}
+
 /// A lap driven in periodic steady state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SteadyLap {
@@ -282,6 +303,63 @@ pub struct SteadyLap {
     /// Whether the tolerance was met or the residual stalled at its round-off floor (then the
     /// caller records [`Convergence::warning`]).
     pub convergence: Convergence,
+}
+
+impl SteadyLap {
+    /// A placeholder (a blank lap, no laps driven) for the workspace to overwrite.
+    pub(crate) fn blank() -> Self {
+        Self {
+            lap: Lap::blank(),
+            residual: f64::INFINITY,
+            laps: 0,
+            convergence: Convergence::Converged,
+        }
+    }
+}
+
+/// Reusable storage of the exact steady lap ([`ExactQuarterCar::steady_trace_lap_into`]): the
+/// periodic lap with its loads, the trace at the probed positions and the probes' sort
+/// buffers. Empty when made; sized by the first lap, after which a lap of the same ring and
+/// probe count allocates nothing.
+#[derive(Debug, Clone)]
+pub struct LapWorkspace {
+    steady: SteadyLap,
+    trace: Vec<TracePoint>,
+    probes: Vec<(usize, f64, usize)>,
+    unsorted: Vec<(usize, f64, usize)>,
+    bucket_start: Vec<usize>,
+    bucket_next: Vec<usize>,
+}
+
+impl Default for LapWorkspace {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl LapWorkspace {
+    /// An empty workspace.
+    pub fn new() -> Self {
+        Self {
+            steady: SteadyLap::blank(),
+            trace: Vec::new(),
+            probes: Vec::new(),
+            unsorted: Vec::new(),
+            bucket_start: Vec::new(),
+            bucket_next: Vec::new(),
+        }
+    }
+
+    /// The steady lap of the last successful [`ExactQuarterCar::steady_trace_lap_into`] (a
+    /// placeholder before the first; unspecified after an error).
+    pub fn steady(&self) -> &SteadyLap {
+        &self.steady
+    }
+
+    /// Its trace at the probed positions, in the positions' order.
+    pub fn trace(&self) -> &[TracePoint] {
+        &self.trace
+    }
 }
 
 /// One slip mode's constants.

@@ -2,8 +2,8 @@
 
 use super::linalg::transition;
 use super::{
-    ExactError, ExactQuarterCar, Lap, MAX_SUBINTERVAL_FRACTION, Mode, RoadView, SlipMode, State,
-    SteadyLap, TracePoint,
+    ExactError, ExactQuarterCar, Lap, LapWorkspace, MAX_SUBINTERVAL_FRACTION, Mode, RoadView,
+    SlipMode, State, SteadyLap, TracePoint,
 };
 use crate::QuarterCar;
 
@@ -184,15 +184,62 @@ impl ExactQuarterCar {
         self.steady(road, start, tol, max_laps, Some(&probes))
     }
 
+    /// [`Self::steady_trace_lap`] into `work` ([`LapWorkspace::steady`] and
+    /// [`LapWorkspace::trace`]): the same lap and trace, bit for bit, and no allocation once the
+    /// workspace has held a lap of this ring and this many positions.
+    pub fn steady_trace_lap_into(
+        &self,
+        road: RoadView<'_>,
+        start: State,
+        tol: f64,
+        max_laps: usize,
+        positions: &[f64],
+        work: &mut LapWorkspace,
+    ) -> Result<(), ExactError> {
+        let LapWorkspace {
+            steady,
+            trace,
+            probes,
+            unsorted,
+            bucket_start,
+            bucket_next,
+        } = work;
+        self.probes_into(road, positions, probes, unsorted, bucket_start, bucket_next)?;
+        self.steady_into(road, start, tol, max_laps, Some(probes), trace, steady)
+    }
+
     /// The probes of `positions`: (half step, time into it, index), sorted along the lap.
     pub(super) fn probes(
         &self,
         road: RoadView<'_>,
         positions: &[f64],
     ) -> Result<Vec<(usize, f64, usize)>, ExactError> {
+        let mut probes = Vec::new();
+        let (mut unsorted, mut start, mut next) = (Vec::new(), Vec::new(), Vec::new());
+        self.probes_into(
+            road,
+            positions,
+            &mut probes,
+            &mut unsorted,
+            &mut start,
+            &mut next,
+        )?;
+        Ok(probes)
+    }
+
+    /// [`Self::probes`] into `probes`, with the sort's buffers passed in (all reused).
+    fn probes_into(
+        &self,
+        road: RoadView<'_>,
+        positions: &[f64],
+        probes: &mut Vec<(usize, f64, usize)>,
+        unsorted: &mut Vec<(usize, f64, usize)>,
+        start: &mut Vec<usize>,
+        next: &mut Vec<usize>,
+    ) -> Result<(), ExactError> {
         let length = road.ring_length();
         let steps = 2 * road.len();
-        let mut unsorted: Vec<(usize, f64, usize)> = Vec::with_capacity(positions.len());
+        unsorted.clear();
         for (k, &x) in positions.iter().enumerate() {
             if !x.is_finite() {
                 return Err(ExactError::InvalidParameter {
@@ -214,31 +261,42 @@ impl ExactQuarterCar {
         }
         // Stable sort by (half step, time): a counting sort on the half step, then a stable
         // sort of each half step's few probes by time (the same order as one comparison sort).
-        let mut start = vec![0usize; steps + 1];
-        for p in &unsorted {
+        start.clear();
+        start.resize(steps + 1, 0);
+        for p in unsorted.iter() {
             start[p.0 + 1] += 1;
         }
         for j in 0..steps {
             start[j + 1] += start[j];
         }
-        let mut next = start.clone();
-        let mut probes = unsorted.clone();
-        for p in unsorted {
+        next.clear();
+        next.extend_from_slice(start);
+        probes.clear();
+        probes.extend_from_slice(unsorted);
+        for &p in unsorted.iter() {
             probes[next[p.0]] = p;
             next[p.0] += 1;
         }
         for j in 0..steps {
             let bucket = &mut probes[start[j]..start[j + 1]];
             if bucket.len() > 1 {
-                bucket.sort_by(|p, q| p.1.total_cmp(&q.1));
+                // (Stable and in place for the few probes of a half step: no allocation.)
+                insertion_sort_by_time(bucket);
             }
         }
-        Ok(probes)
+        Ok(())
     }
 
     /// `count` placeholder trace points, overwritten by [`Self::drive`] at each probe's index
     /// (every probe lies on some half step, so none stays blank).
     pub(super) fn blank_trace(count: usize) -> Vec<TracePoint> {
+        let mut trace = Vec::new();
+        Self::blank_trace_into(&mut trace, count);
+        trace
+    }
+
+    /// [`Self::blank_trace`] into `trace`, reusing its storage.
+    pub(super) fn blank_trace_into(trace: &mut Vec<TracePoint>, count: usize) {
         let blank = TracePoint {
             x: 0.0,
             t: 0.0,
@@ -247,6 +305,19 @@ impl ExactQuarterCar {
             force: 0.0,
             mode: Mode::Stick,
         };
-        vec![blank; count]
+        trace.clear();
+        trace.resize(count, blank);
+    }
+}
+
+/// Stable sort by time (`.1`, total order) of a short list, in place: the same order as
+/// `sort_by(|p, q| p.1.total_cmp(&q.1))`, which may allocate.
+fn insertion_sort_by_time(list: &mut [(usize, f64, usize)]) {
+    for i in 1..list.len() {
+        let mut j = i;
+        while j > 0 && list[j - 1].1.total_cmp(&list[j].1).is_gt() {
+            list.swap(j - 1, j);
+            j -= 1;
+        }
     }
 }

@@ -32,6 +32,25 @@ impl ExactQuarterCar {
         max_laps: usize,
         probes: Option<&[(usize, f64, usize)]>,
     ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
+        let mut out = SteadyLap::blank();
+        let mut trace = Vec::new();
+        self.steady_into(road, start, tol, max_laps, probes, &mut trace, &mut out)?;
+        Ok((out, trace))
+    }
+
+    /// [`Self::steady`] into `out` and `trace`, reusing their storage: every lap of the
+    /// iteration is driven into `out.lap` (the iteration needs only the last lap's end state,
+    /// Jacobian and scales), so nothing is allocated once they hold N loads and the probes.
+    pub(super) fn steady_into(
+        &self,
+        road: RoadView<'_>,
+        start: State,
+        tol: f64,
+        max_laps: usize,
+        probes: Option<&[(usize, f64, usize)]>,
+        trace: &mut Vec<TracePoint>,
+        out: &mut SteadyLap,
+    ) -> Result<(), ExactError> {
         if !(tol.is_finite() && tol > 0.0) {
             return Err(ExactError::InvalidParameter {
                 name: "tolerance",
@@ -62,14 +81,15 @@ impl ExactQuarterCar {
             // a probed lap is returned (an unprobed one is driven again), so the others skip
             // them; without probes any lap may be the last.
             let full = probes.is_none() || probe_now.is_some();
-            let mut found = Self::blank_trace(probe_now.map_or(0, <[_]>::len));
+            Self::blank_trace_into(trace, probe_now.map_or(0, <[_]>::len));
             let probe_list = probe_now.unwrap_or(&[]);
-            let lap = if full {
-                self.drive::<true>(road, z, &mut found, probe_list)?
+            let lap = &mut out.lap;
+            if full {
+                self.drive_into::<true>(road, z, trace, probe_list, lap)?;
             } else {
-                self.drive::<false>(road, z, &mut found, probe_list)?
-            };
-            residual = Self::residual(&lap);
+                self.drive_into::<false>(road, z, trace, probe_list, lap)?;
+            }
+            residual = Self::residual(lap);
             history.push(residual);
             floor = lap.round_off_floor;
             if full {
@@ -89,27 +109,13 @@ impl ExactQuarterCar {
             };
             if let Some(convergence) = convergence {
                 if let (Some(p), None) = (probes, probe_now) {
-                    let mut found = Self::blank_trace(p.len());
-                    let again = self.drive::<true>(road, z, &mut found, p)?;
-                    return Ok((
-                        SteadyLap {
-                            lap: again,
-                            residual,
-                            laps,
-                            convergence,
-                        },
-                        found,
-                    ));
+                    Self::blank_trace_into(trace, p.len());
+                    self.drive_into::<true>(road, z, trace, p, lap)?;
                 }
-                return Ok((
-                    SteadyLap {
-                        lap,
-                        residual,
-                        laps,
-                        convergence,
-                    },
-                    found,
-                ));
+                out.residual = residual;
+                out.laps = laps;
+                out.convergence = convergence;
+                return Ok(());
             }
             // A Newton step that made things worse: fall back to the previous lap's end state
             // (a plain iteration) and stop trying Newton.
@@ -123,7 +129,7 @@ impl ExactQuarterCar {
             prev_residual = residual;
             prev_end = Some(lap.end_state);
             z = if newton_ok {
-                self.newton_start(road, &lap)
+                self.newton_start(road, lap)
             } else {
                 None
             }
