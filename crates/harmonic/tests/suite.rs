@@ -5,5 +5,6 @@
 mod hb_cascade;
 mod hb_hb1;
 mod hb_mhb;
+mod hb_mhb_time_domain;
 mod hb_sweep;
 mod linear_response;
