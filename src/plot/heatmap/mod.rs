@@ -20,6 +20,12 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+mod legend;
+#[cfg(test)]
+mod tests;
+
+use legend::{class_legend, colour_bar, digits, trim};
+
 /// Most cells drawn per axis; finer grids are subsampled for the picture.
 pub const MAX_CELLS: usize = 150;
 
@@ -155,7 +161,10 @@ fn bounds(v: &[f64], i: usize) -> (f64, f64) {
 }
 
 fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
-    Error::Failed(format!("drawing the heat map failed: {e:?}"))
+    Error::Plot {
+        what: "drawing the heat map",
+        message: format!("{e:?}"),
+    }
 }
 
 /// What one cell shows.
@@ -205,12 +214,13 @@ pub fn render(map: &HeatMap) -> Result<Rendered, Error> {
         || map.contour_values.len() != nx * ny
         || map.masks.iter().any(|m| m.cells.len() != nx * ny)
     {
-        return Err(Error::Failed(format!(
-            "heat map: {nx} × {ny} grid but {} values, {} contour values, mask lengths {:?}",
-            map.values.len(),
-            map.contour_values.len(),
-            map.masks.iter().map(|m| m.cells.len()).collect::<Vec<_>>()
-        )));
+        return Err(Error::HeatMapShape {
+            nx,
+            ny,
+            values: map.values.len(),
+            contours: map.contour_values.len(),
+            masks: map.masks.iter().map(|m| m.cells.len()).collect(),
+        });
     }
     // Categories present on the full grid, with counts (legend order: masks, then NaN).
     let mut counts = vec![0usize; map.masks.len() + 1];
@@ -521,185 +531,4 @@ pub fn render(map: &HeatMap) -> Result<Rendered, Error> {
         mask_legend: mask_legend.into_iter().map(|(l, _, n)| (l, n)).collect(),
         contour_labels,
     })
-}
-
-fn digits(n: usize) -> usize {
-    n.to_string().len()
-}
-
-/// A continuous colour bar in the side column: one rectangle per pixel row (no seams).
-fn colour_bar<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    side: &DrawingArea<DB, Shift>,
-    label: &str,
-    vmin: f64,
-    vmax: f64,
-    color: &dyn Fn(f64) -> RGBColor,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let mut cb = ChartBuilder::on(side)
-        .margin_top(40)
-        .margin_bottom(57)
-        .margin_right(12)
-        .caption(label, ("sans-serif", 17))
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..1.0, vmin..vmax)?;
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_labels(6)
-        .label_style(("sans-serif", 15))
-        .draw()?;
-    let (px, py) = cb.plotting_area().get_pixel_range();
-    let rows = (py.end - py.start).max(1);
-    for r in 0..rows {
-        // Pixel row r (from the top) shows the value at its centre.
-        let t = 1.0 - (f64::from(r) + 0.5) / f64::from(rows);
-        let c = color(vmin + t * (vmax - vmin));
-        root.draw(&Rectangle::new(
-            [(px.start, py.start + r), (px.end, py.start + r + 1)],
-            c.filled(),
-        ))?;
-    }
-    Ok(())
-}
-
-/// The discrete legend of a class map: a box, the class's label and its count per class.
-fn class_legend<DB: DrawingBackend>(
-    side: &DrawingArea<DB, Shift>,
-    entries: &[(&str, RGBColor, usize)],
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let style =
-        TextStyle::from(("sans-serif", 15).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
-    let mut y = 70;
-    for (label, c, n) in entries {
-        side.draw(&Rectangle::new([(6, y - 10), (30, y + 10)], c.filled()))?;
-        side.draw(&Rectangle::new([(6, y - 10), (30, y + 10)], BLACK.mix(0.6)))?;
-        side.draw(&Text::new(label.to_string(), (36, y - 6), style.clone()))?;
-        side.draw(&Text::new(
-            if *n == 1 {
-                "1 point".to_string()
-            } else {
-                format!("{n} points")
-            },
-            (36, y + 9),
-            ("sans-serif", 13)
-                .into_font()
-                .color(&RGBColor(90, 90, 90))
-                .pos(Pos::new(HPos::Left, VPos::Center)),
-        ))?;
-        y += 40;
-    }
-    Ok(())
-}
-
-/// A level's label without trailing zeros (`1.05`, `2`, `-0.5`).
-fn trim(v: f64) -> String {
-    let s = format!("{v:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn grid(n: usize) -> Vec<f64> {
-        (0..n).map(|i| i as f64 / (n - 1) as f64).collect()
-    }
-
-    /// A field with many closely spaced contours (a steep ramp plus ripples): every label put
-    /// down is inside the plot, and no two label boxes overlap, checked pairwise.
-    #[test]
-    fn contour_labels_never_overlap() {
-        let (x, y) = (grid(60), grid(50));
-        let values: Vec<f64> = y
-            .iter()
-            .flat_map(|&yv| x.iter().map(move |&xv| 3.0 * xv + 0.3 * (12.0 * yv).sin()))
-            .collect();
-        let levels = nice_levels(0.0, 3.0, 40);
-        let masked: Vec<bool> = values.iter().map(|v| *v > 2.8).collect();
-        let r = render(&HeatMap {
-            x: &x,
-            y: &y,
-            values: &values,
-            contour_values: &values,
-            levels: &levels,
-            label_every: 1,
-            label_prefix: "V = ",
-            x_label: "x",
-            y_label: "y",
-            title: "t",
-            scale: Scale::Continuous {
-                label: "v",
-                palette: Palette::Sequential,
-            },
-            masks: &[Mask {
-                label: "masked",
-                color: RGBColor(100, 100, 100),
-                cells: &masked,
-            }],
-            nan_label: "nan",
-            marker: Some((0.5, 0.5, "mark")),
-        })
-        .unwrap();
-        let boxes: Vec<LabelBox> = r.contour_labels.iter().map(|(_, b)| *b).collect();
-        assert!(boxes.len() > 5, "labels placed: {}", boxes.len());
-        for (i, a) in boxes.iter().enumerate() {
-            for b in &boxes[i + 1..] {
-                assert!(!a.overlaps(b), "{a:?} overlaps {b:?}");
-            }
-        }
-        let masked_n = masked.iter().filter(|m| **m).count();
-        assert_eq!(r.mask_legend, vec![("masked".to_string(), masked_n)]);
-        assert!(r.svg.contains(&format!("masked ({masked_n})")));
-    }
-
-    /// Every colour that is not a value has a legend entry: NaN cells outside the masks get
-    /// the `nan_label` entry, and a class map lists only the classes present.
-    #[test]
-    fn unexplained_cells_get_the_nan_entry() {
-        let (x, y) = (grid(4), grid(3));
-        let mut values = vec![1.0; 12];
-        values[5] = f64::NAN;
-        values[6] = -1.0;
-        let classes = [
-            Class {
-                value: 1.0,
-                label: "up",
-                color: RGBColor(200, 0, 0),
-            },
-            Class {
-                value: -1.0,
-                label: "down",
-                color: RGBColor(0, 0, 200),
-            },
-            Class {
-                value: 0.0,
-                label: "flat",
-                color: WHITE,
-            },
-        ];
-        let r = render(&HeatMap {
-            x: &x,
-            y: &y,
-            values: &values,
-            contour_values: &values,
-            levels: &[],
-            label_every: 0,
-            label_prefix: "",
-            x_label: "x",
-            y_label: "y",
-            title: "t",
-            scale: Scale::Classes(&classes),
-            masks: &[],
-            nan_label: "resonance",
-            marker: None,
-        })
-        .unwrap();
-        assert_eq!(r.mask_legend, vec![("resonance".to_string(), 1)]);
-        // plotters writes each text on a line of its own.
-        assert!(r.svg.contains("\nup\n") && r.svg.contains("\ndown\n"));
-        assert!(!r.svg.contains("\nflat\n"));
-        assert!(r.svg.contains("\n10 points\n") && r.svg.contains("\n1 point\n"));
-    }
 }
