@@ -91,9 +91,135 @@ pub enum Error {
         /// The lock file.
         lock: PathBuf,
     },
-    /// A run that failed (solver error, no steady state, ...): exit code 1.
-    #[error("{0}")]
-    Failed(String),
+    /// A step of a study failed (`study` names it, e.g. `map` or `force trace`): exit code 1.
+    #[error("{study}: {source}")]
+    Study {
+        /// The study or step.
+        study: &'static str,
+        /// Why (a crate's error, or the bad value as a [`ScenarioError`]).
+        source: Box<Error>,
+    },
+    /// A study or option that needs something the scenario does not give (e.g. a linear
+    /// deformation law, a quarter car): exit code 1.
+    #[error("{what} needs {needs}")]
+    Needs {
+        /// What needs it (a study, `resume`).
+        what: String,
+        /// What it needs.
+        needs: &'static str,
+    },
+    /// A study's computation was called with another study's scenario (a library misuse).
+    #[error("{study}: the scenario's study is not `{study}`")]
+    WrongStudy {
+        /// The study that was called.
+        study: &'static str,
+    },
+    /// A vehicle's loads or the road increments left the f64 range: exit code 1.
+    #[error("vehicle {vehicle}: {source}: {why}")]
+    Overflow {
+        /// The vehicle number (1-based).
+        vehicle: usize,
+        /// The road crate's error naming the sample.
+        source: washboard_road::RoadError,
+        /// Why, and the cure.
+        why: String,
+    },
+    /// The checkpoint writer thread panicked or stopped.
+    #[error("the checkpoint writer {0}")]
+    CheckpointWriter(&'static str),
+    /// A JSON file could not be parsed.
+    #[error("{}: {source}", path.display())]
+    JsonFile {
+        /// The file.
+        path: PathBuf,
+        /// The parser's error.
+        source: serde_json::Error,
+    },
+    /// A sweep case panicked (the panic's message): exit code 101 for that case.
+    #[error("panicked: {0}")]
+    Panicked(String),
+    /// The sweep's worker threads could not be started.
+    #[error("cannot start {jobs} worker threads: {source}")]
+    Threads {
+        /// Threads asked for.
+        jobs: usize,
+        /// Rayon's error.
+        source: rayon::ThreadPoolBuildError,
+    },
+    /// `merge` found cases that have not finished: exit code 1.
+    #[error("{missing} of {total} cases have not finished (status `missing` in the table)")]
+    SweepIncomplete {
+        /// Cases without a result.
+        missing: usize,
+        /// Cases in the sweep.
+        total: usize,
+    },
+    /// Some cases of a sweep failed: exit code 1.
+    #[error(
+        "{failed} of {selected} cases failed (exit code and first error line in case.json and sweep.csv)"
+    )]
+    SweepFailed {
+        /// Failed cases.
+        failed: usize,
+        /// Cases run.
+        selected: usize,
+    },
+    /// A plot could not be drawn (plotters' backend error, as text: its type is generic).
+    #[error("{what} failed: {message}")]
+    Plot {
+        /// What was being drawn.
+        what: &'static str,
+        /// The backend's error.
+        message: String,
+    },
+    /// A heat map's data do not fit its grid (a library misuse).
+    #[error(
+        "heat map: {nx} × {ny} grid but {values} values, {contours} contour values, mask lengths {masks:?}"
+    )]
+    HeatMapShape {
+        /// Grid columns.
+        nx: usize,
+        /// Grid rows.
+        ny: usize,
+        /// Values given.
+        values: usize,
+        /// Contour values given.
+        contours: usize,
+        /// Cells of each mask.
+        masks: Vec<usize>,
+    },
+    /// An SVG could not be rendered to PNG.
+    #[error("rendering the plot to PNG failed ({stage}): {message}")]
+    Png {
+        /// The step: parsing, allocating or encoding.
+        stage: &'static str,
+        /// The renderer's error.
+        message: String,
+    },
+    /// A measured road file (`x,u` lines) has a line that is not two numbers.
+    #[error("{}: not an x,u line: `{line}`", path.display())]
+    RoadLine {
+        /// The file.
+        path: PathBuf,
+        /// The line.
+        line: String,
+    },
+}
+
+impl Error {
+    /// A failed step `study` of a study, with its cause.
+    pub fn study(study: &'static str, source: impl Into<Error>) -> Self {
+        Error::Study {
+            study,
+            source: Box::new(source.into()),
+        }
+    }
+
+    /// A failed step `study` whose cause is a bad value (`message`, naming the field where
+    /// there is one).
+    pub fn study_value(study: &'static str, message: impl Into<String>) -> Self {
+        Self::study(study, Error::Invalid(ScenarioError::new("", message)))
+    }
 }
 
 impl Error {

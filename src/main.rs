@@ -111,9 +111,7 @@ fn main() -> ExitCode {
             println!("{}", table.path.display());
             let missing = table.missing;
             if missing > 0 {
-                return Err(washboard::Error::Failed(format!(
-                    "{missing} of {total} cases have not finished (status `missing` in the table)"
-                )));
+                return Err(washboard::Error::SweepIncomplete { missing, total });
             }
             Ok(())
         }),
@@ -179,10 +177,10 @@ fn sweep(
         (None, None) => {}
     }
     if report.failed > 0 {
-        return Err(washboard::Error::Failed(format!(
-            "{} of {} cases failed (exit code and first error line in case.json and sweep.csv)",
-            report.failed, report.selected
-        )));
+        return Err(washboard::Error::SweepFailed {
+            failed: report.failed,
+            selected: report.selected,
+        });
     }
     Ok(())
 }

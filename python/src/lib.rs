@@ -80,10 +80,10 @@ fn run_study(scenario: &Scenario, out: &Path) -> Result<(Value, Option<RoadArray
                     u.push(ui);
                 }
                 _ => {
-                    return Err(Error::Failed(format!(
-                        "{}: not an x,u line: `{line}`",
-                        road_file.display()
-                    )));
+                    return Err(Error::RoadLine {
+                        path: road_file.to_path_buf(),
+                        line: line.to_string(),
+                    });
                 }
             }
         }
@@ -130,7 +130,7 @@ fn run<'py>(
             let _ = std::fs::remove_dir_all(&folder);
         }
         let (summary, road) = result?;
-        let text = serde_json::to_string(&summary).map_err(|e| Error::Failed(e.to_string()))?;
+        let text = serde_json::to_string(&summary)?;
         Ok::<_, Error>((text, road))
     });
     let (text, road) = result.map_err(|e| to_py(py, e))?;

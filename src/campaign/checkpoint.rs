@@ -152,7 +152,7 @@ impl CheckpointObserver {
         drop(self.sender.take());
         match self.handle.take().map(std::thread::JoinHandle::join) {
             Some(Ok(result)) => result,
-            Some(Err(_)) => Err(Error::Failed("the checkpoint writer panicked".into())),
+            Some(Err(_)) => Err(Error::CheckpointWriter("panicked")),
             None => Ok(()),
         }
     }
@@ -223,7 +223,7 @@ impl Observer for CheckpointObserver {
         }
         match self.join() {
             Err(e) => Err(e),
-            Ok(()) => Err(Error::Failed("the checkpoint writer stopped".into())),
+            Ok(()) => Err(Error::CheckpointWriter("stopped")),
         }
     }
 

@@ -279,7 +279,11 @@ impl<'p> Campaign<'p> {
                 } else {
                     "the vehicle's forces on this road exceed the f64 range: check the suspension parameters, the road amplitude and the deformation factor p".to_string()
                 };
-                Error::Failed(format!("vehicle {vehicle}: {e}: {why}"))
+                Error::Overflow {
+                    vehicle,
+                    source: e,
+                    why,
+                }
             })?;
         let analysis = &mut work.analysis;
         work.analyser

@@ -27,10 +27,10 @@ pub fn reference_stiffness(vehicle: &VehicleSpec) -> f64 {
 pub fn linear_p(scenario: &Scenario) -> Result<f64, Error> {
     match scenario.deformation {
         DeformationSpec::Linear { p } => Ok(p),
-        DeformationSpec::Power { .. } => Err(Error::Failed(format!(
-            "`{}` needs the linear deformation law Δu = p·N (V and Δε are not defined for a power law)",
-            scenario.study.kind()
-        ))),
+        DeformationSpec::Power { .. } => Err(Error::Needs {
+            what: format!("`{}`", scenario.study.kind()),
+            needs: "the linear deformation law Δu = p·N (V and Δε are not defined for a power law)",
+        }),
     }
 }
 

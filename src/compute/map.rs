@@ -74,8 +74,8 @@ impl MapGrid {
     }
 }
 
-fn failed(e: impl std::fmt::Display) -> Error {
-    Error::Failed(format!("map: {e}"))
+fn failed(e: impl Into<Error>) -> Error {
+    Error::study("map", e)
 }
 
 /// Computes the map of one passage over `x` × `y` for the scenario's vehicle, speed, road and
@@ -87,7 +87,10 @@ pub fn compute(
     execution: Execution,
 ) -> Result<MapGrid, Error> {
     if x.group == y.group {
-        return Err(failed("the two axes must vary different groups"));
+        return Err(Error::study_value(
+            "map",
+            "the two axes must vary different groups",
+        ));
     }
     let p = linear_p(scenario)?;
     let base = OperatingPoint::of(scenario);
@@ -99,18 +102,18 @@ pub fn compute(
     // Setting every axis value once up front reports a bad axis before any work.
     for (axis, values) in [(x, &xs), (y, &ys)] {
         for &v in values.iter() {
-            set_group(&mut base.clone(), axis.group, v).map_err(failed)?;
+            set_group(&mut base.clone(), axis.group, v).map_err(|e| failed(Error::Invalid(e)))?;
         }
     }
     let row = |iy: usize| -> Result<Vec<MapPoint>, Error> {
         let mut row_point = base;
-        set_group(&mut row_point, y.group, ys[iy]).map_err(failed)?;
+        set_group(&mut row_point, y.group, ys[iy]).map_err(|e| failed(Error::Invalid(e)))?;
         // η moves only the speed: the row's vehicle is validated once and reused.
         let row_vehicle = linear_vehicle(&row_point.vehicle).map_err(failed)?;
         xs.iter()
             .map(|&xv| {
                 let mut point = row_point;
-                set_group(&mut point, x.group, xv).map_err(failed)?;
+                set_group(&mut point, x.group, xv).map_err(|e| failed(Error::Invalid(e)))?;
                 let vehicle = if x.group == MapGroup::Eta {
                     row_vehicle
                 } else {
@@ -166,7 +169,7 @@ pub struct MapResult {
 /// Computes the scenario's map (rows in parallel on rayon's global pool).
 pub fn compute_result(scenario: &Scenario) -> Result<MapResult, Error> {
     let StudySpec::Map { quantity, x, y } = &scenario.study else {
-        return Err(failed("the scenario's study is not a map"));
+        return Err(Error::WrongStudy { study: "map" });
     };
     Ok(MapResult {
         grid: compute(scenario, x, y, Execution::Parallel)?,

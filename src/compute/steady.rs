@@ -26,8 +26,8 @@ pub const PLOT_WAVELENGTHS: usize = 4;
 /// Force samples per wavelength in `force.csv`.
 pub const PLOT_SAMPLES_PER_WAVELENGTH: usize = 200;
 
-fn failed(what: &str, e: impl std::fmt::Display) -> Error {
-    Error::Failed(format!("{what}: {e}"))
+fn failed(what: &'static str, e: impl Into<Error>) -> Error {
+    Error::study(what, e)
 }
 
 /// Integrator options from the scenario's solver settings (`auto` and `exact` use Dopri5 here:
@@ -53,7 +53,10 @@ pub fn steady_settings(solver: &SolverSpec) -> SteadySettings {
 /// The harmonic road and quarter car of a validated `steady_state`/`hb_validation` scenario.
 pub fn quarter_car_on_harmonic_road(s: &Scenario) -> Result<(QuarterCar, HarmonicRoad), Error> {
     let VehicleSpec::QuarterCar { car, .. } = s.vehicle else {
-        return Err(Error::Failed("the study needs a quarter car".into()));
+        return Err(Error::Needs {
+            what: "the study".into(),
+            needs: "a quarter car",
+        });
     };
     let ProfileSpec::Harmonic {
         wavelength,
@@ -61,7 +64,10 @@ pub fn quarter_car_on_harmonic_road(s: &Scenario) -> Result<(QuarterCar, Harmoni
         phase,
     } = s.road.profile
     else {
-        return Err(Error::Failed("the study needs a harmonic road".into()));
+        return Err(Error::Needs {
+            what: "the study".into(),
+            needs: "a harmonic road",
+        });
     };
     Ok((
         car,
@@ -226,9 +232,9 @@ pub fn compute(
         mhb_harmonics,
     } = s.study
     else {
-        return Err(Error::Failed(
-            "steady_state::compute called for another study".into(),
-        ));
+        return Err(Error::WrongStudy {
+            study: "steady_state",
+        });
     };
     let (car, road) = (*car, *road);
     let cmp = compare(&car, &road, s.speed, harmonics, mhb_harmonics, &s.solver)?;

@@ -16,8 +16,8 @@ use washboard_road::HarmonicRoad;
 use washboard_vehicle::QuarterCar;
 use washboard_vehicle::hybrid::Regime;
 
-fn failed(e: impl std::fmt::Display) -> Error {
-    Error::Failed(format!("hb_validation: {e}"))
+fn failed(message: impl Into<String>) -> Error {
+    Error::study_value("hb_validation", message)
 }
 
 /// The steady state of one method in the paper's normalisation (NaN where unavailable).
@@ -224,7 +224,7 @@ pub fn validate_point(
     solver: &SolverSpec,
 ) -> Result<ValidationPoint, Error> {
     let groups = QuarterCarGroups::from_physical(car, speed, road.wavenumber(), road.amplitude)
-        .map_err(failed)?;
+        .map_err(|e| Error::study("hb_validation", e))?;
     let hb1_non_stop = 4.0 * groups.r / PI < groups.eta * groups.eta;
     let cmp = match compare(car, road, speed, harmonics, mhb_harmonics, solver) {
         Ok(cmp) => cmp,
@@ -380,7 +380,9 @@ pub fn compute_study(scenario: &Scenario, progress: bool) -> Result<ValidationGr
         mhb_harmonics,
     } = &scenario.study
     else {
-        return Err(failed("the scenario's study is not hb_validation"));
+        return Err(Error::WrongStudy {
+            study: "hb_validation",
+        });
     };
     let points = (x.n * y.n) as u64;
     let bar = if progress {

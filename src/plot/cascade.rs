@@ -127,7 +127,10 @@ pub fn harmonic_color(j: usize) -> RGBColor {
 }
 
 fn plot_error(e: impl std::fmt::Display) -> Error {
-    Error::Failed(format!("plotting the cascade failed: {e}"))
+    Error::Plot {
+        what: "plotting the cascade",
+        message: e.to_string(),
+    }
 }
 
 /// Panel height [px].

@@ -34,7 +34,10 @@ pub mod spectrum;
 
 /// A plotting backend failure as the root error.
 pub(crate) fn plot_error(e: impl std::fmt::Display) -> Error {
-    Error::Failed(format!("plotting failed: {e}"))
+    Error::Plot {
+        what: "plotting",
+        message: e.to_string(),
+    }
 }
 
 /// The range of the finite values, padded by 5 % of its width; a flat range (or a single value)

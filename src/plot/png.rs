@@ -48,8 +48,9 @@ pub fn embedded_font_loaded() -> bool {
 
 /// Renders SVG text to PNG bytes at its own size (1 SVG px = 1 PNG px).
 pub fn svg_to_png(svg: &str) -> Result<Vec<u8>, Error> {
-    let failed = |what: &str, e: &dyn std::fmt::Display| {
-        Error::Failed(format!("rendering the plot to PNG failed ({what}): {e}"))
+    let failed = |stage: &'static str, e: &dyn std::fmt::Display| Error::Png {
+        stage,
+        message: e.to_string(),
     };
     let options = usvg::Options {
         font_family: FONT_FAMILY.to_string(),

@@ -98,7 +98,10 @@ pub fn compute(plan: &Plan, how: &Compute) -> Result<StudyResult, Error> {
             let campaign = match (&how.checkpoint_dir, how.resume) {
                 (Some(dir), true) => Campaign::from_state(m, checkpoint::load(dir, m)?)?,
                 (None, true) => {
-                    return Err(Error::Failed("resume needs a checkpoint folder".into()));
+                    return Err(Error::Needs {
+                        what: "resume".into(),
+                        needs: "a checkpoint folder",
+                    });
                 }
                 (_, false) => Campaign::new(m)?,
             };

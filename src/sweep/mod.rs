@@ -124,8 +124,7 @@ pub fn expanded_json(sweep: &Sweep) -> Value {
 /// alone when it already holds them, and a shard that lost a race to write them is fine).
 pub fn prepare(plan: &Plan) -> Result<(), Error> {
     std::fs::create_dir_all(plan.dir.join("cases")).map_err(|e| Error::io(&plan.dir, e))?;
-    let text = serde_json::to_string_pretty(&expanded_json(&plan.sweep))
-        .map_err(|e| Error::Failed(e.to_string()))?;
+    let text = serde_json::to_string_pretty(&expanded_json(&plan.sweep))?;
     let file = plan.dir.join("sweep.json");
     let same = || std::fs::read(&file).is_ok_and(|bytes| bytes == text.as_bytes());
     if same() {
@@ -171,7 +170,7 @@ pub fn run_case(dir: &Path, case: &Case, origin: &Path) -> Outcome {
                     .map(|s| s.to_string())
                     .or_else(|| panic.downcast_ref::<String>().cloned())
                     .unwrap_or_else(|| "unknown panic".into());
-                Err(Error::Failed(format!("panicked: {message}")))
+                Err(Error::Panicked(message))
             }
         }
     })();
@@ -179,7 +178,7 @@ pub fn run_case(dir: &Path, case: &Case, origin: &Path) -> Outcome {
         Ok(()) => (Outcome::Ok, Status::Ok),
         Err(e) => {
             let code = match &e {
-                Error::Failed(m) if m.starts_with("panicked: ") => 101,
+                Error::Panicked(_) => 101,
                 other => other.exit_code(),
             };
             let line = e.to_string().lines().next().unwrap_or_default().to_string();
@@ -210,7 +209,7 @@ pub fn run(plan: &Plan, options: &SweepOptions) -> Result<SweepReport, Error> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
-        .map_err(|e| Error::Failed(format!("cannot start {jobs} worker threads: {e}")))?;
+        .map_err(|source| Error::Threads { jobs, source })?;
     let outcomes: Vec<Outcome> =
         progress::with_progress(options.progress, selected.len(), |tracker| {
             pool.install(|| {

@@ -3,7 +3,7 @@
 
 use super::cases::{Case, canonical_json};
 use super::spec::Sweep;
-use crate::error::Error;
+use crate::error::{Error, ScenarioError};
 use crate::output::{write_atomic, write_number};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -54,7 +54,7 @@ pub fn read_record(dir: &Path, id: &str) -> Option<CaseRecord> {
 
 /// Writes a case's record atomically.
 pub fn write_record(dir: &Path, record: &CaseRecord) -> Result<(), Error> {
-    let text = serde_json::to_string_pretty(record).map_err(|e| Error::Failed(e.to_string()))?;
+    let text = serde_json::to_string_pretty(record)?;
     write_atomic(
         &case_dir(dir, &record.id).join("case.json"),
         text.as_bytes(),
@@ -161,7 +161,11 @@ pub fn rows(dir: &Path, sweep: &Sweep, cases: &[Case]) -> Result<Vec<Row>, Error
     let paths: Vec<SummaryPath> = sweep
         .columns
         .iter()
-        .map(|c| SummaryPath::parse(c).map_err(Error::Failed))
+        .enumerate()
+        .map(|(i, c)| {
+            SummaryPath::parse(c)
+                .map_err(|m| Error::Invalid(ScenarioError::new(format!("columns[{i}]"), m)))
+        })
         .collect::<Result<_, _>>()?;
     let mut rows = Vec::with_capacity(cases.len());
     for case in cases {
@@ -177,8 +181,11 @@ pub fn rows(dir: &Path, sweep: &Sweep, cases: &[Case]) -> Result<Vec<Row>, Error
             Some(Status::Ok) => {
                 let file = case_dir(dir, &case.id).join("summary.json");
                 let text = std::fs::read_to_string(&file).map_err(|e| Error::io(&file, e))?;
-                let summary: Value = serde_json::from_str(&text)
-                    .map_err(|e| Error::Failed(format!("{}: {e}", file.display())))?;
+                let summary: Value =
+                    serde_json::from_str(&text).map_err(|source| Error::JsonFile {
+                        path: file.clone(),
+                        source,
+                    })?;
                 row.status = "ok";
                 row.columns = paths.iter().map(|p| p.lookup(&summary).cloned()).collect();
             }
