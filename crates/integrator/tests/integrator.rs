@@ -4,12 +4,13 @@
 use crate::common;
 
 use common::{DenHartog, Forced, Slip};
-use nalgebra::{Matrix2, SVector, Vector2};
+use nalgebra::{SVector, Vector2};
 use std::f64::consts::PI;
 use washboard_integrator::{
     Direction, IntegratorError, Method, Options, PiecewiseSmooth, Start, Transition, integrate,
     integrate_sampled,
 };
+use washboard_test_models::{DenHartog as DenHartogExact, DenHartogProblem};
 
 fn end_error(method: Method, h: f64, t_end: f64) -> f64 {
     let opts = Options::default().with_method(method).with_fixed_step(h);
@@ -252,86 +253,9 @@ fn block_under_ramp_force_sticks_on_the_exact_interval() {
 }
 
 /// Den Hartog (1931), "Forced vibrations with combined viscous and Coulomb damping", Trans. ASME
-/// 53: the exact non-stop steady state of `m ẍ + d ẋ + c x + R sgn ẋ = F0 cos Ωt`.
-///
-/// Derivation (written out here so the reference is independent of the code under test).
-/// Seek the half-period symmetric motion `x(t + T/2) = −x(t)`, `T = 2π/Ω`, with `ẋ > 0` on
-/// `(τ, τ + T/2)` and `ẋ(τ) = 0`. On that half period the equation is linear with constant
-/// friction `+R`:  `x = x_p(t) − R/c + h(t)`, `x_p = X cos(Ωt − φ)`,
-/// `X = F0/√((c − mΩ²)² + (dΩ)²)`, `φ = atan2(dΩ, c − mΩ²)`, and `h` a free motion with state
-/// transition matrix `Φ(s)` (`e = (h, ḣ)` at τ). Using `x_p(t + T/2) = −x_p(t)`, the symmetry
-/// condition `(x, ẋ)(τ + T/2) = −(x, ẋ)(τ)` becomes
-/// `Φ(T/2) e + (−x_p − R/c, −ẋ_p)(τ) = −e − (x_p − R/c, ẋ_p)(τ)`, i.e. `(Φ(T/2) + I) e = (2R/c, 0)`:
-/// `e` does not depend on τ. Then `ẋ(τ) = 0` gives `ẋ_p(τ) = −e₂`, i.e.
-/// `XΩ sin(Ωτ − φ) = e₂`, two candidates for the switch phase Ωτ; the right one starts the upward
-/// half with `ẍ(τ⁺) = (F0 cos Ωτ − R − c x(τ))/m > 0`, and the motion is non-stop when `ẋ > 0`
-/// on the open half period (checked below). `Φ(s)` of `m ḧ + d ḣ + c h = 0` (underdamped,
-/// δ = d/2m, ω_d = √(c/m − δ²)): `h = e^{−δs}[h0 cos ω_d s + (v0 + δ h0)/ω_d sin ω_d s]`,
-/// `ḣ = e^{−δs}[v0 cos ω_d s − (ω0² h0 + δ v0)/ω_d sin ω_d s]`.
-struct DenHartogExact {
-    p: DenHartog,
-    x_amp: f64,
-    phi: f64,
-    tau: f64,
-    e: Vector2<f64>,
-}
-
-impl DenHartogExact {
-    fn phi_matrix(p: &DenHartog, s: f64) -> Matrix2<f64> {
-        let w02 = p.c / p.m;
-        let delta = p.d / (2.0 * p.m);
-        let wd = (w02 - delta * delta).sqrt();
-        let (sn, cs, ex) = ((wd * s).sin(), (wd * s).cos(), (-delta * s).exp());
-        Matrix2::new(
-            ex * (cs + delta / wd * sn),
-            ex * sn / wd,
-            -ex * w02 / wd * sn,
-            ex * (cs - delta / wd * sn),
-        )
-    }
-
-    fn new(p: DenHartog) -> Self {
-        let k = p.c - p.m * p.omega * p.omega;
-        let x_amp = p.f0 / (k * k + (p.d * p.omega).powi(2)).sqrt();
-        let phi = (p.d * p.omega).atan2(k);
-        let half = PI / p.omega;
-        let lhs = Self::phi_matrix(&p, half) + Matrix2::identity();
-        let e = lhs.try_inverse().unwrap() * Vector2::new(2.0 * p.r / p.c, 0.0);
-        let s = e[1] / (x_amp * p.omega);
-        assert!(s.abs() <= 1.0, "no non-stop solution for these parameters");
-        let mut best = None;
-        for psi in [s.asin(), PI - s.asin()] {
-            let tau = ((psi + phi) / p.omega).rem_euclid(2.0 * half);
-            let x0 = e[0] + x_amp * (p.omega * tau - phi).cos() - p.r / p.c;
-            let acc = (p.f0 * (p.omega * tau).cos() - p.r - p.c * x0) / p.m;
-            if acc > 0.0 {
-                best = Some(tau);
-            }
-        }
-        Self {
-            p,
-            x_amp,
-            phi,
-            tau: best.unwrap(),
-            e,
-        }
-    }
-
-    /// Exact (x, ẋ) at any t.
-    fn state(&self, t: f64) -> Vector2<f64> {
-        let half = PI / self.p.omega;
-        let s = (t - self.tau).rem_euclid(2.0 * half);
-        let (s, sign) = if s < half { (s, 1.0) } else { (s - half, -1.0) };
-        let tt = self.tau + s;
-        let h = Self::phi_matrix(&self.p, s) * self.e;
-        let w = self.p.omega;
-        Vector2::new(
-            self.x_amp * (w * tt - self.phi).cos() - self.p.r / self.p.c + h[0],
-            -self.x_amp * w * (w * tt - self.phi).sin() + h[1],
-        ) * sign
-    }
-}
-
+/// 53: the exact non-stop steady state of `m ẍ + d ẋ + c x + R sgn ẋ = F0 cos Ωt`, Den
+/// Hartog's closed form from `washboard-test-models` (derived there, independent of the code
+/// under test).
 #[test]
 fn den_hartog_steady_state_to_1e_8() {
     let p = DenHartog {
@@ -342,21 +266,30 @@ fn den_hartog_steady_state_to_1e_8() {
         f0: 1.0,
         omega: 0.8,
     };
-    let ex = DenHartogExact::new(p);
+    let ex = DenHartogExact::solve(DenHartogProblem {
+        m: p.m,
+        c: p.c,
+        d: p.d,
+        r: p.r,
+        f0: p.f0,
+        omega: p.omega,
+    })
+    .expect("a non-stop motion");
+    let state = |t: f64| Vector2::from(ex.state(t));
     let period = 2.0 * PI / p.omega;
     // non-stop check of the exact solution: ẋ > 0 strictly inside the upward half period
     for i in 1..1000 {
-        let t = ex.tau + 0.5 * period * i as f64 / 1000.0;
-        assert!(ex.state(t)[1] > 0.0);
+        let t = ex.switch_time + 0.5 * period * i as f64 / 1000.0;
+        assert!(state(t)[1] > 0.0);
     }
     // consistency of the closed form: the state repeats after one period and ẋ(τ) = 0
-    assert!((ex.state(ex.tau + period - 1e-9) - ex.state(ex.tau)).amax() < 1e-8);
-    assert!(ex.state(ex.tau)[1].abs() < 1e-14);
+    assert!((state(ex.switch_time + period - 1e-9) - state(ex.switch_time)).amax() < 1e-8);
+    assert!(state(ex.switch_time)[1].abs() < 1e-14);
 
     for method in [Method::Dopri5, Method::Dop853] {
         let opts = Options::default().with_method(method);
-        let t0 = ex.tau;
-        let y0 = ex.state(t0);
+        let t0 = ex.switch_time;
+        let y0 = state(t0);
         // 2.75 periods: five switches strictly inside, none at the end point
         let t_end = t0 + 2.75 * period;
         let times: Vec<f64> = (0..=600)
@@ -372,14 +305,14 @@ fn den_hartog_steady_state_to_1e_8() {
         let worst = times
             .iter()
             .zip(&s[0])
-            .map(|(t, y)| (y[0] - ex.state(*t)[0]).abs())
+            .map(|(t, y)| (y[0] - state(*t)[0]).abs())
             .fold(0.0, f64::max);
         // 1e-8 relative to the amplitude bounds both the amplitude and the phase error (a phase
         // error δ shows as ≈ X·δ in x)
         assert!(
-            worst < 1e-8 * ex.x_amp,
+            worst < 1e-8 * ex.amplitude,
             "{method:?}: {worst:e} vs X = {}",
-            ex.x_amp
+            ex.amplitude
         );
         // switch times every half period; first one is the start itself (not an event)
         assert_eq!(sol.events.len(), 5, "{method:?}");

@@ -5,13 +5,14 @@
 //!   state is half-wave symmetric, `x(t + T/2) = −x(t)`, and on a half period with `ẋ > 0`
 //!   it is the linear solution with the constant force `−R`. The three conditions
 //!   `ẋ(t₀) = 0`, `ẋ(t₀ + T/2) = 0`, `x(t₀ + T/2) = −x(t₀)` fix the two free constants and
-//!   the phase `t₀` (solved below with no code of the crate).
+//!   the phase `t₀` (the closed form of `washboard-test-models`, no code of this crate).
 //! - A stick–slip case against a fixed-step RK4 with explicit stick logic written here.
 //! - The bilinear damper lowers the mean deflection: over a periodic lap the mean force is zero
 //!   and the mean of `w` is zero, so `c·mean(x) = −dζ·mean|w| < 0` (the paper's `a0 < 0`).
 
 use std::f64::consts::TAU;
 use washboard_road::{PeriodicCubicSpline, RoadProfile};
+use washboard_test_models::{DenHartog, DenHartogProblem};
 use washboard_vehicle::exact::{ExactQuarterCar, RoadView, State};
 use washboard_vehicle::{QuarterCar, Suspension};
 
@@ -37,121 +38,6 @@ fn car(m: f64, c: f64, d: f64, zeta: f64, r: f64) -> QuarterCar {
     }
 }
 
-/// Den Hartog's non-stop solution: returns (x, ẋ) as a function of t.
-struct DenHartog {
-    t0: f64,
-    period: f64,
-    a: f64,
-    b: f64,
-    alpha: f64,
-    omd: f64,
-    xr: f64,
-    xi: f64,
-    om: f64,
-    shift: f64,
-}
-
-impl DenHartog {
-    fn new(m: f64, c: f64, d: f64, r: f64, om: f64, p: f64) -> Self {
-        let alpha = d / (2.0 * m);
-        let omd = (c / m - alpha * alpha).sqrt();
-        // Particular response to p cos(ωt): Re(X e^{iωt}), X = p / (c − mω² + iωd).
-        let (re, im) = (c - m * om * om, om * d);
-        let den = re * re + im * im;
-        let (xr, xi) = (p * re / den, -p * im / den);
-        let period = TAU / om;
-        let mut s = Self {
-            t0: 0.0,
-            period,
-            a: 0.0,
-            b: 0.0,
-            alpha,
-            omd,
-            xr,
-            xi,
-            om,
-            shift: -r / c,
-        };
-        // Scan t0 over one period for a sign change of ẋ(t0 + T/2), then bisect.
-        let n = 400;
-        let g = |s: &mut Self, t0: f64| {
-            s.solve_ab(t0);
-            s.half(0.5 * period).1
-        };
-        let mut prev = (0.0, g(&mut s, 0.0));
-        for j in 1..=n {
-            let t = period * j as f64 / n as f64;
-            let gv = g(&mut s, t);
-            // The wanted root: x at its minimum at t0, so ẋ(t0 + T/2) changes sign from + to −
-            // (x at its maximum T/2 later); check the half period is non-stop afterwards.
-            if prev.1 > 0.0 && gv <= 0.0 {
-                let (mut lo, mut hi) = (prev.0, t);
-                for _ in 0..200 {
-                    let mid = 0.5 * (lo + hi);
-                    if g(&mut s, mid) > 0.0 {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                s.solve_ab(0.5 * (lo + hi));
-                let nonstop = (1..1000).all(|q| s.half(0.5 * period * q as f64 / 1000.0).1 > 0.0);
-                if nonstop {
-                    return s;
-                }
-            }
-            prev = (t, gv);
-        }
-        panic!("no non-stop Den Hartog solution");
-    }
-
-    /// (x, ẋ) at τ = t − t0 within the half period where ẋ > 0.
-    fn half(&self, tau: f64) -> (f64, f64) {
-        let (e, (sn, cs)) = ((-self.alpha * tau).exp(), (self.omd * tau).sin_cos());
-        let hom = e * (self.a * cs + self.b * sn);
-        let homd = e
-            * ((-self.alpha * self.a + self.omd * self.b) * cs
-                + (-self.alpha * self.b - self.omd * self.a) * sn);
-        let ph = self.om * (self.t0 + tau);
-        let (ps, pc) = ph.sin_cos();
-        let xp = self.xr * pc - self.xi * ps;
-        let xpd = -self.om * (self.xr * ps + self.xi * pc);
-        (hom + xp + self.shift, homd + xpd)
-    }
-
-    fn solve_ab(&mut self, t0: f64) {
-        self.t0 = t0;
-        // Linear in (a, b): evaluate at unit vectors.
-        let eval = |s: &mut Self, a: f64, b: f64| {
-            s.a = a;
-            s.b = b;
-            let (x0, v0) = s.half(0.0);
-            let (x1, _) = s.half(0.5 * s.period);
-            [v0, x1 + x0]
-        };
-        let f0 = eval(self, 0.0, 0.0);
-        let fa = eval(self, 1.0, 0.0);
-        let fb = eval(self, 0.0, 1.0);
-        let m = [
-            [fa[0] - f0[0], fb[0] - f0[0]],
-            [fa[1] - f0[1], fb[1] - f0[1]],
-        ];
-        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        self.a = (-f0[0] * m[1][1] + f0[1] * m[0][1]) / det;
-        self.b = (-m[0][0] * f0[1] + m[1][0] * f0[0]) / det;
-    }
-
-    fn at(&self, t: f64) -> (f64, f64) {
-        let tau = (t - self.t0).rem_euclid(self.period);
-        if tau < 0.5 * self.period {
-            self.half(tau)
-        } else {
-            let (x, v) = self.half(tau - 0.5 * self.period);
-            (-x, -v)
-        }
-    }
-}
-
 #[test]
 fn coulomb_steady_state_matches_den_hartog() {
     // fig8-like car: m = 1, c = 1, d = 0.2, R = 0.2, ζ = 0, v = 1.5 on û cos(x).
@@ -164,9 +50,18 @@ fn coulomb_steady_state_matches_den_hartog() {
         .steady_lap(road, State::at_rest(0.0), 1e-12, 100)
         .unwrap();
     let om = v; // k = 1
-    let dh = DenHartog::new(m, c, d, r, om, m * om * om * amp);
+    let dh = DenHartog::solve(DenHartogProblem {
+        m,
+        c,
+        d,
+        r,
+        f0: m * om * om * amp,
+        omega: om,
+    })
+    .expect("a non-stop motion");
+    let at = |t: f64| -> (f64, f64) { dh.state(t).into() };
     let dt = dx / v;
-    let ydot = |t: f64| dh.at(t).1 - amp * om * (om * t).sin();
+    let ydot = |t: f64| at(t).1 - amp * om * (om * t).sin();
     let fmax = s.lap.loads.iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
     let mut err = 0.0_f64;
     for (i, &load) in s.lap.loads.iter().enumerate() {
@@ -185,15 +80,12 @@ fn coulomb_steady_state_matches_den_hartog() {
     assert_eq!(s.lap.stats.sticks, 0);
     assert_eq!(s.lap.stats.events, 4);
     // The lap start state matches too (relative to the amplitudes of x and ẋ).
-    let (x0, xd0) = dh.at(0.0);
+    let (x0, xd0) = at(0.0);
     let xs = s.lap.start_state.y - amp;
     let ws = s.lap.start_state.ydot; // u̇(0) = 0
+    assert!((xs - x0).abs() < 1e-7 * dh.amplitude, "x {xs} vs {x0}");
     assert!(
-        (xs - x0).abs() < 1e-7 * dh.xr.hypot(dh.xi),
-        "x {xs} vs {x0}"
-    );
-    assert!(
-        (ws - xd0).abs() < 1e-7 * om * dh.xr.hypot(dh.xi),
+        (ws - xd0).abs() < 1e-7 * om * dh.amplitude,
         "w {ws} vs {xd0}"
     );
     // Half-wave symmetry (Coulomb keeps it): loads half a period apart are opposite, to the

@@ -2,10 +2,11 @@
 //! exact Coulomb + viscous steady state (base excitation), the locked regime, exact cell means,
 //! and the half car's decoupled special case.
 
-use nalgebra::{Matrix2, Vector2, Vector4};
+use nalgebra::{Vector2, Vector4};
 use std::f64::consts::{PI, TAU};
 use washboard_integrator::{Method, Options, Start};
 use washboard_road::HarmonicRoad;
+use washboard_test_models::{DenHartog, DenHartogProblem};
 use washboard_vehicle::hybrid::{
     HalfCarModel, QuarterCarModel, Regime, SteadySettings, WheelMode, harmonic_steady_state,
 };
@@ -67,94 +68,26 @@ fn linear_steady_state_matches_frequency_response() {
     }
 }
 
-/// Den Hartog (1931) exact non-stop steady state of `m ẍ + d ẋ + c x + R sgn ẋ = F0 cos Ωt`; here
-/// `F0 = m Ω² û` (base excitation seen in relative coordinates). Derivation: see
-/// `crates/integrator/tests/integrator.rs` (`DenHartogExact`): on the upward half period
-/// `x = X cos(Ωt − φ) − R/c + h(t − τ)`, with the free motion's initial state `e` from
-/// `(Φ(T/2) + I) e = (2R/c, 0)` and the switch phase from `XΩ sin(Ωτ − φ) = e₂`; the other half
-/// follows from `x(t + T/2) = −x(t)`.
-struct DenHartogExact {
-    m: f64,
-    c: f64,
-    d: f64,
-    r: f64,
-    w: f64,
-    x_amp: f64,
-    phi: f64,
-    tau: f64,
-    e: Vector2<f64>,
-}
-
-impl DenHartogExact {
-    fn phi_matrix(&self, s: f64) -> Matrix2<f64> {
-        let w02 = self.c / self.m;
-        let delta = self.d / (2.0 * self.m);
-        let wd = (w02 - delta * delta).sqrt();
-        let (sn, cs, ex) = ((wd * s).sin(), (wd * s).cos(), (-delta * s).exp());
-        Matrix2::new(
-            ex * (cs + delta / wd * sn),
-            ex * sn / wd,
-            -ex * w02 / wd * sn,
-            ex * (cs - delta / wd * sn),
-        )
-    }
-
-    fn new(m: f64, c: f64, d: f64, r: f64, f0: f64, w: f64) -> Self {
-        let k = c - m * w * w;
-        let x_amp = f0 / (k * k + (d * w).powi(2)).sqrt();
-        let phi = (d * w).atan2(k);
-        let mut me = Self {
-            m,
-            c,
-            d,
-            r,
-            w,
-            x_amp,
-            phi,
-            tau: 0.0,
-            e: Vector2::zeros(),
-        };
-        let lhs = me.phi_matrix(PI / w) + Matrix2::identity();
-        me.e = lhs.try_inverse().unwrap() * Vector2::new(2.0 * r / c, 0.0);
-        let s = me.e[1] / (x_amp * w);
-        assert!(s.abs() <= 1.0);
-        for psi in [s.asin(), PI - s.asin()] {
-            let tau = ((psi + phi) / w).rem_euclid(TAU / w);
-            let x0 = me.e[0] + x_amp * (w * tau - phi).cos() - r / c;
-            if (f0 * (w * tau).cos() - r - c * x0) / m > 0.0 {
-                me.tau = tau;
-            }
+/// First Fourier coefficients (cos, sin) of Den Hartog's exact x (`washboard-test-models`) over
+/// one period, by 40-point Gauss–Legendre on 64 sub-intervals of each (smooth) half period:
+/// converged to round-off.
+fn first_harmonic(ex: &DenHartog) -> (f64, f64) {
+    let (xs, ws) = washboard_integrator::gauss_legendre(40);
+    let w = ex.problem.omega;
+    let half = PI / w;
+    let (mut a, mut b) = (0.0, 0.0);
+    for p in 0..128 {
+        let lo = ex.switch_time + p as f64 * half / 64.0;
+        let dl = half / 64.0;
+        for (xi, wi) in xs.iter().zip(&ws) {
+            let t = lo + 0.5 * dl * (xi + 1.0);
+            let x = ex.state(t)[0];
+            a += 0.5 * dl * wi * x * (w * t).cos();
+            b += 0.5 * dl * wi * x * (w * t).sin();
         }
-        me
     }
-
-    fn x(&self, t: f64) -> f64 {
-        let half = PI / self.w;
-        let s = (t - self.tau).rem_euclid(2.0 * half);
-        let (s, sign) = if s < half { (s, 1.0) } else { (s - half, -1.0) };
-        let h = self.phi_matrix(s) * self.e;
-        sign * (self.x_amp * (self.w * (self.tau + s) - self.phi).cos() - self.r / self.c + h[0])
-    }
-
-    /// First Fourier coefficients (cos, sin) of the exact x over one period, by 40-point
-    /// Gauss–Legendre on 64 sub-intervals of each (smooth) half period: converged to round-off.
-    fn first_harmonic(&self) -> (f64, f64) {
-        let (xs, ws) = washboard_integrator::gauss_legendre(40);
-        let half = PI / self.w;
-        let (mut a, mut b) = (0.0, 0.0);
-        for p in 0..128 {
-            let lo = self.tau + p as f64 * half / 64.0;
-            let dl = half / 64.0;
-            for (xi, wi) in xs.iter().zip(&ws) {
-                let t = lo + 0.5 * dl * (xi + 1.0);
-                let x = self.x(t);
-                a += 0.5 * dl * wi * x * (self.w * t).cos();
-                b += 0.5 * dl * wi * x * (self.w * t).sin();
-            }
-        }
-        let tp = TAU / self.w;
-        (2.0 * a / tp, 2.0 * b / tp)
-    }
+    let tp = TAU / w;
+    (2.0 * a / tp, 2.0 * b / tp)
 }
 
 #[test]
@@ -162,8 +95,17 @@ fn quarter_car_with_friction_is_den_hartogs_oscillator() {
     let (d, r, v) = (0.2, 0.1, 0.8);
     let q = car(d, 0.0, r);
     let w = v;
-    let ex = DenHartogExact::new(1.0, 1.0, d, r, w * w, w);
-    let (ac, as_) = ex.first_harmonic();
+    // Den Hartog (1931) with F0 = m Ω² û (base excitation seen in relative coordinates).
+    let ex = DenHartog::solve(DenHartogProblem {
+        m: 1.0,
+        c: 1.0,
+        d,
+        r,
+        f0: w * w,
+        omega: w,
+    })
+    .expect("a non-stop motion");
+    let (ac, as_) = first_harmonic(&ex);
     let (a1, eps) = (ac.hypot(as_), as_.atan2(ac));
     let opts = Options::default().with_method(Method::Dop853);
     let ss =

@@ -1,0 +1,18 @@
+//! # washboard-test-models
+//!
+//! Reference problems for the tests and benches of the washboard workspace, each returned with
+//! its exact (closed-form) or reference solution, written independently of the code under test
+//! (no dependency on any washboard crate):
+//!
+//! - [`den_hartog`]: the harmonically forced oscillator with viscous and Coulomb friction and
+//!   Den Hartog's (1931) exact non-stop steady state;
+//! - [`fourier`]: the Fourier coefficients of a piecewise-smooth periodic function by composite
+//!   Simpson on each smooth piece (the oracle of the harmonic-balance tests).
+//!
+//! Dev-only (`publish = false`): a dev-dependency of the crates whose tests use it.
+
+pub mod den_hartog;
+pub mod fourier;
+
+pub use den_hartog::{DenHartog, DenHartogProblem};
+pub use fourier::fourier_coefficients;
