@@ -10,7 +10,7 @@
 //! it locates every zero of `w` on a dense output with error control.
 
 use std::f64::consts::TAU;
-use washboard_integrator::{Method, Options, Start};
+use washboard_integrator::{Method, Options, Start, integrate_sampled};
 use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::exact::{ExactQuarterCar, RoadView, State};
 use washboard_vehicle::hybrid::{QuarterCarModel, SteadySettings, periodic_steady_state};
@@ -60,10 +60,8 @@ fn reference(car: &QuarterCar, spline: &PeriodicCubicSpline, speed: f64) -> (usi
     .unwrap();
     let t0 = ss.start.t;
     let times: Vec<f64> = (0..n).map(|i| t0 + (i as f64 + 0.5) * dx / speed).collect();
-    let passage = model
-        .drive(ss.start, t0 + period, &[], &times, &opts)
-        .unwrap();
-    let v: Vec<f64> = passage.samples.iter().map(|y| y[1]).collect();
+    let (end, states) = integrate_sampled(&model, ss.start, t0 + period, &opts, &[&times]).unwrap();
+    let v: Vec<f64> = states[0].iter().map(|y| y[1]).collect();
     let cell = dx / speed;
     let loads = (0..n)
         .map(|i| {
@@ -71,7 +69,7 @@ fn reference(car: &QuarterCar, spline: &PeriodicCubicSpline, speed: f64) -> (usi
             -car.mass * (v[i] - left) / cell
         })
         .collect();
-    (passage.end.stats.events, loads)
+    (end.stats.events, loads)
 }
 
 fn compare(car: QuarterCar, eta: f64, spw: usize) {

@@ -2,9 +2,10 @@
 //! exact Coulomb + viscous steady state (base excitation), the locked regime, exact cell means,
 //! and the half car's decoupled special case.
 
+use crate::cell_means;
 use nalgebra::{Vector2, Vector4};
 use std::f64::consts::{PI, TAU};
-use washboard_integrator::{Method, Options, Start};
+use washboard_integrator::{Method, Options, Start, integrate_sampled};
 use washboard_road::HarmonicRoad;
 use washboard_test_models::{DenHartog, DenHartogProblem};
 use washboard_vehicle::hybrid::{
@@ -188,12 +189,18 @@ fn cell_mean_forces_are_exact_means() {
     let y0 = Vector2::new(1.0 + x_amp * eps.cos(), x_amp * w * eps.sin());
     let model = QuarterCarModel::new(q, &rd, v).unwrap();
     let bounds: Vec<f64> = (0..=64).map(|i| i as f64 * 0.05).collect();
-    let p = model
-        .drive(Start::new(0.0, y0), 3.2, &bounds, &[], &Options::default())
-        .unwrap();
+    let (_, states) = integrate_sampled(
+        &model,
+        Start::new(0.0, y0),
+        3.2,
+        &Options::default(),
+        &[&bounds],
+    )
+    .unwrap();
+    let cell_forces = cell_means::quarter(q.mass, &bounds, &states[0]);
     // ∫ (c x + d ẋ) dt = c X sin(Ωt − ε)/Ω + d X cos(Ωt − ε)
     let prim = |t: f64| x_amp * ((w * t - eps).sin() / w + d * (w * t - eps).cos());
-    for (i, f) in p.cell_forces.iter().enumerate() {
+    for (i, f) in cell_forces.iter().enumerate() {
         let (a, b) = (bounds[i], bounds[i + 1]);
         let exact = (prim(b) - prim(a)) / (b - a);
         // 1e-8 of the force amplitude: ẏ is accurate to ~rtol, divided by Δt = 0.05
@@ -252,35 +259,34 @@ fn decoupled_half_car_equals_two_quarter_cars() {
     let times: Vec<f64> = (0..=200).map(|i| i as f64 * 0.1).collect();
     let bounds: Vec<f64> = (0..=40).map(|i| i as f64 * 0.5).collect();
     // both start at rest, 0 m: body level, wheels on a road that is not level
-    let hp = half
-        .drive(
-            Start::new(0.0, Vector4::zeros()),
-            20.0,
-            &bounds,
-            &bounds,
-            &times,
-            &opts,
-        )
-        .unwrap();
-    let qp = qc
-        .drive(
-            Start::new(0.0, Vector2::zeros()),
-            20.0,
-            &bounds,
-            &times,
-            &opts,
-        )
-        .unwrap();
-    for (h, q) in hp.samples.iter().zip(&qp.samples) {
+    let (h_end, h_states) = integrate_sampled(
+        &half,
+        Start::new(0.0, Vector4::zeros()),
+        20.0,
+        &opts,
+        &[&bounds, &times],
+    )
+    .unwrap();
+    let h_front = cell_means::half(&hc, true, &bounds, &h_states[0]);
+    let (_, q_states) = integrate_sampled(
+        &qc,
+        Start::new(0.0, Vector2::zeros()),
+        20.0,
+        &opts,
+        &[&bounds, &times],
+    )
+    .unwrap();
+    let q_cells = cell_means::quarter(m * sr / l, &bounds, &q_states[0]);
+    for (h, q) in h_states[1].iter().zip(&q_states[1]) {
         let yf = h[0] + sf * h[2];
         // 1e-8 of the road amplitude: both integrations at rtol 1e-11, events located on each
         assert!((yf - q[0]).abs() < 1e-8, "{yf} vs {}", q[0]);
     }
-    for (a, b) in hp.front_forces.iter().zip(&qp.cell_forces) {
+    for (a, b) in h_front.iter().zip(&q_cells) {
         assert!((a - b).abs() < 1e-8 * (1.0 + b.abs()), "{a} vs {b}");
     }
     assert!(
-        hp.end.events.iter().any(|e| e.to[0] == WheelMode::Stick),
+        h_end.events.iter().any(|e| e.to[0] == WheelMode::Stick),
         "the test must exercise sticking"
     );
 }

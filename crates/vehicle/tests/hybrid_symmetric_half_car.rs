@@ -5,8 +5,9 @@
 //! car's force on each wheel (twice its load in total) and twice its events per period, with a
 //! bilinear damper and with Coulomb friction (both wheels stick together).
 
+use crate::cell_means;
 use std::f64::consts::{PI, TAU};
-use washboard_integrator::{Method, Options, Start};
+use washboard_integrator::{Method, Options, Start, integrate_sampled};
 use washboard_road::HarmonicRoad;
 use washboard_vehicle::hybrid::{
     HalfCarModel, QuarterCarModel, SteadySettings, WheelMode, periodic_steady_state,
@@ -63,16 +64,18 @@ fn quarter(friction: f64) -> (Vec<f64>, usize, usize) {
     let start = Start::new(0.0, model.at_road(0.0));
     let ss = periodic_steady_state(&model, start, period, &opts(), &settings()).unwrap();
     let t0 = ss.start.t;
-    let p = model
-        .drive(ss.start, t0 + period, &bounds(t0, period), &[], &opts())
-        .unwrap();
-    let sticks = p
-        .end
+    let b = bounds(t0, period);
+    let (end, states) = integrate_sampled(&model, ss.start, t0 + period, &opts(), &[&b]).unwrap();
+    let sticks = end
         .events
         .iter()
         .filter(|e| e.to == WheelMode::Stick)
         .count();
-    (p.cell_forces, p.end.stats.events, sticks)
+    (
+        cell_means::quarter(car.mass, &b, &states[0]),
+        end.stats.events,
+        sticks,
+    )
 }
 
 /// (front + rear cell forces, events per period, stick entries per wheel and period) of the
@@ -101,24 +104,24 @@ fn half(friction: f64) -> (Vec<f64>, usize, [usize; 2]) {
         periodic_steady_state(&model, Start::new(0.0, y0), period, &opts(), &settings()).unwrap();
     let t0 = ss.start.t;
     let b = bounds(t0, period);
-    let p = model
-        .drive(ss.start, t0 + period, &b, &b, &[], &opts())
-        .unwrap();
+    let (end, states) =
+        integrate_sampled(&model, ss.start, t0 + period, &opts(), &[&b, &b]).unwrap();
     let mut sticks = [0; 2];
-    for e in &p.end.events {
+    for e in &end.events {
         for (i, s) in sticks.iter_mut().enumerate() {
             if e.index == i && e.to[i] == WheelMode::Stick && e.from[i] != WheelMode::Stick {
                 *s += 1;
             }
         }
     }
-    let total = p
-        .front_forces
+    let front_forces = cell_means::half(&car, true, &b, &states[0]);
+    let rear_forces = cell_means::half(&car, false, &b, &states[1]);
+    let total = front_forces
         .iter()
-        .zip(&p.rear_forces)
+        .zip(&rear_forces)
         .map(|(f, r)| f + r)
         .collect();
-    (total, p.end.stats.events, sticks)
+    (total, end.stats.events, sticks)
 }
 
 fn check(friction: f64) {
