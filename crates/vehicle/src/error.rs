@@ -88,12 +88,6 @@ pub enum VehicleError {
         /// Mode switches of the last lap whose counters were kept (0 when none was).
         events: usize,
     },
-    /// Cell boundaries must be sorted, at least two, inside the driven interval.
-    #[error("invalid cell boundaries: {what}")]
-    InvalidCells {
-        /// What is wrong.
-        what: &'static str,
-    },
     /// The integration failed.
     #[error(transparent)]
     Integrator(#[from] IntegratorError),

@@ -1,16 +1,13 @@
 //! The pitch-plane half car as a piecewise-smooth system (both wheels' modes resolved together
 //! at an event), and its passages with cell-mean forces.
 
-use super::quarter::check_cells;
 use super::{
     HybridError, RoadCurvature, WheelMode, check_suspension, is_smooth, max_damping,
     next_knot_time, next_mode, positive, slip_force,
 };
 use crate::{HalfCar, Suspension};
 use nalgebra::{Matrix4, SVector, Vector4};
-use washboard_integrator::{
-    Direction, Options, PiecewiseSmooth, Solution, Start, Transition, integrate_sampled,
-};
+use washboard_integrator::{Direction, PiecewiseSmooth, Transition};
 
 /// Sweeps over the wheels at most when their new modes are settled after an event (two wheels
 /// settle in two or three).
@@ -120,75 +117,6 @@ impl<'r, R: RoadCurvature + ?Sized> HalfCarModel<'r, R> {
         let f = self.forces_of(mode, wh);
         f[i] - self.susp(i).spring_force(wh[i].x)
     }
-
-    /// Drives from `start` to `t_end` [s]: mean front and rear suspension forces over the cells
-    /// of `front_bounds` and `rear_bounds` (exact from momentum:
-    /// `F_f = −(m s_r Δż + J Δθ̇)/(L Δt)`, `F_r = −(m s_f Δż − J Δθ̇)/(L Δt)`), and the state at
-    /// `sample_times`.
-    ///
-    /// # Errors
-    /// Bad cells or times, or a failed integration.
-    pub fn drive(
-        &self,
-        start: Start<[WheelMode; 2], 4>,
-        t_end: f64,
-        front_bounds: &[f64],
-        rear_bounds: &[f64],
-        sample_times: &[f64],
-        opts: &Options,
-    ) -> Result<HalfCarPassage, HybridError> {
-        check_cells(front_bounds)?;
-        check_cells(rear_bounds)?;
-        let (end, mut s) = integrate_sampled(
-            self,
-            start,
-            t_end,
-            opts,
-            &[front_bounds, rear_bounds, sample_times],
-        )?;
-        let (m, j, sf, sr) = (
-            self.car.mass,
-            self.car.inertia,
-            self.car.front.distance,
-            self.car.rear.distance,
-        );
-        let l = sf + sr;
-        let mean = |b: &[f64], y: &[Vector4<f64>], front: bool| -> Vec<f64> {
-            b.windows(2)
-                .zip(y.windows(2))
-                .map(|(t, y)| {
-                    let (dz, dth, dt) = (y[1][1] - y[0][1], y[1][3] - y[0][3], t[1] - t[0]);
-                    if front {
-                        -(m * sr * dz + j * dth) / (l * dt)
-                    } else {
-                        -(m * sf * dz - j * dth) / (l * dt)
-                    }
-                })
-                .collect()
-        };
-        let samples = s.pop().unwrap_or_default();
-        let rear_forces = mean(rear_bounds, &s[1], false);
-        let front_forces = mean(front_bounds, &s[0], true);
-        Ok(HalfCarPassage {
-            front_forces,
-            rear_forces,
-            samples,
-            end,
-        })
-    }
-}
-
-/// Result of a half-car passage.
-#[derive(Debug, Clone, PartialEq)]
-pub struct HalfCarPassage {
-    /// Mean front suspension force [N] over each front cell.
-    pub front_forces: Vec<f64>,
-    /// Mean rear suspension force [N] over each rear cell.
-    pub rear_forces: Vec<f64>,
-    /// State `(z, ż, θ, θ̇)` at the requested sample times.
-    pub samples: Vec<Vector4<f64>>,
-    /// End of the passage; `end.restart()` continues.
-    pub end: Solution<[WheelMode; 2], 4>,
 }
 
 impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<4> for HalfCarModel<'_, R> {

@@ -1,6 +1,6 @@
 //! The quarter car and the half car as piecewise-smooth systems for
-//! [`washboard_integrator`], over any road at constant speed `v`; passages with exact cell-mean
-//! forces, periodic steady states, and the steady-state analysis on a harmonic road.
+//! [`washboard_integrator`], over any road at constant speed `v`; periodic steady states, and the
+//! steady-state analysis on a harmonic road (a lap's loads on a ring: `washboard-passage`).
 //!
 //! Absolute coordinates: quarter car `(y, ẏ)`, half car `(z, ż, θ, θ̇)`. The road enters through
 //! `u(X)` and `u̇ = v·du/dx`; while a friction element sticks (`w = 0`) the body follows the road
@@ -26,10 +26,10 @@ mod harmonic;
 mod periodic;
 mod quarter;
 
-pub use half::{HalfCarModel, HalfCarPassage, MAX_MODE_SWEEPS};
+pub use half::{HalfCarModel, MAX_MODE_SWEEPS};
 pub use harmonic::{HarmonicSteadyState, Regime, harmonic_steady_state};
 pub use periodic::{MAX_STEPS_PER_PERIOD, SteadySettings, SteadyState, periodic_steady_state};
-pub use quarter::{QuarterCarModel, QuarterCarPassage};
+pub use quarter::QuarterCarModel;
 
 /// Errors of the hybrid vehicle models (the crate's one [`crate::VehicleError`]).
 pub use crate::VehicleError as HybridError;

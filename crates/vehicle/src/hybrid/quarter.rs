@@ -6,9 +6,7 @@ use super::{
 };
 use crate::{QuarterCar, Suspension};
 use nalgebra::{SVector, Vector2};
-use washboard_integrator::{
-    Direction, Options, PiecewiseSmooth, Solution, Start, Transition, integrate_sampled,
-};
+use washboard_integrator::{Direction, PiecewiseSmooth, Transition};
 
 /// The quarter car driving over `road` at `speed` [m/s]; state `(y, ẏ)` [m, m/s].
 #[derive(Debug, Clone, Copy)]
@@ -65,64 +63,6 @@ impl<'r, R: RoadCurvature + ?Sized> QuarterCarModel<'r, R> {
         let (u, ud, _) = self.road_at(t);
         Vector2::new(u, ud)
     }
-
-    /// Drives from `start` to `t_end` [s]: mean suspension force over each cell
-    /// `[t_k, t_{k+1}]` of `cell_bounds` (exact from momentum, `−m Δẏ/Δt`), and the state at
-    /// `sample_times`. Both lists sorted, inside `[start.t, t_end]`.
-    ///
-    /// # Errors
-    /// Bad cells or times, or a failed integration.
-    pub fn drive(
-        &self,
-        start: Start<WheelMode, 2>,
-        t_end: f64,
-        cell_bounds: &[f64],
-        sample_times: &[f64],
-        opts: &Options,
-    ) -> Result<QuarterCarPassage, HybridError> {
-        check_cells(cell_bounds)?;
-        let (end, s) = integrate_sampled(self, start, t_end, opts, &[cell_bounds, sample_times])?;
-        let m = self.car.mass;
-        let cell_forces = cell_bounds
-            .windows(2)
-            .zip(s[0].windows(2))
-            .map(|(t, y)| -m * (y[1][1] - y[0][1]) / (t[1] - t[0]))
-            .collect();
-        let mut s = s;
-        let samples = s.pop().unwrap_or_default();
-        Ok(QuarterCarPassage {
-            cell_forces,
-            samples,
-            end,
-        })
-    }
-}
-
-pub(super) fn check_cells(b: &[f64]) -> Result<(), HybridError> {
-    if b.len() == 1 {
-        return Err(HybridError::InvalidCells {
-            what: "need at least two boundaries (or none)",
-        });
-    }
-    if b.windows(2)
-        .any(|w| w[1].total_cmp(&w[0]).is_le() || w[1].is_nan())
-    {
-        return Err(HybridError::InvalidCells {
-            what: "boundaries must increase strictly",
-        });
-    }
-    Ok(())
-}
-
-/// Result of a quarter-car passage.
-#[derive(Debug, Clone, PartialEq)]
-pub struct QuarterCarPassage {
-    /// Mean suspension force [N] over each cell (one fewer than the boundaries).
-    pub cell_forces: Vec<f64>,
-    /// State `(y, ẏ)` at the requested sample times.
-    pub samples: Vec<Vector2<f64>>,
-    /// End of the passage (state, mode, statistics, events); `end.restart()` continues.
-    pub end: Solution<WheelMode, 2>,
 }
 
 impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<2> for QuarterCarModel<'_, R> {
