@@ -2,8 +2,12 @@
 //! after another over the road ring.
 //!
 //! Its serialisable state ([`CampaignState`]: ring, tracker, warm start, pass records) is kept
-//! apart from its reusable working buffers (the road as the wheel sees it and the FFT
-//! analyser), which are allocated once. [`Campaign::pass`] drives one vehicle,
+//! apart from its reusable working buffers (the road as the wheel sees it, the patch's FFT
+//! buffers, the wheel's spline refitted in place, the passage's lap workspace, the FFT analyser
+//! and the metrics' calculators), sized once or by the first passage; the state's per-pass rows
+//! are reserved for every remaining vehicle when the campaign starts, so after the first
+//! passage a pass allocates nothing on the exact path (the general integrator still allocates
+//! its solution and sample lists per lap). [`Campaign::pass`] drives one vehicle,
 //! [`Campaign::run`] all remaining ones and reports to an [`Observer`] (progress bar, warnings,
 //! checkpoints — see [`checkpoint`], opt-in from the library, always on in the CLI).
 //!
