@@ -7,7 +7,8 @@
 //! - [`Ring`]: the sampled periodic road that owns the profile,
 //! - a periodic C² interpolation of the samples ([`PeriodicCubicSpline`], see [`spline`]),
 //! - the tyre contact-patch filter ([`ContactPatch`], see [`patch`]),
-//! - deformation laws `Δu(N)` applied after each passage ([`DeformationLaw`]),
+//! - deformation laws `Δu(N)` applied after each passage ([`DeformationLaw`]), on the dynamic or
+//!   the total load, with decay and pass scaling ([`Deposition`], see [`deposition`]),
 //! - profiles read from and written to CSV (see [`io`]), measured profiles of any spacing
 //!   resampled onto the ring (see [`import`]),
 //! - ISO 8608 random roads ([`Iso8608Road`], see [`iso8608`]),
@@ -38,6 +39,7 @@
 
 pub mod crg;
 pub mod deformation;
+pub mod deposition;
 mod error;
 mod harmonic;
 pub mod import;
@@ -49,6 +51,7 @@ mod ring;
 pub mod spline;
 
 pub use deformation::DeformationLaw;
+pub use deposition::{Deposited, Deposition, LoadBasis};
 pub use error::RoadError;
 pub use harmonic::HarmonicRoad;
 pub use import::{JoinReport, LengthUnit, MeasuredProfile};

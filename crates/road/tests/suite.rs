@@ -4,6 +4,7 @@
 
 mod crg;
 mod deformation;
+mod deposition;
 mod import;
 mod io;
 mod iri;
