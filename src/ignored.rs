@@ -10,7 +10,7 @@
 //!
 //! | study | field | why |
 //! |---|---|---|
-//! | `amplification`, `map` | `solver`, `gravity`, `road.ring_wavelengths`, `road.samples_per_wavelength`, `road.profile.phase` | one passage in the frequency domain: no integration, no static load, no ring; V and Δε do not depend on the road's phase |
+//! | `amplification`, `map` | `solver`, `gravity`, `road.ring_wavelengths`, `road.samples_per_wavelength`, `road.profile.phase`, `deformation.load`, `deformation.decay` | one passage in the frequency domain: no integration, no static load, no ring; V and Δε do not depend on the road's phase, come from the dynamic force (the total load adds a uniform settlement only) and the first pass has decay factor 1 |
 //! | `map` | the parameter its axis group sets: `eta` → `speed`, `mu` → `vehicle.inertia`, `xi` → `vehicle.rear.suspension.stiffness`, `gamma` → `vehicle.rear.distance`, `beta_hat` → every `damping` | set at every grid point |
 //! | `steady_state`, `hb_validation` | `deformation`, `gravity`, `vehicle.contact_length`, `road.ring_wavelengths`, `road.samples_per_wavelength` | one steady state on the analytic (rigid, unsampled) harmonic road, with point contact |
 //! | `hb_validation` | `eta` → `speed`, `beta` → `vehicle.suspension.damping`, `zeta` → `vehicle.suspension.bilinear`, `r` → `vehicle.suspension.friction` | set at every grid point |
@@ -18,7 +18,8 @@
 
 use crate::error::ScenarioError;
 use crate::scenario::{
-    MapGroup, ProfileSpec, QuarterGroup, Scenario, SolverSpec, StudySpec, VehicleSpec,
+    DeformationSpec, DepositionSpec, LoadBasis, MapGroup, ProfileSpec, QuarterGroup, Scenario,
+    SolverSpec, StudySpec, VehicleSpec,
 };
 
 /// A field that the scenario's study ignores or overrides.
@@ -77,6 +78,16 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
                 "V and Δε do not depend on the road's phase",
                 phase != 0.0,
             ));
+            out.push(entry(
+                "deformation.load",
+                &format!("{why}: V and Δε come from the dynamic force; the total load only adds a uniform settlement, which no harmonic holds"),
+                s.deposition.load != LoadBasis::Dynamic,
+            ));
+            out.push(entry(
+                "deformation.decay",
+                &format!("{why}: the first pass has the decay factor 1"),
+                s.deposition.decay != 1.0,
+            ));
         }
         StudySpec::SteadyState { .. } | StudySpec::HbValidation { .. } => {
             let why = format!(
@@ -85,7 +96,12 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
             out.push(entry(
                 "deformation",
                 &format!("{why}: nothing deforms"),
-                s.deformation.p() != 0.0,
+                s.deformation.p() != 0.0
+                    || s.deposition
+                        != DepositionSpec::default_for(matches!(
+                            s.deformation,
+                            DeformationSpec::Power { .. }
+                        )),
             ));
             out.push(entry(
                 "gravity",

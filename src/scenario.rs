@@ -10,9 +10,11 @@ use serde::Deserialize;
 use serde_json::{Map, Value};
 use washboard_vehicle::{HalfCar, QuarterCar};
 
+pub mod deposition;
 mod parse;
 mod road;
 pub mod stop;
+pub use deposition::{DepositionSpec, LoadBasis};
 pub use parse::from_value;
 use parse::{count, finite, join, parse_at, positive, split_tag, unknown_kind};
 use road::RawRoad;
@@ -32,6 +34,8 @@ pub struct Scenario {
     pub speed: f64,
     /// The permanent deformation law Δu(N) (default: linear with p = 0, a rigid road).
     pub deformation: DeformationSpec,
+    /// How the lap's loads enter the law: `deformation.load` and `deformation.decay`.
+    pub deposition: DepositionSpec,
     /// Solver settings.
     pub solver: SolverSpec,
     /// Gravitational acceleration g [m/s²] for the static wheel load (default 9.81).
@@ -352,6 +356,9 @@ pub enum StudySpec {
         stop: stop::StopSpec,
         /// Write the road after every this many vehicles to `roads.csv` (`None`: no snapshots).
         snapshot_every: Option<usize>,
+        /// Represented passes per simulated passage M ≥ 1 (`study.passes_per_vehicle`; `vehicles`
+        /// counts simulated passages, K·M are represented).
+        passes_per_vehicle: usize,
     },
 }
 
@@ -463,6 +470,7 @@ mod tests {
                 harmonics: 10,
                 stop: stop::StopSpec::default(),
                 snapshot_every: None,
+                passes_per_vehicle: 1,
             }
         );
         assert_eq!(s.road.samples(), 2048);

@@ -13,10 +13,12 @@
 //!    cubic spline;
 //! 2. the passage ([`washboard_passage`]) runs laps until the lap start repeats (warm start from
 //!    the previous vehicle's periodic state) and records one lap's loads;
-//! 3. the deformation law adds `Δu(N)` at every sample;
+//! 3. the deposition adds the law's `Δu(N)` at every sample, on the dynamic or the total load,
+//!    with the decay and the pass scaling of the vehicle's pass number;
 //! 4. the new road is analysed (harmonic j of the base wavenumber is FFT bin `j·n_w`).
 
 pub mod checkpoint;
+pub mod deposition;
 pub mod metrics;
 mod observer;
 pub mod result;
@@ -56,6 +58,15 @@ pub struct PassRecord {
     pub min_contact_force: f64,
     /// Fraction of the road's variance outside the mean and the tracked harmonics [-].
     pub untracked_fraction: f64,
+    /// Samples whose total load was negative (a glued wheel pulling the road) and was set to
+    /// zero by `deformation.load = "total"` (see [`washboard_road::deposition`]); left out of
+    /// the checkpoint rows and the summary while 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub clamped_loads: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl PassRecord {
@@ -213,8 +224,9 @@ impl<'p> Campaign<'p> {
         // Loads or road increments overflow when the road has blown up over the passes (a growth
         // factor above 1 compounded far past any physical validity) or when the vehicle's forces
         // are out of range from the start: say which, with the cure, not only the sample.
-        plan.law
-            .apply(&mut self.state.ring, &lap.loads)
+        let deposited = plan
+            .deposition
+            .apply(&mut self.state.ring, &lap.loads, vehicle)
             .map_err(|e| {
                 let growth = self
                     .state
@@ -259,6 +271,7 @@ impl<'p> Campaign<'p> {
             dynamic_load_coefficient: s.dynamic_load_coefficient,
             min_contact_force: s.min_contact_force,
             untracked_fraction,
+            clamped_loads: deposited.clamped,
         });
         self.state.warm = Some(lap.warm);
         Ok(&self.state.passes[vehicle - 1])

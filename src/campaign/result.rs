@@ -95,6 +95,8 @@ pub struct MultipassResult {
     pub stopped: Option<Stopped>,
     /// The vehicles the scenario asked for (`vehicles` is those driven).
     pub planned_vehicles: usize,
+    /// How the loads deformed the road: load basis, decay, pass scaling and the settlement.
+    pub deposition: super::deposition::DepositionReport,
 }
 
 fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> Vec<Prediction> {
@@ -105,6 +107,17 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
             result: Err("predictions need the linear deformation law".into()),
         }];
     };
+    if plan.deposition.decay != 1.0 {
+        return vec![Prediction {
+            name: "hb1",
+            result: Err("deformation.decay changes the law's factor every pass; the predictions assume a constant p".into()),
+        }];
+    }
+    // A scaled step (loads held over M passes) is the linear law with the factor M·p: the
+    // predictions are those of the step the campaign takes, so they measure the vehicle model,
+    // not the scaling (whose error against M = 1 is estimated in `plan.scaling`). On the total
+    // load the linear law adds the uniform settlement −p·Σ S_w only, which no harmonic holds.
+    let p = p * plan.passes_per_vehicle as f64;
     let mut out = Vec::new();
     let a = plan.vehicle.contact_length();
     let omega_w = plan.ring.wavenumber();
@@ -227,6 +240,15 @@ pub fn compute(
         ));
     }
     warnings.extend(stalled_warning(&passes, plan.passage.config().steady.tol));
+    warnings.extend(super::deposition::clamped_warning(&passes, plan.ring.len()));
+    if let Some(w) = plan
+        .scaling
+        .as_ref()
+        .and_then(crate::plan::scaling::warning)
+    {
+        warnings.push(w);
+    }
+    let deposition = super::deposition::report(plan, &passes, &metrics);
     let amplitudes = tracker.amplitude_table()?;
     let phases = tracker.phase_table();
     let per_pass = tracker.per_pass(1)?;
@@ -284,5 +306,6 @@ pub fn compute(
         initial_metrics,
         metrics,
         band_centres,
+        deposition,
     })
 }

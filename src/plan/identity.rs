@@ -92,12 +92,22 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
                     "wavelengths": road.wavelengths.map(|(a, b)| [a, b]), "amplitudes": amplitudes })
         }
     };
-    let deformation = match s.deformation {
+    let mut deformation = match s.deformation {
         DeformationSpec::Linear { p } => json!({ "law": "linear", "p": p }),
         DeformationSpec::Power { p, exponent } => {
             json!({ "law": "power", "p": p, "exponent": exponent })
         }
     };
+    // The load basis is written except for the linear law's default (so the digests of the
+    // paper's runs stay as they were); the power law's default changed from the dynamic to the
+    // total load, so it is always written there. The decay only where there is one.
+    let power = matches!(s.deformation, DeformationSpec::Power { .. });
+    if power || s.deposition.load != crate::scenario::LoadBasis::Dynamic {
+        deformation["load"] = json!(s.deposition.load.name());
+    }
+    if s.deposition.decay != 1.0 {
+        deformation["decay"] = json!({ "exponent": s.deposition.decay });
+    }
     let method = match s.solver.method {
         SolverMethod::Auto => "auto",
         SolverMethod::Exact => "exact",
@@ -136,6 +146,7 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             harmonics,
             stop,
             snapshot_every,
+            passes_per_vehicle,
         } => {
             let mut study =
                 json!({ "type": "multipass", "vehicles": vehicles, "harmonics": harmonics });
@@ -146,6 +157,9 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             }
             if let Some(every) = snapshot_every {
                 study["snapshot_every"] = json!(every);
+            }
+            if *passes_per_vehicle != 1 {
+                study["passes_per_vehicle"] = json!(passes_per_vehicle);
             }
             study
         }

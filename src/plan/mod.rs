@@ -13,6 +13,7 @@ mod digest;
 pub mod identity;
 mod multipass;
 pub mod ring;
+pub mod scaling;
 
 pub use cost::{Cost, CostItem};
 pub use multipass::{MultipassPlan, ShortWave};

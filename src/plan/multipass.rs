@@ -8,7 +8,7 @@ use crate::scenario::stop::StopSpec;
 use crate::scenario::{DeformationSpec, Scenario, SolverMethod, StudySpec, VehicleSpec};
 use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, Vehicle};
-use washboard_road::{ContactPatch, DeformationLaw, Ring};
+use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, Ring};
 use washboard_spectrum::{Analyser, Harmonic};
 use washboard_vehicle::{ContactLaw, QuarterCar, Suspension};
 
@@ -52,6 +52,12 @@ pub struct MultipassPlan {
     pub patch: ContactPatch,
     /// The deformation law.
     pub law: DeformationLaw,
+    /// The law with its load basis, decay and pass scaling: what the campaign applies.
+    pub deposition: Deposition,
+    /// Represented passes per simulated passage M (`study.passes_per_vehicle`).
+    pub passes_per_vehicle: usize,
+    /// The pass-scaling error estimate for M > 1 (`None` for M = 1), or why there is none.
+    pub scaling: Option<Result<super::scaling::ScalingError, String>>,
     /// The configured vehicle and its driver.
     pub passage: Passage,
     /// The linear part of the vehicle (ζ, R, c₃ dropped), or why there is none.
@@ -141,6 +147,7 @@ impl MultipassPlan {
             harmonics,
             stop,
             snapshot_every,
+            passes_per_vehicle,
         } = s.study
         else {
             return Err(invalid("study.type", "not a multipass study"));
@@ -182,6 +189,25 @@ impl MultipassPlan {
         if passage.static_loads().iter().any(|l| !l.is_finite()) {
             return Err(invalid("gravity", "the static wheel loads are not finite"));
         }
+        // Every wheel crosses every sample (the quarter car's one, both of the half car's), so
+        // the total load of a sample is measured against the static loads of all of them.
+        let deposition = Deposition {
+            law,
+            basis: s.deposition.load,
+            static_load: passage.static_loads().iter().sum(),
+            decay: s.deposition.decay,
+            passes_per_step: passes_per_vehicle,
+        };
+        deposition.validate().map_err(|e| {
+            let field = match s.deposition.load {
+                LoadBasis::Total => "deformation.load",
+                LoadBasis::Dynamic => "deformation",
+            };
+            invalid(
+                field,
+                format!("{e} (the total load needs a positive static wheel load: check gravity)"),
+            )
+        })?;
         let max_harmonics = n / (2 * s.road.ring_wavelengths);
         if harmonics == 0 || harmonics > max_harmonics {
             return Err(invalid(
@@ -202,6 +228,8 @@ impl MultipassPlan {
             ));
         }
         let linear = linear_part(&s.vehicle);
+        let scaling = (passes_per_vehicle > 1)
+            .then(|| super::scaling::estimate(s, &linear, vehicles, passes_per_vehicle));
         let short_wave = linear
             .as_ref()
             .map_err(Clone::clone)
@@ -220,6 +248,9 @@ impl MultipassPlan {
             },
             patch,
             law,
+            deposition,
+            passes_per_vehicle,
+            scaling,
             passage,
             linear,
             short_wave,

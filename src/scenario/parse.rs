@@ -118,6 +118,7 @@ pub(super) struct RawMultipass {
     harmonics: usize,
     stop: Option<Value>,
     snapshot_every: Option<usize>,
+    passes_per_vehicle: Option<Value>,
 }
 
 #[derive(Deserialize)]
@@ -299,26 +300,36 @@ pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
     }
 }
 
-pub(super) fn deformation(value: Option<Value>) -> Result<DeformationSpec, ScenarioError> {
+/// The `deformation` object: the law, and how the loads enter it (`load`, `decay`, see
+/// [`super::deposition`]).
+pub(super) fn deformation(
+    value: Option<Value>,
+) -> Result<(DeformationSpec, DepositionSpec), ScenarioError> {
     let Some(value) = value else {
-        return Ok(DeformationSpec::Linear { p: 0.0 });
+        return Ok((
+            DeformationSpec::Linear { p: 0.0 },
+            DepositionSpec::default_for(false),
+        ));
     };
     let path = "deformation";
-    let (kind, rest) = split_tag(value, path, "law")?;
+    let (kind, mut rest) = split_tag(value, path, "law")?;
     match kind.as_str() {
         "linear" => {
+            let deposition = super::deposition::take(&mut rest, false)?;
             let raw: RawLinear = parse_at(rest, path)?;
             finite("deformation.p", raw.p)?;
-            Ok(DeformationSpec::Linear { p: raw.p })
+            Ok((DeformationSpec::Linear { p: raw.p }, deposition))
         }
         "power" => {
+            let deposition = super::deposition::take(&mut rest, true)?;
             let raw: RawPower = parse_at(rest, path)?;
             finite("deformation.p", raw.p)?;
             positive("deformation.exponent", raw.exponent)?;
-            Ok(DeformationSpec::Power {
+            let law = DeformationSpec::Power {
                 p: raw.p,
                 exponent: raw.exponent,
-            })
+            };
+            Ok((law, deposition))
         }
         other => Err(unknown_kind(path, "law", other, &["linear", "power"])),
     }
@@ -417,6 +428,7 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
                 harmonics: raw.harmonics,
                 stop: stop::parse_stop(raw.stop)?,
                 snapshot_every: raw.snapshot_every,
+                passes_per_vehicle: super::deposition::passes_per_vehicle(raw.passes_per_vehicle)?,
             })
         }
         other => Err(unknown_kind(
@@ -537,13 +549,15 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
         Some(n) => n,
         None => default_name.to_string(),
     };
+    let (deformation, deposition) = deformation(raw.deformation)?;
     let scenario = Scenario {
         name,
         description: raw.description,
         vehicle: vehicle(raw.vehicle)?,
         road: road::road_spec(raw.road.profile, geometry)?,
         speed: raw.speed,
-        deformation: deformation(raw.deformation)?,
+        deformation,
+        deposition,
         solver: raw.solver,
         gravity: raw.gravity,
         study: study(raw.study)?,

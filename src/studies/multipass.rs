@@ -144,6 +144,10 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
             "most_unstable_wavelength": super::multipass_metrics::most_unstable_wavelength(r),
         }),
     );
+    summary.insert(
+        "deposition".into(),
+        super::multipass_metrics::deposition_json(&r.deposition),
+    );
     if let Some(stopped) = super::multipass_metrics::stopped_json(r) {
         summary.insert("stopped".into(), stopped);
     }

@@ -38,11 +38,20 @@ pub fn most_unstable_wavelength(r: &MultipassResult) -> Option<f64> {
 }
 
 /// `passes.csv`: row 0 the initial road (its load columns empty), row k the road after
-/// vehicle k and that vehicle's lap.
+/// vehicle k and that vehicle's lap. With pass scaling (M > 1) a last column
+/// `represented_passes` gives k·M (left out for M = 1, so those files stay as they were).
 fn passes_csv(r: &MultipassResult, class: &str) -> String {
+    let scaled = r.deposition.passes_per_vehicle > 1;
     let mut out = String::from(
-        "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v\n",
+        "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v",
     );
+    out.push_str(if scaled {
+        ",represented_passes\n"
+    } else {
+        "\n"
+    });
+    let represented =
+        |vehicle: usize| scaled.then_some(Some((vehicle * r.deposition.passes_per_vehicle) as f64));
     let m0 = &r.initial_metrics;
     row(
         &mut out,
@@ -58,7 +67,10 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
             None,
             Some(m0.dominant_wavelength),
             None,
-        ],
+        ]
+        .into_iter()
+        .chain(represented(0))
+        .collect::<Vec<_>>(),
     );
     for ((p, m), v) in r.passes.iter().zip(&r.metrics).zip(&r.per_pass) {
         row(
@@ -75,8 +87,52 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
                 Some(m.contact.lift_off_fraction),
                 Some(m.road.dominant_wavelength),
                 Some(v.v),
-            ],
+            ]
+            .into_iter()
+            .chain(represented(p.vehicle))
+            .collect::<Vec<_>>(),
         );
+    }
+    out
+}
+
+/// The summary's `deposition` block: the load basis, decay, pass scaling (with its error
+/// estimate), clamped total loads and the mean settlement beside its momentum prediction.
+pub fn deposition_json(d: &crate::campaign::deposition::DepositionReport) -> serde_json::Value {
+    use serde_json::json;
+    let per_pass = |s: f64| {
+        if d.represented_passes > 0 {
+            s / d.represented_passes as f64
+        } else {
+            0.0
+        }
+    };
+    let mut out = json!({
+        "load": d.load.name(),
+        "decay_exponent": d.decay,
+        "passes_per_vehicle": d.passes_per_vehicle,
+        "represented_passes": d.represented_passes,
+        "static_load": d.static_load,
+        "mean_settlement": {
+            "final": d.settlement,
+            "per_represented_pass": per_pass(d.settlement),
+            "momentum_prediction": d.predicted_settlement,
+            "prediction": "linear law: p·(sum of the static wheel loads)·(sum of the passes' decay weights) on the total load, 0 on the dynamic load (the lap's mean force is the weight); exact for point contact while nothing is clamped",
+        },
+        "clamped_total_loads": { "samples": d.clamped_samples, "passes": d.clamped_passes },
+    });
+    match &d.scaling {
+        Some(Ok(e)) => {
+            out["scaling_error"] = json!({
+                "max_change": e.max_change,
+                "wavelength": e.wavelength,
+                "per_step": e.per_step,
+                "total": e.total,
+                "estimate": "K·M(M-1)|g-1|²/2 relative, |g-1| = |p G f²| the largest per-pass change of a resolved wavenumber (linear part of the vehicle)",
+            });
+        }
+        Some(Err(why)) => out["scaling_error"] = json!({ "error": why }),
+        None => {}
     }
     out
 }
