@@ -4,6 +4,7 @@
 
 mod campaign;
 mod cli;
+mod deposition;
 mod multipass;
 mod paper_section2;
 mod paper_section3;
