@@ -37,6 +37,10 @@ pub struct ScalingError {
     pub per_step: f64,
     /// The relative error over the run's K simulated passages, `K·M(M−1)|z|²/2` [-].
     pub total: f64,
+    /// `|z|` at the base wavenumber [-] (the cascade's first harmonic).
+    pub base_change: f64,
+    /// The relative error of the base over the run, `K·M(M−1)|z_base|²/2` [-].
+    pub base_total: f64,
 }
 
 /// The estimate for `vehicles` K simulated passages of M represented ones each, or why it
@@ -64,14 +68,24 @@ pub fn estimate(
             best = (z, std::f64::consts::TAU / k);
         }
     }
+    let base = {
+        let k = s.road.wavenumber();
+        let gain = linear
+            .passage_gain(s.speed, k)
+            .map_err(|e| format!("passage gain: {e}"))?;
+        let f = contact_patch_factor(k, a);
+        (p * f * f * gain).norm()
+    };
     let m = passes_per_vehicle as f64;
-    let per_step = m * (m - 1.0) * best.0 * best.0 / 2.0;
+    let per_step = |z: f64| m * (m - 1.0) * z * z / 2.0;
     Ok(ScalingError {
         passes_per_vehicle,
         max_change: best.0,
         wavelength: best.1,
-        per_step,
-        total: vehicles as f64 * per_step,
+        per_step: per_step(best.0),
+        total: vehicles as f64 * per_step(best.0),
+        base_change: base,
+        base_total: vehicles as f64 * per_step(base),
     })
 }
 

@@ -128,6 +128,8 @@ pub fn deposition_json(d: &crate::campaign::deposition::DepositionReport) -> ser
                 "wavelength": e.wavelength,
                 "per_step": e.per_step,
                 "total": e.total,
+                "base_change": e.base_change,
+                "base_total": e.base_total,
                 "estimate": "K·M(M-1)|g-1|²/2 relative, |g-1| = |p G f²| the largest per-pass change of a resolved wavenumber (linear part of the vehicle)",
             });
         }
