@@ -14,7 +14,10 @@
 //! no linear growth factor: the estimate is not made and a warning says so); the vehicle's
 //! linear part (bilinear, friction, cubic terms dropped) for its gain; every resolved wavenumber
 //! of the ring (bins 1..=N/2) may be present in the road, so the largest |z| over them is used.
-//! The run is warned when `E` exceeds [`SCALING_ERROR_WARNING`].
+//! The run is warned when `E` exceeds [`SCALING_ERROR_WARNING`]; the base wavenumber's own `E`
+//! is reported beside it (on `fig7-bilinear` at M = 2, 5, 10, 20 over 100 represented passes it
+//! is 1.30e-2, 5.19e-2, 0.117, 0.247 where the base's measured error against M = 1 is 1.09e-2,
+//! 4.18e-2, 8.80e-2, 0.165; the maximum over all wavenumbers is ten times larger there).
 
 use crate::scenario::{DeformationSpec, Scenario};
 use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
@@ -94,8 +97,13 @@ pub fn estimate(
 pub fn warning(estimate: &Result<ScalingError, String>) -> Option<String> {
     match estimate {
         Ok(e) if e.passes_per_vehicle > 1 && e.total > SCALING_ERROR_WARNING => Some(format!(
-            "study.passes_per_vehicle = {}: each simulated passage stands for {} with its loads held fixed; the largest per-pass change |g - 1| = {:.3e} (wavelength {:.6} m) gives an estimated relative cascade error K·M(M-1)|g-1|²/2 = {:.3e} > {SCALING_ERROR_WARNING:e}: lower passes_per_vehicle",
-            e.passes_per_vehicle, e.passes_per_vehicle, e.max_change, e.wavelength, e.total
+            "study.passes_per_vehicle = {}: each simulated passage stands for {} with its loads held fixed; the largest per-pass change |g - 1| = {:.3e} (wavelength {:.6} m) gives an estimated relative cascade error K·M(M-1)|g-1|²/2 = {:.3e} > {SCALING_ERROR_WARNING:e} ({:.3e} at the base wavelength): lower passes_per_vehicle",
+            e.passes_per_vehicle,
+            e.passes_per_vehicle,
+            e.max_change,
+            e.wavelength,
+            e.total,
+            e.base_total
         )),
         Ok(_) => None,
         Err(why) => Some(format!(
