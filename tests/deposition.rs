@@ -530,3 +530,39 @@ fn bad_load_decay_and_pass_scaling_are_rejected_naming_the_field() {
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("deformation.decay"));
 }
+
+#[test]
+fn fig7_scaled_by_10_stays_within_the_base_estimate_of_the_m_1_run() {
+    // the shipped nonlinear case (bilinear damper, patch): 100 represented passes as 100 × 1 and
+    // 10 × 10. The estimate comes from the vehicle's linear part; measured: 8.8e-2 against the
+    // base's estimate 0.117 (docs/numerics.md), so the bound holds with room, not loosely
+    let fig7: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenarios/fig7-bilinear.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let single = multipass(fig7.clone());
+    let scaled = multipass(set(
+        set(fig7, "study.vehicles", json!(10)),
+        "study.passes_per_vehicle",
+        json!(10),
+    ));
+    let e = scaled.deposition.scaling.clone().unwrap().unwrap();
+    let error = (scaled.amplitudes[10][0] / single.amplitudes[100][0] - 1.0).abs();
+    assert!(
+        error <= e.base_total && error >= 0.5 * e.base_total,
+        "error {error} vs the base estimate {}",
+        e.base_total
+    );
+    assert!(
+        e.total >= e.base_total,
+        "the warning's maximum covers the base"
+    );
+    println!(
+        "fig7 M = 10: base error {error:.4e}, base estimate {:.4e}, max estimate {:.4e}",
+        e.base_total, e.total
+    );
+}
