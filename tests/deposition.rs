@@ -566,3 +566,39 @@ fn fig7_scaled_by_10_stays_within_the_base_estimate_of_the_m_1_run() {
         e.base_total, e.total
     );
 }
+
+#[test]
+fn a_scaled_decaying_run_resumes_to_the_identical_result_and_refuses_another_scaling() {
+    use washboard::runner::{RunOptions, run};
+    // the pass number after a resume continues where the checkpoint stopped, so the decay
+    // weights and the represented passes are those of the uninterrupted run
+    let scenario = |vehicles: usize, m: usize| {
+        let v = set(
+            set(
+                quarter_car(0.5, 0.01, vehicles, 32),
+                "deformation",
+                json!({ "law": "linear", "p": 0.01, "load": "total", "decay": { "exponent": 0.5 } }),
+            ),
+            "study.passes_per_vehicle",
+            json!(m),
+        );
+        from_value(v, "resume").unwrap()
+    };
+    let full_dir = TempDir::new("resume-full");
+    let part_dir = TempDir::new("resume-part");
+    let options = |dir: &TempDir, resume: bool| RunOptions {
+        out: Some(dir.0.join("out")),
+        resume,
+        ..Default::default()
+    };
+    let full = run(&scenario(6, 3), &options(&full_dir, false)).unwrap();
+    run(&scenario(2, 3), &options(&part_dir, false)).unwrap();
+    let resumed = run(&scenario(6, 3), &options(&part_dir, true)).unwrap();
+    for key in ["amplitudes", "passes", "deposition"] {
+        assert_eq!(full.summary[key], resumed.summary[key], "{key}");
+    }
+    let read = |d: &TempDir| std::fs::read(d.0.join("out/road_final.csv")).unwrap();
+    assert_eq!(read(&full_dir), read(&part_dir));
+    // the checkpoint of M = 3 is not that of M = 2
+    assert!(run(&scenario(8, 2), &options(&part_dir, true)).is_err());
+}
