@@ -488,6 +488,21 @@ fn bad_load_decay_and_pass_scaling_are_rejected_naming_the_field() {
             );
         }
     }
+    // with a decay the K·M factors are summed one by one: a cost limit, named like the others
+    let file = tmp.0.join("big.json");
+    let big = set(
+        set(
+            quarter_car(0.5, 0.01, 2000, 32),
+            "deformation.decay",
+            json!({ "exponent": 0.5 }),
+        ),
+        "study.passes_per_vehicle",
+        json!(1_000_000),
+    );
+    std::fs::write(&file, big.to_string()).unwrap();
+    let o = washboard_cli(&tmp.0, &["check", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("study.passes_per_vehicle: "));
     // on a study that drives no passages the field does not exist (like study.vehicles there)
     let map = json!({
         "vehicle": { "type": "quarter_car", "mass": 1.0,

@@ -12,7 +12,8 @@
 //!   (time: the fig7 study runs 2·10⁵ in ~0.1 s on the exact path, the general path ~20 times
 //!   slower; limit 10⁹). The exact path's sub-steps per sample exceed 1 only where it splits a
 //!   half knot interval that is long against the car's periods (very low speed or very long
-//!   waves); the field named is then `speed`.
+//!   waves); the field named is then `speed`. With a `deformation.decay`, vehicles ×
+//!   `passes_per_vehicle` (the decay factors summed one by one; limit 10⁹).
 
 use crate::error::ScenarioError;
 
@@ -27,6 +28,10 @@ pub const PASS_WORK_MAX: u64 = 1_000_000_000;
 /// Most pieces per half knot interval of the exact path's event search: each lap then costs
 /// that many times a normal one (1 at ordinary speeds and sampling).
 pub const EXACT_PIECES_MAX: u64 = 10_000;
+/// Most represented passes (`study.vehicles` × `study.passes_per_vehicle`) whose decay factors
+/// `n^(b−1)` are summed one by one (one `powf` each, ~20 ns: 10⁹ is ~20 s); without a decay
+/// the weights are M and cost nothing.
+pub const DECAY_TERMS_MAX: u64 = 1_000_000_000;
 /// Largest number of road samples kept as snapshots (`study.snapshot_every`): 8 bytes each in
 /// memory and about 25 in `roads.csv`, so 2·10⁷ is 160 MB held and 0.5 GB written.
 pub const SNAPSHOT_SAMPLES_MAX: u64 = 20_000_000;

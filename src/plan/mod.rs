@@ -295,6 +295,7 @@ impl Plan {
             StudySpec::Multipass {
                 vehicles,
                 snapshot_every,
+                passes_per_vehicle,
                 ..
             } => {
                 let samples = s.road.samples() as u128;
@@ -310,6 +311,14 @@ impl Plan {
                         "road snapshots × ring samples (held in memory)",
                         samples * (*vehicles / every + 1) as u128,
                         cost::SNAPSHOT_SAMPLES_MAX,
+                    );
+                }
+                if s.deposition.decay != 1.0 {
+                    cost.push(
+                        "study.passes_per_vehicle",
+                        "represented passes whose decay factors are summed (vehicles × passes_per_vehicle)",
+                        *vehicles as u128 * *passes_per_vehicle as u128,
+                        cost::DECAY_TERMS_MAX,
                     );
                 }
                 if !options.force {
