@@ -617,3 +617,38 @@ fn a_scaled_decaying_run_resumes_to_the_identical_result_and_refuses_another_sca
     // the checkpoint of M = 3 is not that of M = 2
     assert!(run(&scenario(8, 2), &options(&part_dir, true)).is_err());
 }
+
+#[test]
+fn the_power_law_on_the_total_load_settles_by_the_moments_of_the_load() {
+    // linear car on a harmonic road: the window-mean dynamic load is a sampled sinusoid of mean
+    // 0 (momentum) and relative spread δ = DLC, so with N = S(1 + δ sin θ)
+    // mean N^k = S^k (1 + k(k−1)/2·DLC² + k(k−1)(k−2)(k−3)/24·(3/2)·DLC⁴ + O(DLC⁶))
+    // (odd moments vanish; E sin⁴ = 3/8 = (3/2)(E sin²)²). k > 1 settles more than the
+    // static load alone would (Jensen), k < 1 less.
+    let (p, g): (f64, f64) = (1e-3, 9.81);
+    for k in [1.5_f64, 0.5] {
+        let r = multipass(set(
+            quarter_car(0.0, p, 1, 64),
+            "deformation",
+            json!({ "law": "power", "p": p, "exponent": k }),
+        ));
+        let dlc: f64 = r.passes[0].dynamic_load_coefficient;
+        let series = 1.0
+            + k * (k - 1.0) / 2.0 * dlc.powi(2)
+            + k * (k - 1.0) * (k - 2.0) * (k - 3.0) / 24.0 * 1.5 * dlc.powi(4);
+        let expected = p * g.powf(k) * series;
+        let settled = r.metrics[0].road.settlement;
+        // the next term is O(DLC⁶) ≈ 1e-6 of the result at DLC ≈ 0.1; the spline road's
+        // departure from a sinusoid is far below
+        assert!(dlc > 0.05 && dlc < 0.3, "a visible but small spread: {dlc}");
+        assert!(
+            (settled - expected).abs() <= 1e-5 * expected,
+            "k = {k}: {settled} vs {expected} (DLC {dlc})"
+        );
+        assert_eq!(k > 1.0, settled > p * g.powf(k), "Jensen");
+        println!(
+            "k = {k}: DLC {dlc:.4}, relative difference {:.3e}",
+            settled / expected - 1.0
+        );
+    }
+}
