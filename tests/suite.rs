@@ -5,6 +5,7 @@
 mod campaign;
 mod cli;
 mod deposition;
+mod deposition_io;
 mod multipass;
 mod paper_section2;
 mod paper_section3;
