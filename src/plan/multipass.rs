@@ -198,15 +198,12 @@ impl MultipassPlan {
             decay: s.deposition.decay,
             passes_per_step: passes_per_vehicle,
         };
-        deposition.validate().map_err(|e| {
-            let field = match s.deposition.load {
-                LoadBasis::Total => "deformation.load",
-                LoadBasis::Dynamic => "deformation",
-            };
-            invalid(
-                field,
+        deposition.validate().map_err(|e| match s.deposition.load {
+            LoadBasis::Total => invalid(
+                "deformation.load",
                 format!("{e} (the total load needs a positive static wheel load: check gravity)"),
-            )
+            ),
+            LoadBasis::Dynamic => invalid("deformation", e.to_string()),
         })?;
         let max_harmonics = n / (2 * s.road.ring_wavelengths);
         if harmonics == 0 || harmonics > max_harmonics {

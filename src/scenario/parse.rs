@@ -549,12 +549,15 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
         Some(n) => n,
         None => default_name.to_string(),
     };
+    // In the order of the fields, so that the first bad one is reported.
+    let vehicle = vehicle(raw.vehicle)?;
+    let road = road::road_spec(raw.road.profile, geometry)?;
     let (deformation, deposition) = deformation(raw.deformation)?;
     let scenario = Scenario {
         name,
         description: raw.description,
-        vehicle: vehicle(raw.vehicle)?,
-        road: road::road_spec(raw.road.profile, geometry)?,
+        vehicle,
+        road,
         speed: raw.speed,
         deformation,
         deposition,
