@@ -4,6 +4,8 @@
 
 mod campaign;
 mod cli;
+mod deposition;
+mod deposition_io;
 mod multipass;
 mod paper_section2;
 mod paper_section3;

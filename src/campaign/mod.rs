@@ -2,8 +2,12 @@
 //! after another over the road ring.
 //!
 //! Its serialisable state ([`CampaignState`]: ring, tracker, warm start, pass records) is kept
-//! apart from its reusable working buffers (the road as the wheel sees it and the FFT
-//! analyser), which are allocated once. [`Campaign::pass`] drives one vehicle,
+//! apart from its reusable working buffers (the road as the wheel sees it, the patch's FFT
+//! buffers, the wheel's spline refitted in place, the passage's lap workspace, the FFT analyser
+//! and the metrics' calculators), sized once or by the first passage; the state's per-pass rows
+//! are reserved for every remaining vehicle when the campaign starts, so after the first
+//! passage a pass allocates nothing on the exact path (the general integrator still allocates
+//! its solution and sample lists per lap). [`Campaign::pass`] drives one vehicle,
 //! [`Campaign::run`] all remaining ones and reports to an [`Observer`] (progress bar, warnings,
 //! checkpoints — see [`checkpoint`], opt-in from the library, always on in the CLI).
 //!
@@ -13,10 +17,12 @@
 //!    cubic spline;
 //! 2. the passage ([`washboard_passage`]) runs laps until the lap start repeats (warm start from
 //!    the previous vehicle's periodic state) and records one lap's loads;
-//! 3. the deformation law adds `Δu(N)` at every sample;
+//! 3. the deposition adds the law's `Δu(N)` at every sample, on the dynamic or the total load,
+//!    with the decay and the pass scaling of the vehicle's pass number;
 //! 4. the new road is analysed (harmonic j of the base wavenumber is FFT bin `j·n_w`).
 
 pub mod checkpoint;
+pub mod deposition;
 pub mod fleet;
 pub mod metrics;
 mod observer;
@@ -30,9 +36,9 @@ use crate::error::Error;
 use crate::plan::MultipassPlan;
 use metrics::{MetricsWork, PassMetrics, RoadMetrics};
 use serde::{Deserialize, Serialize};
-use washboard_passage::WarmStart;
-use washboard_road::{PeriodicCubicSpline, Ring};
-use washboard_spectrum::{Analyser, Tracker};
+use washboard_passage::{Lap, PassageWork, WarmStart};
+use washboard_road::{PatchWork, PeriodicCubicSpline, Ring};
+use washboard_spectrum::{Analyser, Analysis, Harmonic, Tracker};
 
 /// What one passage reports besides its loads.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -57,6 +63,15 @@ pub struct PassRecord {
     pub min_contact_force: f64,
     /// Fraction of the road's variance outside the mean and the tracked harmonics [-].
     pub untracked_fraction: f64,
+    /// Samples whose total load was negative (a glued wheel pulling the road) and was set to
+    /// zero by `deformation.load = "total"` (see [`washboard_road::deposition`]); left out of
+    /// the checkpoint rows and the summary while 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub clamped_loads: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl PassRecord {
@@ -119,16 +134,33 @@ fn not_periodic_diagnosis(
     message
 }
 
-/// Buffers reused by every passage (allocated once).
+/// Buffers reused by every passage (allocated once, or sized by the first passage), and the
+/// storage of the state's per-pass rows reserved for every remaining vehicle: after the first
+/// passage a pass allocates nothing on the exact path (`tests/campaign_alloc.rs`).
 struct Work {
     /// The road as the wheel sees it (through the patch).
     seen: Vec<f64>,
+    /// The contact patch's FFT buffers.
+    patch: PatchWork,
+    /// The wheel's spline of `seen`, refitted in place each passage (`None` before the first).
+    spline: Option<PeriodicCubicSpline>,
+    /// The passage's lap buffers.
+    passage: PassageWork,
+    /// The last passage's lap (its loads' storage reused).
+    lap: Lap,
     /// The FFT analyser and its buffers.
     analyser: Analyser,
+    /// The last analysis of the road (its harmonics' storage reused).
+    analysis: Analysis,
     /// The per-pass metrics' calculators.
     metrics: MetricsWork,
     /// The passage of a pass whose class has a speed distribution (built per pass).
-    passage: Option<washboard_passage::Passage>,
+    speed_passage: Option<washboard_passage::Passage>,
+    /// Tracker rows for the remaining vehicles, each with room for the tracked harmonics
+    /// (reserved with the records; a row moves into the tracker at its passage).
+    rows: Vec<Vec<Harmonic>>,
+    /// Band PSD rows for the remaining vehicles' metrics, each with room for every band.
+    bands: Vec<Vec<Option<f64>>>,
 }
 
 /// A multipass campaign: the plan, the state and the working buffers.
@@ -164,19 +196,39 @@ impl<'p> Campaign<'p> {
         let remaining = plan.vehicles.saturating_sub(state.passes.len());
         state.passes.reserve(remaining);
         state.metrics.reserve(remaining);
+        state.tracker.reserve(remaining);
         let analyser = Analyser::new(plan.ring.len(), plan.ring_wavelengths)?;
         let initial = plan.ring.samples();
         let mut metrics =
             MetricsWork::new(initial, plan.ring.spacing(), &plan.passage.static_loads())?;
         let initial_metrics = metrics.road(initial)?;
         let band_centres = metrics.band_centres(initial)?;
+        let rows = (0..remaining)
+            .map(|_| Vec::with_capacity(plan.harmonics))
+            .collect();
+        let bands = (0..remaining)
+            .map(|_| Vec::with_capacity(band_centres.len()))
+            .collect();
         Ok(Self {
             plan,
             work: Work {
                 seen: vec![0.0; plan.ring.len()],
+                patch: PatchWork::default(),
+                spline: None,
+                passage: PassageWork::new(),
+                lap: Lap::empty(),
                 analyser,
+                analysis: Analysis {
+                    mean: 0.0,
+                    harmonics: Vec::with_capacity(plan.harmonics),
+                    variance: 0.0,
+                    untracked_variance: 0.0,
+                    untracked_fraction: 0.0,
+                },
                 metrics,
-                passage: None,
+                speed_passage: None,
+                rows,
+                bands,
             },
             state,
             initial_metrics,
@@ -203,23 +255,37 @@ impl<'p> Campaign<'p> {
     pub fn pass(&mut self) -> Result<&PassRecord, Error> {
         let plan = self.plan;
         let vehicle = self.state.passes.len() + 1;
-        let (passage, patch, class) = plan.vehicle_for(vehicle, &mut self.work.passage)?;
-        let seen = &mut self.work.seen;
+        let work = &mut self.work;
+        let (passage, patch, class) = plan.vehicle_for(vehicle, &mut work.speed_passage)?;
+        let seen = &mut work.seen;
         seen.copy_from_slice(self.state.ring.samples());
-        patch.apply(seen)?;
-        let spline = PeriodicCubicSpline::new(seen, plan.ring.spacing())?;
-        let lap = passage
-            .steady_lap(&spline, self.state.warm[class].as_ref())
+        patch.apply_with(seen, &mut work.patch)?;
+        let spline = match &mut work.spline {
+            Some(spline) => {
+                spline.refit(seen)?;
+                spline
+            }
+            none => none.insert(PeriodicCubicSpline::new(seen, plan.ring.spacing())?),
+        };
+        passage
+            .steady_lap_into(
+                spline,
+                self.state.warm[class].as_ref(),
+                &mut work.passage,
+                &mut work.lap,
+            )
             .map_err(|source| Error::Vehicle {
                 vehicle,
                 diagnosis: not_periodic_diagnosis(&source, &self.state.passes, plan),
                 source,
             })?;
+        let lap = &mut work.lap;
         // Loads or road increments overflow when the road has blown up over the passes (a growth
         // factor above 1 compounded far past any physical validity) or when the vehicle's forces
         // are out of range from the start: say which, with the cure, not only the sample.
-        plan.law
-            .apply(&mut self.state.ring, &lap.loads)
+        let deposited = plan
+            .deposition_for(class)
+            .apply(&mut self.state.ring, &lap.loads, vehicle)
             .map_err(|e| {
                 let growth = self
                     .state
@@ -235,21 +301,28 @@ impl<'p> Campaign<'p> {
                 } else {
                     "the vehicle's forces on this road exceed the f64 range: check the suspension parameters, the road amplitude and the deformation factor p".to_string()
                 };
-                Error::Failed(format!("vehicle {vehicle}: {e}: {why}"))
+                Error::Overflow {
+                    vehicle,
+                    source: e,
+                    why,
+                }
             })?;
-        let analysis = self
-            .work
-            .analyser
-            .analyse(self.state.ring.samples(), plan.harmonics)?;
-        self.state.tracker.push(analysis.harmonics)?;
+        let analysis = &mut work.analysis;
+        work.analyser
+            .analyse_into(self.state.ring.samples(), plan.harmonics, analysis)?;
+        let mut row = work.rows.pop().unwrap_or_default();
+        row.clear();
+        row.extend_from_slice(&analysis.harmonics);
+        self.state.tracker.push(row)?;
         let untracked_fraction = analysis.untracked_fraction;
-        let road = self.work.metrics.road(self.state.ring.samples())?;
+        let bands = work.bands.pop().unwrap_or_default();
+        let road = work.metrics.road_with(self.state.ring.samples(), bands)?;
         let contact = match &plan.fleet {
             Some(fleet) => {
                 let static_total = fleet.classes[class].static_total;
-                self.work.metrics.contact_with(&lap.loads, static_total)
+                work.metrics.contact_with(&lap.loads, static_total)
             }
-            None => self.work.metrics.contact(&lap.loads),
+            None => work.metrics.contact(&lap.loads),
         };
         self.state.metrics.push(PassMetrics { road, contact });
         if plan
@@ -270,8 +343,15 @@ impl<'p> Campaign<'p> {
             dynamic_load_coefficient: s.dynamic_load_coefficient,
             min_contact_force: s.min_contact_force,
             untracked_fraction,
+            clamped_loads: deposited.clamped,
         });
-        self.state.warm[class] = Some(lap.warm);
+        // The next vehicle of this class starts warm from this lap; the previous warm start
+        // goes back to the lap's storage (a general path's state vectors are reused by a driver
+        // that writes them in place).
+        match &mut self.state.warm[class] {
+            Some(warm) => std::mem::swap(warm, &mut lap.warm),
+            none => *none = Some(lap.warm.clone()),
+        }
         Ok(&self.state.passes[vehicle - 1])
     }
 

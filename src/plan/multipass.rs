@@ -9,7 +9,7 @@ use crate::scenario::stop::StopSpec;
 use crate::scenario::{DeformationSpec, Scenario, SolverMethod, StudySpec, VehicleSpec};
 use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, Vehicle};
-use washboard_road::{ContactPatch, DeformationLaw, Ring};
+use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, Ring};
 use washboard_spectrum::{Analyser, Harmonic};
 use washboard_vehicle::{ContactLaw, QuarterCar, Suspension};
 
@@ -53,6 +53,12 @@ pub struct MultipassPlan {
     pub patch: ContactPatch,
     /// The deformation law.
     pub law: DeformationLaw,
+    /// The law with its load basis, decay and pass scaling: what the campaign applies.
+    pub deposition: Deposition,
+    /// Represented passes per simulated passage M (`study.passes_per_vehicle`).
+    pub passes_per_vehicle: usize,
+    /// The pass-scaling error estimate for M > 1 (`None` for M = 1), or why there is none.
+    pub scaling: Option<Result<super::scaling::ScalingError, String>>,
     /// The configured vehicle and its driver.
     pub passage: Passage,
     /// The linear part of the vehicle (ζ, R, c₃ dropped), or why there is none.
@@ -174,6 +180,7 @@ impl MultipassPlan {
             harmonics,
             stop,
             snapshot_every,
+            passes_per_vehicle,
         } = s.study
         else {
             return Err(invalid("study.type", "not a multipass study"));
@@ -195,6 +202,22 @@ impl MultipassPlan {
         if passage.static_loads().iter().any(|l| !l.is_finite()) {
             return Err(invalid("gravity", "the static wheel loads are not finite"));
         }
+        // Every wheel crosses every sample (the quarter car's one, both of the half car's), so
+        // the total load of a sample is measured against the static loads of all of them.
+        let deposition = Deposition {
+            law,
+            basis: s.deposition.load,
+            static_load: passage.static_loads().iter().sum(),
+            decay: s.deposition.decay,
+            passes_per_step: passes_per_vehicle,
+        };
+        deposition.validate().map_err(|e| match s.deposition.load {
+            LoadBasis::Total => invalid(
+                "deformation.load",
+                format!("{e} (the total load needs a positive static wheel load: check gravity)"),
+            ),
+            LoadBasis::Dynamic => invalid("deformation", e.to_string()),
+        })?;
         let max_harmonics = n / (2 * s.road.ring_wavelengths);
         if harmonics == 0 || harmonics > max_harmonics {
             return Err(invalid(
@@ -215,6 +238,8 @@ impl MultipassPlan {
             ));
         }
         let linear = linear_part(&s.vehicle);
+        let scaling = (passes_per_vehicle > 1)
+            .then(|| super::scaling::estimate(s, &linear, vehicles, passes_per_vehicle));
         let short_wave = linear
             .as_ref()
             .map_err(Clone::clone)
@@ -233,6 +258,9 @@ impl MultipassPlan {
             },
             patch,
             law,
+            deposition,
+            passes_per_vehicle,
+            scaling,
             passage,
             linear,
             short_wave,
@@ -279,9 +307,10 @@ impl MultipassPlan {
             return Ok((&self.passage, &self.patch, 0));
         };
         let draw = fleet.sequence.get(pass - 1).ok_or_else(|| {
-            Error::Failed(format!(
-                "pass {pass} lies beyond the planned traffic sequence"
-            ))
+            Error::study_value(
+                "traffic",
+                format!("pass {pass} lies beyond the planned traffic sequence"),
+            )
         })?;
         let class = &fleet.classes[draw.class];
         Ok((
@@ -289,6 +318,18 @@ impl MultipassPlan {
             &class.patch,
             draw.class,
         ))
+    }
+
+    /// The deposition of a pass of class `class`: the plan's, measured against that class's
+    /// static wheel loads (the total load basis reads them).
+    pub fn deposition_for(&self, class: usize) -> Deposition {
+        match &self.fleet {
+            Some(fleet) => Deposition {
+                static_load: fleet.classes[class].static_total,
+                ..self.deposition
+            },
+            None => self.deposition,
+        }
     }
 
     /// The passage of class `class` at its fixed (or reference) speed: the warm-start check of

@@ -109,8 +109,12 @@ impl ClassPlan {
             speed,
             ..*self.passage.config()
         };
-        let passage = Passage::new(&self.model, config, self.choice).map_err(|e| {
-            Error::Failed(format!("traffic class `{}` at {speed} m/s: {e}", self.name))
+        let passage = Passage::new(&self.model, config, self.choice).map_err(|source| {
+            Error::ClassPassage {
+                class: self.name.clone(),
+                speed,
+                source,
+            }
         })?;
         Ok(slot.insert(passage))
     }
@@ -210,7 +214,7 @@ pub fn sequence(traffic: &TrafficSpec, passes: usize) -> Result<Vec<Draw>, Error
         counts[class] += 1;
         let law = &traffic.classes[class].speed;
         let speed = draw_speed(law, &mut rng).ok_or_else(|| {
-            Error::Failed(format!(
+            Error::study_value("traffic", format!(
                 "traffic.classes[{class}].speed: no speed in [min, max] after {MAX_REJECTIONS} normal draws at pass {pass}"
             ))
         })?;

@@ -42,8 +42,10 @@ fn title(name: &str, what: &str) -> String {
 }
 
 fn file(name: String, ring: &Ring, run: &str, what: &str) -> Result<OutputFile, Error> {
-    let text = format_crg(ring, LANE_WIDTH, &title(run, what))
-        .map_err(|e| Error::Failed(format!("{name}: {e}")))?;
+    let text = format_crg(ring, LANE_WIDTH, &title(run, what)).map_err(|source| Error::Crg {
+        file: name.clone(),
+        source,
+    })?;
     Ok(OutputFile::text(name, text))
 }
 
