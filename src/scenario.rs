@@ -10,10 +10,13 @@ use serde::Deserialize;
 use serde_json::{Map, Value};
 use washboard_vehicle::{ContactLaw, HalfCar, QuarterCar, Wheel};
 
+pub mod deposition;
 mod parse;
 mod road;
 pub mod stop;
+pub mod traffic;
 mod wheel;
+pub use deposition::{DepositionSpec, LoadBasis};
 pub use parse::from_value;
 use parse::{count, finite, join, parse_at, positive, split_tag, unknown_kind};
 use road::RawRoad;
@@ -25,14 +28,20 @@ pub struct Scenario {
     pub name: String,
     /// Free text: what the scenario reproduces and which parameters were chosen.
     pub description: Option<String>,
-    /// The vehicle.
+    /// The vehicle. With `traffic`: the first class's vehicle (the reference vehicle of the
+    /// dimensionless groups and of every check of one vehicle).
     pub vehicle: VehicleSpec,
     /// The road ring.
     pub road: RoadSpec,
-    /// Vehicle speed v [m/s].
+    /// Vehicle speed v [m/s]. With `traffic`: the first class's reference speed
+    /// ([`traffic::SpeedSpec::reference`]).
     pub speed: f64,
+    /// Mixed traffic in place of the top-level `vehicle` and `speed` (`multipass` only).
+    pub traffic: Option<traffic::TrafficSpec>,
     /// The permanent deformation law Δu(N) (default: linear with p = 0, a rigid road).
     pub deformation: DeformationSpec,
+    /// How the lap's loads enter the law: `deformation.load` and `deformation.decay`.
+    pub deposition: DepositionSpec,
     /// Solver settings.
     pub solver: SolverSpec,
     /// Gravitational acceleration g [m/s²] for the static wheel load (default 9.81).
@@ -382,6 +391,9 @@ pub enum StudySpec {
         stop: stop::StopSpec,
         /// Write the road after every this many vehicles to `roads.csv` (`None`: no snapshots).
         snapshot_every: Option<usize>,
+        /// Represented passes per simulated passage M ≥ 1 (`study.passes_per_vehicle`; `vehicles`
+        /// counts simulated passages, K·M are represented).
+        passes_per_vehicle: usize,
     },
 }
 
@@ -493,6 +505,7 @@ mod tests {
                 harmonics: 10,
                 stop: stop::StopSpec::default(),
                 snapshot_every: None,
+                passes_per_vehicle: 1,
             }
         );
         assert_eq!(s.road.samples(), 2048);

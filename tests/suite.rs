@@ -4,6 +4,8 @@
 
 mod campaign;
 mod cli;
+mod deposition;
+mod deposition_io;
 mod multipass;
 mod paper_section2;
 mod paper_section3;
@@ -13,6 +15,7 @@ mod road_profiles;
 mod road_scenarios;
 mod stop_conditions;
 mod sweep;
+mod traffic;
 
 /// A test file not listed in its crate's `tests/suite.rs` would silently never run (every crate
 /// sets `autotests = false`): every `tests/*.rs` file of the workspace is a module of its suite,

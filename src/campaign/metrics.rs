@@ -103,6 +103,16 @@ impl MetricsWork {
 
     /// The metrics of the road `samples` [m].
     pub fn road(&mut self, samples: &[f64]) -> Result<RoadMetrics, Error> {
+        self.road_with(samples, Vec::new())
+    }
+
+    /// [`Self::road`] with the band PSDs written into `bands` (cleared first; no allocation
+    /// when it has room for every band).
+    pub fn road_with(
+        &mut self,
+        samples: &[f64],
+        mut bands: Vec<Option<f64>>,
+    ) -> Result<RoadMetrics, Error> {
         let iri = self.iri.compute(samples)?;
         let m = mean(samples);
         let rms =
@@ -113,16 +123,26 @@ impl MetricsWork {
             rms,
             settlement: self.initial_mean - m,
             dominant_wavelength: analysis.dominant_wavelength,
-            bands: analysis.bands.iter().map(|b| b.psd).collect(),
+            bands: {
+                bands.clear();
+                bands.extend(analysis.bands.iter().map(|b| b.psd));
+                bands
+            },
         })
     }
 
     /// The contact forces of a lap with the window-mean loads `loads` [N] (tension positive,
     /// summed over the wheels).
     pub fn contact(&self, loads: &[f64]) -> ContactMetrics {
+        self.contact_with(loads, self.static_total)
+    }
+
+    /// [`Self::contact`] for a vehicle whose static wheel loads sum to `static_total` [N] (a
+    /// traffic class other than the one the calculators were planned with).
+    pub fn contact_with(&self, loads: &[f64], static_total: f64) -> ContactMetrics {
         let (mut min, mut max, mut lifted) = (f64::INFINITY, f64::NEG_INFINITY, 0usize);
         for &load in loads {
-            let force = self.static_total - load;
+            let force = static_total - load;
             min = min.min(force);
             max = max.max(force);
             lifted += usize::from(force < 0.0);

@@ -119,12 +119,22 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
                     "wavelengths": road.wavelengths.map(|(a, b)| [a, b]), "amplitudes": amplitudes })
         }
     };
-    let deformation = match s.deformation {
+    let mut deformation = match s.deformation {
         DeformationSpec::Linear { p } => json!({ "law": "linear", "p": p }),
         DeformationSpec::Power { p, exponent } => {
             json!({ "law": "power", "p": p, "exponent": exponent })
         }
     };
+    // The load basis is written except for the linear law's default (so the digests of the
+    // paper's runs stay as they were); the power law's default changed from the dynamic to the
+    // total load, so it is always written there. The decay only where there is one.
+    let power = matches!(s.deformation, DeformationSpec::Power { .. });
+    if power || s.deposition.load != crate::scenario::LoadBasis::Dynamic {
+        deformation["load"] = json!(s.deposition.load.name());
+    }
+    if s.deposition.decay != 1.0 {
+        deformation["decay"] = json!({ "exponent": s.deposition.decay });
+    }
     let method = match s.solver.method {
         SolverMethod::Auto => "auto",
         SolverMethod::Exact => "exact",
@@ -163,6 +173,7 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             harmonics,
             stop,
             snapshot_every,
+            passes_per_vehicle,
         } => {
             let mut study =
                 json!({ "type": "multipass", "vehicles": vehicles, "harmonics": harmonics });
@@ -174,10 +185,13 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             if let Some(every) = snapshot_every {
                 study["snapshot_every"] = json!(every);
             }
+            if *passes_per_vehicle != 1 {
+                study["passes_per_vehicle"] = json!(passes_per_vehicle);
+            }
             study
         }
     };
-    json!({
+    let mut out = json!({
         "vehicle": vehicle,
         "road": { "profile": profile, "ring_wavelengths": s.road.ring_wavelengths,
                   "samples_per_wavelength": s.road.samples_per_wavelength },
@@ -187,7 +201,44 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
         "solver": { "method": method, "rtol": s.solver.rtol, "atol": s.solver.atol,
                     "steady_tol": s.solver.steady_tol, "max_laps": s.solver.max_laps },
         "study": study,
-    })
+    });
+    if let (Some(t), Value::Object(map)) = (&s.traffic, &mut out) {
+        // The classes replace the top-level vehicle and speed (which hold the first class).
+        map.remove("vehicle");
+        map.remove("speed");
+        map.insert("traffic".into(), traffic(s, t));
+    }
+    out
+}
+
+/// The canonical traffic: each class's vehicle written as the top-level one would be.
+fn traffic(s: &Scenario, t: &crate::scenario::traffic::TrafficSpec) -> Value {
+    use crate::scenario::traffic::SpeedSpec;
+    let classes: Vec<Value> = t
+        .classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let one = crate::scenario::traffic::class_scenario(s, i, c.speed.reference());
+            let speed = match c.speed {
+                SpeedSpec::Fixed(v) => json!(v),
+                SpeedSpec::Uniform { min, max } => {
+                    json!({ "distribution": "uniform", "min": min, "max": max })
+                }
+                SpeedSpec::Normal {
+                    mean,
+                    std,
+                    min,
+                    max,
+                } => {
+                    json!({ "distribution": "normal", "mean": mean, "std": std, "min": min, "max": max })
+                }
+            };
+            json!({ "name": c.name, "share": c.share, "speed": speed,
+                    "vehicle": canonical(&one, None)["vehicle"].clone() })
+        })
+        .collect();
+    json!({ "seed": t.seed, "order": t.order.name(), "classes": classes })
 }
 
 /// The canonical text of a JSON value: keys sorted at every level (whatever map type

@@ -13,6 +13,8 @@ mod digest;
 pub mod identity;
 mod multipass;
 pub mod ring;
+pub mod scaling;
+pub mod traffic;
 
 pub use cost::{Cost, CostItem};
 pub use multipass::{MultipassPlan, ShortWave};
@@ -219,7 +221,10 @@ impl Plan {
     /// field, or [`Error::Scenario`] naming a profile file and its field.
     pub fn with_options(scenario: &Scenario, options: PlanOptions) -> Result<Self, Error> {
         let s = scenario;
-        check_derived(s)?;
+        crate::scenario::traffic::check_each_class(s, check_derived, |e, class| match e {
+            Error::Invalid(e) => Error::Invalid(crate::scenario::traffic::under_class(e, class)),
+            other => other,
+        })?;
         let mut cost = Cost::default();
         let mut ring_samples = None;
         let study = match &s.study {
@@ -299,6 +304,7 @@ impl Plan {
             StudySpec::Multipass {
                 vehicles,
                 snapshot_every,
+                passes_per_vehicle,
                 ..
             } => {
                 let samples = s.road.samples() as u128;
@@ -316,13 +322,24 @@ impl Plan {
                         cost::SNAPSHOT_SAMPLES_MAX,
                     );
                 }
+                if s.deposition.decay != 1.0 {
+                    cost.push(
+                        "study.passes_per_vehicle",
+                        "represented passes whose decay factors are summed (vehicles × passes_per_vehicle)",
+                        *vehicles as u128 * *passes_per_vehicle as u128,
+                        cost::DECAY_TERMS_MAX,
+                    );
+                }
                 if !options.force {
                     cost.check().map_err(Error::Invalid)?;
                 }
                 let plan = MultipassPlan::new(s)?;
                 // The exact path splits each half knot interval where it is long against the
                 // car's periods (very low speed, very long waves): each piece is a sub-step.
-                let pieces = plan.passage.exact_subintervals().unwrap_or(1) as u128;
+                let pieces = match &plan.fleet {
+                    Some(fleet) => fleet.pieces(),
+                    None => plan.passage.exact_subintervals().unwrap_or(1),
+                } as u128;
                 cost.push(
                     if pieces > 1 {
                         "speed"

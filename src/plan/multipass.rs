@@ -2,13 +2,14 @@
 //! the short-wave report, all resolved before the first vehicle.
 
 use super::ring::initial_ring_with_warnings;
+use super::traffic::FleetPlan;
 use crate::compute::steady::{integrator_options, steady_settings};
 use crate::error::{Error, ScenarioError};
 use crate::scenario::stop::StopSpec;
 use crate::scenario::{DeformationSpec, Scenario, SolverMethod, StudySpec, VehicleSpec};
 use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, Vehicle};
-use washboard_road::{ContactPatch, DeformationLaw, Ring};
+use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, Ring};
 use washboard_spectrum::{Analyser, Harmonic};
 use washboard_vehicle::{Suspension, WheeledHalfCar, WheeledQuarterCar};
 
@@ -52,6 +53,12 @@ pub struct MultipassPlan {
     pub patch: ContactPatch,
     /// The deformation law.
     pub law: DeformationLaw,
+    /// The law with its load basis, decay and pass scaling: what the campaign applies.
+    pub deposition: Deposition,
+    /// Represented passes per simulated passage M (`study.passes_per_vehicle`).
+    pub passes_per_vehicle: usize,
+    /// The pass-scaling error estimate for M > 1 (`None` for M = 1), or why there is none.
+    pub scaling: Option<Result<super::scaling::ScalingError, String>>,
     /// The configured vehicle and its driver.
     pub passage: Passage,
     /// The linear part of the vehicle (ζ, R, c₃ dropped), or why there is none.
@@ -67,6 +74,8 @@ pub struct MultipassPlan {
     pub snapshot_every: Option<usize>,
     /// Warnings about the initial road (a measured profile's seam), carried into the result.
     pub road_warnings: Vec<String>,
+    /// Mixed traffic (`None`: every pass is `vehicle` at `speed` through `passage` and `patch`).
+    pub fleet: Option<FleetPlan>,
 }
 
 /// The passage configuration of a scenario.
@@ -100,7 +109,7 @@ pub fn linear_part(vehicle: &VehicleSpec) -> Result<LinearVehicle, String> {
 }
 
 /// The passage's vehicle of a scenario (the two-mass models where it has wheels).
-pub fn passage_vehicle(vehicle: &VehicleSpec) -> Vehicle {
+fn vehicle_of(vehicle: &VehicleSpec) -> Vehicle {
     match vehicle {
         VehicleSpec::QuarterCar {
             car,
@@ -193,6 +202,44 @@ fn invalid(path: &str, message: impl Into<String>) -> Error {
     Error::Invalid(ScenarioError::new(path, message))
 }
 
+/// The passage's model of the scenario's vehicle (a half car needs inertia here).
+pub(crate) fn passage_vehicle(s: &Scenario) -> Result<Vehicle, Error> {
+    if let VehicleSpec::HalfCar { car, .. } = &s.vehicle {
+        // The pitch equation J θ̈ = ... divides by J: a half car needs inertia here
+        // (the linear studies allow μ = 0 as a limit).
+        if car.inertia.is_nan() || car.inertia <= 0.0 {
+            return Err(invalid(
+                "vehicle.inertia",
+                format!(
+                    "must be > 0 for multipass (the pitch equation divides by it), got {}",
+                    car.inertia
+                ),
+            ));
+        }
+    }
+    let vehicle = vehicle_of(&s.vehicle);
+    let loads = static_loads_of(&vehicle, s.gravity);
+    if let Some(bad) = loads.iter().find(|l| !(**l > 0.0)) {
+        return Err(invalid(
+            "gravity",
+            format!(
+                "the vehicle never touches the road: its static wheel load is {bad} N under gravity {} m/s² (must be > 0)",
+                s.gravity
+            ),
+        ));
+    }
+    Ok(vehicle)
+}
+
+/// Which driver the scenario's `solver.method` asks for.
+pub(crate) fn driver_choice(s: &Scenario) -> DriverChoice {
+    match s.solver.method {
+        SolverMethod::Auto => DriverChoice::Auto,
+        SolverMethod::Exact => DriverChoice::Exact,
+        SolverMethod::Dopri5 | SolverMethod::Dop853 => DriverChoice::General,
+    }
+}
+
 impl MultipassPlan {
     /// Resolves the multipass study of `s` (errors are bad input, naming the field).
     pub fn new(s: &Scenario) -> Result<Self, Error> {
@@ -201,6 +248,7 @@ impl MultipassPlan {
             harmonics,
             stop,
             snapshot_every,
+            passes_per_vehicle,
         } = s.study
         else {
             return Err(invalid("study.type", "not a multipass study"));
@@ -215,48 +263,31 @@ impl MultipassPlan {
         };
         law.validate()
             .map_err(|e| invalid("deformation", e.to_string()))?;
-        let (ring, road_warnings) = {
-            let mut w = road_warnings;
-            w.extend(vehicle_warnings(&s.vehicle));
-            (ring, w)
-        };
-        let vehicle = match &s.vehicle {
-            VehicleSpec::QuarterCar { .. } => passage_vehicle(&s.vehicle),
-            VehicleSpec::HalfCar { car, .. } => {
-                // The pitch equation J θ̈ = ... divides by J: a half car needs inertia here
-                // (the linear studies allow μ = 0 as a limit).
-                if car.inertia.is_nan() || car.inertia <= 0.0 {
-                    return Err(invalid(
-                        "vehicle.inertia",
-                        format!(
-                            "must be > 0 for multipass (the pitch equation divides by it), got {}",
-                            car.inertia
-                        ),
-                    ));
-                }
-                passage_vehicle(&s.vehicle)
-            }
-        };
-        let loads = static_loads_of(&vehicle, s.gravity);
-        if let Some(bad) = loads.iter().find(|l| !(**l > 0.0)) {
-            return Err(invalid(
-                "gravity",
-                format!(
-                    "the vehicle never touches the road: its static wheel load is {bad} N under gravity {} m/s² (must be > 0)",
-                    s.gravity
-                ),
-            ));
-        }
-        let choice = match s.solver.method {
-            SolverMethod::Auto => DriverChoice::Auto,
-            SolverMethod::Exact => DriverChoice::Exact,
-            SolverMethod::Dopri5 | SolverMethod::Dop853 => DriverChoice::General,
-        };
+        let mut road_warnings = road_warnings;
+        road_warnings.extend(vehicle_warnings(&s.vehicle));
+        let vehicle = passage_vehicle(s)?;
+        let choice = driver_choice(s);
         let passage = Passage::new(&vehicle, passage_config(s), choice)
             .map_err(|e| invalid("vehicle", e.to_string()))?;
         if passage.static_loads().iter().any(|l| !l.is_finite()) {
             return Err(invalid("gravity", "the static wheel loads are not finite"));
         }
+        // Every wheel crosses every sample (the quarter car's one, both of the half car's), so
+        // the total load of a sample is measured against the static loads of all of them.
+        let deposition = Deposition {
+            law,
+            basis: s.deposition.load,
+            static_load: passage.static_loads().iter().sum(),
+            decay: s.deposition.decay,
+            passes_per_step: passes_per_vehicle,
+        };
+        deposition.validate().map_err(|e| match s.deposition.load {
+            LoadBasis::Total => invalid(
+                "deformation.load",
+                format!("{e} (the total load needs a positive static wheel load: check gravity)"),
+            ),
+            LoadBasis::Dynamic => invalid("deformation", e.to_string()),
+        })?;
         let max_harmonics = n / (2 * s.road.ring_wavelengths);
         if harmonics == 0 || harmonics > max_harmonics {
             return Err(invalid(
@@ -277,11 +308,13 @@ impl MultipassPlan {
             ));
         }
         let linear = linear_part(&s.vehicle);
+        let scaling = (passes_per_vehicle > 1)
+            .then(|| super::scaling::estimate(s, &linear, vehicles, passes_per_vehicle));
         let short_wave = linear
             .as_ref()
             .map_err(Clone::clone)
             .and_then(|l| short_wave(s, l));
-        Ok(Self {
+        Self {
             vehicles,
             harmonics,
             ring_wavelengths: s.road.ring_wavelengths,
@@ -295,6 +328,9 @@ impl MultipassPlan {
             },
             patch,
             law,
+            deposition,
+            passes_per_vehicle,
+            scaling,
             passage,
             linear,
             short_wave,
@@ -302,7 +338,76 @@ impl MultipassPlan {
             stop,
             snapshot_every,
             road_warnings,
-        })
+            fleet: None,
+        }
+        .with_traffic(s, vehicles)
+    }
+
+    /// The plan with the traffic of `s` (if any) planned; a mixed fleet's short-wave report is
+    /// the fleet's ([`super::traffic::short_wave`]).
+    fn with_traffic(mut self, s: &Scenario, vehicles: usize) -> Result<Self, Error> {
+        let Some(t) = &s.traffic else {
+            return Ok(self);
+        };
+        let fleet = FleetPlan::new(s, t, vehicles)?;
+        if !fleet.is_one_vehicle() {
+            self.short_wave = super::traffic::short_wave(s, &fleet);
+        }
+        self.fleet = Some(fleet);
+        Ok(self)
+    }
+
+    /// Warm-start slots: one per traffic class (each vehicle starts from the periodic state the
+    /// previous vehicle of its own class left: the closest start there is, because another
+    /// class's state belongs to another mass, another speed or even another driver), 1 without
+    /// traffic.
+    pub fn classes(&self) -> usize {
+        self.fleet.as_ref().map_or(1, |f| f.classes.len())
+    }
+
+    /// The passage, the contact patch and the class (warm-start slot) of pass `pass`
+    /// (1-based, at most [`Self::vehicles`]); a passage built for this pass (a speed
+    /// distribution) lives in `slot`.
+    pub fn vehicle_for<'a>(
+        &'a self,
+        pass: usize,
+        slot: &'a mut Option<Passage>,
+    ) -> Result<(&'a Passage, &'a ContactPatch, usize), Error> {
+        let Some(fleet) = &self.fleet else {
+            return Ok((&self.passage, &self.patch, 0));
+        };
+        let draw = fleet.sequence.get(pass - 1).ok_or_else(|| {
+            Error::study_value(
+                "traffic",
+                format!("pass {pass} lies beyond the planned traffic sequence"),
+            )
+        })?;
+        let class = &fleet.classes[draw.class];
+        Ok((
+            class.passage_at(draw.speed, slot)?,
+            &class.patch,
+            draw.class,
+        ))
+    }
+
+    /// The deposition of a pass of class `class`: the plan's, measured against that class's
+    /// static wheel loads (the total load basis reads them).
+    pub fn deposition_for(&self, class: usize) -> Deposition {
+        match &self.fleet {
+            Some(fleet) => Deposition {
+                static_load: fleet.classes[class].static_total,
+                ..self.deposition
+            },
+            None => self.deposition,
+        }
+    }
+
+    /// The passage of class `class` at its fixed (or reference) speed: the warm-start check of
+    /// a checkpoint.
+    pub fn class_passage(&self, class: usize) -> &Passage {
+        self.fleet
+            .as_ref()
+            .map_or(&self.passage, |f| &f.classes[class].passage)
     }
 }
 

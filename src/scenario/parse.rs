@@ -14,9 +14,10 @@ use washboard_vehicle::{Axle, HalfCar, QuarterCar, Suspension, Wheel};
 pub(super) struct RawScenario {
     name: Option<String>,
     description: Option<String>,
-    vehicle: Value,
+    vehicle: Option<Value>,
     road: RawRoad,
-    speed: f64,
+    speed: Option<f64>,
+    traffic: Option<Value>,
     deformation: Option<Value>,
     #[serde(default)]
     solver: SolverSpec,
@@ -127,6 +128,7 @@ pub(super) struct RawMultipass {
     harmonics: usize,
     stop: Option<Value>,
     snapshot_every: Option<usize>,
+    passes_per_vehicle: Option<Value>,
 }
 
 #[derive(Deserialize)]
@@ -337,26 +339,36 @@ pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
     }
 }
 
-pub(super) fn deformation(value: Option<Value>) -> Result<DeformationSpec, ScenarioError> {
+/// The `deformation` object: the law, and how the loads enter it (`load`, `decay`, see
+/// [`super::deposition`]).
+pub(super) fn deformation(
+    value: Option<Value>,
+) -> Result<(DeformationSpec, DepositionSpec), ScenarioError> {
     let Some(value) = value else {
-        return Ok(DeformationSpec::Linear { p: 0.0 });
+        return Ok((
+            DeformationSpec::Linear { p: 0.0 },
+            DepositionSpec::default_for(false),
+        ));
     };
     let path = "deformation";
-    let (kind, rest) = split_tag(value, path, "law")?;
+    let (kind, mut rest) = split_tag(value, path, "law")?;
     match kind.as_str() {
         "linear" => {
+            let deposition = super::deposition::take(&mut rest, false)?;
             let raw: RawLinear = parse_at(rest, path)?;
             finite("deformation.p", raw.p)?;
-            Ok(DeformationSpec::Linear { p: raw.p })
+            Ok((DeformationSpec::Linear { p: raw.p }, deposition))
         }
         "power" => {
+            let deposition = super::deposition::take(&mut rest, true)?;
             let raw: RawPower = parse_at(rest, path)?;
             finite("deformation.p", raw.p)?;
             positive("deformation.exponent", raw.exponent)?;
-            Ok(DeformationSpec::Power {
+            let law = DeformationSpec::Power {
                 p: raw.p,
                 exponent: raw.exponent,
-            })
+            };
+            Ok((law, deposition))
         }
         other => Err(unknown_kind(path, "law", other, &["linear", "power"])),
     }
@@ -455,6 +467,7 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
                 harmonics: raw.harmonics,
                 stop: stop::parse_stop(raw.stop)?,
                 snapshot_every: raw.snapshot_every,
+                passes_per_vehicle: super::deposition::passes_per_vehicle(raw.passes_per_vehicle)?,
             })
         }
         other => Err(unknown_kind(
@@ -474,6 +487,26 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
 
 /// Checks combinations of fields that are each valid alone.
 pub(super) fn combinations(s: &Scenario) -> Result<(), ScenarioError> {
+    if s.traffic.is_some() {
+        if !matches!(s.study, StudySpec::Multipass { .. }) {
+            return Err(ScenarioError::new(
+                "traffic",
+                format!(
+                    "`{}` takes one vehicle at one speed (top-level `vehicle` and `speed`); `traffic` is for `multipass`",
+                    s.study.kind()
+                ),
+            ));
+        }
+        return super::traffic::check_each_class(
+            s,
+            one_vehicle_combinations,
+            super::traffic::under_class,
+        );
+    }
+    one_vehicle_combinations(s)
+}
+
+fn one_vehicle_combinations(s: &Scenario) -> Result<(), ScenarioError> {
     match (&s.study, &s.vehicle) {
         (StudySpec::Amplification | StudySpec::Map { .. }, v) if !v.is_linear() => {
             Err(ScenarioError::new(
@@ -537,6 +570,38 @@ pub(super) fn combinations(s: &Scenario) -> Result<(), ScenarioError> {
     }
 }
 
+/// The top-level `vehicle` and `speed`, or `traffic` in their place (never both): the vehicle's
+/// JSON (still to parse), the speed (with traffic: the first class's reference speed) and the
+/// traffic.
+#[allow(clippy::type_complexity)]
+fn vehicle_and_speed(
+    vehicle: Option<Value>,
+    speed: Option<f64>,
+    traffic: Option<Value>,
+) -> Result<(Option<Value>, f64, Option<super::traffic::TrafficSpec>), ScenarioError> {
+    let Some(traffic) = traffic else {
+        let speed = speed.ok_or_else(|| ScenarioError::new("speed", "missing field `speed`"))?;
+        positive("speed", speed)?;
+        if vehicle.is_none() {
+            return Err(ScenarioError::new("vehicle", "missing field `vehicle`"));
+        }
+        return Ok((vehicle, speed, None));
+    };
+    for (given, field) in [(vehicle.is_some(), "vehicle"), (speed.is_some(), "speed")] {
+        if given {
+            return Err(ScenarioError::new(
+                field,
+                format!(
+                    "not allowed beside `traffic`: each traffic class has its own {field} (remove one of them)"
+                ),
+            ));
+        }
+    }
+    let traffic = super::traffic::parse_traffic(traffic)?;
+    let speed = traffic.classes[0].speed.reference();
+    Ok((None, speed, Some(traffic)))
+}
+
 /// Parses and validates a scenario from its JSON tree. `default_name` (the file stem) is used
 /// when the scenario has no `name`.
 pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, ScenarioError> {
@@ -555,7 +620,7 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
         ));
     }
     let raw: RawScenario = parse_at(value, "")?;
-    positive("speed", raw.speed)?;
+    let (vehicle_value, speed, traffic) = vehicle_and_speed(raw.vehicle, raw.speed, raw.traffic)?;
     positive("gravity", raw.gravity)?;
     positive("solver.rtol", raw.solver.rtol)?;
     positive("solver.atol", raw.solver.atol)?;
@@ -575,13 +640,23 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
         Some(n) => n,
         None => default_name.to_string(),
     };
+    // In the order of the fields, so that the first bad one is reported.
+    let vehicle = match (vehicle_value, &traffic) {
+        (Some(v), _) => vehicle(v)?,
+        (None, Some(t)) => t.classes[0].vehicle,
+        (None, None) => return Err(ScenarioError::new("vehicle", "missing field `vehicle`")),
+    };
+    let road = road::road_spec(raw.road.profile, geometry)?;
+    let (deformation, deposition) = deformation(raw.deformation)?;
     let scenario = Scenario {
         name,
         description: raw.description,
-        vehicle: vehicle(raw.vehicle)?,
-        road: road::road_spec(raw.road.profile, geometry)?,
-        speed: raw.speed,
-        deformation: deformation(raw.deformation)?,
+        vehicle,
+        road,
+        speed,
+        traffic,
+        deformation,
+        deposition,
         solver: raw.solver,
         gravity: raw.gravity,
         study: study(raw.study)?,

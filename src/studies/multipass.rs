@@ -99,6 +99,9 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         );
     }
     summary.insert("passes".into(), json!(r.passes));
+    if let Some(t) = &r.traffic {
+        super::multipass_traffic::insert(&mut summary, t);
+    }
     summary.insert("lift_off_vehicles".into(), json!(r.lift_off_vehicles));
     summary.insert("predictions".into(), Value::Object(prediction_json));
     let n = &r.numerics;
@@ -144,6 +147,10 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
             "most_unstable_wavelength": super::multipass_metrics::most_unstable_wavelength(r),
         }),
     );
+    summary.insert(
+        "deposition".into(),
+        super::multipass_metrics::deposition_json(&r.deposition),
+    );
     if let Some(stopped) = super::multipass_metrics::stopped_json(r) {
         summary.insert("stopped".into(), stopped);
     }
@@ -154,6 +161,7 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         OutputFile::text("road_final.csv", road_csv),
     ];
     files.extend(super::multipass_metrics::files(r, name, &r.class)?);
+    files.extend(super::road_crg::files(r, name)?);
     Ok(StudyOutput {
         summary,
         files,

@@ -11,14 +11,13 @@ use crate::plot::metrics::{MetricsPlot, Panel};
 use crate::plot::spectrum::SpectrumPlot;
 use std::fmt::Write as _;
 
-/// A CSV table of a text column `class` among numbers (numbers as [`write_number`] writes them;
-/// a missing value is empty).
-fn row(out: &mut String, class: &str, before: &[f64], after: &[Option<f64>]) {
-    for (i, v) in before.iter().enumerate() {
-        if i > 0 {
-            out.push(',');
-        }
-        write_number(out, *v);
+/// A CSV row: the vehicle, its speed, a text column `class`, then numbers (numbers as
+/// [`write_number`] writes them; a missing value is empty).
+fn row(out: &mut String, class: &str, vehicle: usize, speed: Option<f64>, after: &[Option<f64>]) {
+    write_number(out, vehicle as f64);
+    out.push(',');
+    if let Some(v) = speed {
+        write_number(out, v);
     }
     let _ = write!(out, ",{class}");
     for v in after {
@@ -38,8 +37,13 @@ pub fn most_unstable_wavelength(r: &MultipassResult) -> Option<f64> {
 }
 
 /// `passes.csv`: row 0 the initial road (its load columns empty), row k the road after
-/// vehicle k and that vehicle's lap.
+/// vehicle k and that vehicle's lap. `speed` and `class` are the vehicle's: with traffic the
+/// pass's class name and drawn speed (the initial row's speed is then empty and its class
+/// `initial`); without, the one vehicle's speed and type on every row. With flights (see
+/// `MultipassResult::flight_columns`) three flight columns follow; with pass scaling (M > 1) a last column
+/// `represented_passes` gives k·M (left out for M = 1, so those files stay as they were).
 fn passes_csv(r: &MultipassResult, class: &str) -> String {
+    let scaled = r.deposition.passes_per_vehicle > 1;
     let mut out = String::from(
         "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v",
     );
@@ -47,17 +51,23 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
     // `MultipassResult::flight_columns`): flights summed over the wheels, the smallest contact
     // fraction and the longest flight [s] of the lap
     let flights = r.flight_columns;
-    out.push_str(if flights {
-        ",flights,contact_fraction,longest_flight_s\n"
+    if flights {
+        out.push_str(",flights,contact_fraction,longest_flight_s");
+    }
+    out.push_str(if scaled {
+        ",represented_passes\n"
     } else {
         "\n"
     });
-    let none: &[Option<f64>] = if flights { &[None, None, None] } else { &[] };
+    let represented =
+        |vehicle: usize| scaled.then_some(Some((vehicle * r.deposition.passes_per_vehicle) as f64));
+    let no_flights: &[Option<f64>] = if flights { &[None, None, None] } else { &[] };
     let m0 = &r.initial_metrics;
     row(
         &mut out,
         "initial",
-        &[0.0, r.speed],
+        0,
+        r.traffic.is_none().then_some(r.speed),
         &[
             Some(m0.iri),
             Some(m0.rms),
@@ -69,16 +79,21 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
             Some(m0.dominant_wavelength),
             None,
         ]
-        .iter()
-        .chain(none)
-        .copied()
+        .into_iter()
+        .chain(no_flights.iter().copied())
+        .chain(represented(0))
         .collect::<Vec<_>>(),
     );
     for ((p, m), v) in r.passes.iter().zip(&r.metrics).zip(&r.per_pass) {
+        let (class, speed) = match &r.traffic {
+            Some(t) => (t.class_name(p.vehicle), t.sequence[p.vehicle - 1].speed),
+            None => (class, r.speed),
+        };
         row(
             &mut out,
             class,
-            &[p.vehicle as f64, r.speed],
+            p.vehicle,
+            Some(speed),
             &[
                 Some(m.road.iri),
                 Some(m.road.rms),
@@ -101,8 +116,52 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
                     .into_iter()
                     .flatten(),
             )
+            .chain(represented(p.vehicle))
             .collect::<Vec<_>>(),
         );
+    }
+    out
+}
+
+/// The summary's `deposition` block: the load basis, decay, pass scaling (with its error
+/// estimate), clamped total loads and the mean settlement beside its momentum prediction.
+pub fn deposition_json(d: &crate::campaign::deposition::DepositionReport) -> serde_json::Value {
+    use serde_json::json;
+    let per_pass = |s: f64| {
+        if d.represented_passes > 0 {
+            s / d.represented_passes as f64
+        } else {
+            0.0
+        }
+    };
+    let mut out = json!({
+        "load": d.load.name(),
+        "decay_exponent": d.decay,
+        "passes_per_vehicle": d.passes_per_vehicle,
+        "represented_passes": d.represented_passes,
+        "static_load": d.static_load,
+        "mean_settlement": {
+            "final": d.settlement,
+            "per_represented_pass": per_pass(d.settlement),
+            "momentum_prediction": d.predicted_settlement,
+            "prediction": "linear law: p·(sum of the static wheel loads)·(sum of the passes' decay weights) on the total load, 0 on the dynamic load (the lap's mean force is the weight); exact for point contact while nothing is clamped",
+        },
+        "clamped_total_loads": { "samples": d.clamped_samples, "passes": d.clamped_passes },
+    });
+    match &d.scaling {
+        Some(Ok(e)) => {
+            out["scaling_error"] = json!({
+                "max_change": e.max_change,
+                "wavelength": e.wavelength,
+                "per_step": e.per_step,
+                "total": e.total,
+                "base_change": e.base_change,
+                "base_total": e.base_total,
+                "estimate": "K·M(M-1)|g-1|²/2 relative, |g-1| = |p G f²| the largest per-pass change of a resolved wavenumber (linear part of the vehicle)",
+            });
+        }
+        Some(Err(why)) => out["scaling_error"] = json!({ "error": why }),
+        None => {}
     }
     out
 }
