@@ -24,5 +24,6 @@ pub use params::{
     WheeledQuarterCar,
 };
 pub mod exact;
+pub mod exact2;
 pub mod hybrid;
 pub mod steady;

@@ -3,6 +3,7 @@
 //! out (`autotests = false`).
 
 mod exact_errors;
+mod exact2_wheeled;
 mod exact_friction;
 mod exact_linear;
 mod exact_low_speed;

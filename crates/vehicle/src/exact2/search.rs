@@ -1,0 +1,178 @@
+//! The event search within one piece: end-value and rate tests of each switching function, the
+//! sampled rate on the Taylor series where a crossing could hide, and root location.
+
+use super::build::{Taylor, poly, shift};
+use super::{ExactWheeledQuarterCar, ModeData, PieceRoad, RATE_SAMPLES, TAYLOR_TERMS};
+use nalgebra::Vector4;
+
+/// The Taylor series of the motion about the current piece point, with the road monomials
+/// shifted there.
+pub(crate) struct Local {
+    pub(crate) series: Taylor,
+    pub(crate) u: [f64; 4],
+    pub(crate) q: [f64; 4],
+}
+
+impl Local {
+    pub(crate) fn new(md: &ModeData, z: &Vector4<f64>, pr: &PieceRoad, s: f64) -> Self {
+        let u = shift(&pr.u, s);
+        let q = shift(&pr.q, s);
+        Self {
+            series: Taylor::new(md, z, &q),
+            u,
+            q,
+        }
+    }
+}
+
+/// The earliest zero of a switching function found in a piece.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Found {
+    /// Piece time of the zero [s].
+    pub(crate) s: f64,
+    /// Index of the function in the mode's list.
+    pub(crate) index: usize,
+    /// True when the function was already negative at the start (a jump of the road's
+    /// derivatives at a knot, or a start state off the mode's region).
+    pub(crate) immediate: bool,
+}
+
+impl ExactWheeledQuarterCar {
+    /// The road's `(u, u̇, q, q̇)` at piece time `s`.
+    #[inline(always)]
+    pub(crate) fn road_at(pr: &PieceRoad, s: f64) -> (f64, f64, f64, f64) {
+        let (u, ud) = poly(&pr.u, s);
+        let (q, qd) = poly(&pr.q, s);
+        (u, ud, q, qd)
+    }
+
+    /// Searches `(s_a, s_b]` of mode `md` from `z_a` (end state `z_b`) for the earliest zero of
+    /// a switching function not masked by `skip`; sets up `local` (the Taylor series about
+    /// `s_a`) when a function needs the interior search. Counts pieces whose sampled rate
+    /// changed sign more than once in `refined`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn search(
+        &self,
+        md: &ModeData,
+        z_a: &Vector4<f64>,
+        s_a: f64,
+        z_b: &Vector4<f64>,
+        s_b: f64,
+        pr: &PieceRoad,
+        skip: u8,
+        local: &mut Option<Local>,
+        refined: &mut usize,
+    ) -> Option<Found> {
+        let (ua, uda, qa, qda) = Self::road_at(pr, s_a);
+        let (ub, udb, qb, qdb) = Self::road_at(pr, s_b);
+        let dt = s_b - s_a;
+        let mut best: Option<Found> = None;
+        for (i, (_, sw)) in md.switches.iter().enumerate() {
+            if skip & (1 << i) != 0 {
+                continue;
+            }
+            let (ga, gda) = sw.value_rate(z_a, ua, uda, qa, qda);
+            let na = sw.noise(z_a, ua, qa);
+            if ga < -na {
+                return Some(Found {
+                    s: s_a,
+                    index: i,
+                    immediate: true,
+                });
+            }
+            let (gb, gdb) = sw.value_rate(z_b, ub, udb, qb, qdb);
+            let nb = sw.noise(z_b, ub, qb).max(na);
+            let near = ga.min(gb) < dt * gda.abs().max(gdb.abs());
+            if !(gb < -nb || (gda < 0.0 && gdb > 0.0) || near) {
+                continue;
+            }
+            let loc = local.get_or_insert_with(|| Local::new(md, z_a, pr, s_a));
+            let g = loc.series.switch_series(sw, &loc.u, &loc.q);
+            let mut gd = [0.0; TAYLOR_TERMS];
+            for j in 0..TAYLOR_TERMS {
+                gd[j] = (j + 1) as f64 * g[j + 1];
+            }
+            let n = RATE_SAMPLES + 1;
+            let mut prev_s = 0.0;
+            let mut prev_rate = gda;
+            let mut changes = 0;
+            let mut bracket = None;
+            for k in 1..=n {
+                let sk = dt * k as f64 / n as f64;
+                let (mut gk, gdk) = poly(&g, sk);
+                if k == n {
+                    gk = gk.min(gb);
+                }
+                if gk < -nb {
+                    bracket = Some((prev_s, sk));
+                    break;
+                }
+                if prev_rate < 0.0 && gdk > 0.0 {
+                    let m = root(&gd, prev_s, sk, -1.0, self.tolerance(pr));
+                    if poly(&g, m).0 < -nb {
+                        bracket = Some((prev_s, m));
+                        break;
+                    }
+                }
+                if (prev_rate < 0.0) != (gdk < 0.0) {
+                    changes += 1;
+                }
+                prev_s = sk;
+                prev_rate = gdk;
+            }
+            if changes > 1 {
+                *refined += 1;
+            }
+            if let Some((lo, hi)) = bracket {
+                let s = s_a + root(&g, lo, hi, 1.0, self.tolerance(pr));
+                if best.is_none_or(|b| s < b.s) {
+                    best = Some(Found {
+                        s,
+                        index: i,
+                        immediate: false,
+                    });
+                }
+            }
+        }
+        best
+    }
+
+    /// The time tolerance of event location: `1e-13·(t + h)` (as the 1-DoF path).
+    #[inline(always)]
+    fn tolerance(&self, pr: &PieceRoad) -> f64 {
+        1e-13 * (pr.t0 + self.half)
+    }
+}
+
+/// Root in `(lo, hi]` of `sign·p(s)` (monomials `p`), where `sign·p(lo) ≥ 0` is taken as
+/// positive and `sign·p(hi) < 0`: safeguarded Newton with bisection, to `tol`.
+pub(crate) fn root(p: &[f64], lo0: f64, hi0: f64, sign: f64, tol: f64) -> f64 {
+    let (mut lo, mut hi) = (lo0, hi0);
+    let mut t = 0.5 * (lo + hi);
+    let mut last_step = hi - lo;
+    for _ in 0..200 {
+        let (v, d) = poly(p, t);
+        let (g, gd) = (sign * v, sign * d);
+        if g > 0.0 {
+            lo = t;
+        } else {
+            hi = t;
+        }
+        if hi - lo <= tol {
+            break;
+        }
+        let tn = t - g / gd;
+        let step = (tn - t).abs();
+        if tn.is_finite() && tn >= lo && tn <= hi && step <= 0.5 * last_step {
+            if step <= 0.25 * tol {
+                return tn;
+            }
+            last_step = step;
+            t = tn;
+        } else {
+            last_step = hi - lo;
+            t = 0.5 * (lo + hi);
+        }
+    }
+    0.5 * (lo + hi)
+}

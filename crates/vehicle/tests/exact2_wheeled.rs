@@ -1,0 +1,385 @@
+//! The exact path of the wheeled (2-DoF) quarter car with unilateral contact against independent
+//! references: the closed-form tyre-force frequency response (linear car), a fine fixed-step
+//! RK4 with bisection on every switching function (stick, slip reversal, lift-off, landing),
+//! momentum conservation, and the lumped 1-DoF exact path in the stiff-tyre/light-wheel limit.
+
+use std::f64::consts::{PI, TAU};
+use washboard_road::PeriodicCubicSpline;
+use washboard_vehicle::exact::{ExactQuarterCar, State};
+use washboard_vehicle::exact2::{
+    EventKind, ExactWheeledQuarterCar, RoadView, WheeledLap, WheeledState,
+};
+use washboard_vehicle::{
+    ContactLaw, ContactMode, QuarterCar, Suspension, Tyre, Wheel, WheeledQuarterCar,
+};
+
+fn harmonic_spline(n_w: usize, spw: usize, lambda: f64, amp: f64) -> PeriodicCubicSpline {
+    let dx = lambda / spw as f64;
+    let k = TAU / lambda;
+    let samples: Vec<f64> = (0..n_w * spw)
+        .map(|i| amp * (k * i as f64 * dx).cos())
+        .collect();
+    PeriodicCubicSpline::new(&samples, dx).unwrap()
+}
+
+fn car(zeta: f64, friction: f64, ct: f64, mu: f64) -> WheeledQuarterCar {
+    WheeledQuarterCar {
+        body: QuarterCar {
+            mass: 1.0,
+            suspension: Suspension {
+                stiffness: 1.0,
+                damping: 0.3,
+                bilinear: zeta,
+                friction,
+                cubic_stiffness: 0.0,
+            },
+        },
+        wheel: Wheel {
+            mass: mu,
+            tyre: Tyre {
+                stiffness: ct,
+                damping: 0.0,
+            },
+        },
+    }
+}
+
+type C = (f64, f64);
+fn cmul(a: C, b: C) -> C {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+fn cdiv(a: C, b: C) -> C {
+    let d = b.0 * b.0 + b.1 * b.1;
+    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+}
+fn csub(a: C, b: C) -> C {
+    (a.0 - b.0, a.1 - b.1)
+}
+
+/// The tyre force phasor per unit road phasor of the linear 2-DoF car at ω: from
+/// `(K_s − m_s ω²) Y_s = K_s Y_u` and `(K_s + K_t − m_u ω²) Y_u − K_s Y_s = K_t U`
+/// (`K_s = c + iωd`, `K_t = c_t + iωd_t`), `F_t = K_t (Y_u − U)`.
+fn tyre_frf(car: &WheeledQuarterCar, omega: f64) -> C {
+    let s = &car.body.suspension;
+    let ks = (s.stiffness, omega * s.damping);
+    let kt = (car.wheel.tyre.stiffness, omega * car.wheel.tyre.damping);
+    let body = csub(ks, (car.body.mass * omega * omega, 0.0));
+    let ys_per_yu = cdiv(ks, body);
+    let wheel = csub(
+        (ks.0 + kt.0 - car.wheel.mass * omega * omega, ks.1 + kt.1),
+        cmul(ks, ys_per_yu),
+    );
+    let yu = cdiv(kt, wheel);
+    cmul(kt, csub(yu, (1.0, 0.0)))
+}
+
+/// The linear 2-DoF car on a harmonic road: the cell loads are the cell means of
+/// `Re(F̂_t e^{iωt})`, i.e. the value at the sample times `sinc(kΔx/2)`. Tolerance 1e-7 of |F̂_t|:
+/// the spline's error on a harmonic at 64 samples per wavelength is `(kΔx)⁴/384 ≈ 6e-7·…` of the
+/// amplitude in `u` (2.4e-7 at kΔx = 0.098), and the tyre force follows `u` one-to-one at
+/// most through the FRF gain, measured 3e-8 below.
+#[test]
+fn linear_wheeled_car_follows_the_closed_form_tyre_force_response() {
+    let car = car(0.0, 0.0, 12.0, 0.15);
+    let (n_w, spw, lambda, amp, v) = (2, 64, TAU, 0.01, 1.4);
+    let spline = harmonic_spline(n_w, spw, lambda, amp);
+    let road = RoadView::from_spline(&spline);
+    let dx = spline.spacing();
+    let exact =
+        ExactWheeledQuarterCar::new(&car, v, dx, 9.81, ContactLaw::Unilateral).unwrap();
+    let steady = exact
+        .steady_lap(road, WheeledState::at_rest(), 1e-12, 20)
+        .unwrap();
+    assert!(steady.laps <= 3, "affine lap map: Newton converges at once");
+    let k = TAU / lambda;
+    let omega = k * v;
+    let f = tyre_frf(&car, omega);
+    let fa = (f.0 * f.0 + f.1 * f.1).sqrt() * amp;
+    let sinc = (0.5 * k * dx).sin() / (0.5 * k * dx);
+    let mut worst = 0.0_f64;
+    for (i, load) in steady.lap.loads.iter().enumerate() {
+        let phase = k * i as f64 * dx;
+        let expect = amp * sinc * (f.0 * phase.cos() - f.1 * phase.sin());
+        worst = worst.max((load - expect).abs() / fa);
+    }
+    assert!(worst < 1e-7, "worst relative error {worst:e}");
+    assert_eq!(steady.lap.stats.flights, 0);
+}
+
+/// The reference: the same model integrated by classical RK4 on a fixed grid aligned with the
+/// half knot intervals (`per_half` steps each, so the road is one cubic within a step), with
+/// bisection on every switching function of the current mode after each step (to 1e-13 s),
+/// and the tyre force's time integral `∫F_t dt` as a fifth state (the loads by quadrature, not
+/// from momentum). Modes: suspension `s = ±1` (slip) or 0 (stick), and flight.
+struct Reference<'a> {
+    car: WheeledQuarterCar,
+    spline: &'a PeriodicCubicSpline,
+    v: f64,
+    s_load: f64,
+    unilateral: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RefMode {
+    s: i32,
+    flight: bool,
+}
+
+type Z = [f64; 5];
+
+impl Reference<'_> {
+    fn road(&self, t: f64) -> (f64, f64) {
+        let (u, du) = self.spline.elevation_and_slope(self.v * t);
+        (u, self.v * du)
+    }
+
+    fn tyre_force(&self, z: &Z, t: f64, m: RefMode) -> f64 {
+        if m.flight {
+            return self.s_load;
+        }
+        let (u, ud) = self.road(t);
+        let ty = self.car.wheel.tyre;
+        ty.stiffness * (z[2] - u) + ty.damping * (z[3] - ud)
+    }
+
+    fn holding(&self, z: &Z, t: f64, m: RefMode) -> f64 {
+        let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
+        ms * self.tyre_force(z, t, m) / (ms + mu) - self.car.body.suspension.stiffness * (z[0] - z[2])
+    }
+
+    fn rhs(&self, z: &Z, t: f64, m: RefMode) -> Z {
+        let sp = &self.car.body.suspension;
+        let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
+        let ft = self.tyre_force(z, t, m);
+        let (a_s, a_u) = if m.s == 0 {
+            let a = -ft / (ms + mu);
+            (a, a)
+        } else {
+            let s = m.s as f64;
+            let f = sp.stiffness * (z[0] - z[2])
+                + sp.damping * (1.0 + s * sp.bilinear) * (z[1] - z[3])
+                + s * sp.friction;
+            (-f / ms, (f - ft) / mu)
+        };
+        [z[1], a_s, z[3], a_u, ft]
+    }
+
+    fn rk4(&self, z: &Z, t: f64, h: f64, m: RefMode) -> Z {
+        let add = |a: &Z, b: &Z, k: f64| -> Z { std::array::from_fn(|i| a[i] + k * b[i]) };
+        let k1 = self.rhs(z, t, m);
+        let k2 = self.rhs(&add(z, &k1, 0.5 * h), t + 0.5 * h, m);
+        let k3 = self.rhs(&add(z, &k2, 0.5 * h), t + 0.5 * h, m);
+        let k4 = self.rhs(&add(z, &k3, h), t + h, m);
+        std::array::from_fn(|i| z[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    }
+
+    /// The switching functions of mode `m` (all ≥ 0 inside it).
+    fn switching(&self, z: &Z, t: f64, m: RefMode) -> f64 {
+        let mut g = f64::INFINITY;
+        let sp = &self.car.body.suspension;
+        if m.s != 0 && (sp.bilinear != 0.0 || sp.friction != 0.0) {
+            g = g.min(m.s as f64 * (z[1] - z[3]));
+        }
+        if m.s == 0 {
+            g = g.min(sp.friction - self.holding(z, t, m).abs());
+        }
+        if self.unilateral {
+            if m.flight {
+                let (u, _) = self.road(t);
+                g = g.min(z[2] - u - self.s_load / self.car.wheel.tyre.stiffness);
+            } else {
+                g = g.min(self.s_load - self.tyre_force(z, t, m));
+            }
+        }
+        g
+    }
+
+    /// The new mode at a zero of the switching function of `m` (the same rules as the model).
+    fn switch(&self, z: &mut Z, t: f64, m: RefMode) -> (RefMode, EventKind) {
+        let sp = &self.car.body.suspension;
+        let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
+        let w = z[1] - z[3];
+        let mut new = m;
+        if self.unilateral && !m.flight && self.s_load - self.tyre_force(z, t, m) <= 0.0 {
+            new.flight = true;
+            return (new, EventKind::LiftOff);
+        }
+        if self.unilateral && m.flight {
+            let (u, _) = self.road(t);
+            if z[2] - u - self.s_load / self.car.wheel.tyre.stiffness <= 0.0 {
+                new.flight = false;
+                return (new, EventKind::Landing);
+            }
+        }
+        let f = self.holding(z, t, m);
+        if m.s != 0 && m.s as f64 * w <= 0.0 && f.abs() <= sp.friction {
+            let vm = (ms * z[1] + mu * z[3]) / (ms + mu);
+            z[1] = vm;
+            z[3] = vm;
+            new.s = 0;
+            return (new, EventKind::Stick);
+        }
+        new.s = if f > 0.0 { 1 } else { -1 };
+        (new, EventKind::Slip)
+    }
+
+    /// One lap from `z0` in mode `m0`: end state, cell loads, events `(t, kind)`.
+    fn lap(&self, z0: [f64; 4], m0: RefMode, per_half: usize) -> ([f64; 4], Vec<f64>, Vec<(f64, EventKind)>) {
+        let n = self.spline.len();
+        let dx = self.spline.spacing();
+        let h_half = 0.5 * dx / self.v;
+        let mut z: Z = [z0[0], z0[1], z0[2], z0[3], 0.0];
+        let mut m = m0;
+        let mut events = Vec::new();
+        let mut integral = vec![0.0; 2 * n + 1];
+        for hs in 0..2 * n {
+            let t_end = (hs + 1) as f64 * h_half;
+            let mut t = hs as f64 * h_half;
+            for k in 0..per_half {
+                let tk = hs as f64 * h_half + (k + 1) as f64 * h_half / per_half as f64;
+                let tk = if k + 1 == per_half { t_end } else { tk };
+                let mut guard = 0;
+                while t < tk {
+                    guard += 1;
+                    assert!(guard < 100, "reference: Zeno");
+                    let h = tk - t;
+                    let zn = self.rk4(&z, t, h, m);
+                    if self.switching(&zn, t + h, m) >= 0.0 {
+                        z = zn;
+                        t = tk;
+                        continue;
+                    }
+                    let (mut lo, mut hi) = (0.0, h);
+                    while hi - lo > 1e-13 {
+                        let mid = 0.5 * (lo + hi);
+                        if self.switching(&self.rk4(&z, t, mid, m), t + mid, m) >= 0.0 {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    z = self.rk4(&z, t, hi, m);
+                    t += hi;
+                    let (new, kind) = self.switch(&mut z, t, m);
+                    events.push((t, kind));
+                    m = new;
+                }
+            }
+            integral[hs + 1] = z[4];
+        }
+        let dt = dx / self.v;
+        let total = integral[2 * n];
+        let loads = (0..n)
+            .map(|i| {
+                let (a, b) = if i == 0 {
+                    (integral[2 * n - 1] - total, integral[1])
+                } else {
+                    (integral[2 * i - 1], integral[2 * i + 1])
+                };
+                (b - a) / dt
+            })
+            .collect();
+        ([z[0], z[1], z[2], z[3]], loads, events)
+    }
+}
+
+/// What the exact periodic lap and the reference lap from its start state differ by.
+struct Comparison {
+    exact: WheeledLap,
+    /// Largest load difference relative to the static load S.
+    load_error: f64,
+    /// Largest end-state difference relative to the lap's scales.
+    state_error: f64,
+    /// Largest event-time difference [s] (events matched in order; their kinds must agree).
+    time_error: f64,
+    /// Longest flight of the reference [s].
+    ref_longest_flight: f64,
+}
+
+fn compare(car: &WheeledQuarterCar, amp: f64, gravity: f64, law: ContactLaw) -> Comparison {
+    let (n_w, spw, lambda, v) = (2, 64, TAU, 1.4);
+    let spline = harmonic_spline(n_w, spw, lambda, amp);
+    let road = RoadView::from_spline(&spline);
+    let exact = ExactWheeledQuarterCar::new(car, v, spline.spacing(), gravity, law).unwrap();
+    let steady = exact
+        .steady_lap(road, WheeledState::at_rest(), 1e-12, 200)
+        .unwrap();
+    let lap = steady.lap;
+    let st = lap.start_state;
+    let reference = Reference {
+        car: *car,
+        spline: &spline,
+        v,
+        s_load: car.total_mass() * gravity,
+        unilateral: law == ContactLaw::Unilateral,
+    };
+    let m0 = RefMode {
+        s: match st.mode {
+            ContactMode::SlipPositive => 1,
+            ContactMode::SlipNegative => -1,
+            ContactMode::Stick => 0,
+        },
+        flight: st.flight,
+    };
+    let (end, loads, events) = reference.lap(st.vector(), m0, 64);
+    let s_load = car.total_mass() * gravity;
+    let load_error = lap
+        .loads
+        .iter()
+        .zip(&loads)
+        .map(|(a, b)| (a - b).abs() / s_load)
+        .fold(0.0, f64::max);
+    let a = st.vector();
+    let state_error = (0..4)
+        .map(|i| (end[i] - a[i]).abs() / if i % 2 == 0 { lap.scale_y } else { lap.scale_v })
+        .fold(0.0, f64::max);
+    assert_eq!(
+        lap.events.len(),
+        events.len(),
+        "event counts: exact {:?}\nreference {:?}",
+        lap.events,
+        events
+    );
+    let mut time_error = 0.0_f64;
+    for (e, (t, kind)) in lap.events.iter().zip(&events) {
+        assert_eq!(e.kind, *kind, "event kinds at t = {t}");
+        time_error = time_error.max((e.t - t).abs());
+    }
+    let mut ref_longest_flight = 0.0_f64;
+    let mut since = None;
+    for (t, kind) in &events {
+        match kind {
+            EventKind::LiftOff => since = Some(*t),
+            EventKind::Landing => {
+                if let Some(t0) = since.take() {
+                    ref_longest_flight = ref_longest_flight.max(t - t0);
+                }
+            }
+            _ => {}
+        }
+    }
+    Comparison {
+        exact: lap,
+        load_error,
+        state_error,
+        time_error,
+        ref_longest_flight,
+    }
+}
+
+#[test]
+fn scratch_print() {
+    for (name, c, amp, g) in [
+        ("stick", car(0.0, 0.05, 12.0, 0.15), 0.02, 9.81),
+        ("flight", car(0.5, 0.0, 12.0, 0.15), 0.1, 0.2),
+        ("flight+stick", car(0.0, 0.1, 12.0, 0.15), 0.1, 0.2),
+    ] {
+        let r = compare(&c, amp, g, ContactLaw::Unilateral);
+        println!(
+            "{name}: load {:e} state {:e} time {:e} flights {} sticks {} events {} longest {} ref {} refined {} contact {}",
+            r.load_error, r.state_error, r.time_error, r.exact.stats.flights, r.exact.stats.sticks,
+            r.exact.events.len(), r.exact.stats.longest_flight, r.ref_longest_flight, r.exact.stats.refined, r.exact.stats.contact_time / r.exact.duration
+        );
+    }
+}
+
