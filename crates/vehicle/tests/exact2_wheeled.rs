@@ -74,14 +74,22 @@ fn tyre_frf(car: &WheeledQuarterCar, omega: f64) -> C {
 }
 
 /// The linear 2-DoF car on a harmonic road: the cell loads are the cell means of
-/// `Re(F̂_t e^{iωt})`, i.e. the value at the sample times `sinc(kΔx/2)`. Tolerance 1e-7 of |F̂_t|:
-/// the spline's error on a harmonic at 64 samples per wavelength is `(kΔx)⁴/384 ≈ 6e-7·…` of the
-/// amplitude in `u` (2.4e-7 at kΔx = 0.098), and the tyre force follows `u` one-to-one at
-/// most through the FRF gain, measured 3e-8 below.
+/// `Re(F̂_t e^{iωt})`, i.e. the value at the sample times times `sinc(kΔx/2)`. The only error is
+/// the spline's interpolation of the road, `(kΔx)⁴/384` of the amplitude (2.4e-7 at 64 samples
+/// per wavelength, 1.5e-8 at 128; measured 1.3e-7 and 8e-9 of |F̂_t|), so the test asserts those
+/// bounds and the fourth-order ratio between the two resolutions.
 #[test]
 fn linear_wheeled_car_follows_the_closed_form_tyre_force_response() {
+    let (e64, e128) = (linear_error(64), linear_error(128));
+    println!("linear 2-DoF: max error {e64:.3e} at 64, {e128:.3e} at 128 samples per wavelength");
+    assert!(e64 < 3e-7 && e128 < 2e-8, "{e64:e} {e128:e}");
+    // the spline's fourth order: the error is the road's interpolation, not the propagation
+    assert!(e64 / e128 > 12.0, "order: {}", e64 / e128);
+}
+
+fn linear_error(spw: usize) -> f64 {
     let car = car(0.0, 0.0, 12.0, 0.15);
-    let (n_w, spw, lambda, amp, v) = (2, 64, TAU, 0.01, 1.4);
+    let (n_w, lambda, amp, v) = (2, TAU, 0.01, 1.4);
     let spline = harmonic_spline(n_w, spw, lambda, amp);
     let road = RoadView::from_spline(&spline);
     let dx = spline.spacing();
@@ -102,8 +110,8 @@ fn linear_wheeled_car_follows_the_closed_form_tyre_force_response() {
         let expect = amp * sinc * (f.0 * phase.cos() - f.1 * phase.sin());
         worst = worst.max((load - expect).abs() / fa);
     }
-    assert!(worst < 1e-7, "worst relative error {worst:e}");
     assert_eq!(steady.lap.stats.flights, 0);
+    worst
 }
 
 /// The reference: the same model integrated by classical RK4 on a fixed grid aligned with the
@@ -367,19 +375,183 @@ fn compare(car: &WheeledQuarterCar, amp: f64, gravity: f64, law: ContactLaw) -> 
     }
 }
 
+/// Stick–slip without flight (heavy car on a small ripple), bilinear damping with flights, and
+/// Coulomb friction with both sticking and flights: the exact periodic lap against the RK4
+/// reference from the same start. Tolerances: the reference's RK4 at 64 steps per half knot
+/// interval has a global error of about `(ω_hop h)⁴ T ω_hop/120 ≈ 1e-12` of the state, and its
+/// bisection locates events to 1e-13 s; a release of the stick (a grazing zero of `R − |f|`,
+/// whose rate vanishes) is located to the square root of the state error, ≈1e-9 s (measured
+/// 1.6e-9): loads and end state to 1e-10 of S and of the lap scales, event times to 1e-8 s.
 #[test]
-fn scratch_print() {
-    for (name, c, amp, g) in [
-        ("stick", car(0.0, 0.05, 12.0, 0.15), 0.02, 9.81),
-        ("flight", car(0.5, 0.0, 12.0, 0.15), 0.1, 0.2),
-        ("flight+stick", car(0.0, 0.1, 12.0, 0.15), 0.1, 0.2),
+fn events_loads_and_flights_agree_with_an_rk4_reference_with_bisection() {
+    for (name, c, amp, g, flights) in [
+        ("stick", car(0.0, 0.05, 12.0, 0.15), 0.02, 9.81, false),
+        ("bilinear flight", car(0.5, 0.0, 12.0, 0.15), 0.2, 0.2, true),
+        ("coulomb flight", car(0.0, 0.1, 12.0, 0.15), 0.1, 0.2, true),
     ] {
         let r = compare(&c, amp, g, ContactLaw::Unilateral);
+        let st = &r.exact.stats;
         println!(
-            "{name}: load {:e} state {:e} time {:e} flights {} sticks {} events {} longest {} ref {} refined {} contact {}",
-            r.load_error, r.state_error, r.time_error, r.exact.stats.flights, r.exact.stats.sticks,
-            r.exact.events.len(), r.exact.stats.longest_flight, r.ref_longest_flight, r.exact.stats.refined, r.exact.stats.contact_time / r.exact.duration
+            "{name}: load {:.2e} state {:.2e} time {:.2e} flights {} sticks {} events {} longest {} (reference {}) contact {:.4} refined {}",
+            r.load_error,
+            r.state_error,
+            r.time_error,
+            st.flights,
+            st.sticks,
+            r.exact.events.len(),
+            st.longest_flight,
+            r.ref_longest_flight,
+            st.contact_time / r.exact.duration,
+            st.refined,
         );
+        assert!(r.load_error < 1e-10, "{name}: loads {:e}", r.load_error);
+        assert!(r.state_error < 1e-10, "{name}: end state {:e}", r.state_error);
+        assert!(r.time_error < 1e-8, "{name}: event times {:e}", r.time_error);
+        assert_eq!(st.flights > 0, flights, "{name}: flights {}", st.flights);
+        if flights {
+            assert!((st.longest_flight - r.ref_longest_flight).abs() < 1e-8);
+            // the flight time from the event log equals the lap minus the contact time
+            let mut flying = 0.0;
+            let mut since = None;
+            for e in &r.exact.events {
+                match e.kind {
+                    EventKind::LiftOff => since = Some(e.t),
+                    EventKind::Landing => flying += e.t - since.take().unwrap_or(0.0),
+                    _ => {}
+                }
+            }
+            if let Some(t0) = since {
+                flying += r.exact.duration - t0;
+            }
+            let contact = r.exact.duration - flying;
+            assert!((st.contact_time - contact).abs() < 1e-12 * r.exact.duration);
+        } else {
+            assert_eq!(st.contact_time, r.exact.duration);
+        }
+        if name != "bilinear flight" {
+            assert!(st.sticks > 0, "{name}: no sticking");
+        }
     }
 }
 
+/// Momentum: over a periodic lap the mean total contact force is the whole weight, i.e. the mean
+/// dynamic tyre force (the loads' mean) is zero, to the periodicity residual (1e-12 of the
+/// velocity scale times the total mass over the lap: far below 1e-12 S here); and a cell the
+/// wheel crosses wholly in flight receives no total load: its dynamic load is S exactly.
+#[test]
+fn mean_contact_force_is_the_weight_and_flight_cells_carry_nothing() {
+    let c = car(0.0, 0.1, 12.0, 0.15);
+    let (amp, g) = (0.1, 0.2);
+    let spline = harmonic_spline(2, 64, TAU, amp);
+    let road = RoadView::from_spline(&spline);
+    let s_load = c.total_mass() * g;
+    let exact =
+        ExactWheeledQuarterCar::new(&c, 1.4, spline.spacing(), g, ContactLaw::Unilateral).unwrap();
+    let lap = exact
+        .steady_lap(road, WheeledState::at_rest(), 1e-12, 200)
+        .unwrap()
+        .lap;
+    assert!(lap.stats.flights > 0);
+    let n = lap.loads.len() as f64;
+    let mean = lap.loads.iter().sum::<f64>() / n;
+    assert!(mean.abs() < 1e-11 * s_load, "mean dynamic load {mean:e}");
+    assert!(lap.force_mean.abs() < 1e-11 * s_load);
+    // cells wholly inside a flight
+    let dt = spline.spacing() / 1.4;
+    let mut flights = Vec::new();
+    let mut since = None;
+    for e in &lap.events {
+        match e.kind {
+            EventKind::LiftOff => since = Some(e.t),
+            EventKind::Landing => {
+                if let Some(t0) = since.take() {
+                    flights.push((t0, e.t));
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut checked = 0;
+    for (i, load) in lap.loads.iter().enumerate() {
+        let (a, b) = ((i as f64 - 0.5) * dt, (i as f64 + 0.5) * dt);
+        if flights.iter().any(|(t0, t1)| *t0 < a && b < *t1) {
+            assert!((load - s_load).abs() < 1e-12 * s_load, "cell {i}: {load} vs S = {s_load}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 5, "only {checked} cells in flight");
+}
+
+/// Bilateral contact and a run without lift-off agree bit for bit with the unilateral law (no
+/// flight mode is ever entered, so the same arithmetic runs).
+#[test]
+fn unilateral_and_bilateral_agree_without_lift_off() {
+    let c = car(0.5, 0.0, 12.0, 0.15);
+    let spline = harmonic_spline(2, 64, TAU, 0.02);
+    let road = RoadView::from_spline(&spline);
+    let lap = |law| {
+        ExactWheeledQuarterCar::new(&c, 1.4, spline.spacing(), 9.81, law)
+            .unwrap()
+            .steady_lap(road, WheeledState::at_rest(), 1e-12, 200)
+            .unwrap()
+            .lap
+    };
+    let (u, b) = (lap(ContactLaw::Unilateral), lap(ContactLaw::Bilateral));
+    assert_eq!(u.stats.flights, 0);
+    assert_eq!(u.loads, b.loads);
+}
+
+/// The limit of a stiff tyre and a light wheel is the lumped model: the wheel follows the road
+/// (`y_u − u = O(1/c_t)`) and the tyre force is the suspension force plus `m_u ÿ_u`, so the loads
+/// differ from the 1-DoF exact path's by `O(m_u) + O(m_s/(c_t T²))`. Measured with `c_t` ×10 and
+/// `m_u` ÷10 together: the difference falls by ≈10 (first order), below 1e-3 of the load
+/// amplitude at `c_t = 1e4 c`, `m_u = 1e-3 m_s`.
+#[test]
+fn stiff_tyre_and_light_wheel_reproduce_the_lumped_car() {
+    let spline = harmonic_spline(2, 64, TAU, 0.1);
+    let road = RoadView::from_spline(&spline);
+    let v = 1.4;
+    let lumped = car(0.5, 0.0, 1.0, 1.0).body;
+    let one = ExactQuarterCar::new(&lumped, v, spline.spacing())
+        .unwrap()
+        .steady_lap(road, State::at_rest(0.0), 1e-12, 100)
+        .unwrap()
+        .lap
+        .loads;
+    let scale = one.iter().fold(0.0_f64, |m, f| m.max(f.abs()));
+    let error = |ct: f64, mu: f64| {
+        let c = car(0.5, 0.0, ct, mu);
+        let lap = ExactWheeledQuarterCar::new(&c, v, spline.spacing(), 9.81, ContactLaw::Bilateral)
+            .unwrap()
+            .steady_lap(road, WheeledState::at_rest(), 1e-12, 200)
+            .unwrap()
+            .lap;
+        lap.loads
+            .iter()
+            .zip(&one)
+            .map(|(a, b)| (a - b).abs() / scale)
+            .fold(0.0, f64::max)
+    };
+    let (e1, e2) = (error(1e3, 1e-2), error(1e4, 1e-3));
+    println!("stiff-tyre limit: {e1:.3e} at (1e3, 1e-2), {e2:.3e} at (1e4, 1e-3), ratio {:.2}", e1 / e2);
+    assert!(e2 < 1e-3, "{e2:e}");
+    assert!(e1 / e2 > 7.0 && e1 / e2 < 14.0, "first order: ratio {}", e1 / e2);
+}
+
+/// Bad input names the field; a car that never touches the road is refused.
+#[test]
+fn bad_wheeled_input_is_refused() {
+    let c = car(0.0, 0.0, 12.0, 0.15);
+    let mut bad = c;
+    bad.wheel.mass = 0.0;
+    let e = ExactWheeledQuarterCar::new(&bad, 1.0, 0.1, 9.81, ContactLaw::Unilateral).unwrap_err();
+    assert!(e.to_string().contains("wheel.mass"), "{e}");
+    let mut bad = c;
+    bad.wheel.tyre.damping = -1.0;
+    let e = ExactWheeledQuarterCar::new(&bad, 1.0, 0.1, 9.81, ContactLaw::Unilateral).unwrap_err();
+    assert!(e.to_string().contains("wheel.tyre.damping"), "{e}");
+    let e = ExactWheeledQuarterCar::new(&c, 1.0, 0.1, 0.0, ContactLaw::Unilateral).unwrap_err();
+    assert!(e.to_string().contains("gravity"), "{e}");
+    assert!(ExactWheeledQuarterCar::new(&c, 1.0, 0.1, 0.0, ContactLaw::Bilateral).is_ok());
+    let _ = PI;
+}
