@@ -4,6 +4,7 @@
 
 use crate::config::{LoadWindow, PassageConfig};
 use crate::error::PassageError;
+use crate::exact_wheeled::ExactWheeledDriver;
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{Lap, LapStats, WheelContact, load_statistics, window_means, window_times};
 use crate::warm::WarmStart;
@@ -42,14 +43,17 @@ pub trait SteadyLapDriver {
     }
 }
 
-fn general_words(config: &PassageConfig) -> &'static str {
+pub(crate) fn general_words(config: &PassageConfig) -> &'static str {
     match config.options.method {
         Method::Dop853 => "event-aware DOP853 with dense output",
         _ => "event-aware DOPRI5 with dense output",
     }
 }
 
-fn check_road(config: &PassageConfig, road: &PeriodicCubicSpline) -> Result<(), PassageError> {
+pub(crate) fn check_road(
+    config: &PassageConfig,
+    road: &PeriodicCubicSpline,
+) -> Result<(), PassageError> {
     if road.len() != config.samples {
         return Err(PassageError::RoadMismatch {
             expected: config.samples,
@@ -59,16 +63,16 @@ fn check_road(config: &PassageConfig, road: &PeriodicCubicSpline) -> Result<(), 
     Ok(())
 }
 
-fn check_general(warm: &WarmStart, len: usize, wheels: usize) -> Result<(), String> {
+pub(crate) fn check_general(warm: &WarmStart, len: usize, wheels: usize) -> Result<(), String> {
     match warm {
-        WarmStart::General { state, modes } if state.len() == len && modes.len() == wheels => {
+        WarmStart::General { state, modes, .. } if state.len() == len && modes.len() == wheels => {
             if warm.is_finite() {
                 Ok(())
             } else {
                 Err("the state is not finite".into())
             }
         }
-        WarmStart::General { state, modes } => Err(format!(
+        WarmStart::General { state, modes, .. } => Err(format!(
             "holds {} state values and {} modes, this vehicle has {len} and {wheels}",
             state.len(),
             modes.len()
@@ -224,7 +228,7 @@ impl SteadyLapDriver for QuarterCarDriver {
         check_road(config, road)?;
         let model = QuarterCarModel::new(self.car, road, config.speed)?;
         let start = match warm {
-            Some(w @ WarmStart::General { state, modes }) => {
+            Some(w @ WarmStart::General { state, modes, .. }) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -259,6 +263,7 @@ impl SteadyLapDriver for QuarterCarDriver {
             warm: WarmStart::General {
                 state: lap.steady.start.y.iter().copied().collect(),
                 modes: vec![lap.solution.mode],
+                flight: Vec::new(),
             },
         })
     }
@@ -315,7 +320,7 @@ impl SteadyLapDriver for HalfCarDriver {
         let car = &self.car;
         let model = HalfCarModel::new(*car, road, config.speed)?;
         let start = match warm {
-            Some(w @ WarmStart::General { state, modes }) => {
+            Some(w @ WarmStart::General { state, modes, .. }) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -371,6 +376,7 @@ impl SteadyLapDriver for HalfCarDriver {
             warm: WarmStart::General {
                 state: lap.steady.start.y.iter().copied().collect(),
                 modes: lap.solution.mode.to_vec(),
+                flight: Vec::new(),
             },
         })
     }
@@ -399,6 +405,8 @@ pub enum Driver {
     QuarterCar(QuarterCarDriver),
     /// Event-aware integrator, half car.
     HalfCar(HalfCarDriver),
+    /// Exact propagation (piecewise-linear two-mass quarter car).
+    ExactWheeled(Box<ExactWheeledDriver>),
 }
 
 impl Driver {
@@ -407,6 +415,7 @@ impl Driver {
             Driver::Exact(d) => d.as_ref(),
             Driver::QuarterCar(d) => d,
             Driver::HalfCar(d) => d,
+            Driver::ExactWheeled(d) => d.as_ref(),
         }
     }
 }

@@ -17,6 +17,7 @@
 mod config;
 mod driver;
 mod error;
+mod exact_wheeled;
 mod general;
 pub mod lap;
 mod warm;
@@ -24,11 +25,12 @@ mod warm;
 pub use config::{LoadWindow, PassageConfig};
 pub use driver::{Driver, ExactDriver, HalfCarDriver, QuarterCarDriver, SteadyLapDriver};
 pub use error::PassageError;
+pub use exact_wheeled::ExactWheeledDriver;
 pub use lap::{Lap, LapStats, WheelContact};
 pub use warm::{ContactMode, WarmStart};
 
 use washboard_road::PeriodicCubicSpline;
-use washboard_vehicle::{HalfCar, QuarterCar};
+use washboard_vehicle::{HalfCar, QuarterCar, WheeledQuarterCar};
 
 /// A vehicle model a passage can drive.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,6 +39,8 @@ pub enum Vehicle {
     QuarterCar(QuarterCar),
     /// The pitch-plane half car.
     HalfCar(HalfCar),
+    /// The two-mass quarter car: body, suspension, wheel and tyre.
+    WheeledQuarterCar(WheeledQuarterCar),
 }
 
 /// Which integration drives the laps.
@@ -86,6 +90,17 @@ impl Passage {
                 Driver::QuarterCar(QuarterCarDriver::new(car, &config)?)
             }
             (Vehicle::HalfCar(car), _) => Driver::HalfCar(HalfCarDriver::new(car, &config)?),
+            (Vehicle::WheeledQuarterCar(car), DriverChoice::Auto | DriverChoice::Exact) => {
+                // A cubic spring: the exact path's own error says why.
+                Driver::ExactWheeled(Box::new(ExactWheeledDriver::new(car, &config)?))
+            }
+            (Vehicle::WheeledQuarterCar(_), DriverChoice::General) => {
+                return Err(PassageError::InvalidConfig {
+                    name: "driver",
+                    value: f64::NAN,
+                    requirement: "the general path of the two-mass quarter car is not available in this build; use the exact path (piecewise-linear suspension)",
+                });
+            }
         };
         Ok(Self { config, driver })
     }

@@ -24,10 +24,28 @@ pub enum WarmStart {
         state: Vec<f64>,
         /// Contact mode per wheel.
         modes: Vec<ContactMode>,
+        /// Per wheel, whether it flies at the lap start (unilateral contact); absent from the
+        /// serialised form while every wheel is on the road (so the checkpoints of runs without
+        /// lift-off are unchanged), and then read back as empty.
+        #[serde(default, skip_serializing_if = "all_grounded")]
+        flight: Vec<bool>,
     },
 }
 
+/// True when no wheel flies (an empty list included).
+fn all_grounded(flight: &[bool]) -> bool {
+    flight.iter().all(|f| !f)
+}
+
 impl WarmStart {
+    /// Whether wheel `i` flies at the lap start (false when not recorded).
+    pub fn flies(&self, i: usize) -> bool {
+        match self {
+            WarmStart::General { flight, .. } => flight.get(i).copied().unwrap_or(false),
+            WarmStart::Exact { .. } => false,
+        }
+    }
+
     /// True when every number is finite.
     pub fn is_finite(&self) -> bool {
         match self {

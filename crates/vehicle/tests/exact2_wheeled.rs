@@ -93,8 +93,7 @@ fn linear_error(spw: usize) -> f64 {
     let spline = harmonic_spline(n_w, spw, lambda, amp);
     let road = RoadView::from_spline(&spline);
     let dx = spline.spacing();
-    let exact =
-        ExactWheeledQuarterCar::new(&car, v, dx, 9.81, ContactLaw::Unilateral).unwrap();
+    let exact = ExactWheeledQuarterCar::new(&car, v, dx, 9.81, ContactLaw::Unilateral).unwrap();
     let steady = exact
         .steady_lap(road, WheeledState::at_rest(), 1e-12, 20)
         .unwrap();
@@ -152,7 +151,8 @@ impl Reference<'_> {
 
     fn holding(&self, z: &Z, t: f64, m: RefMode) -> f64 {
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
-        ms * self.tyre_force(z, t, m) / (ms + mu) - self.car.body.suspension.stiffness * (z[0] - z[2])
+        ms * self.tyre_force(z, t, m) / (ms + mu)
+            - self.car.body.suspension.stiffness * (z[0] - z[2])
     }
 
     fn rhs(&self, z: &Z, t: f64, m: RefMode) -> Z {
@@ -232,7 +232,12 @@ impl Reference<'_> {
     }
 
     /// One lap from `z0` in mode `m0`: end state, cell loads, events `(t, kind)`.
-    fn lap(&self, z0: [f64; 4], m0: RefMode, per_half: usize) -> ([f64; 4], Vec<f64>, Vec<(f64, EventKind)>) {
+    fn lap(
+        &self,
+        z0: [f64; 4],
+        m0: RefMode,
+        per_half: usize,
+    ) -> ([f64; 4], Vec<f64>, Vec<(f64, EventKind)>) {
         let n = self.spline.len();
         let dx = self.spline.spacing();
         let h_half = 0.5 * dx / self.v;
@@ -405,8 +410,16 @@ fn events_loads_and_flights_agree_with_an_rk4_reference_with_bisection() {
             st.refined,
         );
         assert!(r.load_error < 1e-10, "{name}: loads {:e}", r.load_error);
-        assert!(r.state_error < 1e-10, "{name}: end state {:e}", r.state_error);
-        assert!(r.time_error < 1e-8, "{name}: event times {:e}", r.time_error);
+        assert!(
+            r.state_error < 1e-10,
+            "{name}: end state {:e}",
+            r.state_error
+        );
+        assert!(
+            r.time_error < 1e-8,
+            "{name}: event times {:e}",
+            r.time_error
+        );
         assert_eq!(st.flights > 0, flights, "{name}: flights {}", st.flights);
         if flights {
             assert!((st.longest_flight - r.ref_longest_flight).abs() < 1e-8);
@@ -475,7 +488,10 @@ fn mean_contact_force_is_the_weight_and_flight_cells_carry_nothing() {
     for (i, load) in lap.loads.iter().enumerate() {
         let (a, b) = ((i as f64 - 0.5) * dt, (i as f64 + 0.5) * dt);
         if flights.iter().any(|(t0, t1)| *t0 < a && b < *t1) {
-            assert!((load - s_load).abs() < 1e-12 * s_load, "cell {i}: {load} vs S = {s_load}");
+            assert!(
+                (load - s_load).abs() < 1e-12 * s_load,
+                "cell {i}: {load} vs S = {s_load}"
+            );
             checked += 1;
         }
     }
@@ -533,9 +549,16 @@ fn stiff_tyre_and_light_wheel_reproduce_the_lumped_car() {
             .fold(0.0, f64::max)
     };
     let (e1, e2) = (error(1e3, 1e-2), error(1e4, 1e-3));
-    println!("stiff-tyre limit: {e1:.3e} at (1e3, 1e-2), {e2:.3e} at (1e4, 1e-3), ratio {:.2}", e1 / e2);
+    println!(
+        "stiff-tyre limit: {e1:.3e} at (1e3, 1e-2), {e2:.3e} at (1e4, 1e-3), ratio {:.2}",
+        e1 / e2
+    );
     assert!(e2 < 1e-3, "{e2:e}");
-    assert!(e1 / e2 > 7.0 && e1 / e2 < 14.0, "first order: ratio {}", e1 / e2);
+    assert!(
+        e1 / e2 > 7.0 && e1 / e2 < 14.0,
+        "first order: ratio {}",
+        e1 / e2
+    );
 }
 
 /// Bad input names the field; a car that never touches the road is refused.

@@ -2,8 +2,8 @@
 //! Each file below is a module of its own; the root's `tests/suite.rs` checks that none is left
 //! out (`autotests = false`).
 
-mod exact_errors;
 mod exact2_wheeled;
+mod exact_errors;
 mod exact_friction;
 mod exact_linear;
 mod exact_low_speed;

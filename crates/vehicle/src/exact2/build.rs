@@ -54,7 +54,11 @@ impl StepMats {
     /// The state after the step from `z` with the road forcing monomials `q`.
     #[inline(always)]
     pub(crate) fn apply(&self, z: &Vector4<f64>, q: &[f64; 4]) -> Vector4<f64> {
-        self.e * z + self.t[0] * q[0] + self.t[1] * q[1] + self.t[2] * q[2] + self.t[3] * q[3]
+        self.e * z
+            + self.t[0] * q[0]
+            + self.t[1] * q[1]
+            + self.t[2] * q[2]
+            + self.t[3] * q[3]
             + self.tr
     }
 }
@@ -193,8 +197,18 @@ impl ExactWheeledQuarterCar {
         )?;
         check("suspension.friction", s.friction, s.friction >= 0.0, nonneg)?;
         let tyre = car.wheel.tyre;
-        check("wheel.tyre.stiffness", tyre.stiffness, tyre.stiffness > 0.0, pos)?;
-        check("wheel.tyre.damping", tyre.damping, tyre.damping >= 0.0, nonneg)?;
+        check(
+            "wheel.tyre.stiffness",
+            tyre.stiffness,
+            tyre.stiffness > 0.0,
+            pos,
+        )?;
+        check(
+            "wheel.tyre.damping",
+            tyre.damping,
+            tyre.damping >= 0.0,
+            nonneg,
+        )?;
         check("speed", speed, speed > 0.0, pos)?;
         check("spacing", spacing, spacing > 0.0, pos)?;
         check("gravity", gravity, true, "finite")?;
@@ -310,7 +324,9 @@ impl ExactWheeledQuarterCar {
         };
         for (mode, a, d, rv) in systems {
             let step = StepMats::new(&a, &d, &rv, sub_len);
-            let row = |i: usize, cols: [usize; 2]| step.e[(i, cols[0])].abs() + step.e[(i, cols[1])].abs();
+            let row = |i: usize, cols: [usize; 2]| {
+                step.e[(i, cols[0])].abs() + step.e[(i, cols[1])].abs()
+            };
             let e_abs = [
                 row(0, [0, 2]).max(row(2, [0, 2])),
                 row(0, [1, 3]).max(row(2, [1, 3])),
@@ -359,7 +375,10 @@ impl ExactWheeledQuarterCar {
         match mode.susp {
             Susp::Slip(k) if !self.smooth => {
                 let s = if k == 0 { 1.0 } else { -1.0 };
-                out.push((Role::Reversal, make(Vector4::new(0.0, s, 0.0, -s), 0.0, 0.0, 0.0)));
+                out.push((
+                    Role::Reversal,
+                    make(Vector4::new(0.0, s, 0.0, -s), 0.0, 0.0, 0.0),
+                ));
             }
             Susp::Slip(_) => {}
             Susp::Stick => {
@@ -387,18 +406,33 @@ impl ExactWheeledQuarterCar {
             if mode.flight {
                 out.push((
                     Role::Landing,
-                    make(Vector4::new(0.0, 0.0, 1.0, 0.0), 0.0, -1.0, -self.static_load / self.ct),
+                    make(
+                        Vector4::new(0.0, 0.0, 1.0, 0.0),
+                        0.0,
+                        -1.0,
+                        -self.static_load / self.ct,
+                    ),
                 ));
                 if self.dt > 0.0 {
                     out.push((
                         Role::Landing,
-                        make(Vector4::new(0.0, 0.0, self.ct, self.dt), -1.0, 0.0, -self.static_load),
+                        make(
+                            Vector4::new(0.0, 0.0, self.ct, self.dt),
+                            -1.0,
+                            0.0,
+                            -self.static_load,
+                        ),
                     ));
                 }
             } else {
                 out.push((
                     Role::LiftOff,
-                    make(Vector4::new(0.0, 0.0, -self.ct, -self.dt), 1.0, 0.0, self.static_load),
+                    make(
+                        Vector4::new(0.0, 0.0, -self.ct, -self.dt),
+                        1.0,
+                        0.0,
+                        self.static_load,
+                    ),
                 ));
             }
         }
@@ -456,7 +490,14 @@ impl ExactWheeledQuarterCar {
 impl Switch {
     /// `(g, ġ)` at state `z` with the road's `u, u̇, q, q̇` there (mode rate from `la`, `kqd`).
     #[inline(always)]
-    pub(crate) fn value_rate(&self, z: &Vector4<f64>, u: f64, ud: f64, q: f64, qd: f64) -> (f64, f64) {
+    pub(crate) fn value_rate(
+        &self,
+        z: &Vector4<f64>,
+        u: f64,
+        ud: f64,
+        q: f64,
+        qd: f64,
+    ) -> (f64, f64) {
         let g = self.l.dot(z) + self.kq * q + self.ku * u + self.k0;
         let gd = self.la.dot(z) + self.kqd * q + self.k0d + self.kq * qd + self.ku * ud;
         (g, gd)

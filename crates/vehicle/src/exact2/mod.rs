@@ -82,8 +82,8 @@ use nalgebra::{Matrix4, Vector4};
 mod build;
 mod lap;
 mod search;
-mod step;
 mod steady;
+mod step;
 
 pub use crate::VehicleError as ExactError;
 pub use crate::exact::RoadView;

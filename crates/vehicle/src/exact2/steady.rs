@@ -130,7 +130,12 @@ impl ExactWheeledQuarterCar {
             }
             prev_residual = residual;
             prev_end = Some(lap.end_state);
-            z = if newton_ok { Self::newton_start(&lap) } else { None }.unwrap_or(lap.end_state);
+            z = if newton_ok {
+                Self::newton_start(&lap)
+            } else {
+                None
+            }
+            .unwrap_or(lap.end_state);
         }
         Err(ExactError::NotPeriodic {
             laps: max_laps,

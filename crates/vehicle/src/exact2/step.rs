@@ -113,7 +113,11 @@ impl ExactWheeledQuarterCar {
     /// The slip mode a holding force `f` beyond the friction drives: `sgn f`.
     #[inline]
     fn slip_of(f: f64) -> Susp {
-        if f > 0.0 { Susp::Slip(0) } else { Susp::Slip(1) }
+        if f > 0.0 {
+            Susp::Slip(0)
+        } else {
+            Susp::Slip(1)
+        }
     }
 
     /// Propagates `run` over `[0, s_end]` of one piece, handling events. `JAC`: the Jacobian

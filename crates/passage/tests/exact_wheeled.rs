@@ -1,0 +1,157 @@
+//! The exact two-mass quarter-car driver through the passage seam: the patch-window loads of a
+//! linear car against the closed-form tyre-force response times the patch filter, the momentum
+//! balance of the loads, the contact statistics and the warm start.
+
+use std::f64::consts::TAU;
+use washboard_integrator::Options;
+use washboard_passage::{
+    Driver, DriverChoice, LoadWindow, Passage, PassageConfig, Vehicle, WarmStart,
+};
+use washboard_road::PeriodicCubicSpline;
+use washboard_vehicle::hybrid::SteadySettings;
+use washboard_vehicle::{ContactLaw, QuarterCar, Suspension, Tyre, Wheel, WheeledQuarterCar};
+
+const PER_WAVELENGTH: usize = 128;
+
+fn config(window: LoadWindow, gravity: f64) -> PassageConfig {
+    PassageConfig {
+        speed: 1.4,
+        spacing: TAU / PER_WAVELENGTH as f64,
+        samples: 2 * PER_WAVELENGTH,
+        window,
+        gravity,
+        contact: ContactLaw::Unilateral,
+        options: Options::default(),
+        steady: SteadySettings {
+            tol: 1e-12,
+            max_periods: 200,
+        },
+    }
+}
+
+fn car(zeta: f64, friction: f64) -> WheeledQuarterCar {
+    WheeledQuarterCar {
+        body: QuarterCar {
+            mass: 1.0,
+            suspension: Suspension {
+                bilinear: zeta,
+                friction,
+                ..Suspension::linear(1.0, 0.3)
+            },
+        },
+        wheel: Wheel {
+            mass: 0.15,
+            tyre: Tyre {
+                stiffness: 12.0,
+                damping: 0.1,
+            },
+        },
+    }
+}
+
+fn road(c: &PassageConfig, amp: f64) -> PeriodicCubicSpline {
+    let u: Vec<f64> = (0..c.samples)
+        .map(|i| amp * (i as f64 * c.spacing).cos())
+        .collect();
+    PeriodicCubicSpline::new(&u, c.spacing).unwrap()
+}
+
+/// `F̂_t/Û` of the linear two-mass car at ω (re, im): `K_s = c + iωd`, `K_t = c_t + iωd_t`,
+/// `Y_s = K_s Y_u/(K_s − m_s ω²)`, `(K_s + K_t − m_u ω²) Y_u − K_s Y_s = K_t U`, `F_t = K_t(Y_u − U)`.
+fn frf(car: &WheeledQuarterCar, w: f64) -> (f64, f64) {
+    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let div = |a: (f64, f64), b: (f64, f64)| {
+        let d = b.0 * b.0 + b.1 * b.1;
+        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    };
+    let s = &car.body.suspension;
+    let ks = (s.stiffness, w * s.damping);
+    let kt = (car.wheel.tyre.stiffness, w * car.wheel.tyre.damping);
+    let ratio = div(ks, (ks.0 - car.body.mass * w * w, ks.1));
+    let ksr = mul(ks, ratio);
+    let yu = div(
+        kt,
+        (
+            ks.0 + kt.0 - car.wheel.mass * w * w - ksr.0,
+            ks.1 + kt.1 - ksr.1,
+        ),
+    );
+    mul(kt, (yu.0 - 1.0, yu.1))
+}
+
+/// A patch of length a averages a harmonic load by `sinc(k a/2)` exactly; the remaining error is
+/// the spline's `(kΔx)⁴/384 ≈ 1.5e-8` of the amplitude at 128 samples per wavelength, so 5e-8
+/// of |F̂_t û|.
+#[test]
+fn patch_loads_of_a_linear_wheeled_car_are_its_frf_times_the_patch_filter() {
+    let a = 0.5;
+    let c = config(LoadWindow::Patch { length: a }, 9.81);
+    let amp = 0.01;
+    let vehicle = Vehicle::WheeledQuarterCar(car(0.0, 0.0));
+    let passage = Passage::new(&vehicle, c, DriverChoice::Auto).unwrap();
+    assert!(matches!(passage.driver(), Driver::ExactWheeled(_)));
+    let lap = passage.steady_lap(&road(&c, amp), None).unwrap();
+    let f = frf(&car(0.0, 0.0), c.speed);
+    let gain = (f.0 * f.0 + f.1 * f.1).sqrt() * amp;
+    let filter = (0.5 * a).sin() / (0.5 * a);
+    let worst = lap
+        .loads
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let x = i as f64 * c.spacing;
+            (l - amp * filter * (f.0 * x.cos() - f.1 * x.sin())).abs() / gain
+        })
+        .fold(0.0, f64::max);
+    assert!(worst < 5e-8, "{worst:e}");
+    assert_eq!(lap.contact[0].flights, 0);
+    assert_eq!(lap.contact[0].contact_fraction, 1.0);
+}
+
+/// With flights and sticking (and a damped tyre, whose landing is `N` turning positive): the
+/// loads' mean is zero (the mean total contact force is the weight, to the periodicity residual)
+/// on both windows (a patch of a whole number of cells covers every instant equally often); the contact statistics are those of
+/// the exact lap; the warm start restarts the periodic lap at once.
+#[test]
+fn flights_momentum_and_warm_start_through_the_driver() {
+    let g = 0.2;
+    let vehicle = Vehicle::WheeledQuarterCar(car(0.0, 0.1));
+    let s_load = 1.15 * g;
+    for window in [
+        LoadWindow::Cell,
+        LoadWindow::Patch {
+            length: 10.0 * TAU / PER_WAVELENGTH as f64,
+        },
+    ] {
+        let c = config(window, g);
+        let r = road(&c, 0.1);
+        let passage = Passage::new(&vehicle, c, DriverChoice::Exact).unwrap();
+        let lap = passage.steady_lap(&r, None).unwrap();
+        let mean = lap.loads.iter().sum::<f64>() / lap.loads.len() as f64;
+        assert!(mean.abs() < 1e-11 * s_load, "{window:?}: mean {mean:e}");
+        let contact = lap.contact[0];
+        assert!(contact.flights > 0 && contact.contact_fraction < 1.0);
+        assert!(contact.longest_flight > 0.0);
+        assert!(
+            lap.stats.min_contact_force <= 1e-12 * s_load,
+            "a flight: N reaches 0"
+        );
+        assert!(matches!(&lap.warm, WarmStart::General { flight, .. } if flight.len() == 1));
+        let again = passage.steady_lap(&r, Some(&lap.warm)).unwrap();
+        assert!(
+            again.stats.laps <= 2,
+            "{} laps from the warm start",
+            again.stats.laps
+        );
+        let worst = again
+            .loads
+            .iter()
+            .zip(&lap.loads)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9 * s_load, "{worst:e}");
+    }
+    let c = config(LoadWindow::Cell, g);
+    let general = Passage::new(&vehicle, c, DriverChoice::General);
+    assert!(general.is_err() || !matches!(general.unwrap().driver(), Driver::ExactWheeled(_)));
+}
