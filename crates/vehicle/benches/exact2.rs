@@ -71,11 +71,13 @@ fn bench(c: &mut Criterion) {
     });
     group.finish();
 
-    // The cascade: a light gravity so the wheel hops on the ripple (flights every lap).
-    let gravity = 1.0;
+    // The cascade: the wheel hops on the ripple (about 25 flights per lap); a slowly growing
+    // ripple (a stronger growth, or a lighter gravity, turns the hopping irregular, and then a
+    // vehicle finds no periodic lap).
+    let gravity = 9.81;
     let hop =
         ExactWheeledQuarterCar::new(&wheeled(), v, dx, gravity, ContactLaw::Unilateral).unwrap();
-    let p = 2e-3;
+    let p = 1e-3;
     let cascade = |vehicles: usize| {
         let mut u = samples(0.1);
         let mut warm = WheeledState::at_rest();

@@ -578,3 +578,55 @@ fn bad_wheeled_input_is_refused() {
     assert!(ExactWheeledQuarterCar::new(&c, 1.0, 0.1, 0.0, ContactLaw::Bilateral).is_ok());
     let _ = PI;
 }
+
+/// The lap map's Jacobian (transition matrices, saltation at slip reversals, lift-offs and
+/// landings, the momentum projection on sticking) against central differences of the end state
+/// from perturbed starts, on laps with flights: to 1e-5 of its largest entry (the differences'
+/// truncation at a step of 1e-7 of the scales, with events moving by O(step)).
+#[test]
+fn lap_jacobian_matches_finite_differences() {
+    for (zeta, friction, dt) in [(0.5, 0.0, 0.0), (0.5, 0.0, 0.1)] {
+        let mut c = car(zeta, friction, 12.0, 0.15);
+        c.wheel.tyre.damping = dt;
+        let spline = harmonic_spline(2, 64, TAU, 0.2);
+        let road = RoadView::from_spline(&spline);
+        let exact =
+            ExactWheeledQuarterCar::new(&c, 1.4, spline.spacing(), 0.2, ContactLaw::Unilateral)
+                .unwrap();
+        let lap = exact
+            .steady_lap(road, WheeledState::at_rest(), 1e-12, 300)
+            .unwrap()
+            .lap;
+        assert!(lap.stats.flights > 0);
+        let z0 = lap.start_state;
+        let scales = [lap.scale_y, lap.scale_v, lap.scale_y, lap.scale_v];
+        let big = lap
+            .jacobian
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        for j in 0..4 {
+            let h = 1e-7 * scales[j];
+            let end = |sign: f64| {
+                let mut v = z0.vector();
+                v[j] += sign * h;
+                let s = WheeledState {
+                    ys: v[0],
+                    vs: v[1],
+                    yu: v[2],
+                    vu: v[3],
+                    ..z0
+                };
+                exact.drive_lap(road, s).unwrap().end_state.vector()
+            };
+            let (p, m) = (end(1.0), end(-1.0));
+            for i in 0..4 {
+                let fd = (p[i] - m[i]) / (2.0 * h);
+                let err = (fd - lap.jacobian[i][j]).abs() / big;
+                assert!(err < 1e-5, "dt {dt}: J[{i}][{j}] = {} vs {fd}", lap.jacobian[i][j]);
+            }
+        }
+    }
+}
+
+

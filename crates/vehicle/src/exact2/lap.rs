@@ -2,6 +2,7 @@
 //! loads from momentum, the probes, the contact statistics and the lap map's Jacobian.
 
 use super::build::{StepMats, shift};
+use super::search::GCache;
 use super::step::{Acc, Run};
 use super::{
     ExactError, ExactWheeledQuarterCar, Mode, RoadView, Susp, WheeledLap, WheeledState,
@@ -48,6 +49,7 @@ impl ExactWheeledQuarterCar {
                 susp: Susp::Stick,
                 flight,
             },
+            cache: GCache::default(),
         };
         let w = z[1] - z[3];
         let decide = |run: &mut Run| {

@@ -87,6 +87,7 @@ mod step;
 
 pub use crate::VehicleError as ExactError;
 pub use crate::exact::RoadView;
+pub use steady::MAX_NEWTON_FAILURES;
 
 /// The largest `ρ L` (largest eigenvalue modulus of the mode matrices times the piece length)
 /// of one piece of the propagation and event search.

@@ -25,6 +25,16 @@ impl Local {
     }
 }
 
+/// The switching functions' `(g, ġ)` at the current piece point, carried from the end of one
+/// whole piece to the start of the next (the state and the road's `u, u̇` are continuous there)
+/// while the mode holds.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct GCache {
+    pub(crate) valid: bool,
+    pub(crate) g: [(f64, f64); 4],
+    pub(crate) next: [(f64, f64); 4],
+}
+
 /// The earliest zero of a switching function found in a piece.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Found {
@@ -62,8 +72,13 @@ impl ExactWheeledQuarterCar {
         skip: u8,
         local: &mut Option<Local>,
         refined: &mut usize,
+        cache: &mut GCache,
     ) -> Option<Found> {
-        let (ua, uda, qa, qda) = Self::road_at(pr, s_a);
+        let (ua, uda, qa, qda) = if cache.valid {
+            (0.0, 0.0, 0.0, 0.0)
+        } else {
+            Self::road_at(pr, s_a)
+        };
         let (ub, udb, qb, qdb) = Self::road_at(pr, s_b);
         let dt = s_b - s_a;
         let mut best: Option<Found> = None;
@@ -71,21 +86,27 @@ impl ExactWheeledQuarterCar {
             if skip & (1 << i) != 0 {
                 continue;
             }
-            let (ga, gda) = sw.value_rate(z_a, ua, uda, qa, qda);
-            let na = sw.noise(z_a, ua, qa);
-            if ga < -na {
-                return Some(Found {
-                    s: s_a,
-                    index: i,
-                    immediate: true,
-                });
-            }
+            let (ga, gda) = if cache.valid {
+                cache.g[i]
+            } else {
+                let (ga, gda) = sw.value_rate(z_a, ua, uda, qa, qda);
+                // (the noise only where the sign could be rounding)
+                if ga < 0.0 && ga < -sw.noise(z_a, ua, qa) {
+                    cache.valid = false;
+                    return Some(Found {
+                        s: s_a,
+                        index: i,
+                        immediate: true,
+                    });
+                }
+                (ga, gda)
+            };
             let (gb, gdb) = sw.value_rate(z_b, ub, udb, qb, qdb);
-            let nb = sw.noise(z_b, ub, qb).max(na);
-            let near = ga.min(gb) < dt * gda.abs().max(gdb.abs());
-            if !(gb < -nb || (gda < 0.0 && gdb > 0.0) || near) {
+            cache.next[i] = (gb, gdb);
+            if !(gb < 0.0 || (gda < 0.0 && gdb > 0.0) || hermite_dips(ga, gda, gb, gdb, dt)) {
                 continue;
             }
+            let nb = sw.noise(z_b, ub, qb);
             let loc = local.get_or_insert_with(|| Local::new(md, z_a, pr, s_a));
             let g = loc.series.switch_series(sw, &loc.u, &loc.q);
             let mut gd = [0.0; TAYLOR_TERMS];
@@ -143,6 +164,40 @@ impl ExactWheeledQuarterCar {
         1e-13 * (pr.t0 + self.half)
     }
 }
+
+/// The screen for a hidden double crossing: true when the cubic Hermite interpolant of `g` on
+/// the piece (end values and rates) has an interior local minimum within [`DIP_MARGIN`] of its
+/// scale `|g_a| + |g_b| + Δt(|ġ_a| + |ġ_b|)` from zero. The interpolant differs from `g` by at
+/// most `(ρΔt)⁴/384 < 2e-4` of that scale at `ρΔt ≤ MAX_RHO_L`, so a dip of `g` to zero cannot
+/// pass the screen.
+#[inline]
+fn hermite_dips(ga: f64, gda: f64, gb: f64, gdb: f64, dt: f64) -> bool {
+    let a = dt * gda;
+    let c = dt * gdb + a - 2.0 * (gb - ga);
+    let b = gb - ga - a - c;
+    let scale = ga.abs() + gb.abs() + dt * (gda.abs() + gdb.abs());
+    // p'(θ) = a + 2bθ + 3cθ²; a local minimum where p' = 0 and p'' = 2b + 6cθ > 0
+    let disc = b * b - 3.0 * a * c;
+    if disc < 0.0 {
+        return false;
+    }
+    let roots = if c != 0.0 {
+        let r = disc.sqrt();
+        [(-b - r) / (3.0 * c), (-b + r) / (3.0 * c)]
+    } else if b != 0.0 {
+        [-a / (2.0 * b), f64::NAN]
+    } else {
+        return false;
+    };
+    roots.iter().any(|&t| {
+        t > 0.0 && t < 1.0 && 2.0 * b + 6.0 * c * t > 0.0 && {
+            ga + t * (a + t * (b + t * c)) < DIP_MARGIN * scale
+        }
+    })
+}
+
+/// See [`hermite_dips`]: 50× the interpolant's error bound.
+const DIP_MARGIN: f64 = 1e-2;
 
 /// Root in `(lo, hi]` of `sign·p(s)` (monomials `p`), where `sign·p(lo) ≥ 0` is taken as
 /// positive and `sign·p(hi) < 0`: safeguarded Newton with bisection, to `tol`.

@@ -11,6 +11,9 @@ use crate::ContactMode;
 use crate::steady::{Convergence, ResidualHistory};
 use nalgebra::{Matrix4, Vector4};
 
+/// Newton steps that increased the residual after which the plain lap iteration takes over.
+pub const MAX_NEWTON_FAILURES: usize = 8;
+
 impl ExactWheeledQuarterCar {
     /// Drives laps from `start` until the lap-start state repeats to the relative tolerance
     /// `tol` (see [`WheeledSteadyLap::residual`]), at most `max_laps` laps; a Newton step on
@@ -68,7 +71,11 @@ impl ExactWheeledQuarterCar {
         let mut prev_residual = f64::INFINITY;
         let mut prev_end: Option<WheeledState> = None;
         let mut residual = f64::INFINITY;
-        let mut newton_ok = true;
+        // Newton steps that made things worse; after each a plain lap, then Newton again (the
+        // mode sequence of a lap with flights can change between laps, so one bad step says
+        // little about the next), up to MAX_NEWTON_FAILURES.
+        let mut failures = 0usize;
+        let mut newton_next = true;
         let mut history = ResidualHistory::new();
         let (mut floor, mut events) = (0.0_f64, 0usize);
         for laps in 1..=max_laps {
@@ -119,18 +126,20 @@ impl ExactWheeledQuarterCar {
                 ));
             }
             // A Newton step that made things worse: go back to the previous lap's end state (a
-            // plain iteration) and stop trying Newton.
-            if newton_ok
-                && residual > prev_residual
+            // plain iteration).
+            if residual > prev_residual
                 && let Some(end) = prev_end.take()
             {
-                newton_ok = false;
+                failures += 1;
+                newton_next = false;
                 z = end;
                 continue;
             }
             prev_residual = residual;
             prev_end = Some(lap.end_state);
-            z = if newton_ok {
+            let newton = newton_next && failures < MAX_NEWTON_FAILURES;
+            newton_next = true;
+            z = if newton {
                 Self::newton_start(&lap)
             } else {
                 None

@@ -3,7 +3,7 @@
 //! bookkeeping.
 
 use super::build::{StepMats, expm_short};
-use super::search::Local;
+use super::search::{GCache, Local};
 use super::{
     Event, EventKind, ExactError, ExactWheeledQuarterCar, Mode, ModeData, PieceRoad, Role, Susp,
     WheeledLapStats,
@@ -16,6 +16,9 @@ use nalgebra::{Matrix4, Vector4};
 pub(crate) struct Run {
     pub(crate) z: Vector4<f64>,
     pub(crate) mode: Mode,
+    /// The switching functions at `z` (valid only at a piece boundary reached by a whole piece
+    /// in the same mode).
+    pub(crate) cache: GCache,
 }
 
 /// Accumulators of one lap.
@@ -142,6 +145,7 @@ impl ExactWheeledQuarterCar {
             let md = &self.modes[mi];
             let whole = s == 0.0 && s_end == self.sub_len;
             let mut local: Option<Local> = None;
+            run.cache.valid &= s == 0.0 && skip == 0;
             let zb = if whole {
                 md.e * run.z
                     + md.t[0] * pr.q[0]
@@ -170,6 +174,7 @@ impl ExactWheeledQuarterCar {
                     skip,
                     &mut local,
                     &mut acc.stats.refined,
+                    &mut run.cache,
                 )
             };
             let Some(found) = found else {
@@ -190,6 +195,8 @@ impl ExactWheeledQuarterCar {
                     acc.stats.substeps += 1;
                 }
                 run.z = zb;
+                run.cache.valid = whole && skip == 0;
+                run.cache.g = run.cache.next;
                 if run.mode.susp == Susp::Stick {
                     // Keep w = 0 exactly (the step's two velocity rows agree to rounding only).
                     let v = (self.ms * run.z[1] + self.mu * run.z[3]) / (self.ms + self.mu);
@@ -217,6 +224,7 @@ impl ExactWheeledQuarterCar {
                 }
             }
             s = found.s;
+            run.cache.valid = false;
             events += 1;
             if events > MAX_EVENTS_PER_HALF_STEP {
                 return Err(ExactError::Zeno {
