@@ -623,10 +623,12 @@ fn lap_jacobian_matches_finite_differences() {
             for i in 0..4 {
                 let fd = (p[i] - m[i]) / (2.0 * h);
                 let err = (fd - lap.jacobian[i][j]).abs() / big;
-                assert!(err < 1e-5, "dt {dt}: J[{i}][{j}] = {} vs {fd}", lap.jacobian[i][j]);
+                assert!(
+                    err < 1e-5,
+                    "dt {dt}: J[{i}][{j}] = {} vs {fd}",
+                    lap.jacobian[i][j]
+                );
             }
         }
     }
 }
-
-

@@ -63,19 +63,36 @@ impl StepMats {
     }
 }
 
-/// The Taylor series of the motion about a piece point: `z(s) = Σ c_j s^j`.
+/// The Taylor series of the motion about a piece point: `z(s) = Σ_{j≤k} c_j s^j`, with `k` the
+/// fewest terms whose truncation `(ρτ)^{k+1}/(k+1)!` is below 1e-18 for `s ≤ τ` (at most
+/// [`TAYLOR_TERMS`]).
 #[derive(Debug, Clone)]
 pub(crate) struct Taylor {
     pub(crate) c: [Vector4<f64>; TAYLOR_TERMS + 1],
+    pub(crate) k: usize,
+}
+
+/// The fewest Taylor terms `k ≥ 4` with `x^{k+1}/(k+1)! < 1e-18` for `x = ρτ`, at most
+/// [`TAYLOR_TERMS`] (which `x ≤ MAX_RHO_L` never needs).
+#[inline]
+pub(crate) fn terms(x: f64) -> usize {
+    let mut term = x;
+    let mut k = 1;
+    while k < TAYLOR_TERMS && term > 1e-18 {
+        k += 1;
+        term *= x / k as f64;
+    }
+    k.max(4)
 }
 
 impl Taylor {
     /// The series of mode `md` from `z` with the road forcing monomials `q` (about the same
-    /// point): `c_{j+1} = (A c_j + d q_j + r δ_{j0}) / (j + 1)`.
-    pub(crate) fn new(md: &ModeData, z: &Vector4<f64>, q: &[f64; 4]) -> Self {
+    /// point), good for `s ≤ tau` (`ρ tau ≤ MAX_RHO_L`):
+    /// `c_{j+1} = (A c_j + d q_j + r δ_{j0}) / (j + 1)`.
+    pub(crate) fn new(md: &ModeData, z: &Vector4<f64>, q: &[f64; 4], k: usize) -> Self {
         let mut c = [Vector4::zeros(); TAYLOR_TERMS + 1];
         c[0] = *z;
-        for j in 0..TAYLOR_TERMS {
+        for j in 0..k {
             let mut next = md.a * c[j];
             if j < 4 {
                 next += md.d * q[j];
@@ -85,20 +102,20 @@ impl Taylor {
             }
             c[j + 1] = next / (j + 1) as f64;
         }
-        Self { c }
+        Self { c, k }
     }
 
     /// z(s).
     pub(crate) fn eval(&self, s: f64) -> Vector4<f64> {
-        let mut z = self.c[TAYLOR_TERMS];
-        for j in (0..TAYLOR_TERMS).rev() {
+        let mut z = self.c[self.k];
+        for j in (0..self.k).rev() {
             z = z * s + self.c[j];
         }
         z
     }
 
     /// The scalar series `g(s) = Σ G_j s^j` of a switching function with road monomials `u`,
-    /// `q` about the same point.
+    /// `q` about the same point (terms beyond `k` are zero).
     pub(crate) fn switch_series(
         &self,
         sw: &Switch,
@@ -106,7 +123,7 @@ impl Taylor {
         q: &[f64; 4],
     ) -> [f64; TAYLOR_TERMS + 1] {
         let mut g = [0.0; TAYLOR_TERMS + 1];
-        for (j, gj) in g.iter_mut().enumerate() {
+        for (j, gj) in g.iter_mut().enumerate().take(self.k + 1) {
             *gj = sw.l.dot(&self.c[j]);
             if j < 4 {
                 *gj += sw.kq * q[j] + sw.ku * u[j];
@@ -117,11 +134,11 @@ impl Taylor {
     }
 }
 
-/// `e^{Aτ}` by its Taylor series (τ within a piece: `ρτ ≤ MAX_RHO_L`; for the Jacobian of a
-/// partial piece).
-pub(crate) fn expm_short(a: &Matrix4<f64>, tau: f64) -> Matrix4<f64> {
+/// `e^{Aτ}` by its Taylor series with `k` terms (τ within a piece: `ρτ ≤ MAX_RHO_L`; for the
+/// Jacobian of a partial piece).
+pub(crate) fn expm_short(a: &Matrix4<f64>, tau: f64, k: usize) -> Matrix4<f64> {
     let mut p = Matrix4::identity();
-    for j in (1..=TAYLOR_TERMS).rev() {
+    for j in (1..=k).rev() {
         p = Matrix4::identity() + a * p * (tau / j as f64);
     }
     p

@@ -14,11 +14,12 @@ pub(crate) struct Local {
 }
 
 impl Local {
-    pub(crate) fn new(md: &ModeData, z: &Vector4<f64>, pr: &PieceRoad, s: f64) -> Self {
+    /// The series about piece time `s`, good up to `s + tau` (`k` terms for `ρ tau`).
+    pub(crate) fn new(md: &ModeData, z: &Vector4<f64>, pr: &PieceRoad, s: f64, k: usize) -> Self {
         let u = shift(&pr.u, s);
         let q = shift(&pr.q, s);
         Self {
-            series: Taylor::new(md, z, &q),
+            series: Taylor::new(md, z, &q, k),
             u,
             q,
         }
@@ -107,10 +108,10 @@ impl ExactWheeledQuarterCar {
                 continue;
             }
             let nb = sw.noise(z_b, ub, qb);
-            let loc = local.get_or_insert_with(|| Local::new(md, z_a, pr, s_a));
+            let loc = local.get_or_insert_with(|| Local::new(md, z_a, pr, s_a, self.terms(dt)));
             let g = loc.series.switch_series(sw, &loc.u, &loc.q);
             let mut gd = [0.0; TAYLOR_TERMS];
-            for j in 0..TAYLOR_TERMS {
+            for j in 0..loc.series.k {
                 gd[j] = (j + 1) as f64 * g[j + 1];
             }
             let n = RATE_SAMPLES + 1;
@@ -158,6 +159,12 @@ impl ExactWheeledQuarterCar {
         best
     }
 
+    /// Taylor terms for a span `tau` of a piece.
+    #[inline]
+    pub(crate) fn terms(&self, tau: f64) -> usize {
+        super::build::terms(self.rho * tau)
+    }
+
     /// The time tolerance of event location: `1e-13·(t + h)` (as the 1-DoF path).
     #[inline(always)]
     fn tolerance(&self, pr: &PieceRoad) -> f64 {
@@ -176,6 +183,11 @@ fn hermite_dips(ga: f64, gda: f64, gb: f64, gdb: f64, dt: f64) -> bool {
     let c = dt * gdb + a - 2.0 * (gb - ga);
     let b = gb - ga - a - c;
     let scale = ga.abs() + gb.abs() + dt * (gda.abs() + gdb.abs());
+    // The Hermite basis: p = H₀₀ g_a + H₀₁ g_b + H₁₀ Δt ġ_a + H₁₁ Δt ġ_b with H₀₀, H₀₁ ≥ 0
+    // summing to 1 and |H₁₀|, |H₁₁| ≤ 4/27: no dip below min(g_a, g_b) − (4/27) Δt (|ġ_a| + |ġ_b|).
+    if ga.min(gb) - (4.0 / 27.0) * dt * (gda.abs() + gdb.abs()) >= DIP_MARGIN * scale {
+        return false;
+    }
     // p'(θ) = a + 2bθ + 3cθ²; a local minimum where p' = 0 and p'' = 2b + 6cθ > 0
     let disc = b * b - 3.0 * a * c;
     if disc < 0.0 {

@@ -156,7 +156,7 @@ impl ExactWheeledQuarterCar {
             } else if let (0.0, Some(h)) = (s, hint) {
                 h[mi].apply(&run.z, &pr.q)
             } else {
-                let loc = Local::new(md, &run.z, pr, s);
+                let loc = Local::new(md, &run.z, pr, s, self.terms(s_end - s));
                 let zb = loc.series.eval(s_end - s);
                 local = Some(loc);
                 zb
@@ -185,7 +185,7 @@ impl ExactWheeledQuarterCar {
                         self.flush(acc);
                         let e = match (s, hint) {
                             (0.0, Some(h)) => h[mi].e,
-                            _ => expm_short(&md.a, s_end - s),
+                            _ => expm_short(&md.a, s_end - s, self.terms(s_end - s)),
                         };
                         acc.jac = e * acc.jac;
                     }
@@ -206,11 +206,12 @@ impl ExactWheeledQuarterCar {
                 return Ok(());
             };
             if found.s > s {
-                let loc = local.get_or_insert_with(|| Local::new(md, &run.z, pr, s));
+                let loc = local
+                    .get_or_insert_with(|| Local::new(md, &run.z, pr, s, self.terms(s_end - s)));
                 let zr = loc.series.eval(found.s - s);
                 if JAC {
                     self.flush(acc);
-                    acc.jac = expm_short(&md.a, found.s - s) * acc.jac;
+                    acc.jac = expm_short(&md.a, found.s - s, self.terms(found.s - s)) * acc.jac;
                     Self::round_off(md, acc, &run.z, &pr.q);
                 }
                 if FULL {
