@@ -144,6 +144,7 @@ fn a_warm_start_of_the_other_path_is_refused_with_its_reason() {
     let general = WarmStart::General {
         state: vec![0.0, 0.0],
         modes: vec![washboard_passage::ContactMode::Stick],
+        flight: Vec::new(),
     };
     let e = exact.steady_lap(&road(&c), Some(&general)).unwrap_err();
     assert!(e.to_string().contains("general integrator"), "{e}");
@@ -151,11 +152,13 @@ fn a_warm_start_of_the_other_path_is_refused_with_its_reason() {
     let wrong = WarmStart::General {
         state: vec![0.0; 4],
         modes: vec![washboard_passage::ContactMode::Stick; 2],
+        flight: Vec::new(),
     };
     assert!(g.accepts(&wrong).unwrap_err().contains("4 state values"));
     let nan = WarmStart::General {
         state: vec![f64::NAN, 0.0],
         modes: vec![washboard_passage::ContactMode::Stick],
+        flight: Vec::new(),
     };
     assert!(g.accepts(&nan).is_err());
 }
