@@ -155,3 +155,70 @@ fn flights_momentum_and_warm_start_through_the_driver() {
     let general = Passage::new(&vehicle, c, DriverChoice::General);
     assert!(general.is_err() || !matches!(general.unwrap().driver(), Driver::ExactWheeled(_)));
 }
+
+/// The exact path and the general path (event-aware DOP853 at rtol 1e-12) drive the same
+/// 100-vehicle cascade of the two-mass car with sticking and flights in every lap (the road
+/// deformed by `Δu = p F_t` after each vehicle, each starting from the previous vehicle's
+/// periodic state): two independent methods, so their agreement pins both. The final roads agree
+/// to 1e-8 of the road's amplitude (each lap's loads to the integrator's 1e-12 and the steady
+/// tolerance 1e-11; the cascade grows differences by at most its amplification per vehicle).
+#[test]
+fn exact_and_general_paths_agree_over_a_100_vehicle_cascade_with_flights_and_sticking() {
+    use washboard_integrator::Method;
+    // more damping than `car` so the general path's plain lap iteration (no Newton) contracts
+    // fast enough
+    let mut damped = car(0.0, 0.1);
+    damped.body.suspension.damping = 0.8;
+    damped.wheel.tyre.damping = 0.3;
+    let vehicle = Vehicle::WheeledQuarterCar(damped);
+    let mut c = config(LoadWindow::Cell, 0.2);
+    c.spacing = TAU / 64.0;
+    c.samples = 128;
+    c.steady.tol = 1e-11;
+    c.steady.max_periods = 1000;
+    c.options = Options::default()
+        .with_method(Method::Dop853)
+        .with_tolerances(1e-12, 1e-14);
+    let exact = Passage::new(&vehicle, c, DriverChoice::Exact).unwrap();
+    let general = Passage::new(&vehicle, c, DriverChoice::General).unwrap();
+    assert!(matches!(exact.driver(), Driver::ExactWheeled(_)));
+    assert!(!matches!(general.driver(), Driver::ExactWheeled(_)));
+    let p = 2e-3;
+    let start: Vec<f64> = (0..c.samples)
+        .map(|i| 0.1 * (i as f64 * c.spacing).cos())
+        .collect();
+    let cascade = |passage: &Passage| {
+        let mut u = start.clone();
+        let mut warm: Option<WarmStart> = None;
+        let (mut flights, mut sticks_or_events) = (0, 0);
+        for _ in 0..100 {
+            let road = PeriodicCubicSpline::new(&u, c.spacing).unwrap();
+            let lap = passage.steady_lap(&road, warm.as_ref()).unwrap();
+            flights += lap.contact[0].flights;
+            sticks_or_events += lap.stats.events;
+            for (ui, f) in u.iter_mut().zip(&lap.loads) {
+                *ui += p * f;
+            }
+            warm = Some(lap.warm);
+        }
+        (u, flights, sticks_or_events)
+    };
+    let (ue, fe, ee) = cascade(&exact);
+    let (ug, fg, _) = cascade(&general);
+    assert_eq!(fe, fg, "flights");
+    assert!(fe >= 100, "a flight per vehicle at least: {fe}");
+    assert!(
+        ee > 2 * fe,
+        "sticking and slip events besides the flights: {ee}"
+    );
+    let amp = ue.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let worst = ue
+        .iter()
+        .zip(&ug)
+        .map(|(a, b)| (a - b).abs() / amp)
+        .fold(0.0, f64::max);
+    println!(
+        "cascade: {fe} flights, {ee} events, road amplitude {amp:.4}, worst difference {worst:.2e}"
+    );
+    assert!(worst < 1e-8, "{worst:e}");
+}

@@ -580,25 +580,58 @@ fn bad_wheeled_input_is_refused() {
 }
 
 /// The lap map's Jacobian (transition matrices, saltation at slip reversals, lift-offs and
-/// landings, the momentum projection on sticking) against central differences of the end state
-/// from perturbed starts, on laps with flights: to 1e-5 of its largest entry (the differences'
-/// truncation at a step of 1e-7 of the scales, with events moving by O(step)).
+/// landings, the momentum projection on sticking and at a sticking start) against central
+/// differences of the end state from perturbed starts, on laps with flights (and one whose
+/// start lies inside a stick phase: the same road rotated by whole samples): to 1e-5 of its
+/// largest entry (the differences' truncation at a step of 1e-7 of the scales).
 #[test]
 fn lap_jacobian_matches_finite_differences() {
-    for (zeta, friction, dt) in [(0.5, 0.0, 0.0), (0.5, 0.0, 0.1)] {
-        let mut c = car(zeta, friction, 12.0, 0.15);
-        c.wheel.tyre.damping = dt;
-        let spline = harmonic_spline(2, 64, TAU, 0.2);
-        let road = RoadView::from_spline(&spline);
-        let exact =
-            ExactWheeledQuarterCar::new(&c, 1.4, spline.spacing(), 0.2, ContactLaw::Unilateral)
-                .unwrap();
+    let dx = TAU / 64.0;
+    let periodic = |c: &WheeledQuarterCar, samples: &[f64]| {
+        let spline = PeriodicCubicSpline::new(samples, dx).unwrap();
+        let exact = ExactWheeledQuarterCar::new(c, 1.4, dx, 0.2, ContactLaw::Unilateral).unwrap();
         let lap = exact
-            .steady_lap(road, WheeledState::at_rest(), 1e-12, 300)
+            .steady_lap(
+                RoadView::from_spline(&spline),
+                WheeledState::at_rest(),
+                1e-12,
+                300,
+            )
             .unwrap()
             .lap;
+        (spline, exact, lap)
+    };
+    let mut stick_starts = 0;
+    for (zeta, friction, dt, amp, rotate) in [
+        (0.5, 0.0, 0.0, 0.2, false),
+        (0.5, 0.0, 0.1, 0.2, false),
+        (0.0, 0.1, 0.0, 0.2, false),
+        (0.0, 0.1, 0.1, 0.1, false),
+        (0.0, 0.1, 0.1, 0.1, true),
+    ] {
+        let mut c = car(zeta, friction, 12.0, 0.15);
+        c.wheel.tyre.damping = dt;
+        let mut samples: Vec<f64> = (0..128).map(|i| amp * (i as f64 * dx).cos()).collect();
+        let (mut spline, mut exact, mut lap) = periodic(&c, &samples);
+        if rotate {
+            // the middle of the first stick phase becomes the lap start
+            let k = lap
+                .events
+                .iter()
+                .position(|e| e.kind == EventKind::Stick)
+                .unwrap();
+            let mid = 0.5 * (lap.events[k].t + lap.events[k + 1].t);
+            let shift = (mid * 1.4 / dx).round() as usize;
+            let n = samples.len();
+            samples.rotate_left(shift % n);
+            (spline, exact, lap) = periodic(&c, &samples);
+        }
+        let road = RoadView::from_spline(&spline);
         assert!(lap.stats.flights > 0);
         let z0 = lap.start_state;
+        if z0.mode == ContactMode::Stick {
+            stick_starts += 1;
+        }
         let scales = [lap.scale_y, lap.scale_v, lap.scale_y, lap.scale_v];
         let big = lap
             .jacobian
@@ -625,10 +658,11 @@ fn lap_jacobian_matches_finite_differences() {
                 let err = (fd - lap.jacobian[i][j]).abs() / big;
                 assert!(
                     err < 1e-5,
-                    "dt {dt}: J[{i}][{j}] = {} vs {fd}",
+                    "zeta {zeta} R {friction} dt {dt} rotated {rotate}: J[{i}][{j}] = {} vs {fd}",
                     lap.jacobian[i][j]
                 );
             }
         }
     }
+    assert!(stick_starts > 0, "no lap started sticking");
 }

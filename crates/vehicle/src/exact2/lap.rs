@@ -128,6 +128,11 @@ impl ExactWheeledQuarterCar {
         let start_state = Self::public(&run);
         let started_in_flight = run.mode.flight;
         let mut acc = Acc::new();
+        if run.mode.susp == Susp::Stick {
+            // A sticking start is projected onto w = 0 (momentum kept): the lap map's Jacobian
+            // starts with that projection.
+            acc.jac = self.stick_projection();
+        }
         let mut mids = if FULL { vec![0.0; n] } else { Vec::new() };
         let (mut max_y, mut max_v, mut max_u) = (0.0_f64, 0.0_f64, 0.0_f64);
         // Step matrices of the six modes at each probe offset into its piece (a window of fixed

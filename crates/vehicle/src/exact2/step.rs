@@ -113,6 +113,17 @@ impl ExactWheeledQuarterCar {
         self.ms * ft / (self.ms + self.mu) - self.c * (z[0] - z[2])
     }
 
+    /// The momentum projection onto `w = 0`: both velocities become `(m_s ẏ_s + m_u ẏ_u)/M`.
+    pub(crate) fn stick_projection(&self) -> Matrix4<f64> {
+        let (a, b) = (self.ms / (self.ms + self.mu), self.mu / (self.ms + self.mu));
+        let mut p = Matrix4::identity();
+        for row in [1, 3] {
+            p[(row, 1)] = a;
+            p[(row, 3)] = b;
+        }
+        p
+    }
+
     /// The slip mode a holding force `f` beyond the friction drives: `sgn f`.
     #[inline]
     fn slip_of(f: f64) -> Susp {
@@ -318,13 +329,7 @@ impl ExactWheeledQuarterCar {
             self.flush(acc);
             if kind == EventKind::Stick {
                 // The momentum projection onto w = 0 (the fields agree there, no saltation term).
-                let (a, b) = (self.ms / (self.ms + self.mu), self.mu / (self.ms + self.mu));
-                let mut p = Matrix4::identity();
-                for row in [1, 3] {
-                    p[(row, 1)] = a;
-                    p[(row, 3)] = b;
-                }
-                acc.jac = p * acc.jac;
+                acc.jac = self.stick_projection() * acc.jac;
             } else if crossing {
                 let nd = &self.modes[new.index()];
                 let f_old = md.a * run.z + md.d * q + md.r;
