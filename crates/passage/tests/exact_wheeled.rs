@@ -155,4 +155,3 @@ fn flights_momentum_and_warm_start_through_the_driver() {
     let general = Passage::new(&vehicle, c, DriverChoice::General);
     assert!(general.is_err() || !matches!(general.unwrap().driver(), Driver::ExactWheeled(_)));
 }
-

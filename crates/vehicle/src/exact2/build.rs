@@ -312,7 +312,7 @@ impl ExactWheeledQuarterCar {
             })
             .fold(0.0, f64::max);
         let ratio = half * rho / MAX_RHO_L;
-        if !(ratio <= MAX_PIECES) {
+        if ratio.is_nan() || ratio > MAX_PIECES {
             return Err(ExactError::InvalidParameter {
                 name: "speed",
                 value: speed,

@@ -92,9 +92,9 @@ impl ExactWheeledQuarterCar {
         let v = z[1].abs().max(z[3].abs());
         let mut ey = md.e_abs[0] * y + md.e_abs[1] * v + md.t_abs[4][0];
         let mut ev = md.e_abs[2] * y + md.e_abs[3] * v + md.t_abs[4][1];
-        for j in 0..4 {
-            ey += q[j].abs() * md.t_abs[j][0];
-            ev += q[j].abs() * md.t_abs[j][1];
+        for (qj, t) in q.iter().zip(&md.t_abs) {
+            ey += qj.abs() * t[0];
+            ev += qj.abs() * t[1];
         }
         let (ey, ev) = (f64::EPSILON * ey, f64::EPSILON * ev);
         acc.noise_y2 += ey * ey;
