@@ -52,6 +52,15 @@ impl Reference<'_> {
             - self.car.body.suspension.stiffness * (z[0] - z[2])
     }
 
+    /// `max(−δ, −N)` with the would-be contact force `N = c_t δ + d_t δ̇` (`≥ 0` in flight).
+    fn flight_margin(&self, z: &Z, t: f64) -> f64 {
+        let (u, ud) = self.road(t);
+        let ty = self.car.wheel.tyre;
+        let delta = self.s_load / ty.stiffness - (z[2] - u);
+        let normal = ty.stiffness * delta - ty.damping * (z[3] - ud);
+        (-delta).max(-normal)
+    }
+
     fn rhs(&self, z: &Z, t: f64, m: RefMode) -> Z {
         let sp = &self.car.body.suspension;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
@@ -90,8 +99,9 @@ impl Reference<'_> {
         }
         if self.unilateral {
             if m.flight {
-                let (u, _) = self.road(t);
-                g = g.min(z[2] - u - self.s_load / self.car.wheel.tyre.stiffness);
+                // in flight while the tyre is not both compressed (δ > 0) and pushing
+                // (N = c_t δ + d_t δ̇ > 0): max(−δ, −N) ≥ 0
+                g = g.min(self.flight_margin(z, t));
             } else {
                 g = g.min(self.s_load - self.tyre_force(z, t, m));
             }
@@ -110,8 +120,7 @@ impl Reference<'_> {
             return (new, EventKind::LiftOff);
         }
         if self.unilateral && m.flight {
-            let (u, _) = self.road(t);
-            if z[2] - u - self.s_load / self.car.wheel.tyre.stiffness <= 0.0 {
+            if self.flight_margin(z, t) <= 0.0 {
                 new.flight = false;
                 return (new, EventKind::Landing);
             }
@@ -277,19 +286,33 @@ fn compare(car: &WheeledQuarterCar, amp: f64, gravity: f64, law: ContactLaw) -> 
     }
 }
 
-/// Stick–slip without flight (heavy car on a small ripple), bilinear damping with flights, and
-/// Coulomb friction with both sticking and flights: the exact periodic lap against the RK4
+/// Stick–slip without flight (heavy car on a small ripple), bilinear damping with flights,
+/// Coulomb friction with both sticking and flights, and the same on a damped tyre: the exact periodic lap against the RK4
 /// reference from the same start. Tolerances: the reference's RK4 at 64 steps per half knot
 /// interval has a global error of about `(ω_hop h)⁴ T ω_hop/120 ≈ 1e-12` of the state, and its
 /// bisection locates events to 1e-13 s; a release of the stick (a grazing zero of `R − |f|`,
 /// whose rate vanishes) is located to the square root of the state error, ≈1e-9 s (measured
 /// 1.6e-9): loads and end state to 1e-10 of S and of the lap scales, event times to 1e-8 s.
+/// `c` with a damped tyre (`d_t = 0.1`): lift-off where `N = c_t δ + d_t δ̇` reaches zero with
+/// the tyre still compressed, landing where both `δ` and `N` are positive again.
+fn damped(mut c: WheeledQuarterCar) -> WheeledQuarterCar {
+    c.wheel.tyre.damping = 0.1;
+    c
+}
+
 #[test]
 fn events_loads_and_flights_agree_with_an_rk4_reference_with_bisection() {
     for (name, c, amp, g, flights) in [
         ("stick", car(0.0, 0.05, 12.0, 0.15), 0.02, 9.81, false),
         ("bilinear flight", car(0.5, 0.0, 12.0, 0.15), 0.2, 0.2, true),
         ("coulomb flight", car(0.0, 0.1, 12.0, 0.15), 0.1, 0.2, true),
+        (
+            "damped tyre",
+            damped(car(0.0, 0.1, 12.0, 0.15)),
+            0.1,
+            0.2,
+            true,
+        ),
     ] {
         let r = compare(&c, amp, g, ContactLaw::Unilateral);
         let st = &r.exact.stats;
@@ -337,6 +360,10 @@ fn events_loads_and_flights_agree_with_an_rk4_reference_with_bisection() {
             assert!((st.contact_time - contact).abs() < 1e-12 * r.exact.duration);
         } else {
             assert_eq!(st.contact_time, r.exact.duration);
+        }
+        if name == "damped tyre" {
+            // the damped tyre's lift-off (at N = 0) and landing events are among those matched
+            assert!(r.exact.events.iter().any(|e| e.kind == EventKind::LiftOff));
         }
         if name != "bilinear flight" {
             assert!(st.sticks > 0, "{name}: no sticking");
