@@ -4,6 +4,7 @@
 
 use crate::config::{LoadWindow, PassageConfig};
 use crate::error::PassageError;
+use crate::exact_wheeled::ExactWheeledDriver;
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{
     Lap, LapStats, WheelContact, load_statistics, window_means, window_means_into,
@@ -455,6 +456,8 @@ pub enum Driver {
     WheeledHalfCar(WheeledHalfDriver),
     /// The lumped quarter car under unilateral contact (glued driver, flight re-drive).
     LumpedUnilateral(LumpedUnilateralDriver),
+    /// Exact propagation (piecewise-linear two-mass quarter car).
+    ExactWheeled(Box<ExactWheeledDriver>),
 }
 
 impl Driver {
@@ -466,6 +469,7 @@ impl Driver {
             Driver::WheeledQuarterCar(d) => d,
             Driver::WheeledHalfCar(d) => d,
             Driver::LumpedUnilateral(d) => d,
+            Driver::ExactWheeled(d) => d.as_ref(),
         }
     }
 }

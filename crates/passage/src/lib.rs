@@ -18,6 +18,7 @@
 mod config;
 mod driver;
 mod error;
+mod exact_wheeled;
 mod general;
 pub mod lap;
 mod warm;
@@ -27,6 +28,7 @@ mod work;
 pub use config::{LoadWindow, PassageConfig};
 pub use driver::{Driver, ExactDriver, HalfCarDriver, QuarterCarDriver, SteadyLapDriver};
 pub use error::PassageError;
+pub use exact_wheeled::ExactWheeledDriver;
 pub use lap::{Lap, LapStats, WheelContact};
 pub use warm::{ContactMode, WarmStart};
 pub use wheeled::{LumpedUnilateralDriver, WheeledHalfDriver, WheeledQuarterDriver};
@@ -74,8 +76,10 @@ impl Passage {
     /// gets the same driver wrapped in a [`LumpedUnilateralDriver`], which re-drives a lap with
     /// lift-off on the general path with the flight mode. The lumped half car under unilateral
     /// contact keeps the glued driver (its flight mode is not modelled: a lap with lift-off stays
-    /// glued and the campaign says so; give its axles wheels for flights). Wheeled cars get the
-    /// general drivers.
+    /// glued and the campaign says so; give its axles wheels for flights). The two-mass quarter
+    /// car with a piecewise-linear suspension gets the exact path ([`ExactWheeledDriver`], both
+    /// contact laws) unless the general one is asked for; the other wheeled cars get the general
+    /// drivers.
     pub fn new(
         vehicle: &Vehicle,
         config: PassageConfig,
@@ -84,13 +88,18 @@ impl Passage {
         config.validate()?;
         let glued = match vehicle {
             Vehicle::WheeledQuarterCar(car) => {
-                if choice == DriverChoice::Exact {
-                    return Err(exact_refused());
-                }
-                return Ok(Self {
-                    driver: Driver::WheeledQuarterCar(WheeledQuarterDriver::new(car, &config)?),
-                    config,
-                });
+                let exact = match choice {
+                    DriverChoice::Auto => car.body.suspension.cubic_stiffness == 0.0,
+                    DriverChoice::Exact => true,
+                    DriverChoice::General => false,
+                };
+                let driver = if exact {
+                    // A cubic spring under `Exact`: the exact path's own error says why.
+                    Driver::ExactWheeled(Box::new(ExactWheeledDriver::new(car, &config)?))
+                } else {
+                    Driver::WheeledQuarterCar(WheeledQuarterDriver::new(car, &config)?)
+                };
+                return Ok(Self { driver, config });
             }
             Vehicle::WheeledHalfCar(car) => {
                 if choice == DriverChoice::Exact {

@@ -3,6 +3,8 @@
 //! out (`autotests = false`).
 
 mod cell_means;
+mod exact2_reference;
+mod exact2_wheeled;
 mod exact_errors;
 mod exact_friction;
 mod exact_linear;
