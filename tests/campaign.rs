@@ -216,7 +216,8 @@ fn resume_validates_every_checkpoint_field() {
     );
     corrupt(
         &|s| {
-            s["warm"] = json!([{ "general": { "state": [0.0, 0.0], "modes": ["stick"] } }]);
+            // a half car's state (4 values) for this quarter car
+            s["warm"] = json!([{ "general": { "state": [0.0, 0.0, 0.0, 0.0], "modes": ["stick", "stick"] } }]);
             rows.clone()
         },
         "warm[0]",

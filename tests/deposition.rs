@@ -225,6 +225,8 @@ fn a_glued_wheel_pulling_the_road_is_clamped_counted_and_warned() {
         json!("total"),
     );
     let scenario = set(scenario, "road.profile.amplitude", json!(30.0));
+    // glued: under unilateral contact the wheel would fly instead of pulling
+    let scenario = set(scenario, "vehicle.contact", json!("bilateral"));
     let r = multipass(scenario);
     let lifted: usize = r
         .metrics

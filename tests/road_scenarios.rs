@@ -68,6 +68,7 @@ fn column(dir: &Path, file: &str, name: &str) -> Vec<f64> {
 /// one-class fleet at a fixed speed is the one-vehicle run bit for bit, tests/traffic.rs).
 #[test]
 fn the_most_unstable_wavelength_emerges_from_a_random_road() {
+    // glued (the linear theory's setting): the car lifts off from pass ~600 on this road
     let s = shipped(
         "gravel-road-random",
         &[
@@ -75,7 +76,8 @@ fn the_most_unstable_wavelength_emerges_from_a_random_road() {
                 "traffic",
                 json!({ "classes": [{ "name": "car", "share": 1.0, "speed": 15.0,
                     "vehicle": { "type": "quarter_car", "mass": 300.0, "contact_length": 0.2,
-                        "suspension": { "stiffness": 30000.0, "damping": 1500.0 } } }] }),
+                        "suspension": { "stiffness": 30000.0, "damping": 1500.0 },
+                        "contact": "bilateral" } }] }),
             ),
             ("road.length", json!(50.0)),
             ("road.spacing", json!(0.1)),

@@ -26,7 +26,8 @@ fn out_dir(tag: &str) -> PathBuf {
 fn scenario(vehicles: usize, samples: usize, extra: &[(&str, Value)]) -> Value {
     let mut v = json!({
         "vehicle": { "type": "quarter_car", "mass": 1.0,
-                     "suspension": { "stiffness": 1.0, "damping": 0.2 }, "contact_length": PATCH },
+                     "suspension": { "stiffness": 1.0, "damping": 0.2 }, "contact_length": PATCH,
+                     "contact": "bilateral" },
         "road": { "profile": { "type": "harmonic", "wavelength": WAVELENGTH, "amplitude": 0.01 },
                   "ring_wavelengths": 4, "samples_per_wavelength": samples },
         "speed": SPEED,

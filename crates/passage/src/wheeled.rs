@@ -9,6 +9,7 @@ use crate::error::PassageError;
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{Lap, WheelContact, load_statistics, window_means};
 use crate::warm::WarmStart;
+use crate::work::PassageWork;
 use nalgebra::SVector;
 use washboard_integrator::Start;
 use washboard_road::{PeriodicCubicSpline, RoadProfile};
@@ -414,6 +415,31 @@ impl LumpedUnilateralDriver {
     }
 }
 
+impl LumpedUnilateralDriver {
+    /// The warm start of the glued driver: a flight lap's general state that ends on the road,
+    /// read as the exact path's state where the glued driver is exact; `None` where the warm
+    /// start flies (the flight lap takes it as it is).
+    fn glued_warm(
+        &self,
+        warm: Option<&WarmStart>,
+    ) -> Result<Option<Option<WarmStart>>, PassageError> {
+        Ok(match warm {
+            Some(w) if w.flies(0) => None,
+            Some(w @ WarmStart::General { state, modes, .. })
+                if matches!(*self.glued, Driver::Exact(_)) =>
+            {
+                check_general(w, 2, 1).map_err(PassageError::WarmStart)?;
+                Some(Some(WarmStart::Exact {
+                    y: state[0],
+                    ydot: state[1],
+                    mode: modes[0],
+                }))
+            }
+            _ => Some(None),
+        })
+    }
+}
+
 impl SteadyLapDriver for LumpedUnilateralDriver {
     fn steady_lap(
         &self,
@@ -421,27 +447,33 @@ impl SteadyLapDriver for LumpedUnilateralDriver {
         road: &PeriodicCubicSpline,
         warm: Option<&WarmStart>,
     ) -> Result<Lap, PassageError> {
-        check_road(config, road)?;
-        let glued_warm = match warm {
-            Some(w) if w.flies(0) => return self.flight_lap(config, road, warm),
-            Some(w @ WarmStart::General { state, modes, .. })
-                if matches!(*self.glued, Driver::Exact(_)) =>
-            {
-                // a warm start from a flight lap that ends on the road: the exact path's state
-                check_general(w, 2, 1).map_err(PassageError::WarmStart)?;
-                Some(WarmStart::Exact {
-                    y: state[0],
-                    ydot: state[1],
-                    mode: modes[0],
-                })
-            }
-            w => w.cloned(),
-        };
-        let lap = self.glued.steady_lap(config, road, glued_warm.as_ref())?;
-        if lap.stats.min_contact_force < 0.0 {
-            return self.flight_lap(config, road, glued_warm.as_ref());
-        }
+        let mut lap = Lap::empty();
+        self.steady_lap_into(config, road, warm, &mut PassageWork::new(), &mut lap)?;
         Ok(lap)
+    }
+
+    /// The glued driver's lap in place (no allocation on the exact path while the wheel stays
+    /// on the road); a lap that pulls is driven again with the flight mode.
+    fn steady_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        check_road(config, road)?;
+        let Some(converted) = self.glued_warm(warm)? else {
+            *lap = self.flight_lap(config, road, warm)?;
+            return Ok(());
+        };
+        let glued_warm = converted.as_ref().or(warm);
+        self.glued
+            .steady_lap_into(config, road, glued_warm, work, lap)?;
+        if lap.stats.min_contact_force < 0.0 {
+            *lap = self.flight_lap(config, road, glued_warm)?;
+        }
+        Ok(())
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {

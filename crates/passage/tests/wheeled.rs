@@ -492,3 +492,22 @@ fn the_lumped_quarter_car_flies_under_unilateral_contact() {
     assert_eq!(a.loads, b.loads);
     let _ = LinearHalfCar::new(&h).unwrap();
 }
+
+/// A mass or inertia so small that its inverse overflows makes the fastest mode infinitely
+/// fast: the passage is refused as stiff before it integrates (it used to step for minutes), for
+/// the lumped and the wheeled half car alike.
+#[test]
+fn an_inertia_whose_inverse_overflows_is_refused_as_stiff() {
+    let c = config(ContactLaw::Unilateral, 15.0);
+    let u = harmonic(&c, 1e-3);
+    let mut wheeled = half();
+    wheeled.body.inertia = 5e-324;
+    let mut lumped = half().body;
+    lumped.inertia = 5e-324;
+    for vehicle in [Vehicle::WheeledHalfCar(wheeled), Vehicle::HalfCar(lumped)] {
+        let e = Passage::new(&vehicle, c, DriverChoice::Auto)
+            .and_then(|p| p.steady_lap(&spline(&c, &u), None))
+            .unwrap_err();
+        assert!(e.to_string().contains("stiff"), "{e}");
+    }
+}

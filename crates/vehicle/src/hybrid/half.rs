@@ -141,6 +141,11 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<4> for HalfCarModel<'_, R> {
             -a * kf, -b * kr, -a * df, -b * dr,
             -b * kf, -c * kr, -b * df, -c * dr,
         );
+        // a non-finite entry (a mass or inertia so small that its inverse overflows) is an
+        // infinitely fast mode: the stiffness check refuses it instead of integrating forever
+        if m.iter().any(|x| !x.is_finite()) {
+            return Some(f64::INFINITY);
+        }
         let rate = m
             .complex_eigenvalues()
             .iter()

@@ -289,6 +289,11 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<8> for WheeledHalfModel<'_, R> {
                 a[(4 + r, 4 + c)] = md[(r, c)];
             }
         }
+        // a non-finite entry (a mass or inertia so small that its inverse overflows) is an
+        // infinitely fast mode: the stiffness check refuses it instead of integrating forever
+        if a.iter().any(|x| !x.is_finite()) {
+            return Some(f64::INFINITY);
+        }
         let rate = a
             .complex_eigenvalues()
             .iter()
