@@ -219,7 +219,7 @@ pub(crate) fn passage_vehicle(s: &Scenario) -> Result<Vehicle, Error> {
     }
     let vehicle = vehicle_of(&s.vehicle);
     let loads = static_loads_of(&vehicle, s.gravity);
-    if let Some(bad) = loads.iter().find(|l| !(**l > 0.0)) {
+    if let Some(bad) = loads.iter().find(|l| l.is_nan() || **l <= 0.0) {
         return Err(invalid(
             "gravity",
             format!(

@@ -119,11 +119,9 @@ impl Reference<'_> {
             new.flight = true;
             return (new, EventKind::LiftOff);
         }
-        if self.unilateral && m.flight {
-            if self.flight_margin(z, t) <= 0.0 {
-                new.flight = false;
-                return (new, EventKind::Landing);
-            }
+        if self.unilateral && m.flight && self.flight_margin(z, t) <= 0.0 {
+            new.flight = false;
+            return (new, EventKind::Landing);
         }
         let f = self.holding(z, t, m);
         if m.s != 0 && m.s as f64 * w <= 0.0 && f.abs() <= sp.friction {

@@ -205,7 +205,7 @@ impl ExactQuarterCar {
             bucket_next,
         } = work;
         self.probes_into(road, positions, probes, unsorted, bucket_start, bucket_next)?;
-        self.steady_into(road, start, tol, max_laps, Some(probes), trace, steady)
+        self.steady_into(road, start, (tol, max_laps), Some(probes), trace, steady)
     }
 
     /// The probes of `positions`: (half step, time into it, index), sorted along the lap.

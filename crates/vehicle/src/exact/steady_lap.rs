@@ -34,19 +34,19 @@ impl ExactQuarterCar {
     ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
         let mut out = SteadyLap::blank();
         let mut trace = Vec::new();
-        self.steady_into(road, start, tol, max_laps, probes, &mut trace, &mut out)?;
+        self.steady_into(road, start, (tol, max_laps), probes, &mut trace, &mut out)?;
         Ok((out, trace))
     }
 
     /// [`Self::steady`] into `out` and `trace`, reusing their storage: every lap of the
     /// iteration is driven into `out.lap` (the iteration needs only the last lap's end state,
     /// Jacobian and scales), so nothing is allocated once they hold N loads and the probes.
+    /// `(tol, max_laps)`: the residual tolerance and the most laps, as for [`Self::steady`].
     pub(super) fn steady_into(
         &self,
         road: RoadView<'_>,
         start: State,
-        tol: f64,
-        max_laps: usize,
+        (tol, max_laps): (f64, usize),
         probes: Option<&[(usize, f64, usize)]>,
         trace: &mut Vec<TracePoint>,
         out: &mut SteadyLap,
