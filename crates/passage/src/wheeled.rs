@@ -376,7 +376,11 @@ impl LumpedUnilateralDriver {
         glued: Driver,
         config: &PassageConfig,
     ) -> Result<Self, PassageError> {
-        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        // The model's checks (car, speed, static load) do not read the road: a flat ring of the
+        // fewest samples stands in (a ring of the configured size costs a spline solve, ~0.1 ms
+        // at 4096 samples, for every passage built at a drawn speed).
+        let flat =
+            PeriodicCubicSpline::new(&[0.0; PeriodicCubicSpline::MIN_SAMPLES], config.spacing)?;
         LumpedFlightModel::new(*car, &flat, config.speed, config.gravity)?;
         Ok(Self {
             car: *car,
