@@ -15,6 +15,7 @@ mod parse;
 mod road;
 pub mod stop;
 pub mod traffic;
+mod vehicle;
 mod wheel;
 pub use deposition::{DepositionSpec, LoadBasis};
 pub use parse::from_value;
