@@ -196,6 +196,22 @@ fn scalar_rate(a: f64, b: f64) -> f64 {
     }
 }
 
+/// The largest eigenvalue modulus [1/s] of a linearised car's first-order system matrix `a`.
+/// A non-finite entry (a mass or inertia so small that its inverse overflows) is an infinitely
+/// fast mode, so the stiffness check refuses the car instead of integrating forever; `None` where
+/// the eigenvalues of a finite matrix are not finite.
+fn fastest_mode<const D: usize>(a: &nalgebra::SMatrix<f64, D, D>) -> Option<f64> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return Some(f64::INFINITY);
+    }
+    let rate = nalgebra::DMatrix::from_column_slice(D, D, a.as_slice())
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max);
+    rate.is_finite().then_some(rate)
+}
+
 /// The stiffer of the two slip branches' damping `d(1 + |ζ|)` [N s/m] (the faster mode).
 fn max_damping(s: &Suspension) -> f64 {
     s.damping * (1.0 + s.bilinear.abs())

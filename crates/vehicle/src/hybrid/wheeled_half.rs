@@ -289,17 +289,7 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<8> for WheeledHalfModel<'_, R> {
                 a[(4 + r, 4 + c)] = md[(r, c)];
             }
         }
-        // a non-finite entry (a mass or inertia so small that its inverse overflows) is an
-        // infinitely fast mode: the stiffness check refuses it instead of integrating forever
-        if a.iter().any(|x| !x.is_finite()) {
-            return Some(f64::INFINITY);
-        }
-        let rate = a
-            .complex_eigenvalues()
-            .iter()
-            .map(|l| l.norm())
-            .fold(0.0, f64::max);
-        rate.is_finite().then_some(rate)
+        super::fastest_mode(&a)
     }
 
     fn next_breakpoint(&self, t: f64) -> Option<f64> {

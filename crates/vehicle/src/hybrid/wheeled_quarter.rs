@@ -173,17 +173,7 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<4> for WheeledQuarterModel<'_, R
             0.0, 0.0, 0.0, 1.0,
             k / mu, d / mu, -(k + kt) / mu, -(d + dt) / mu,
         );
-        // a non-finite entry (a mass or inertia so small that its inverse overflows) is an
-        // infinitely fast mode: the stiffness check refuses it instead of integrating forever
-        if m.iter().any(|x| !x.is_finite()) {
-            return Some(f64::INFINITY);
-        }
-        let rate = m
-            .complex_eigenvalues()
-            .iter()
-            .map(|l| l.norm())
-            .fold(0.0, f64::max);
-        rate.is_finite().then_some(rate)
+        super::fastest_mode(&m)
     }
 
     fn next_breakpoint(&self, t: f64) -> Option<f64> {
