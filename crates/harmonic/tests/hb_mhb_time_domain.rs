@@ -2,22 +2,26 @@
 //! its periodic steady state (bilinear damper, regularised and exact Coulomb friction): the
 //! error falls as H grows, at the rates the module docs quote.
 
-use std::f64::consts::PI;
-
 use crate::hb_mhb::{base_road, c};
 use num_complex::Complex64;
 use washboard_harmonic::{FrictionModel, MhbConfig, MhbSolver, QuarterCarGroups};
+use washboard_test_models::QuarterCarOde;
 
 fn no_friction(_: f64) -> f64 {
     0.0
 }
 
-/// Periodic steady state of x'' + βx' + ζβ|x'| + r·s(x') + x = η² cos(ητ) (s smooth, or r = 0:
-/// no sticking) by RK4
-/// with `m` fixed steps per period, run for `periods` periods; returns the harmonics 0..=h of x
-/// over the last period and the change of the state over that period (periodicity residual).
-/// RK4's local error is O(step⁵) on smooth stretches and O(step³) on the two steps per period
-/// containing a kink of |x'| (the solution is C¹ in (x, x') there), so m = 2^15 gives ~1e-11.
+/// The shared RK4 reference of the groups' ODE ([`QuarterCarOde`]).
+fn ode(g: &QuarterCarGroups) -> QuarterCarOde {
+    QuarterCarOde {
+        beta: g.beta,
+        zeta: g.zeta,
+        r: g.r,
+        eta: g.eta,
+    }
+}
+
+/// The smooth-friction steady state as (harmonics, periodicity residual).
 fn rk4_reference(
     g: &QuarterCarGroups,
     friction: &dyn Fn(f64) -> f64,
@@ -25,55 +29,8 @@ fn rk4_reference(
     periods: usize,
     h: usize,
 ) -> (Vec<Complex64>, f64) {
-    let (beta, zeta, eta, r) = (g.beta, g.zeta, g.eta, g.r);
-    let period = 2.0 * PI / eta;
-    let dt = period / m as f64;
-    let f = |t: f64, x: f64, v: f64| {
-        (
-            v,
-            eta * eta * (eta * t).cos() - beta * v - zeta * beta * v.abs() - r * friction(v) - x,
-        )
-    };
-    let (mut x, mut v) = (0.0, 0.0);
-    let mut start = (0.0, 0.0);
-    let mut samples = Vec::with_capacity(m);
-    for p in 0..periods {
-        if p == periods - 1 {
-            start = (x, v);
-        }
-        for k in 0..m {
-            let t = (p * m + k) as f64 * dt;
-            if p == periods - 1 {
-                samples.push(x);
-            }
-            let k1 = f(t, x, v);
-            let k2 = f(t + dt / 2.0, x + dt / 2.0 * k1.0, v + dt / 2.0 * k1.1);
-            let k3 = f(t + dt / 2.0, x + dt / 2.0 * k2.0, v + dt / 2.0 * k2.1);
-            let k4 = f(t + dt, x + dt * k3.0, v + dt * k3.1);
-            x += dt / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-            v += dt / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-        }
-    }
-    let residual = (x - start.0).abs().max((v - start.1).abs());
-    // x is C² with a jump in x''' (coefficients ~1/k⁴): the periodic rectangle rule's folding error
-    // at m = 2^15 samples is ~1e-18, negligible.
-    let harmonics = (0..=h)
-        .map(|j| {
-            let s: Complex64 = samples
-                .iter()
-                .enumerate()
-                .map(|(n, xv)| {
-                    xv * Complex64::from_polar(1.0, -(j as f64) * 2.0 * PI * n as f64 / m as f64)
-                })
-                .sum();
-            s * if j == 0 {
-                1.0 / m as f64
-            } else {
-                2.0 / m as f64
-            }
-        })
-        .collect();
-    (harmonics, residual)
+    let r = ode(g).smooth_steady(friction, m, periods, h);
+    (r.harmonics, r.residual)
 }
 
 #[test]
@@ -221,102 +178,15 @@ fn coulomb_mhb_converges_to_the_regularised_time_domain_solution() {
     assert!(errors[errors.len() - 1] < 1e-9, "{errors:?}");
 }
 
-/// Periodic steady state with exact Coulomb friction in non-stop motion: RK4 with the friction
-/// sign fixed per mode; a step whose end has the other sign of x' is redone by bisection on its
-/// length down to the crossing (to 1e-15 in τ), the mode flips and the step goes on. It asserts
-/// that the motion slips through each zero (the new mode accelerates away from x' = 0), i.e.
-/// no sticking. Returns harmonics 0..=h of x over the last period and the periodicity residual.
+/// The exact-Coulomb non-stop steady state as (harmonics, periodicity residual).
 fn rk4_coulomb_reference(
     g: &QuarterCarGroups,
     m: usize,
     periods: usize,
     h: usize,
 ) -> (Vec<Complex64>, f64) {
-    let (beta, zeta, eta, r) = (g.beta, g.zeta, g.eta, g.r);
-    let period = 2.0 * PI / eta;
-    let dt = period / m as f64;
-    let acc = |t: f64, x: f64, v: f64, s: f64| {
-        eta * eta * (eta * t).cos() - beta * v - zeta * beta * v.abs() - r * s - x
-    };
-    let rk4 = |t: f64, x: f64, v: f64, s: f64, h: f64| {
-        let k1 = (v, acc(t, x, v, s));
-        let k2 = (
-            v + h / 2.0 * k1.1,
-            acc(t + h / 2.0, x + h / 2.0 * k1.0, v + h / 2.0 * k1.1, s),
-        );
-        let k3 = (
-            v + h / 2.0 * k2.1,
-            acc(t + h / 2.0, x + h / 2.0 * k2.0, v + h / 2.0 * k2.1, s),
-        );
-        let k4 = (v + h * k3.1, acc(t + h, x + h * k3.0, v + h * k3.1, s));
-        (
-            x + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
-            v + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),
-        )
-    };
-    let (mut x, mut v, mut s) = (0.0, 0.0, 1.0);
-    // Start slipping upwards: x'(0) = 0 with the forcing η² > r pushing it up.
-    let mut start = (0.0, 0.0);
-    let mut samples = Vec::with_capacity(m);
-    for p in 0..periods {
-        if p == periods - 1 {
-            start = (x, v);
-        }
-        for k in 0..m {
-            let t0 = (p * m + k) as f64 * dt;
-            if p == periods - 1 {
-                samples.push(x);
-            }
-            let mut t = t0;
-            let mut left = dt;
-            loop {
-                let (x1, v1) = rk4(t, x, v, s, left);
-                if v1 * s >= 0.0 {
-                    (x, v) = (x1, v1);
-                    break;
-                }
-                // Crossing inside: bisect the sub-step length for v(τ) = 0.
-                let (mut lo, mut hi) = (0.0, left);
-                while hi - lo > 1e-15 {
-                    let mid = 0.5 * (lo + hi);
-                    let (_, vm) = rk4(t, x, v, s, mid);
-                    if vm * s >= 0.0 {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                let (xc, _) = rk4(t, x, v, s, hi);
-                t += hi;
-                left -= hi;
-                x = xc;
-                v = 0.0;
-                s = -s;
-                assert!(
-                    acc(t, x, 0.0, s) * s > 0.0,
-                    "the reference sticks at t = {t}"
-                );
-            }
-        }
-    }
-    let residual = (x - start.0).abs().max((v - start.1).abs());
-    let harmonics = (0..=h)
-        .map(|j| {
-            let sum: Complex64 = samples
-                .iter()
-                .enumerate()
-                .map(|(n, xv)| {
-                    xv * Complex64::from_polar(1.0, -(j as f64) * 2.0 * PI * n as f64 / m as f64)
-                })
-                .sum();
-            sum * if j == 0 {
-                1.0 / m as f64
-            } else {
-                2.0 / m as f64
-            }
-        })
-        .collect();
-    (harmonics, residual)
+    let r = ode(g).coulomb_steady(m, periods, h);
+    (r.harmonics, r.residual)
 }
 
 #[test]

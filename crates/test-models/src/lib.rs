@@ -7,12 +7,17 @@
 //! - [`den_hartog`]: the harmonically forced oscillator with viscous and Coulomb friction and
 //!   Den Hartog's (1931) exact non-stop steady state;
 //! - [`fourier`]: the Fourier coefficients of a piecewise-smooth periodic function by composite
-//!   Simpson on each smooth piece (the oracle of the harmonic-balance tests).
+//!   Simpson on each smooth piece (the oracle of the harmonic-balance tests);
+//! - [`quarter_rk4`]: the dimensionless quarter car (bilinear damper, smooth or exact Coulomb
+//!   friction) driven to its periodic steady state by fixed-step RK4, with the harmonics of the
+//!   last period and its periodicity residual (the time-domain reference of the MHB tests).
 //!
 //! Dev-only (`publish = false`): a dev-dependency of the crates whose tests use it.
 
 pub mod den_hartog;
 pub mod fourier;
+pub mod quarter_rk4;
 
 pub use den_hartog::{DenHartog, DenHartogProblem};
 pub use fourier::fourier_coefficients;
+pub use quarter_rk4::{QuarterCarOde, SteadyReference, sampled_harmonics};
