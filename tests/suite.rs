@@ -4,6 +4,7 @@
 
 mod campaign;
 mod cli;
+mod cli_bad_input;
 mod deposition;
 mod deposition_io;
 mod multipass;
@@ -16,6 +17,7 @@ mod road_scenarios;
 mod stop_conditions;
 mod sweep;
 mod traffic;
+mod traffic_files;
 
 /// A test file not listed in its crate's `tests/suite.rs` would silently never run (every crate
 /// sets `autotests = false`): every `tests/*.rs` file of the workspace is a module of its suite,
