@@ -41,6 +41,8 @@ pub struct PeriodicCubicSpline {
     inv_spacing: f64,
     period: f64,
     coefficients: Vec<[f64; 4]>,
+    /// The cyclic solver's factorisation for the current N (see [`CyclicFactor`]).
+    factor: CyclicFactor,
 }
 
 impl PeriodicCubicSpline {
@@ -68,6 +70,7 @@ impl PeriodicCubicSpline {
             inv_spacing: 1.0 / spacing,
             period: 0.0,
             coefficients: Vec::new(),
+            factor: CyclicFactor::default(),
         };
         spline.refit(samples)?;
         Ok(spline)
@@ -93,7 +96,10 @@ impl PeriodicCubicSpline {
         for (i, row) in rows.iter_mut().enumerate() {
             row[2] = scale * (samples[next(i)] - 2.0 * samples[i] + samples[prev(i)]);
         }
-        solve_cyclic_1_4_1_in_place(rows);
+        if self.factor.rows.len() != n {
+            self.factor = CyclicFactor::new(n);
+        }
+        self.factor.solve_in_place(rows);
         let (inv_h, h_6) = (1.0 / h, h / 6.0);
         // Row i needs M_i and M_{i+1}: ascending, row i + 1 still holds its M when row i is
         // written, except for the last row, which needs M_0 (kept aside).
@@ -216,46 +222,80 @@ fn check_samples(samples: &[f64]) -> Result<(), RoadError> {
 #[cfg(test)]
 fn solve_cyclic_1_4_1(rhs: &[f64]) -> Vec<f64> {
     let mut rows: Vec<[f64; 4]> = rhs.iter().map(|&r| [0.0, 0.0, r, 0.0]).collect();
-    solve_cyclic_1_4_1_in_place(&mut rows);
+    CyclicFactor::new(rows.len()).solve_in_place(&mut rows);
     rows.iter().map(|row| row[2]).collect()
 }
 
-/// [`solve_cyclic_1_4_1`] in place on rows of four: `rows[i][2]` holds `r_i` on entry and `x_i`
-/// on exit; columns 0 and 1 are scratch (the elimination's pivots and the Sherman–Morrison
-/// vector), column 3 is left alone. N ≥ 3.
-fn solve_cyclic_1_4_1_in_place(rows: &mut [[f64; 4]]) {
-    const PIVOT: usize = 0;
-    const Z: usize = 1;
-    const X: usize = 2;
-    let n = rows.len();
-    // A = A' + u vᵀ with u = (γ, 0, …, 0, 1), v = (1, 0, …, 0, 1/γ); corners α = β = 1.
-    let gamma = -4.0;
-    // Forward elimination of the tridiagonal A' (sub = super = 1), shared by both solves:
-    // inv_denom[i] = 1/(diag'_i − c'_{i−1}), and c'_i = inv_denom[i] (super-diagonal 1).
-    rows[0][PIVOT] = 1.0 / (4.0 - gamma);
-    for i in 1..n {
-        let diag = if i == n - 1 { 4.0 - 1.0 / gamma } else { 4.0 };
-        rows[i][PIVOT] = 1.0 / (diag - rows[i - 1][PIVOT]);
-    }
-    let solve = |rows: &mut [[f64; 4]], col: usize| {
-        rows[0][col] *= rows[0][PIVOT];
+/// The part of [`solve_cyclic_1_4_1`] that depends on N only, kept by the spline so that a
+/// refit through new samples of the same count does not repeat it (N serially dependent
+/// divisions and a second tridiagonal solve): per row the forward elimination's pivot
+/// `1/(diag'_i − c'_{i−1})` and the Sherman–Morrison vector `z = A'⁻¹ u`, and
+/// `1 + vᵀz`. The solve then does the arithmetic of the unfactored one in the same order, so
+/// its results are the same bit for bit.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct CyclicFactor {
+    /// `[pivot_i, z_i]` per row.
+    rows: Vec<[f64; 2]>,
+    /// `1 + z_0 + z_{N−1}/γ`.
+    denominator: f64,
+}
+
+/// The Sherman–Morrison split `A = A' + u vᵀ`, `u = (γ, 0, …, 0, 1)`, `v = (1, 0, …, 0, 1/γ)`
+/// (corners α = β = 1).
+const GAMMA: f64 = -4.0;
+
+impl CyclicFactor {
+    /// The factorisation for N ≥ 3 rows.
+    fn new(n: usize) -> Self {
+        let mut rows = vec![[0.0; 2]; n];
+        // Forward elimination of the tridiagonal A' (sub = super = 1), shared by both solves:
+        // pivot_i = 1/(diag'_i − c'_{i−1}), and c'_i = pivot_i (super-diagonal 1).
+        // The pivots of the rows of diagonal 4 converge to 2 − √3 (factor about 0.07 a row) and
+        // reach a fixed point of the rounded recurrence after some twenty rows: from a repeat
+        // on, every such row has the same pivot, copied instead of divided again (the same
+        // values, bit for bit).
+        rows[0][0] = 1.0 / (4.0 - GAMMA);
+        let mut fixed = false;
+        for i in 1..n - 1 {
+            rows[i][0] = if fixed {
+                rows[i - 1][0]
+            } else {
+                1.0 / (4.0 - rows[i - 1][0])
+            };
+            fixed = fixed || (i > 1 && rows[i][0] == rows[i - 1][0]);
+        }
+        rows[n - 1][0] = 1.0 / ((4.0 - 1.0 / GAMMA) - rows[n - 2][0]);
+        rows[0][1] = GAMMA;
+        rows[n - 1][1] = 1.0;
+        rows[0][1] *= rows[0][0];
         for i in 1..n {
-            rows[i][col] = (rows[i][col] - rows[i - 1][col]) * rows[i][PIVOT];
+            rows[i][1] = (rows[i][1] - rows[i - 1][1]) * rows[i][0];
         }
         for i in (0..n - 1).rev() {
-            rows[i][col] -= rows[i][PIVOT] * rows[i + 1][col];
+            rows[i][1] -= rows[i][0] * rows[i + 1][1];
         }
-    };
-    solve(rows, X);
-    for row in rows.iter_mut() {
-        row[Z] = 0.0;
+        let denominator = 1.0 + rows[0][1] + rows[n - 1][1] / GAMMA;
+        Self { rows, denominator }
     }
-    rows[0][Z] = gamma;
-    rows[n - 1][Z] = 1.0;
-    solve(rows, Z);
-    let fact = (rows[0][X] + rows[n - 1][X] / gamma) / (1.0 + rows[0][Z] + rows[n - 1][Z] / gamma);
-    for row in rows.iter_mut() {
-        row[X] -= fact * row[Z];
+
+    /// Solves in place on rows of four: `rows[i][2]` holds `r_i` on entry and `x_i` on exit;
+    /// the other columns are left alone. `rows` has this factorisation's N rows.
+    fn solve_in_place(&self, rows: &mut [[f64; 4]]) {
+        const X: usize = 2;
+        let f = &self.rows;
+        let n = rows.len();
+        debug_assert_eq!(f.len(), n);
+        rows[0][X] *= f[0][0];
+        for i in 1..n {
+            rows[i][X] = (rows[i][X] - rows[i - 1][X]) * f[i][0];
+        }
+        for i in (0..n - 1).rev() {
+            rows[i][X] -= f[i][0] * rows[i + 1][X];
+        }
+        let fact = (rows[0][X] + rows[n - 1][X] / GAMMA) / self.denominator;
+        for (row, fi) in rows.iter_mut().zip(f) {
+            row[X] -= fact * fi[1];
+        }
     }
 }
 
@@ -276,6 +316,22 @@ mod tests {
                 "row {i}: {lhs} vs {}",
                 rhs[i]
             );
+        }
+    }
+
+    #[test]
+    fn the_factor_pivots_are_those_of_the_plain_recurrence_bit_for_bit() {
+        // The copied fixed point changes no pivot: compare with the recurrence divided out on
+        // every row, short rings (no fixed point reached) and long ones.
+        for n in [3, 4, 5, 17, 40, 2048] {
+            let f = CyclicFactor::new(n);
+            let mut p = 1.0 / (4.0 - GAMMA);
+            assert_eq!(f.rows[0][0].to_bits(), p.to_bits(), "n = {n}, row 0");
+            for i in 1..n {
+                let diag = if i == n - 1 { 4.0 - 1.0 / GAMMA } else { 4.0 };
+                p = 1.0 / (diag - p);
+                assert_eq!(f.rows[i][0].to_bits(), p.to_bits(), "n = {n}, row {i}");
+            }
         }
     }
 
