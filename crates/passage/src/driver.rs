@@ -71,6 +71,17 @@ pub(crate) fn general_words(config: &PassageConfig) -> &'static str {
     }
 }
 
+/// A flat ring standing in for the road while a driver checks its model's parameters: the
+/// models' constructors read the car, speed and gravity, never the road, and the configured
+/// sampling is checked by [`PassageConfig::validate`]. The fewest samples, so that a passage
+/// built per pass (a traffic class at a drawn speed) costs no spline solve of the ring's size.
+pub(crate) fn check_ring(config: &PassageConfig) -> Result<PeriodicCubicSpline, PassageError> {
+    Ok(PeriodicCubicSpline::new(
+        &[0.0; PeriodicCubicSpline::MIN_SAMPLES],
+        config.spacing,
+    )?)
+}
+
 pub(crate) fn check_road(
     config: &PassageConfig,
     road: &PeriodicCubicSpline,
@@ -254,10 +265,10 @@ pub struct QuarterCarDriver {
 }
 
 impl QuarterCarDriver {
-    /// The driver; checks the car on a flat road of the configured sampling.
+    /// The driver; checks the car (on a flat stand-in road).
     pub fn new(car: &QuarterCar, config: &PassageConfig) -> Result<Self, PassageError> {
         config.validate()?;
-        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        let flat = check_ring(config)?;
         QuarterCarModel::new(*car, &flat, config.speed)?;
         Ok(Self { car: *car })
     }
@@ -333,11 +344,11 @@ pub struct HalfCarDriver {
 }
 
 impl HalfCarDriver {
-    /// The driver; checks the car on a flat road of the configured sampling (the inertia must
+    /// The driver; checks the car on a flat stand-in road (the inertia must
     /// be positive here: the pitch equation divides by it).
     pub fn new(car: &HalfCar, config: &PassageConfig) -> Result<Self, PassageError> {
         config.validate()?;
-        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        let flat = check_ring(config)?;
         HalfCarModel::new(*car, &flat, config.speed)?;
         Ok(Self { car: *car })
     }

@@ -4,7 +4,9 @@
 //! statistics ([`WheelContact`]) from the recorded lap's events.
 
 use crate::config::PassageConfig;
-use crate::driver::{Driver, SteadyLapDriver, check_general, check_road, general_words};
+use crate::driver::{
+    Driver, SteadyLapDriver, check_general, check_ring, check_road, general_words,
+};
 use crate::error::PassageError;
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{Lap, WheelContact, load_statistics, window_means};
@@ -206,7 +208,7 @@ impl WheeledQuarterDriver {
     /// contact).
     pub fn new(car: &WheeledQuarterCar, config: &PassageConfig) -> Result<Self, PassageError> {
         config.validate()?;
-        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        let flat = check_ring(config)?;
         WheeledQuarterModel::new(*car, &flat, config.speed, config.gravity, config.contact)?;
         Ok(Self {
             car: *car,
@@ -268,7 +270,7 @@ impl WheeledHalfDriver {
     /// contact).
     pub fn new(car: &WheeledHalfCar, config: &PassageConfig) -> Result<Self, PassageError> {
         config.validate()?;
-        let flat = PeriodicCubicSpline::new(&vec![0.0; config.samples], config.spacing)?;
+        let flat = check_ring(config)?;
         WheeledHalfModel::new(*car, &flat, config.speed, config.gravity, config.contact)?;
         Ok(Self {
             car: *car,
@@ -376,11 +378,7 @@ impl LumpedUnilateralDriver {
         glued: Driver,
         config: &PassageConfig,
     ) -> Result<Self, PassageError> {
-        // The model's checks (car, speed, static load) do not read the road: a flat ring of the
-        // fewest samples stands in (a ring of the configured size costs a spline solve, ~0.1 ms
-        // at 4096 samples, for every passage built at a drawn speed).
-        let flat =
-            PeriodicCubicSpline::new(&[0.0; PeriodicCubicSpline::MIN_SAMPLES], config.spacing)?;
+        let flat = check_ring(config)?;
         LumpedFlightModel::new(*car, &flat, config.speed, config.gravity)?;
         Ok(Self {
             car: *car,
