@@ -2,8 +2,8 @@
 //! at an event), and its passages with cell-mean forces.
 
 use super::{
-    HybridError, RoadCurvature, WheelMode, check_suspension, is_smooth, max_damping,
-    next_knot_time, next_mode, positive, slip_force,
+    HybridError, RoadCurvature, WheelMode, check_suspension, max_damping, next_knot_time,
+    next_mode, positive, slip_force,
 };
 use crate::{HalfCar, Suspension};
 use nalgebra::{Matrix4, SVector, Vector4};
@@ -178,13 +178,7 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<4> for HalfCarModel<'_, R> {
     }
 
     fn direction(&self, mode: &[WheelMode; 2], i: usize) -> Direction {
-        if is_smooth(self.susp(i)) {
-            return Direction::Inactive;
-        }
-        match mode[i] {
-            WheelMode::SlipPositive => Direction::Falling,
-            WheelMode::SlipNegative | WheelMode::Stick => Direction::Rising,
-        }
+        super::suspension_direction(self.susp(i), mode[i])
     }
 
     fn event(

@@ -19,6 +19,7 @@
 //! - Den Hartog, Trans. ASME 53 (1931) 107–115 (forced vibration with Coulomb and viscous damping).
 
 use crate::Suspension;
+use washboard_integrator::Direction;
 use washboard_road::{HarmonicRoad, PeriodicCubicSpline, RoadProfile};
 
 pub mod contact;
@@ -210,6 +211,19 @@ fn fastest_mode<const D: usize>(a: &nalgebra::SMatrix<f64, D, D>) -> Option<f64>
         .map(|l| l.norm())
         .fold(0.0, f64::max);
     rate.is_finite().then_some(rate)
+}
+
+/// The direction in which a suspension element's switching function `w` (its relative
+/// velocity) can cross zero in `mode`: falling out of positive slip, rising out of negative slip
+/// or stick; never for a smooth element (no friction, symmetric damper: no event).
+fn suspension_direction(s: &Suspension, mode: WheelMode) -> Direction {
+    if is_smooth(s) {
+        return Direction::Inactive;
+    }
+    match mode {
+        WheelMode::SlipPositive => Direction::Falling,
+        WheelMode::SlipNegative | WheelMode::Stick => Direction::Rising,
+    }
 }
 
 /// The stiffer of the two slip branches' damping `d(1 + |ζ|)` [N s/m] (the faster mode).

@@ -1,8 +1,8 @@
 //! The quarter car as a piecewise-smooth system, and its passages with cell-mean forces.
 
 use super::{
-    HybridError, RoadCurvature, WheelMode, check_suspension, is_smooth, max_damping,
-    next_knot_time, next_mode, positive, scalar_rate, slip_force,
+    HybridError, RoadCurvature, WheelMode, check_suspension, max_damping, next_knot_time,
+    next_mode, positive, scalar_rate, slip_force,
 };
 use crate::{QuarterCar, Suspension};
 use nalgebra::{SVector, Vector2};
@@ -103,13 +103,7 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<2> for QuarterCarModel<'_, R> {
     }
 
     fn direction(&self, mode: &WheelMode, _: usize) -> Direction {
-        if is_smooth(&self.car.suspension) {
-            return Direction::Inactive;
-        }
-        match mode {
-            WheelMode::SlipPositive => Direction::Falling,
-            WheelMode::SlipNegative | WheelMode::Stick => Direction::Rising,
-        }
+        super::suspension_direction(&self.car.suspension, *mode)
     }
 
     fn event(

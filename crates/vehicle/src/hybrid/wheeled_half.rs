@@ -14,8 +14,8 @@
 use super::contact::{AxleMode, contact_switch};
 use super::wheeled_quarter::check_wheel;
 use super::{
-    HybridError, MAX_MODE_SWEEPS, RoadCurvature, WheelMode, check_suspension, is_smooth,
-    max_damping, next_knot_time, next_mode, positive,
+    HybridError, MAX_MODE_SWEEPS, RoadCurvature, WheelMode, check_suspension, max_damping,
+    next_knot_time, next_mode, positive,
 };
 use crate::{ContactLaw, Suspension, Wheel, WheeledHalfCar};
 use nalgebra::{SMatrix, SVector};
@@ -342,13 +342,7 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<8> for WheeledHalfModel<'_, R> {
                 (_, true) => Direction::Rising,
             };
         }
-        if is_smooth(self.susp(i)) {
-            return Direction::Inactive;
-        }
-        match mode[i].suspension {
-            WheelMode::SlipPositive => Direction::Falling,
-            WheelMode::SlipNegative | WheelMode::Stick => Direction::Rising,
-        }
+        super::suspension_direction(self.susp(i), mode[i].suspension)
     }
 
     fn event(

@@ -11,8 +11,8 @@
 
 use super::contact::{AxleMode, contact_switch};
 use super::{
-    HybridError, RoadCurvature, WheelMode, check_suspension, is_smooth, max_damping,
-    next_knot_time, next_mode, positive,
+    HybridError, RoadCurvature, WheelMode, check_suspension, max_damping, next_knot_time,
+    next_mode, positive,
 };
 use crate::{ContactLaw, Suspension, WheeledQuarterCar};
 use nalgebra::{Matrix4, SVector, Vector4};
@@ -209,13 +209,7 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<4> for WheeledQuarterModel<'_, R
                 (_, true) => Direction::Rising,
             };
         }
-        if is_smooth(self.susp()) {
-            return Direction::Inactive;
-        }
-        match mode.suspension {
-            WheelMode::SlipPositive => Direction::Falling,
-            WheelMode::SlipNegative | WheelMode::Stick => Direction::Rising,
-        }
+        super::suspension_direction(self.susp(), mode.suspension)
     }
 
     fn event(
