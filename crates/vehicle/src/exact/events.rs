@@ -9,7 +9,7 @@ use super::{
 impl ExactQuarterCar {
     /// Propagates `rel` over `[0, tau_end]` of one half step in the sub-intervals of
     /// [`Self::subintervals`] (`hint`: `e^{A_k tau_end}` of both slip modes, used when there is
-    /// one sub-interval).
+    /// one sub-interval), and returns the number of mode switches on the way.
     #[inline]
     pub(super) fn advance_half<const JAC: bool, const FORCE: bool>(
         &self,
@@ -18,10 +18,11 @@ impl ExactQuarterCar {
         tau_end: f64,
         acc: &mut Acc,
         hint: Option<&[Mat2; 2]>,
-    ) -> Result<(), ExactError> {
+    ) -> Result<usize, ExactError> {
         if self.sub == 1 {
             return self.advance::<JAC, FORCE>(rel, hr, 0.0, tau_end, acc, hint);
         }
+        let mut events = 0;
         for j in 0..self.sub {
             let a = j as f64 * self.sub_len;
             if a >= tau_end {
@@ -35,12 +36,13 @@ impl ExactQuarterCar {
             } else {
                 (tau_end.min((j + 1) as f64 * self.sub_len), None)
             };
-            self.advance::<JAC, FORCE>(rel, hr, a, b, acc, sub_hint)?;
+            events += self.advance::<JAC, FORCE>(rel, hr, a, b, acc, sub_hint)?;
         }
-        Ok(())
+        Ok(events)
     }
 
-    /// Propagates `rel` over `[tau_a, tau_b]` of one half step, handling events.
+    /// Propagates `rel` over `[tau_a, tau_b]` of one half step, handling events, and returns
+    /// the number of mode switches.
     /// `JAC`: accumulate the Jacobian in `acc`; `FORCE`: the force statistics and counters.
     #[inline]
     pub(super) fn advance<const JAC: bool, const FORCE: bool>(
@@ -51,14 +53,14 @@ impl ExactQuarterCar {
         tau_b: f64,
         acc: &mut Acc,
         hint: Option<&[Mat2; 2]>,
-    ) -> Result<(), ExactError> {
+    ) -> Result<usize, ExactError> {
         let h = self.half;
         let mut tau = tau_a;
         let mut events = 0usize;
         let mut from_zero = false;
         loop {
             if tau >= tau_b {
-                return Ok(());
+                return Ok(events);
             }
             match rel.mode {
                 M::Slip(k) => {
@@ -153,7 +155,7 @@ impl ExactQuarterCar {
                         acc.jac = mat_mul(&phi, &acc.jac);
                         Self::round_off(acc, xi1, e0, e1, tau_b);
                     }
-                    return Ok(());
+                    return Ok(events);
                 }
                 M::Stick => {
                     let f0 = -2.0 * self.mass * hr.p2 - self.stiffness * rel.x;
@@ -199,7 +201,7 @@ impl ExactQuarterCar {
                         from_zero = true;
                         continue;
                     }
-                    return Ok(());
+                    return Ok(events);
                 }
             }
         }

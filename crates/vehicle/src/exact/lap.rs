@@ -1,7 +1,7 @@
 //! One lap: reconciling the start state with the road, the forces, and the knot-by-knot drive
 //! with loads, statistics, probes and the lap map's Jacobian.
 
-use super::linalg::{IDENTITY, Mat2, transition};
+use super::linalg::{IDENTITY, Mat2, mat_vec, transition};
 use super::{
     Acc, ExactError, ExactQuarterCar, HalfRoad, Lap, LapStats, M, Mode, Rel, RoadView, State,
     TracePoint,
@@ -78,6 +78,23 @@ impl ExactQuarterCar {
         match rel.mode {
             M::Slip(k) => self.slip_force(k, rel.x, rel.w, uddot),
             M::Stick => (-self.mass * uddot, -6.0 * self.mass * p3),
+        }
+    }
+
+    /// The state at `tau` into a half step from `rel` in slip mode `k` without a switch on the
+    /// way, given `phi = e^{A_k tau}`: the closed form of [`Self::advance`] (the same
+    /// arithmetic, so the same bits as its switch-free step).
+    #[inline(always)]
+    fn slip_closed_form(&self, rel: &Rel, k: usize, hr: &HalfRoad, phi: &Mat2, tau: f64) -> Rel {
+        let md = &self.slip[k];
+        let e1 = -6.0 * hr.p3 * self.inv_b;
+        let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
+        let xi = [rel.x - e0, rel.w - e1];
+        let xi1 = mat_vec(phi, xi);
+        Rel {
+            x: xi1[0] + e0 + e1 * tau,
+            w: xi1[1] + e1,
+            mode: rel.mode,
         }
     }
 
@@ -189,26 +206,51 @@ impl ExactQuarterCar {
                     x0: x_knot + s0,
                 };
                 let hs = 2 * i + half;
+                let start_rel = rel;
+                let events = self.advance_half::<true, FULL>(&mut rel, &hr, h, &mut acc, None)?;
                 if probe_idx < probes.len() && probes[probe_idx].0 == hs {
-                    let start_rel = rel;
+                    // Without a switch on the whole half step (one sub-interval), the motion up to
+                    // a probe is the closed form of the start's mode: evaluated directly, without
+                    // the probe's own event search. (That search could only disagree where `w`
+                    // grazes zero within its rounding noise, whose bound differs between the two
+                    // intervals; the closed form follows the half step's own decision there.)
+                    let clean = events == 0 && self.sub == 1;
                     while probe_idx < probes.len() && probes[probe_idx].0 == hs {
                         let (_, tau, k) = probes[probe_idx];
-                        let mut r = start_rel;
-                        let mut scratch = Acc {
-                            stats: LapStats::default(),
-                            f2: 0.0,
-                            fmin: 0.0,
-                            f: 0.0,
-                            fd: 0.0,
-                            jac: IDENTITY,
-                            noise_x2: 0.0,
-                            noise_w2: 0.0,
-                        };
-                        let (f, fd) = self.force(&r, hr.p2, hr.p3, 0.0);
-                        scratch.f = f;
-                        scratch.fd = fd;
                         let hint = hints.iter().find(|(t, _)| *t == tau).map(|(_, m)| m);
-                        self.advance_half::<false, false>(&mut r, &hr, tau, &mut scratch, hint)?;
+                        let r = match (clean, start_rel.mode, hint) {
+                            (true, M::Slip(m), Some(phi)) => {
+                                self.slip_closed_form(&start_rel, m, &hr, &phi[m], tau)
+                            }
+                            (true, M::Stick, _) => Rel {
+                                w: 0.0,
+                                ..start_rel
+                            },
+                            _ => {
+                                let mut r = start_rel;
+                                let mut scratch = Acc {
+                                    stats: LapStats::default(),
+                                    f2: 0.0,
+                                    fmin: 0.0,
+                                    f: 0.0,
+                                    fd: 0.0,
+                                    jac: IDENTITY,
+                                    noise_x2: 0.0,
+                                    noise_w2: 0.0,
+                                };
+                                let (f, fd) = self.force(&r, hr.p2, hr.p3, 0.0);
+                                scratch.f = f;
+                                scratch.fd = fd;
+                                self.advance_half::<false, false>(
+                                    &mut r,
+                                    &hr,
+                                    tau,
+                                    &mut scratch,
+                                    hint,
+                                )?;
+                                r
+                            }
+                        };
                         let u = c[0]
                             + (s0 + v * tau)
                                 * (c[1] + (s0 + v * tau) * (c[2] + (s0 + v * tau) * c[3]));
@@ -226,7 +268,6 @@ impl ExactQuarterCar {
                         probe_idx += 1;
                     }
                 }
-                self.advance_half::<true, FULL>(&mut rel, &hr, h, &mut acc, None)?;
                 if half == 0 {
                     let ud_mid = v * (c[1] + dx * (c[2] + 0.75 * dx * c[3]));
                     let v_mid = ud_mid + rel.w;

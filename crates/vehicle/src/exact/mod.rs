@@ -329,6 +329,10 @@ pub struct LapWorkspace {
     unsorted: Vec<(usize, f64, usize)>,
     bucket_start: Vec<usize>,
     bucket_next: Vec<usize>,
+    /// What `probes` were made from: the positions, the road's N and Δx and the car's Δx and
+    /// v, bit for bit (`None` until made, and after an error), so that the same probes are not
+    /// made again.
+    probed: Option<(Vec<f64>, [u64; 4])>,
 }
 
 impl Default for LapWorkspace {
@@ -347,6 +351,7 @@ impl LapWorkspace {
             unsorted: Vec::new(),
             bucket_start: Vec::new(),
             bucket_next: Vec::new(),
+            probed: None,
         }
     }
 

@@ -203,8 +203,32 @@ impl ExactQuarterCar {
             unsorted,
             bucket_start,
             bucket_next,
+            probed,
         } = work;
-        self.probes_into(road, positions, probes, unsorted, bucket_start, bucket_next)?;
+        // The probes depend on the positions, the road's N and Δx and this car's Δx and v only: a campaign asks for the same
+        // ones every vehicle, so they are made again only when one of those changed (the same
+        // probes bit for bit either way).
+        let key = [
+            road.len() as u64,
+            road.spacing().to_bits(),
+            self.spacing.to_bits(),
+            self.speed.to_bits(),
+        ];
+        let same = |(p, k): &(Vec<f64>, [u64; 4])| {
+            *k == key
+                && p.len() == positions.len()
+                && p.iter()
+                    .zip(positions)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+        };
+        if !probed.as_ref().is_some_and(same) {
+            let mut made = probed.take().unwrap_or_default();
+            self.probes_into(road, positions, probes, unsorted, bucket_start, bucket_next)?;
+            made.0.clear();
+            made.0.extend_from_slice(positions);
+            made.1 = key;
+            *probed = Some(made);
+        }
         self.steady_into(road, start, (tol, max_laps), Some(probes), trace, steady)
     }
 

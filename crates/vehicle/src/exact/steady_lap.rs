@@ -4,6 +4,13 @@
 use super::{ExactError, ExactQuarterCar, Lap, Mode, RoadView, State, SteadyLap, TracePoint};
 use crate::steady::{Convergence, ResidualHistory};
 
+/// The residual after which the next lap (from a Newton step) is expected to be the last, and
+/// so is probed. Newton's error here goes like `K r²` with `K` about 1e-4 on the bilinear
+/// cascade (`fig7-bilinear`: 1.2e-2 → 1.7e-8), so a residual of 1e-3 usually leads to one
+/// below 1e-10; a wrong guess costs one lap's probes (too low: a lap driven again; too high: a
+/// probed lap that is not the last), never a result.
+pub(super) const LIKELY_LAST_RESIDUAL: f64 = 1e-3;
+
 impl ExactQuarterCar {
     /// Drives laps from `start` until the lap-start state repeats to the relative tolerance
     /// `tol` (see [`SteadyLap::residual`]), at most `max_laps` laps, and returns that lap.
@@ -73,10 +80,11 @@ impl ExactQuarterCar {
         let mut history = ResidualHistory::new();
         let (mut floor, mut events) = (0.0_f64, 0usize);
         for laps in 1..=max_laps {
-            // Probing costs a matrix exponential per probe: probe only a lap that is likely the
-            // last (Newton converges quadratically, so after a residual below 1e-4 it usually
-            // is); a lap that converged unprobed is driven once more from the same start.
-            let probe_now = probes.filter(|_| prev_residual < 1e-4);
+            // Probing costs about a lap's propagation again: probe only a lap that is likely the
+            // last (Newton converges quadratically, so after a residual below
+            // `LIKELY_LAST_RESIDUAL` it usually is); a lap that converged unprobed is driven once
+            // more from the same start (the same lap: probes and loads change no state).
+            let probe_now = probes.filter(|_| prev_residual < LIKELY_LAST_RESIDUAL);
             // Loads and force statistics are only needed from the returned lap. With probes only
             // a probed lap is returned (an unprobed one is driven again), so the others skip
             // them; without probes any lap may be the last.
