@@ -1,7 +1,7 @@
 //! One lap: reconciling the start state with the road, the forces, and the knot-by-knot drive
 //! with loads, statistics, probes and the lap map's Jacobian.
 
-use super::linalg::{IDENTITY, Mat2, mat_vec, transition};
+use super::linalg::{IDENTITY, Mat2, ProbeHints, mat_vec, transition};
 use super::{
     Acc, ExactError, ExactQuarterCar, HalfRoad, Lap, LapStats, M, Mode, Rel, RoadView, State,
     TracePoint,
@@ -170,20 +170,9 @@ impl ExactQuarterCar {
         let (mut u_end, mut ud_end) = (c0[0], v * c0[1]);
         let mut probe_idx = 0usize;
         // Probes at the same offset into their half step share one transition matrix per slip
-        // mode (a window of fixed length on a uniform grid has two offsets): compute each once.
-        // (At most 8 kept, in a fixed array: no allocation per lap.)
-        let mut hint_store = [(0.0, [IDENTITY; 2]); 8];
-        let mut hint_count = 0usize;
-        for &(_, tau, _) in probes {
-            if hint_count < hint_store.len()
-                && !hint_store[..hint_count].iter().any(|(t, _)| *t == tau)
-            {
-                let m = |k: usize| transition(self.slip[k].a, self.b, tau);
-                hint_store[hint_count] = (tau, [m(0), m(1)]);
-                hint_count += 1;
-            }
-        }
-        let hints: &[(f64, [Mat2; 2])] = &hint_store[..hint_count];
+        // mode (a window of fixed length on a uniform grid has a few dozen offsets, bit for
+        // bit): each made on first use (in a fixed table: no allocation per lap).
+        let mut hints = ProbeHints::new();
         for (i, c) in coeffs.iter().enumerate() {
             if i > 0 {
                 // Carry the relative state across the knot (exact for a C¹ road; otherwise the
@@ -217,7 +206,7 @@ impl ExactQuarterCar {
                     let clean = events == 0 && self.sub == 1;
                     while probe_idx < probes.len() && probes[probe_idx].0 == hs {
                         let (_, tau, k) = probes[probe_idx];
-                        let hint = hints.iter().find(|(t, _)| *t == tau).map(|(_, m)| m);
+                        let hint = hints.get(tau, |k| transition(self.slip[k].a, self.b, tau));
                         let r = match (clean, start_rel.mode, hint) {
                             (true, M::Slip(m), Some(phi)) => {
                                 self.slip_closed_form(&start_rel, m, &hr, &phi[m], tau)

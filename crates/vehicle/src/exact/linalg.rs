@@ -90,3 +90,89 @@ pub(super) fn hermite_min(fa: f64, fda: f64, fb: f64, fdb: f64, dt: f64) -> f64 
     }
     fa + theta * (a + theta * (b + theta * c))
 }
+
+/// The transition matrices `e^{A_k τ}` of both slip modes at the probes' offsets `τ` into their
+/// half steps, made on first use and kept by the offset's bits (an open-addressing table of
+/// fixed size: no allocation). Beyond [`ProbeHints::MAX`] offsets the others get none (their
+/// probes compute their own, the same values).
+pub(super) struct ProbeHints {
+    keys: [u64; ProbeHints::SLOTS],
+    mats: [[Mat2; 2]; ProbeHints::SLOTS],
+    used: usize,
+}
+
+impl ProbeHints {
+    const SLOTS: usize = 128;
+    /// The most offsets kept (three quarters of the slots: short probe chains).
+    pub(super) const MAX: usize = 96;
+    /// No offset's bits (a NaN pattern; the offsets are finite).
+    const EMPTY: u64 = u64::MAX;
+
+    pub(super) fn new() -> Self {
+        Self {
+            keys: [Self::EMPTY; Self::SLOTS],
+            mats: [[IDENTITY; 2]; Self::SLOTS],
+            used: 0,
+        }
+    }
+
+    /// The matrices at offset `tau`, made by `make(k)` for slip mode `k` on first use; `None`
+    /// once the table is full and `tau` is not in it.
+    #[inline]
+    pub(super) fn get(&mut self, tau: f64, make: impl Fn(usize) -> Mat2) -> Option<&[Mat2; 2]> {
+        let bits = tau.to_bits();
+        // Fibonacci hashing of the bits (the offsets differ in their low bits too).
+        let mut i = (bits.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 57) as usize;
+        loop {
+            if self.keys[i] == bits {
+                return Some(&self.mats[i]);
+            }
+            if self.keys[i] == Self::EMPTY {
+                if self.used == Self::MAX {
+                    return None;
+                }
+                self.keys[i] = bits;
+                self.mats[i] = [make(0), make(1)];
+                self.used += 1;
+                return Some(&self.mats[i]);
+            }
+            i = (i + 1) % Self::SLOTS;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn probe_hints_keep_each_offset_once_up_to_their_capacity() {
+        let made = std::cell::Cell::new(0usize);
+        let made = &made;
+        let make = |tau: f64| {
+            move |k: usize| {
+                made.set(made.get() + 1);
+                [[tau, k as f64], [0.0, 1.0]]
+            }
+        };
+        let mut hints = ProbeHints::new();
+        // Offsets that differ in their last bits only, as a window's offsets do.
+        let taus: Vec<f64> = (0..200u64)
+            .map(|i| f64::from_bits(0.01_f64.to_bits() + i))
+            .collect();
+        for round in 0..2 {
+            for (i, &tau) in taus.iter().enumerate() {
+                let got = hints.get(tau, make(tau)).copied();
+                if i < ProbeHints::MAX {
+                    let m = got.unwrap();
+                    assert_eq!(m[0][0][0].to_bits(), tau.to_bits(), "round {round}, {i}");
+                    assert_eq!(m[1][0][1], 1.0);
+                } else {
+                    assert!(got.is_none(), "round {round}, {i}");
+                }
+            }
+        }
+        // Two modes for each kept offset, made once.
+        assert_eq!(made.get(), 2 * ProbeHints::MAX);
+    }
+}
