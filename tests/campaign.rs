@@ -169,6 +169,38 @@ fn a_checkpoint_costs_the_same_per_passage() {
     }
 }
 
+/// A checkpoint whose exact warm start has no speed and drift (as written before they were
+/// recorded) resumes: the next vehicle starts from the periodic state alone, the ones after it
+/// extrapolate again, and every vehicle's lap meets the tolerance.
+#[test]
+fn resumes_an_exact_warm_start_without_speed_and_drift() {
+    let dir = out_dir("resume-bare-warm");
+    run_in(&dir, &fig7(3), false).unwrap();
+    let state_path = dir.join("checkpoint.json");
+    let mut state: Value =
+        serde_json::from_str(&std::fs::read_to_string(&state_path).unwrap()).unwrap();
+    let exact = state["warm"][0]["exact"].as_object_mut().unwrap();
+    assert_eq!(exact["speed"], json!(0.8), "{exact:?}");
+    assert_eq!(
+        exact["drift"].as_array().map(Vec::len),
+        Some(2),
+        "{exact:?}"
+    );
+    exact.remove("speed");
+    exact.remove("drift");
+    std::fs::write(&state_path, state.to_string()).unwrap();
+    run_in(&dir, &fig7(6), true).unwrap();
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let passes = summary["passes"].as_array().unwrap();
+    assert_eq!(passes.len(), 6);
+    for p in passes {
+        let residual = p["residual"].as_f64().unwrap();
+        assert!(residual <= 1e-10, "{p}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `--resume` checks every checkpoint field against the scenario: each corruption is bad input
 /// (exit 2) naming what does not fit; a good checkpoint resumes bit for bit.
 #[test]

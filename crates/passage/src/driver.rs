@@ -159,13 +159,16 @@ impl SteadyLapDriver for ExactDriver {
         lap: &mut Lap,
     ) -> Result<(), PassageError> {
         check_road(config, road)?;
+        // A warm start with a recorded drift at this speed starts extrapolated (see
+        // `WarmStart::exact_start`): on a road that changes steadily between vehicles the first
+        // lap then lands near enough to the periodic state for one Newton step to meet the
+        // tolerance (two laps instead of three). Only the start changes: the returned lap still
+        // met the tolerance, so the outputs move below it.
         let start = match warm {
-            Some(WarmStart::Exact { y, ydot, mode }) => exact::State {
-                y: *y,
-                ydot: *ydot,
-                mode: *mode,
+            Some(w) => match w.exact_start(config.speed) {
+                Some((y, ydot, mode)) => exact::State { y, ydot, mode },
+                None => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
             },
-            Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
             None => exact::State::at_rest(0.0),
         };
         let (n, dx, w) = (config.samples, config.spacing, config.half_width());
@@ -231,11 +234,7 @@ impl SteadyLapDriver for ExactDriver {
             dynamic_load_coefficient,
             min_contact_force,
         };
-        lap.warm = WarmStart::Exact {
-            y: end.y,
-            ydot: end.ydot,
-            mode: end.mode,
-        };
+        lap.warm = WarmStart::exact_after(warm, config.speed, (end.y, end.ydot, end.mode));
         Ok(())
     }
 

@@ -83,11 +83,7 @@ impl Lap {
                 min_contact_force: f64::NAN,
             },
             contact: Vec::new(),
-            warm: WarmStart::Exact {
-                y: 0.0,
-                ydot: 0.0,
-                mode: crate::ContactMode::SlipNegative,
-            },
+            warm: WarmStart::exact(0.0, 0.0, crate::ContactMode::SlipNegative),
         }
     }
 }

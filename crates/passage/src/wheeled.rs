@@ -76,7 +76,7 @@ fn start_of<const W: usize, const N: usize>(
                 step: None,
             })
         }
-        Some(WarmStart::Exact { y, ydot, mode }) if N == 2 && W == 1 => {
+        Some(WarmStart::Exact { y, ydot, mode, .. }) if N == 2 && W == 1 => {
             let mut v = SVector::<f64, N>::zeros();
             v[0] = *y;
             v[1] = *ydot;
@@ -431,11 +431,7 @@ impl LumpedUnilateralDriver {
                 if matches!(*self.glued, Driver::Exact(_)) =>
             {
                 check_general(w, 2, 1).map_err(PassageError::WarmStart)?;
-                Some(Some(WarmStart::Exact {
-                    y: state[0],
-                    ydot: state[1],
-                    mode: modes[0],
-                }))
+                Some(Some(WarmStart::exact(state[0], state[1], modes[0])))
             }
             _ => Some(None),
         })
