@@ -84,7 +84,10 @@ impl ExactQuarterCar {
             // last (Newton converges quadratically, so after a residual below
             // `LIKELY_LAST_RESIDUAL` it usually is); a lap that converged unprobed is driven once
             // more from the same start (the same lap: probes and loads change no state).
-            let probe_now = probes.filter(|_| prev_residual < LIKELY_LAST_RESIDUAL);
+            // Without switches (ζ = 0, R = 0) the lap map is affine: the lap after a Newton step
+            // is periodic to round-off, so it is probed too.
+            let affine_next = self.smooth && laps > 1 && newton_ok;
+            let probe_now = probes.filter(|_| prev_residual < LIKELY_LAST_RESIDUAL || affine_next);
             // Loads and force statistics are only needed from the returned lap. With probes only
             // a probed lap is returned (an unprobed one is driven again), so the others skip
             // them; without probes any lap may be the last.

@@ -79,10 +79,14 @@ impl ExactWheeledQuarterCar {
         let mut history = ResidualHistory::new();
         let (mut floor, mut events) = (0.0_f64, 0usize);
         for laps in 1..=max_laps {
-            // Probe (and keep the loads of) only a lap that is likely the last; a lap that
-            // converged without them is driven once more from the same start.
-            let probe_now = probes.filter(|_| prev_residual < 1e-4);
-            let full = probes.is_none() || probe_now.is_some();
+            // Probe (and keep the loads, counters and event log of) only a lap that is likely
+            // the last: after a residual below 1e-4 (Newton converges quadratically), or after
+            // a Newton step on an affine lap map (no switches and no flights: exact in one
+            // step). A lap that converged without them is driven once more from the same start
+            // (the same lap: they change no state), so the result is the same either way.
+            let affine_next = self.smooth && !self.unilateral && laps > 1 && newton_next;
+            let full = prev_residual < 1e-4 || affine_next;
+            let probe_now = probes.filter(|_| full);
             let mut found = Self::blank_trace(probe_now.map_or(0, <[_]>::len));
             let list = probe_now.unwrap_or(&[]);
             let lap = if full {
@@ -108,12 +112,12 @@ impl ExactWheeledQuarterCar {
                 None
             };
             if let Some(convergence) = convergence {
-                let (lap, found) = match (probes, probe_now) {
-                    (Some(p), None) => {
-                        let mut found = Self::blank_trace(p.len());
-                        (self.drive::<true>(road, z, &mut found, p)?, found)
-                    }
-                    _ => (lap, found),
+                let (lap, found) = if full {
+                    (lap, found)
+                } else {
+                    let p = probes.unwrap_or(&[]);
+                    let mut found = Self::blank_trace(p.len());
+                    (self.drive::<true>(road, z, &mut found, p)?, found)
                 };
                 return Ok((
                     WheeledSteadyLap {
