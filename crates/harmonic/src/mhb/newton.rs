@@ -232,6 +232,9 @@ impl MhbSolver {
     ) -> Result<(), HarmonicError> {
         let dim = z.len();
         let mut jac = DMatrix::zeros(dim, dim);
+        // The trial's Jacobian, made with its residual (one AFT): an accepted trial's residual
+        // and Jacobian are the next iteration's, not made again.
+        let mut trial_jac = DMatrix::zeros(dim, dim);
         let mut res = self.residual(groups, forcing, law, z, Some(&mut jac));
         let mut norm = res.amax();
         stats.continuation_steps += 1;
@@ -249,16 +252,17 @@ impl MhbSolver {
             let mut lambda = 1.0;
             loop {
                 let trial = &*z + &step * lambda;
-                let r_trial = self.residual(groups, forcing, law, &trial, None);
+                let r_trial = self.residual(groups, forcing, law, &trial, Some(&mut trial_jac));
                 let n_trial = r_trial.amax();
                 if n_trial < norm || lambda < 1e-3 {
                     *z = trial;
+                    res = r_trial;
+                    norm = n_trial;
+                    std::mem::swap(&mut jac, &mut trial_jac);
                     break;
                 }
                 lambda *= 0.5;
             }
-            res = self.residual(groups, forcing, law, z, Some(&mut jac));
-            norm = res.amax();
         }
         stats.residual = norm;
         if norm <= tol {

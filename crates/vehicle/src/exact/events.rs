@@ -41,6 +41,56 @@ impl ExactQuarterCar {
         Ok(events)
     }
 
+    /// The common half step in one piece: slip over the whole half step (`sub = 1`) with no
+    /// event on the way. Returns false, leaving `rel` and `acc` untouched, where
+    /// [`Self::advance`] would take any other branch (stick, a sign change of `w` at either
+    /// end, or an interior extremum of `s·w` that needs its search); otherwise it does exactly
+    /// what `advance` does on its switch-free branch (the same arithmetic in the same order, so
+    /// the same bits) without its loop and event bookkeeping.
+    #[inline(always)]
+    pub(super) fn clean_slip_half<const JAC: bool, const FORCE: bool>(
+        &self,
+        rel: &mut Rel,
+        hr: &HalfRoad,
+        acc: &mut Acc,
+    ) -> bool {
+        let M::Slip(k) = rel.mode else {
+            return false;
+        };
+        if self.sub != 1 {
+            return false;
+        }
+        let md = &self.slip[k];
+        let (tau, tau_b) = (0.0, self.half);
+        let e1 = -6.0 * hr.p3 * self.inv_b;
+        let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
+        let xi = [rel.x - e0 - e1 * tau, rel.w - e1];
+        let xi1 = mat_vec(&md.phi, xi);
+        let w1 = xi1[1] + e1;
+        let x1 = xi1[0] + e0 + e1 * tau_b;
+        if !self.smooth {
+            let s = md.sign;
+            let noise = 1e-13 * (xi1[1].abs() + e1.abs() + hr.ud0.abs() + rel.w.abs());
+            let gda = s * (-self.b * xi[0] - md.a * xi[1]);
+            let gdb = s * (-self.b * xi1[0] - md.a * xi1[1]);
+            if s * rel.w < -noise || s * w1 < -noise || (gda < 0.0 && gdb > 0.0) {
+                return false;
+            }
+        }
+        rel.x = x1;
+        rel.w = w1;
+        if FORCE {
+            let uddot = 2.0 * hr.p2 + 6.0 * hr.p3 * tau_b;
+            let (fb, fdb) = self.slip_force(k, x1, w1, uddot);
+            self.accumulate(acc, tau_b - tau, fb, fdb);
+        }
+        if JAC {
+            acc.jac = mat_mul(&md.phi, &acc.jac);
+            Self::round_off(acc, xi1, e0, e1, tau_b);
+        }
+        true
+    }
+
     /// Propagates `rel` over `[tau_a, tau_b]` of one half step, handling events, and returns
     /// the number of mode switches.
     /// `JAC`: accumulate the Jacobian in `acc`; `FORCE`: the force statistics and counters.

@@ -196,7 +196,11 @@ impl ExactQuarterCar {
                 };
                 let hs = 2 * i + half;
                 let start_rel = rel;
-                let events = self.advance_half::<true, FULL>(&mut rel, &hr, h, &mut acc, None)?;
+                let events = if self.clean_slip_half::<true, FULL>(&mut rel, &hr, &mut acc) {
+                    0
+                } else {
+                    self.advance_half::<true, FULL>(&mut rel, &hr, h, &mut acc, None)?
+                };
                 if probe_idx < probes.len() && probes[probe_idx].0 == hs {
                     // Without a switch on the whole half step (one sub-interval), the motion up to
                     // a probe is the closed form of the start's mode: evaluated directly, without
