@@ -126,7 +126,10 @@ impl ExactDriver {
     /// The driver; errors where the exact path does not apply (cubic spring, bad parameters).
     pub fn new(car: &QuarterCar, config: &PassageConfig) -> Result<Self, PassageError> {
         config.validate()?;
-        let propagator = ExactQuarterCar::new(car, config.speed, config.spacing)?;
+        // The passage's load statistics come from the loads (`load_statistics`), so the lap's
+        // own force integrals are not needed.
+        let propagator =
+            ExactQuarterCar::new(car, config.speed, config.spacing)?.without_force_statistics();
         Ok(Self {
             car: *car,
             propagator,

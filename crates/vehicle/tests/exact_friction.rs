@@ -307,3 +307,32 @@ fn bilinear_damper_lowers_the_mean_deflection() {
     // Mean load over the lap vanishes (impulse balance of a periodic lap).
     assert!(s.lap.force_mean.abs() < 1e-10 * s.lap.force_std);
 }
+
+/// Without the force statistics a lap is the same lap: loads, end state, counters and the
+/// Jacobian bit for bit (on a stick–slip lap with both damper branches, so every kind of event
+/// is in it), and the three statistics are NaN.
+#[test]
+fn a_lap_without_force_statistics_is_the_same_lap() {
+    let spline = harmonic_spline(2, 256, TAU, 1.0);
+    let dx = spline.spacing();
+    let road = RoadView::from_spline(&spline);
+    let with = ExactQuarterCar::new(&car(1.0, 1.0, 0.2, 0.5, 0.6), 0.9, dx).unwrap();
+    let without = with.clone().without_force_statistics();
+    let start = with
+        .steady_lap(road, State::at_rest(0.0), 1e-12, 100)
+        .unwrap()
+        .lap
+        .start_state;
+    let (a, b) = (
+        with.drive_lap(road, start).unwrap(),
+        without.drive_lap(road, start).unwrap(),
+    );
+    assert!(a.stats.sticks > 0 && a.stats.events > a.stats.sticks);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a.loads), bits(&b.loads));
+    assert_eq!(a.end_state, b.end_state);
+    assert_eq!(a.stats, b.stats);
+    assert_eq!(a.jacobian, b.jacobian);
+    assert!(a.force_std.is_finite() && a.force_min.is_finite() && a.force_mean.is_finite());
+    assert!(b.force_std.is_nan() && b.force_min.is_nan() && b.force_mean.is_nan());
+}

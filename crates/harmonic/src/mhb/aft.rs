@@ -18,7 +18,19 @@ impl MhbSolver {
     }
 
     /// AFT: fills `g_hat`, `dg_hat` (two-sided, 0..=2H) for displacement harmonics x.
+    ///
+    /// The same inputs bit for bit as the last call leave the harmonics as they are (the AFT is
+    /// a function of them alone): Newton's converged point is evaluated again for its forces.
     pub(super) fn aft(&mut self, groups: &QuarterCarGroups, x: &[Complex64], law: Law) {
+        let key = &mut self.aft_key_next;
+        key.clear();
+        key.extend([groups.eta, groups.cubic, law.zb, law.r, law.delta].map(f64::to_bits));
+        key.push(u64::from(law.exact));
+        key.extend(x.iter().flat_map(|c| [c.re.to_bits(), c.im.to_bits()]));
+        if *key == self.aft_key {
+            return;
+        }
+        std::mem::swap(&mut self.aft_key, &mut self.aft_key_next);
         self.synthesise_velocity(groups.eta, x);
         for (c, v) in self.buf.iter_mut().zip(self.vel.iter_mut()) {
             *v = c.re;

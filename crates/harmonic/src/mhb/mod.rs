@@ -203,6 +203,11 @@ pub struct MhbSolver {
     vel: Vec<f64>,
     /// Zeros of x' in [0, 2π) with the slope dx'/dθ there.
     zeros: Vec<(f64, f64)>,
+    /// The bits of the last AFT's inputs (η, κ₃, the law, X_0..=X_H), whose harmonics
+    /// `g_hat`, `dg_hat`, `dx_hat` hold; empty before the first (see `aft`).
+    aft_key: Vec<u64>,
+    /// The key being built (kept to reuse its storage).
+    aft_key_next: Vec<u64>,
 }
 
 impl std::fmt::Debug for MhbSolver {
@@ -301,6 +306,8 @@ impl MhbSolver {
             xbuf: vec![Complex64::new(0.0, 0.0); n],
             vel: vec![0.0; n],
             zeros: Vec::new(),
+            aft_key: Vec::new(),
+            aft_key_next: Vec::new(),
         })
     }
 

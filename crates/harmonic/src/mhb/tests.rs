@@ -66,3 +66,52 @@ fn analytic_jacobian_matches_finite_differences() {
         );
     }
 }
+
+/// The AFT keeps its harmonics for inputs equal bit for bit to the last ones: any change of
+/// the point, the friction width, the cubic spring or the friction model gives the numbers of
+/// a fresh solver (bit for bit), and so does coming back to an earlier point.
+#[test]
+fn a_repeated_aft_gives_the_numbers_of_a_fresh_solver() {
+    let h = 3;
+    let base = QuarterCarGroups {
+        beta: 0.3,
+        zeta: 0.4,
+        r: 0.05,
+        eta: 0.9,
+        cubic: 0.0,
+    };
+    let road: Vec<Complex64> = (0..=h)
+        .map(|j| Complex64::new(0.5, 0.1 * j as f64))
+        .collect();
+    let point = |scale: f64| -> Vec<Complex64> {
+        (0..=h)
+            .map(|j| Complex64::new(scale / (1 + j) as f64, 0.2 * scale))
+            .collect()
+    };
+    let (x1, x2) = (point(1.0), point(1.0 + f64::EPSILON));
+    let mut kept = MhbSolver::new(MhbConfig::new(h)).unwrap();
+    let sequence = [
+        (&x1, 0.0, Some(0.2)),
+        (&x1, 0.0, Some(0.2)),
+        (&x2, 0.0, Some(0.2)),
+        (&x1, 0.0, Some(0.2)),
+        (&x1, 0.0, Some(0.3)),
+        (&x1, 0.6, Some(0.3)),
+        (&x1, 0.6, None),
+        (&x1, 0.6, None),
+    ];
+    for (x, cubic, delta) in sequence {
+        let groups = QuarterCarGroups { cubic, ..base };
+        let got = kept
+            .residual_and_jacobian(&groups, &road, x, delta)
+            .unwrap();
+        let fresh = MhbSolver::new(MhbConfig::new(h))
+            .unwrap()
+            .residual_and_jacobian(&groups, &road, x, delta)
+            .unwrap();
+        let bits = |(r, j): &(Vec<f64>, DMatrix<f64>)| -> Vec<u64> {
+            r.iter().chain(j.iter()).map(|v| v.to_bits()).collect()
+        };
+        assert_eq!(bits(&got), bits(&fresh), "cubic {cubic}, delta {delta:?}");
+    }
+}

@@ -368,8 +368,11 @@ impl ExactQuarterCar {
     /// (the start values are in `acc`), and the minimum.
     #[inline(always)]
     pub(super) fn accumulate(&self, acc: &mut Acc, dt: f64, fb: f64, fdb: f64) {
-        let (fa, fda) = (acc.f, acc.fd);
         acc.stats.substeps += 1;
+        if !self.force_statistics {
+            return;
+        }
+        let (fa, fda) = (acc.f, acc.fd);
         acc.f2 += 0.5 * dt * (fa * fa + fb * fb) + dt * dt * (1.0 / 6.0) * (fa * fda - fb * fdb);
         acc.fmin = acc.fmin.min(fb);
         if fda < 0.0 && fdb > 0.0 {
@@ -382,6 +385,9 @@ impl ExactQuarterCar {
     /// The force jumps at an event (one-sided values after it).
     #[inline(always)]
     pub(super) fn jump(&self, acc: &mut Acc, f: f64, fd: f64) {
+        if !self.force_statistics {
+            return;
+        }
         acc.f = f;
         acc.fd = fd;
         acc.fmin = acc.fmin.min(f);

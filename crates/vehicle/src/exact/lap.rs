@@ -281,7 +281,7 @@ impl ExactQuarterCar {
         };
         let cell_time = dx / v;
         let duration = n as f64 * cell_time;
-        let (force_mean, force_std, force_min) = if FULL {
+        if FULL {
             // F̄_i = −m (ẏ_{i+½} − ẏ_{i−½}) / (Δx/v), in place (backwards, so ẏ_{i−½} is still
             // there); the cell of sample 0 takes the last midpoint as its left boundary.
             let k = -self.mass / cell_time;
@@ -290,6 +290,8 @@ impl ExactQuarterCar {
                 mids[i] = k * (mids[i] - mids[i - 1]);
             }
             mids[0] = k * (mids[0] - last);
+        }
+        let (force_mean, force_std, force_min) = if FULL && self.force_statistics {
             let force_mean = -self.mass * (end_state.ydot - start_state.ydot) / duration;
             let var = (acc.f2 / duration - force_mean * force_mean).max(0.0);
             (force_mean, var.sqrt(), acc.fmin)

@@ -247,11 +247,12 @@ pub struct Lap {
     pub end_state: State,
     /// Counters.
     pub stats: LapStats,
-    /// Time-weighted mean of F over the lap [N] (exact: `−m (ẏ_end − ẏ_start)/T`).
+    /// Time-weighted mean of F over the lap [N] (exact: `−m (ẏ_end − ẏ_start)/T`; NaN on a lap
+    /// without loads or from a propagator [`ExactQuarterCar::without_force_statistics`]).
     pub force_mean: f64,
-    /// Time-weighted standard deviation of F over the lap [N].
+    /// Time-weighted standard deviation of F over the lap [N] (NaN as `force_mean`).
     pub force_std: f64,
-    /// Minimum of F over the lap [N].
+    /// Minimum of F over the lap [N] (NaN as `force_mean`).
     pub force_min: f64,
     /// Lap duration T = N Δx / v [s].
     pub duration: f64,
@@ -427,6 +428,9 @@ pub struct ExactQuarterCar {
     sub_len: f64,
     /// `e^{A sub_len}` of both slip modes (equal to `phi` when `sub = 1`).
     phi_sub: [Mat2; 2],
+    /// Whether a lap with loads also integrates the force statistics (see
+    /// [`ExactQuarterCar::without_force_statistics`]).
+    force_statistics: bool,
 }
 
 /// The largest fraction of the shortest half period `π/ω_d` of the slip modes that one

@@ -124,7 +124,17 @@ impl ExactQuarterCar {
             inv_mass: 1.0 / m,
             slip,
             smooth: s.bilinear == 0.0 && s.friction == 0.0,
+            force_statistics: true,
         })
+    }
+
+    /// The same propagator without the lap's force statistics: [`Lap::force_mean`],
+    /// [`Lap::force_std`] and [`Lap::force_min`] are NaN, and the lap skips their integrals
+    /// (about a tenth of a lap with loads). Loads, states, counters, the Jacobian and every
+    /// event are the same, bit for bit. For a caller that takes its statistics from the loads.
+    pub fn without_force_statistics(mut self) -> Self {
+        self.force_statistics = false;
+        self
     }
 
     /// Speed v [m/s].
