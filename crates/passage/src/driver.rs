@@ -318,11 +318,11 @@ impl SteadyLapDriver for QuarterCarDriver {
             contact: vec![WheelContact::ALWAYS],
             stats: lap.stats(dlc, min_contact),
             loads,
-            warm: WarmStart::General {
-                state: lap.steady.start.y.iter().copied().collect(),
-                modes: vec![lap.solution.mode],
-                flight: Vec::new(),
-            },
+            warm: WarmStart::general(
+                lap.steady.start.y.iter().copied().collect(),
+                vec![lap.solution.mode],
+                Vec::new(),
+            ),
         })
     }
 
@@ -431,11 +431,11 @@ impl SteadyLapDriver for HalfCarDriver {
             contact: vec![WheelContact::ALWAYS; 2],
             stats: lap.stats(dlc, min_contact),
             loads,
-            warm: WarmStart::General {
-                state: lap.steady.start.y.iter().copied().collect(),
-                modes: lap.solution.mode.to_vec(),
-                flight: Vec::new(),
-            },
+            warm: WarmStart::general(
+                lap.steady.start.y.iter().copied().collect(),
+                lap.solution.mode.to_vec(),
+                Vec::new(),
+            ),
         })
     }
 

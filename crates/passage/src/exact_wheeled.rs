@@ -64,8 +64,15 @@ impl SteadyLapDriver for ExactWheeledDriver {
         check_road(config, road)?;
         let start = match warm {
             None => WheeledState::at_rest(),
-            Some(w @ WarmStart::General { state, modes, .. }) => {
+            Some(w @ WarmStart::General { modes, .. }) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
+                // Extrapolated by the recorded drift at this speed (as the lumped exact path,
+                // see `WarmStart::exact_start`): on a road that changes steadily between
+                // vehicles the first lap lands near the periodic state, so Newton needs a lap
+                // less. Only the start changes; the returned lap still meets the tolerance.
+                let Some(state) = w.general_start(config.speed) else {
+                    return Err(PassageError::WarmStart("holds no state vector".into()));
+                };
                 WheeledState {
                     ys: state[0],
                     vs: state[1],
@@ -133,11 +140,13 @@ impl SteadyLapDriver for ExactWheeledDriver {
                 min_contact_force,
             },
             loads,
-            warm: WarmStart::General {
-                state: end.vector().to_vec(),
-                modes: vec![end.mode],
-                flight: vec![end.flight],
-            },
+            warm: WarmStart::general_after(
+                warm,
+                config.speed,
+                end.vector().to_vec(),
+                vec![end.mode],
+                vec![end.flight],
+            ),
         })
     }
 

@@ -39,6 +39,19 @@ pub enum WarmStart {
         /// lift-off are unchanged), and then read back as empty.
         #[serde(default, skip_serializing_if = "all_grounded")]
         flight: Vec<bool>,
+        /// Speed [m/s] of the lap this state is periodic on, where the driver records a drift
+        /// (the exact two-mass path); absent otherwise.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        speed: Option<f64>,
+        /// Change of `state` from the previous vehicle of the class to this one, both periodic
+        /// at `speed` (see [`WarmStart::general_start`]).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        drift: Option<Vec<f64>>,
+        /// Change of `drift` from the previous vehicle's (a second difference of the periodic
+        /// states at `speed`); with it the next vehicle starts from
+        /// `state + drift + drift_change`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        drift_change: Option<Vec<f64>>,
     },
 }
 
@@ -64,7 +77,100 @@ impl WarmStart {
                     && ydot.is_finite()
                     && drift.is_none_or(|d| d.iter().all(|v| v.is_finite()))
             }
-            WarmStart::General { state, .. } => state.iter().all(|v| v.is_finite()),
+            WarmStart::General {
+                state,
+                drift,
+                drift_change,
+                ..
+            } => state
+                .iter()
+                .chain(drift.iter().flatten())
+                .chain(drift_change.iter().flatten())
+                .all(|v| v.is_finite()),
+        }
+    }
+
+    /// A general warm start from a periodic state alone (no speed, no drift): `state`, one
+    /// suspension mode per wheel and, per wheel, whether it flies (empty: none does).
+    pub fn general(state: Vec<f64>, modes: Vec<ContactMode>, flight: Vec<bool>) -> Self {
+        WarmStart::General {
+            state,
+            modes,
+            flight,
+            speed: None,
+            drift: None,
+            drift_change: None,
+        }
+    }
+
+    /// The start state vector of the next lap at `speed` [m/s] from a general warm start: the
+    /// periodic states of the class extrapolated, `state + drift + drift_change` (quadratic) or
+    /// `state + drift` (linear) as far as they were recorded at this very speed with the
+    /// state's length, else `state`. `None` for an exact warm start.
+    ///
+    /// Why quadratic here and linear on the lumped exact path ([`WarmStart::exact_start`]):
+    /// one Newton step from a start off by `r` leaves about `K r²`, and on the two-mass cascade
+    /// with flights `K` is about 1e-2 (1e-4 on the lumped car's fig7): to meet 1e-10 in one
+    /// step the start must lie within 1e-4, which the linear extrapolation misses on most of
+    /// that cascade's vehicles (1e-3 to 1e-5 off) and the quadratic one meets on most
+    /// (2063 laps for 1000 vehicles instead of 2738).
+    pub fn general_start(&self, speed: f64) -> Option<Vec<f64>> {
+        let WarmStart::General {
+            state,
+            speed: recorded,
+            drift,
+            drift_change,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        let fits = |d: &&Vec<f64>| *recorded == Some(speed) && d.len() == state.len();
+        let linear = drift.as_ref().filter(fits);
+        let quadratic = linear.and(drift_change.as_ref().filter(fits));
+        let mut start = state.clone();
+        for d in [linear, quadratic].into_iter().flatten() {
+            start.iter_mut().zip(d).for_each(|(x, dx)| *x += dx);
+        }
+        Some(start)
+    }
+
+    /// The general warm start for the next vehicle from the periodic `state` (with its `modes`
+    /// and `flight`) of a lap at `speed` [m/s] that started from `previous`: the drift is
+    /// recorded where `previous` is a general warm start periodic at the same speed with a
+    /// state of the same length, and its change where `previous` had a drift too.
+    pub fn general_after(
+        previous: Option<&WarmStart>,
+        speed: f64,
+        state: Vec<f64>,
+        modes: Vec<ContactMode>,
+        flight: Vec<bool>,
+    ) -> Self {
+        let difference =
+            |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(x, x0)| x - x0).collect() };
+        let (drift, drift_change) = match previous {
+            Some(WarmStart::General {
+                state: before,
+                speed: Some(s),
+                drift: before_drift,
+                ..
+            }) if *s == speed && before.len() == state.len() => {
+                let drift = difference(&state, before);
+                let change = before_drift
+                    .as_ref()
+                    .filter(|d| d.len() == state.len())
+                    .map(|d| difference(&drift, d));
+                (Some(drift), change)
+            }
+            _ => (None, None),
+        };
+        WarmStart::General {
+            state,
+            modes,
+            flight,
+            speed: Some(speed),
+            drift,
+            drift_change,
         }
     }
 
@@ -158,5 +264,62 @@ mod tests {
         };
         assert!(!bad.is_finite());
         assert!(second.is_finite());
+    }
+
+    #[test]
+    fn the_general_drift_is_recorded_and_extrapolated_at_one_speed_only() {
+        let modes = vec![ContactMode::SlipPositive];
+        let after = |previous: Option<&WarmStart>, speed: f64, state: Vec<f64>| {
+            WarmStart::general_after(previous, speed, state, modes.clone(), vec![true])
+        };
+        let first = after(None, 1.5, vec![1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(first.general_start(1.5), Some(vec![1.0, 2.0, 3.0, 4.0]));
+        let second = after(Some(&first), 1.5, vec![1.5, 1.5, 3.25, 4.0]);
+        assert_eq!(second.general_start(1.5), Some(vec![2.0, 1.0, 3.5, 4.0]));
+        // The third: a quadratic through the three periodic states (drift 0.5 then 1.0 in
+        // the first entry: 2.5 + 1.0 + 0.5).
+        let third = after(Some(&second), 1.5, vec![2.5, 1.0, 3.5, 4.0]);
+        assert_eq!(third.general_start(1.5), Some(vec![4.0, 0.5, 3.75, 4.0]));
+        let quadratic = |k: f64| 1.0 + 0.5 * k + 0.25 * k * k;
+        let mut q = after(None, 1.5, vec![quadratic(0.0)]);
+        for k in 1..5 {
+            q = after(Some(&q), 1.5, vec![quadratic(k as f64)]);
+        }
+        assert_eq!(q.general_start(1.5), Some(vec![quadratic(5.0)]));
+        // Another speed: the state alone, and no drift across speeds.
+        assert_eq!(second.general_start(1.2), Some(vec![1.5, 1.5, 3.25, 4.0]));
+        let other = after(Some(&second), 1.2, vec![0.0; 4]);
+        assert_eq!(other.general_start(1.2), Some(vec![0.0; 4]));
+        // A state of another length (another vehicle) records no drift.
+        let longer = after(Some(&second), 1.5, vec![0.0; 6]);
+        assert_eq!(longer.general_start(1.5), Some(vec![0.0; 6]));
+        // A general warm start without speed (the general drivers, old checkpoints): none.
+        let bare = WarmStart::general(vec![1.0, 2.0], modes.clone(), Vec::new());
+        assert_eq!(bare.general_start(1.5), Some(vec![1.0, 2.0]));
+        assert_eq!(
+            WarmStart::exact(0.0, 0.0, modes[0]).general_start(1.5),
+            None
+        );
+        // A non-finite drift is not a finite warm start.
+        let WarmStart::General { state, flight, .. } = second.clone() else {
+            unreachable!()
+        };
+        let bad = WarmStart::General {
+            state,
+            modes: modes.clone(),
+            flight,
+            speed: Some(1.5),
+            drift: Some(vec![0.0; 4]),
+            drift_change: Some(vec![0.0, f64::INFINITY, 0.0, 0.0]),
+        };
+        assert!(!bad.is_finite() && second.is_finite());
+        // Serialised without the new fields when absent, and read back from a form without
+        // them (a checkpoint written before they were recorded).
+        let json = serde_json::to_string(&bare).unwrap();
+        assert!(!json.contains("speed") && !json.contains("drift"), "{json}");
+        let back: WarmStart = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, bare);
+        let json = serde_json::to_string(&third).unwrap();
+        assert_eq!(serde_json::from_str::<WarmStart>(&json).unwrap(), third);
     }
 }

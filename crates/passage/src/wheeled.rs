@@ -46,11 +46,11 @@ fn contacts<const W: usize, const N: usize>(
 
 /// The warm start of a recorded lap (its periodic start state, its end modes and flights).
 fn warm_of<const W: usize, const N: usize>(lap: &GeneralLap<[AxleMode; W], N>) -> WarmStart {
-    WarmStart::General {
-        state: lap.steady.start.y.iter().copied().collect(),
-        modes: lap.solution.mode.iter().map(|m| m.suspension).collect(),
-        flight: lap.solution.mode.iter().map(|m| m.flight).collect(),
-    }
+    WarmStart::general(
+        lap.steady.start.y.iter().copied().collect(),
+        lap.solution.mode.iter().map(|m| m.suspension).collect(),
+        lap.solution.mode.iter().map(|m| m.flight).collect(),
+    )
 }
 
 /// A general start from `warm` (checked against `len` states and `W` wheels), or `rest`.

@@ -221,3 +221,54 @@ fn exact_and_general_paths_agree_over_a_100_vehicle_cascade_with_flights_and_sti
     );
     assert!(worst < 1e-8, "{worst:e}");
 }
+
+/// The extrapolated warm start of the two-mass exact path changes only where Newton starts: over
+/// a 60-vehicle cascade with flights the roads with and without the recorded drift agree to the
+/// steady tolerance's scale (each lap's start is periodic to 1e-12 relative, so loads differ by
+/// about that times their spread; 1e-9 of the road amplitude leaves the growth over 60 vehicles
+/// room), and the extrapolated starts need fewer laps.
+#[test]
+fn the_drift_of_the_warm_start_saves_laps_and_changes_the_cascade_below_its_tolerance() {
+    let c = config(LoadWindow::Cell, 0.2);
+    let vehicle = Vehicle::WheeledQuarterCar(car(0.0, 0.1));
+    let passage = Passage::new(&vehicle, c, DriverChoice::Exact).unwrap();
+    assert!(matches!(passage.driver(), Driver::ExactWheeled(_)));
+    let cascade = |keep_drift: bool| {
+        let mut u: Vec<f64> = (0..c.samples)
+            .map(|i| 0.1 * (i as f64 * c.spacing).cos())
+            .collect();
+        let (mut warm, mut laps, mut flights) = (None::<WarmStart>, 0, 0);
+        for _ in 0..60 {
+            let spline = PeriodicCubicSpline::new(&u, c.spacing).unwrap();
+            let lap = passage.steady_lap(&spline, warm.as_ref()).unwrap();
+            laps += lap.stats.laps;
+            flights += lap.contact[0].flights;
+            for (ui, f) in u.iter_mut().zip(&lap.loads) {
+                *ui += 2e-3 * f;
+            }
+            warm = Some(match lap.warm {
+                WarmStart::General {
+                    state,
+                    modes,
+                    flight,
+                    ..
+                } if !keep_drift => WarmStart::general(state, modes, flight),
+                w => w,
+            });
+        }
+        (u, laps, flights)
+    };
+    let (with, laps_with, flights) = cascade(true);
+    let (without, laps_without, _) = cascade(false);
+    assert!(flights > 60, "the cascade flies: {flights} flights");
+    let amplitude = without.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let worst = with
+        .iter()
+        .zip(&without)
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(worst < 1e-9 * amplitude, "{worst:e} of {amplitude}");
+    assert!(
+        laps_with < laps_without,
+        "{laps_with} laps extrapolated, {laps_without} without"
+    );
+}

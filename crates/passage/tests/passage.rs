@@ -141,25 +141,25 @@ fn the_loads_of_a_periodic_lap_have_zero_mean() {
 fn a_warm_start_of_the_other_path_is_refused_with_its_reason() {
     let c = config(LoadWindow::Cell, 1e-9);
     let exact = Passage::new(&Vehicle::QuarterCar(car()), c, DriverChoice::Auto).unwrap();
-    let general = WarmStart::General {
-        state: vec![0.0, 0.0],
-        modes: vec![washboard_passage::ContactMode::Stick],
-        flight: Vec::new(),
-    };
+    let general = WarmStart::general(
+        vec![0.0, 0.0],
+        vec![washboard_passage::ContactMode::Stick],
+        Vec::new(),
+    );
     let e = exact.steady_lap(&road(&c), Some(&general)).unwrap_err();
     assert!(e.to_string().contains("general integrator"), "{e}");
     let g = Passage::new(&Vehicle::QuarterCar(car()), c, DriverChoice::General).unwrap();
-    let wrong = WarmStart::General {
-        state: vec![0.0; 4],
-        modes: vec![washboard_passage::ContactMode::Stick; 2],
-        flight: Vec::new(),
-    };
+    let wrong = WarmStart::general(
+        vec![0.0; 4],
+        vec![washboard_passage::ContactMode::Stick; 2],
+        Vec::new(),
+    );
     assert!(g.accepts(&wrong).unwrap_err().contains("4 state values"));
-    let nan = WarmStart::General {
-        state: vec![f64::NAN, 0.0],
-        modes: vec![washboard_passage::ContactMode::Stick],
-        flight: Vec::new(),
-    };
+    let nan = WarmStart::general(
+        vec![f64::NAN, 0.0],
+        vec![washboard_passage::ContactMode::Stick],
+        Vec::new(),
+    );
     assert!(g.accepts(&nan).is_err());
 }
 

@@ -1,8 +1,7 @@
 //! Benchmarks of the exact two-mass (wheeled) quarter-car path against the 1-DoF exact path in
 //! the same run: one lap on a ring of 8 wavelengths × 256 samples (2048 knot intervals) for the
-//! same body and road (`lap/…`), and a 1000-vehicle cascade with flights on that ring, single
-//! threaded (`cascade/…`): each vehicle drives to its periodic lap from the previous one's state
-//! (Newton, warm start), and its cell loads deform the road by the linear law `Δu = p F_t`.
+//! same body and road (`lap/…`). The 1000-vehicle cascade with flights on that ring is in the
+//! passage crate (`benches/cascade.rs`), driven through the passage with its warm start.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::f64::consts::TAU;
@@ -68,43 +67,6 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("2dof_exact_8x256", |b| {
         b.iter(|| two.drive_lap(black_box(view), s2).unwrap().end_state)
-    });
-    group.finish();
-
-    // The cascade: the wheel hops on the ripple (about 25 flights per lap); a slowly growing
-    // ripple (a stronger growth, or a lighter gravity, turns the hopping irregular, and then a
-    // vehicle finds no periodic lap).
-    let gravity = 9.81;
-    let hop =
-        ExactWheeledQuarterCar::new(&wheeled(), v, dx, gravity, ContactLaw::Unilateral).unwrap();
-    let p = 1e-3;
-    let cascade = |vehicles: usize| {
-        let mut u = samples(0.1);
-        let mut warm = WheeledState::at_rest();
-        let mut flights = 0;
-        for _ in 0..vehicles {
-            let road = PeriodicCubicSpline::new(&u, dx).unwrap();
-            let lap = hop
-                .steady_lap(RoadView::from_spline(&road), warm, 1e-10, 200)
-                .unwrap()
-                .lap;
-            flights += lap.stats.flights;
-            for (ui, f) in u.iter_mut().zip(&lap.loads) {
-                *ui += p * f;
-            }
-            warm = lap.end_state;
-        }
-        (flights, u[0])
-    };
-    let (flights, _) = cascade(1000);
-    assert!(
-        flights >= 1000,
-        "the cascade must fly on every lap: {flights} flights"
-    );
-    let mut group = c.benchmark_group("cascade");
-    group.sample_size(10);
-    group.bench_function("2dof_exact_1000_vehicles_flights_8x256", |b| {
-        b.iter(|| cascade(black_box(1000)))
     });
     group.finish();
 }

@@ -159,6 +159,33 @@ impl ExactWheeledQuarterCar {
         best
     }
 
+    /// Whether a whole piece of mode `md` from a start whose switching functions are known
+    /// (`cache.valid`) to the end state `z_b` at piece time `s_b` has nothing for [`Self::search`]
+    /// to look into: every function ends non-negative, its rate does not turn from − to +, and
+    /// its Hermite screen shows no dip. Then `search` would return `None` at once (these are its
+    /// first tests, on the same numbers), and the end values are in `cache.next`.
+    #[inline(always)]
+    pub(crate) fn whole_piece_is_clean(
+        &self,
+        md: &ModeData,
+        z_b: &Vector4<f64>,
+        s_b: f64,
+        pr: &PieceRoad,
+        cache: &mut GCache,
+    ) -> bool {
+        debug_assert!(cache.valid);
+        let (ub, udb, qb, qdb) = Self::road_at(pr, s_b);
+        for (i, (_, sw)) in md.switches.iter().enumerate() {
+            let (ga, gda) = cache.g[i];
+            let (gb, gdb) = sw.value_rate(z_b, ub, udb, qb, qdb);
+            cache.next[i] = (gb, gdb);
+            if gb < 0.0 || (gda < 0.0 && gdb > 0.0) || hermite_dips(ga, gda, gb, gdb, s_b) {
+                return false;
+            }
+        }
+        true
+    }
+
     /// Taylor terms for a span `tau` of a piece.
     #[inline]
     pub(crate) fn terms(&self, tau: f64) -> usize {

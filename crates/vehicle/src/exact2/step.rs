@@ -145,6 +145,37 @@ impl ExactWheeledQuarterCar {
         acc: &mut Acc,
         hint: Option<&[StepMats]>,
     ) -> Result<(), ExactError> {
+        // The common piece first: a whole piece from a start whose switching functions are
+        // known, with nothing for the event search to look into. It is what the loop below does
+        // for it (the same step and the same tests on the same numbers, so the same bits),
+        // without the loop's event bookkeeping; anything else goes to the loop.
+        if run.cache.valid && hint.is_none() && s_end == self.sub_len {
+            let mi = run.mode.index();
+            let md = &self.modes[mi];
+            let zb = md.e * run.z
+                + md.t[0] * pr.q[0]
+                + md.t[1] * pr.q[1]
+                + md.t[2] * pr.q[2]
+                + md.t[3] * pr.q[3]
+                + md.tr;
+            if self.whole_piece_is_clean(md, &zb, s_end, pr, &mut run.cache) {
+                if JAC {
+                    self.pend(acc, mi);
+                    Self::round_off(md, acc, &run.z, &pr.q);
+                }
+                if FULL {
+                    acc.stats.substeps += 1;
+                }
+                run.z = zb;
+                run.cache.g = run.cache.next;
+                if run.mode.susp == Susp::Stick {
+                    let v = (self.ms * run.z[1] + self.mu * run.z[3]) / (self.ms + self.mu);
+                    run.z[1] = v;
+                    run.z[3] = v;
+                }
+                return Ok(());
+            }
+        }
         let mut s = 0.0;
         let mut events = 0usize;
         let mut skip = 0u8;
