@@ -101,6 +101,26 @@ impl ExactWheeledQuarterCar {
         acc.noise_v2 += ev * ev;
     }
 
+    /// The state after a whole piece of mode `md` from `z`: `e^{AL} z + Σ_j t_j q_j + t_r`.
+    #[inline(always)]
+    fn whole_step(md: &ModeData, z: &Vector4<f64>, pr: &PieceRoad) -> Vector4<f64> {
+        md.e * z
+            + md.t[0] * pr.q[0]
+            + md.t[1] * pr.q[1]
+            + md.t[2] * pr.q[2]
+            + md.t[3] * pr.q[3]
+            + md.tr
+    }
+
+    /// Keeps `w = 0` exactly in stick: both velocities become the momentum's
+    /// `(m_s ẏ_s + m_u ẏ_u)/M` (a step's two velocity rows agree to rounding only).
+    #[inline(always)]
+    fn share_velocity(&self, z: &mut Vector4<f64>) {
+        let v = (self.ms * z[1] + self.mu * z[3]) / (self.ms + self.mu);
+        z[1] = v;
+        z[3] = v;
+    }
+
     /// The needed holding force of the suspension in stick at `z` (road forcing `q`), in the
     /// contact state `flight`: `f = m_s F_t/M − c(y_s − y_u)`, `F_t = S` in flight.
     #[inline]
@@ -152,12 +172,7 @@ impl ExactWheeledQuarterCar {
         if run.cache.valid && hint.is_none() && s_end == self.sub_len {
             let mi = run.mode.index();
             let md = &self.modes[mi];
-            let zb = md.e * run.z
-                + md.t[0] * pr.q[0]
-                + md.t[1] * pr.q[1]
-                + md.t[2] * pr.q[2]
-                + md.t[3] * pr.q[3]
-                + md.tr;
+            let zb = Self::whole_step(md, &run.z, pr);
             if self.whole_piece_is_clean(md, &zb, s_end, pr, &mut run.cache) {
                 if JAC {
                     self.pend(acc, mi);
@@ -169,9 +184,7 @@ impl ExactWheeledQuarterCar {
                 run.z = zb;
                 run.cache.g = run.cache.next;
                 if run.mode.susp == Susp::Stick {
-                    let v = (self.ms * run.z[1] + self.mu * run.z[3]) / (self.ms + self.mu);
-                    run.z[1] = v;
-                    run.z[3] = v;
+                    self.share_velocity(&mut run.z);
                 }
                 return Ok(());
             }
@@ -189,12 +202,7 @@ impl ExactWheeledQuarterCar {
             let mut local: Option<Local> = None;
             run.cache.valid &= s == 0.0 && skip == 0;
             let zb = if whole {
-                md.e * run.z
-                    + md.t[0] * pr.q[0]
-                    + md.t[1] * pr.q[1]
-                    + md.t[2] * pr.q[2]
-                    + md.t[3] * pr.q[3]
-                    + md.tr
+                Self::whole_step(md, &run.z, pr)
             } else if let (0.0, Some(h)) = (s, hint) {
                 h[mi].apply(&run.z, &pr.q)
             } else {
@@ -240,10 +248,7 @@ impl ExactWheeledQuarterCar {
                 run.cache.valid = whole && skip == 0;
                 run.cache.g = run.cache.next;
                 if run.mode.susp == Susp::Stick {
-                    // Keep w = 0 exactly (the step's two velocity rows agree to rounding only).
-                    let v = (self.ms * run.z[1] + self.mu * run.z[3]) / (self.ms + self.mu);
-                    run.z[1] = v;
-                    run.z[3] = v;
+                    self.share_velocity(&mut run.z);
                 }
                 return Ok(());
             };
@@ -261,9 +266,7 @@ impl ExactWheeledQuarterCar {
                 }
                 run.z = zr;
                 if run.mode.susp == Susp::Stick {
-                    let v = (self.ms * run.z[1] + self.mu * run.z[3]) / (self.ms + self.mu);
-                    run.z[1] = v;
-                    run.z[3] = v;
+                    self.share_velocity(&mut run.z);
                 }
             }
             s = found.s;
@@ -372,9 +375,7 @@ impl ExactWheeledQuarterCar {
             }
         }
         if kind == EventKind::Stick {
-            let v = (self.ms * run.z[1] + self.mu * run.z[3]) / (self.ms + self.mu);
-            run.z[1] = v;
-            run.z[3] = v;
+            self.share_velocity(&mut run.z);
         }
         run.mode = new;
         if FULL {
