@@ -371,6 +371,48 @@ fn exact_propagation_and_adaptive_integrator_agree_over_100_vehicles() {
     }
 }
 
+/// The two-mass exact path's warm start carries its recorded drift and drift change through
+/// the checkpoint, so a resumed run starts every vehicle from the same extrapolated state as an
+/// uninterrupted one: the same result bit for bit.
+#[test]
+fn a_two_mass_run_resumes_to_the_identical_result() {
+    let scenario = |vehicles: usize| {
+        from_value(
+            scenario_file(
+                "washboard-saturation",
+                &[("study.vehicles", json!(vehicles))],
+            ),
+            "resume-two-mass",
+        )
+        .unwrap()
+    };
+    let options = |dir: &std::path::Path, resume: bool| RunOptions {
+        out: Some(dir.to_path_buf()),
+        resume,
+        ..Default::default()
+    };
+    let dir_full = out_dir("resume-two-mass-full");
+    let full = run(&scenario(16), &options(&dir_full, false)).unwrap();
+    let dir = out_dir("resume-two-mass-part");
+    run(&scenario(7), &options(&dir, false)).unwrap();
+    let checkpoint = std::fs::read_to_string(dir.join("checkpoint.json")).unwrap();
+    assert!(
+        checkpoint.contains("drift_change"),
+        "the checkpoint holds the recorded drift"
+    );
+    let resumed = run(&scenario(16), &options(&dir, true)).unwrap();
+    for key in ["amplitudes", "phases", "per_pass", "passes"] {
+        assert_eq!(
+            full.summary[key], resumed.summary[key],
+            "{key} must be bit-identical after --resume"
+        );
+    }
+    assert_eq!(
+        std::fs::read(dir_full.join("road_final.csv")).unwrap(),
+        std::fs::read(dir.join("road_final.csv")).unwrap()
+    );
+}
+
 #[test]
 fn resume_continues_to_the_identical_result() {
     let scenario = |vehicles: usize| {
