@@ -109,36 +109,11 @@ pub fn window_times_into(
     times.clear();
     times.extend(
         (0..n)
-            .map(|i| wrap(i as f64 * spacing + shift - offset, length) / speed)
+            .map(|i| {
+                washboard_road::wrap_onto_ring(i as f64 * spacing + shift - offset, length) / speed
+            })
             .map(|t| if t >= length / speed { 0.0 } else { t }),
     );
-}
-
-/// `x.rem_euclid(length)` without its `fmod` call for the positions of a window near the ring
-/// (`−length ≤ x < 2 length`, the case of every shift smaller than the ring): there the remainder
-/// is `x`, `x + length` or `x − length`, and the last is exact (Sterbenz: `length ≤ x ≤ 2 length`),
-/// as `fmod` is, so the bits are those of `rem_euclid`; any other `x` takes `rem_euclid` itself.
-#[inline]
-fn wrap(x: f64, length: f64) -> f64 {
-    if (0.0..length).contains(&x) {
-        x
-    } else if x < 0.0 && x > -length {
-        // fmod(x, L) = x here, and rem_euclid adds L to a negative remainder (x = −L itself
-        // is left to rem_euclid: its remainder is −0)
-        x + length
-    } else if (length..2.0 * length).contains(&x) {
-        x - length
-    } else {
-        far_wrap(x, length)
-    }
-}
-
-/// `rem_euclid` out of line: inlined, its `frem` counts as free of side effects, and the
-/// compiler computed it (an `fmod` call) on every path of [`wrap`] to select a result.
-#[cold]
-#[inline(never)]
-fn far_wrap(x: f64, length: f64) -> f64 {
-    x.rem_euclid(length)
 }
 
 /// Mean force over each sample's load window from a momentum-like quantity `q` sampled when the
@@ -203,37 +178,4 @@ pub fn load_statistics(wheels: &[(&[f64], f64)]) -> (f64, f64) {
         min_contact = min_contact.min(static_load - max);
     }
     (dlc, min_contact)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::wrap;
-
-    #[test]
-    fn wrap_has_the_bits_of_rem_euclid() {
-        let length = 2048.0 * (std::f64::consts::TAU / 256.0);
-        let step = length / 997.0;
-        let mut cases = vec![
-            0.0,
-            -0.0,
-            length,
-            -length,
-            2.0 * length,
-            -2.0 * length,
-            f64::MIN_POSITIVE,
-            -f64::MIN_POSITIVE,
-            length - length * f64::EPSILON,
-            -length + length * f64::EPSILON,
-            1e300,
-            -1e300,
-        ];
-        cases.extend((-3000..3000).map(|i| i as f64 * step + 0.123));
-        for x in cases {
-            assert_eq!(
-                wrap(x, length).to_bits(),
-                x.rem_euclid(length).to_bits(),
-                "x = {x:e}"
-            );
-        }
-    }
 }

@@ -58,7 +58,7 @@ pub use import::{JoinReport, LengthUnit, MeasuredProfile};
 pub use iri::Iri;
 pub use iso8608::{Iso8608Road, RoughnessClass};
 pub use patch::{ContactPatch, PatchWork};
-pub use ring::Ring;
+pub use ring::{Ring, wrap_onto_ring};
 pub use spline::PeriodicCubicSpline;
 
 /// What a wheel reads from the road at position `x` [m] along the ring.

@@ -205,6 +205,66 @@ fn check_counts(ring_wavelengths: usize, samples_per_wavelength: usize) -> Resul
     Ok(())
 }
 
+/// `x.rem_euclid(length)` bit for bit: a position wrapped onto a ring of length `length` [m],
+/// in `[0, length)` (NaN for a non-finite `x`), without the slow `fmod` call (a bit loop in
+/// software) where `x` lies near the ring or a few laps ahead of it, as the positions `v t` of a
+/// multi-lap integration do.
+///
+/// Why the bits are `fmod`'s: the remainder `r = x − kL` of the integer quotient `k` is exactly
+/// representable (the theorem that makes `fmod` exact), so any computation of it with a single
+/// rounding of an exact intermediate returns it exactly:
+/// - `−L < x < 2L`: `r` is `x`, `x + L` or `x − L` (the last exact by Sterbenz);
+/// - `2L ≤ x < 2²⁶ L`: with `L = L_hi + L_lo` split into 26-bit halves (Veltkamp), `k < 2²⁶`
+///   makes `k L_hi` and `k L_lo` exact products, `x − k L_hi` is exact (Sterbenz: `k ≥ 2` keeps
+///   `k L_hi` within a factor 2 of `x`), and subtracting `k L_lo` rounds the exact `r` once; a
+///   quotient `⌊x/L⌋` rounded one off is corrected by `± L`, again one rounding of the exact `r`.
+///
+/// `x = −L` itself (remainder −0), other negative `x` and farther `x` take `rem_euclid`.
+#[inline]
+pub fn wrap_onto_ring(x: f64, length: f64) -> f64 {
+    if (0.0..length).contains(&x) {
+        x
+    } else if x < 0.0 && x > -length {
+        // fmod(x, L) = x here, and rem_euclid adds L to a negative remainder
+        x + length
+    } else if (length..2.0 * length).contains(&x) {
+        x - length
+    } else if x >= 2.0 * length && x < LAPS_SPLIT * length && length.is_finite() {
+        laps_wrap(x, length)
+    } else {
+        far_wrap(x, length)
+    }
+}
+
+/// `2²⁶`: the quotients below it times a 26-bit half of `L` are exact products.
+const LAPS_SPLIT: f64 = 67_108_864.0;
+
+/// The remainder of `2L ≤ x < 2²⁶ L` with exact products (see [`wrap_onto_ring`]).
+#[inline]
+fn laps_wrap(x: f64, length: f64) -> f64 {
+    // Veltkamp's split: hi has at most 26 significant bits, lo = L − hi exactly, also ≤ 26 bits
+    let c = 134_217_729.0 * length; // 2²⁷ + 1
+    let hi = c - (c - length);
+    let lo = length - hi;
+    let k = (x / length).floor();
+    let r = (x - k * hi) - k * lo;
+    if r < 0.0 {
+        r + length
+    } else if r >= length {
+        r - length
+    } else {
+        r
+    }
+}
+
+/// `rem_euclid` out of line: inlined, its `frem` counts as free of side effects, and the
+/// compiler computed it (an `fmod` call) on every path of [`wrap_onto_ring`] to select a result.
+#[cold]
+#[inline(never)]
+fn far_wrap(x: f64, length: f64) -> f64 {
+    x.rem_euclid(length)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -249,5 +309,67 @@ mod tests {
             Ring::from_samples(1.0, 1, vec![0.0, f64::INFINITY]),
             Err(RoadError::NonFinite { index: 1, .. })
         ));
+    }
+
+    #[test]
+    fn wrap_has_the_bits_of_rem_euclid() {
+        let length = 2048.0 * (std::f64::consts::TAU / 256.0);
+        let step = length / 997.0;
+        let mut cases = vec![
+            0.0,
+            -0.0,
+            length,
+            -length,
+            2.0 * length,
+            -2.0 * length,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            length - length * f64::EPSILON,
+            -length + length * f64::EPSILON,
+            1e300,
+            -1e300,
+        ];
+        cases.extend((-3000..3000).map(|i| i as f64 * step + 0.123));
+        // many laps ahead (a multi-lap integration's v t), exact multiples and their neighbours,
+        // up to and past the split's range
+        cases.extend((0..20_000).map(|i| (i as f64).powf(1.7) * 0.618_033_988_749_895 * length));
+        for k in [2.0, 3.0, 7.0, 1e3, 12345.0, 1e6, 6.7e7, 1e9] {
+            let x = k * length;
+            cases.extend([x, x.next_up(), x.next_down(), x + 0.5 * length]);
+        }
+        // rings of other lengths, down to a rounding-heavy one
+        for l in [1.0, 0.1, 3.0e-3, std::f64::consts::TAU, 1e5] {
+            for i in 0..2000 {
+                let x = i as f64 * 1.000_000_123_456_7 * l + l / 3.0;
+                assert_eq!(
+                    wrap_onto_ring(x, l).to_bits(),
+                    x.rem_euclid(l).to_bits(),
+                    "x = {x:e}, L = {l:e}"
+                );
+            }
+        }
+        for x in cases {
+            assert_eq!(
+                wrap_onto_ring(x, length).to_bits(),
+                x.rem_euclid(length).to_bits(),
+                "x = {x:e}"
+            );
+        }
+    }
+
+    proptest::proptest! {
+        /// Any position up to and past the split's range on any ring length: the bits of
+        /// `rem_euclid`.
+        #[test]
+        fn wrap_is_rem_euclid_anywhere(
+            laps in -3.0..1e8_f64,
+            length in 1e-6..1e6_f64,
+        ) {
+            let x = laps * length;
+            proptest::prop_assert_eq!(
+                wrap_onto_ring(x, length).to_bits(),
+                x.rem_euclid(length).to_bits()
+            );
+        }
     }
 }

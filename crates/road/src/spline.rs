@@ -150,12 +150,7 @@ impl PeriodicCubicSpline {
     /// wrapping `x` into `[0, L)`. A non-finite `x` gives `s = NaN` (and so NaN values).
     #[inline]
     pub fn locate(&self, x: f64) -> (usize, f64) {
-        // fmod is slow: skip it in the common case of x already on the ring
-        let xw = if (0.0..self.period).contains(&x) {
-            x
-        } else {
-            x.rem_euclid(self.period)
-        };
+        let xw = crate::wrap_onto_ring(x, self.period);
         // xw ≥ 0 (or NaN, which casts to 0); the `min` guards xw rounding up to L.
         let i = ((xw * self.inv_spacing) as usize).min(self.coefficients.len() - 1);
         (i, xw - i as f64 * self.spacing)

@@ -282,12 +282,7 @@ impl ExactQuarterCar {
                     requirement: "finite",
                 });
             }
-            // (`rem_euclid` is an fmod call; a position already on the ring is its own remainder.)
-            let xw = if (0.0..length).contains(&x) {
-                x
-            } else {
-                x.rem_euclid(length)
-            };
+            let xw = washboard_road::wrap_onto_ring(x, length);
             // `xw ≥ 0`, so the truncating cast is the floor (and saturates, as `floor` would).
             let hs = ((xw / (0.5 * self.spacing)) as usize).min(steps - 1);
             let tau = ((xw - hs as f64 * 0.5 * self.spacing) / self.speed).clamp(0.0, self.half);

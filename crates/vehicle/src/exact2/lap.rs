@@ -280,11 +280,7 @@ impl ExactWheeledQuarterCar {
                     requirement: "finite",
                 });
             }
-            let xw = if (0.0..length).contains(&x) {
-                x
-            } else {
-                x.rem_euclid(length)
-            };
+            let xw = washboard_road::wrap_onto_ring(x, length);
             let hs = ((xw / (0.5 * self.spacing)) as usize).min(steps - 1);
             let tau = ((xw - hs as f64 * 0.5 * self.spacing) / self.speed).clamp(0.0, self.half);
             probes.push((hs, tau, k));
