@@ -167,6 +167,19 @@ impl PeriodicCubicSpline {
         )
     }
 
+    /// Elevation u [m], slope du/dx [-] and curvature d²u/dx² [1/m] at `x` [m] in one lookup
+    /// (the same arithmetic as the three single evaluations, so the same bits).
+    #[inline]
+    pub fn elevation_slope_curvature(&self, x: f64) -> (f64, f64, f64) {
+        let (i, s) = self.locate(x);
+        let [a, b, c, d] = self.coefficients[i];
+        (
+            a + s * (b + s * (c + s * d)),
+            b + s * (2.0 * c + s * 3.0 * d),
+            2.0 * c + 6.0 * d * s,
+        )
+    }
+
     /// Curvature d²u/dx² [1/m] at `x` [m] (continuous; its derivative jumps at the knots).
     #[inline]
     pub fn curvature(&self, x: f64) -> f64 {

@@ -172,3 +172,24 @@ mod properties {
         assert!(s.slope(f64::INFINITY).is_nan());
     }
 }
+
+/// The one-lookup evaluations give the single evaluations' bits, on and off the ring (several
+/// laps ahead and behind).
+#[test]
+fn one_lookup_evaluations_are_the_single_ones() {
+    let h = TAU / 64.0;
+    let samples: Vec<f64> = (0..256)
+        .map(|i| (i as f64 * h).sin() + 0.1 * (3.0 * i as f64 * h).cos())
+        .collect();
+    let spline = PeriodicCubicSpline::new(&samples, h).unwrap();
+    let bits = |v: f64| v.to_bits();
+    for k in 0..20_000 {
+        let x = -3.0 * spline.period() + k as f64 * 0.002_718_281_828 * spline.period();
+        let (u, s, c) = spline.elevation_slope_curvature(x);
+        let (u2, s2) = spline.elevation_and_slope(x);
+        assert_eq!(bits(u), bits(spline.elevation(x)), "x = {x}");
+        assert_eq!(bits(s), bits(spline.slope(x)), "x = {x}");
+        assert_eq!(bits(c), bits(spline.curvature(x)), "x = {x}");
+        assert_eq!((bits(u2), bits(s2)), (bits(u), bits(s)), "x = {x}");
+    }
+}

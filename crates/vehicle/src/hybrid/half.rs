@@ -73,10 +73,13 @@ impl<'r, R: RoadCurvature + ?Sized> HalfCarModel<'r, R> {
     fn wheels(&self, t: f64, y: &Vector4<f64>) -> [Wheel; 2] {
         let (sf, sr, v) = (self.car.front.distance, self.car.rear.distance, self.speed);
         let xw = v * t;
-        let one = |pos: f64, yy: f64, yd: f64| Wheel {
-            x: yy - self.road.elevation(pos),
-            w: yd - v * self.road.slope(pos),
-            acc: v * v * self.road.curvature(pos),
+        let one = |pos: f64, yy: f64, yd: f64| {
+            let (u, slope, curvature) = self.road.elevation_slope_curvature(pos);
+            Wheel {
+                x: yy - u,
+                w: yd - v * slope,
+                acc: v * v * curvature,
+            }
         };
         [
             one(xw + sf, y[0] + sf * y[2], y[1] + sf * y[3]),

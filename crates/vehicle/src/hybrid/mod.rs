@@ -53,6 +53,20 @@ pub trait RoadCurvature: RoadProfile {
     fn next_knot(&self, _x: f64) -> Option<f64> {
         None
     }
+
+    /// Elevation u [m] and slope du/dx [-] at `x` [m]: the values of the two calls, in one
+    /// lookup where the road has one (a spline).
+    #[inline]
+    fn elevation_and_slope(&self, x: f64) -> (f64, f64) {
+        (self.elevation(x), self.slope(x))
+    }
+
+    /// Elevation u [m], slope du/dx [-] and curvature d²u/dx² [1/m] at `x` [m]: the values of
+    /// the three calls, in one lookup where the road has one (a spline).
+    #[inline]
+    fn elevation_slope_curvature(&self, x: f64) -> (f64, f64, f64) {
+        (self.elevation(x), self.slope(x), self.curvature(x))
+    }
 }
 
 impl RoadCurvature for HarmonicRoad {
@@ -65,6 +79,16 @@ impl RoadCurvature for HarmonicRoad {
 impl RoadCurvature for PeriodicCubicSpline {
     fn curvature(&self, x: f64) -> f64 {
         PeriodicCubicSpline::curvature(self, x)
+    }
+
+    #[inline]
+    fn elevation_and_slope(&self, x: f64) -> (f64, f64) {
+        PeriodicCubicSpline::elevation_and_slope(self, x)
+    }
+
+    #[inline]
+    fn elevation_slope_curvature(&self, x: f64) -> (f64, f64, f64) {
+        PeriodicCubicSpline::elevation_slope_curvature(self, x)
     }
 
     fn next_knot(&self, x: f64) -> Option<f64> {

@@ -34,12 +34,8 @@ impl<'r, R: RoadCurvature + ?Sized> QuarterCarModel<'r, R> {
     /// Road `(u, u̇, ü)` under the wheel at time `t` [m, m/s, m/s²].
     #[inline]
     pub(super) fn road_at(&self, t: f64) -> (f64, f64, f64) {
-        let x = self.speed * t;
-        (
-            self.road.elevation(x),
-            self.speed * self.road.slope(x),
-            self.speed * self.speed * self.road.curvature(x),
-        )
+        let (u, slope, curvature) = self.road.elevation_slope_curvature(self.speed * t);
+        (u, self.speed * slope, self.speed * self.speed * curvature)
     }
 
     /// Friction force [N] needed to hold `w = 0` at `(t, y)`: `f = −m ü − c x − c₃ x³`.

@@ -141,7 +141,8 @@ impl<'r, R: RoadCurvature + ?Sized> WheeledHalfModel<'r, R> {
     #[inline]
     pub fn tyre(&self, i: usize, t: f64, y: &SVector<f64, 8>) -> (f64, f64) {
         let x = self.position(i, t);
-        let (u, ud) = (self.road.elevation(x), self.speed * self.road.slope(x));
+        let (u, slope) = self.road.elevation_and_slope(x);
+        let ud = self.speed * slope;
         let k = 4 + 2 * i;
         let tyre = &self.wheel(i).tyre;
         let delta = self.static_loads[i] / tyre.stiffness - (y[k] - u);

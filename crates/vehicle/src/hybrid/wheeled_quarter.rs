@@ -83,8 +83,8 @@ impl<'r, R: RoadCurvature + ?Sized> WheeledQuarterModel<'r, R> {
 
     #[inline]
     fn road_at(&self, t: f64) -> (f64, f64) {
-        let x = self.speed * t;
-        (self.road.elevation(x), self.speed * self.road.slope(x))
+        let (u, slope) = self.road.elevation_and_slope(self.speed * t);
+        (u, self.speed * slope)
     }
 
     #[inline]
