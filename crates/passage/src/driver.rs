@@ -167,12 +167,26 @@ impl SteadyLapDriver for ExactDriver {
         // lap then lands near enough to the periodic state for one Newton step to meet the
         // tolerance (two laps instead of three). Only the start changes: the returned lap still
         // met the tolerance, so the outputs move below it.
-        let start = match warm {
-            Some(w) => match w.exact_start(config.speed) {
-                Some((y, ydot, mode)) => exact::State { y, ydot, mode },
-                None => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
-            },
-            None => exact::State::at_rest(0.0),
+        // (start, the warm start's periodic state where the start is extrapolated from it)
+        let (start, unextrapolated) = match warm {
+            Some(w @ WarmStart::Exact { y, ydot, mode, .. }) => {
+                let (ys, vs, _) = w.exact_start(config.speed).unwrap_or((*y, *ydot, *mode));
+                let plain = exact::State {
+                    y: *y,
+                    ydot: *ydot,
+                    mode: *mode,
+                };
+                (
+                    exact::State {
+                        y: ys,
+                        ydot: vs,
+                        mode: *mode,
+                    },
+                    ((ys, vs) != (*y, *ydot)).then_some(plain),
+                )
+            }
+            Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
+            None => (exact::State::at_rest(0.0), None),
         };
         let (n, dx, w) = (config.samples, config.spacing, config.half_width());
         let patch = matches!(config.window, LoadWindow::Patch { .. });
@@ -193,14 +207,23 @@ impl SteadyLapDriver for ExactDriver {
                     .chain((0..n).map(|i| i as f64 * dx + w)),
             );
         }
-        self.propagator.steady_trace_lap_into(
-            RoadView::from_spline(road),
-            start,
-            config.steady.tol,
-            config.steady.max_periods,
-            positions,
-            lap_work,
-        )?;
+        let mut steady_from = |start| {
+            self.propagator.steady_trace_lap_into(
+                RoadView::from_spline(road),
+                start,
+                config.steady.tol,
+                config.steady.max_periods,
+                positions,
+                lap_work,
+            )
+        };
+        // An extrapolated start that finds no periodic lap (a change of regime between the
+        // vehicles: the drift no longer predicts) is not the last word: the periodic state
+        // itself is tried before the passage fails.
+        match (steady_from(start), unextrapolated) {
+            (Err(_), Some(plain)) => steady_from(plain)?,
+            (result, _) => result?,
+        }
         let steady = lap_work.steady();
         let periodic = &steady.lap;
         if patch {

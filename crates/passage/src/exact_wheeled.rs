@@ -62,25 +62,28 @@ impl SteadyLapDriver for ExactWheeledDriver {
         warm: Option<&WarmStart>,
     ) -> Result<Lap, PassageError> {
         check_road(config, road)?;
-        let start = match warm {
-            None => WheeledState::at_rest(),
-            Some(w @ WarmStart::General { modes, .. }) => {
+        // (start, the warm start's periodic state where the start is extrapolated from it)
+        let (start, unextrapolated) = match warm {
+            None => (WheeledState::at_rest(), None),
+            Some(w @ WarmStart::General { state, modes, .. }) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
-                // Extrapolated by the recorded drift at this speed (as the lumped exact path,
-                // see `WarmStart::exact_start`): on a road that changes steadily between
+                // Extrapolated by the recorded drift at this speed (see
+                // `WarmStart::general_start`): on a road that changes steadily between
                 // vehicles the first lap lands near the periodic state, so Newton needs a lap
                 // less. Only the start changes; the returned lap still meets the tolerance.
-                let Some(state) = w.general_start(config.speed) else {
+                let Some(extrapolated) = w.general_start(config.speed) else {
                     return Err(PassageError::WarmStart("holds no state vector".into()));
                 };
-                WheeledState {
-                    ys: state[0],
-                    vs: state[1],
-                    yu: state[2],
-                    vu: state[3],
+                let at = |z: &[f64]| WheeledState {
+                    ys: z[0],
+                    vs: z[1],
+                    yu: z[2],
+                    vu: z[3],
                     mode: modes[0],
                     flight: w.flies(0),
-                }
+                };
+                let plain = (extrapolated != *state).then(|| at(state));
+                (at(&extrapolated), plain)
             }
             Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
         };
@@ -94,13 +97,22 @@ impl SteadyLapDriver for ExactWheeledDriver {
         } else {
             Vec::new()
         };
-        let (steady, trace) = self.propagator.steady_trace_lap(
-            RoadView::from_spline(road),
-            start,
-            config.steady.tol,
-            config.steady.max_periods,
-            &positions,
-        )?;
+        let steady_from = |start| {
+            self.propagator.steady_trace_lap(
+                RoadView::from_spline(road),
+                start,
+                config.steady.tol,
+                config.steady.max_periods,
+                &positions,
+            )
+        };
+        // An extrapolated start that finds no periodic lap (a change of regime between the
+        // vehicles: the drift no longer predicts) is not the last word: the periodic state
+        // itself is tried before the passage fails.
+        let (steady, trace) = match (steady_from(start), unextrapolated) {
+            (Err(_), Some(plain)) => steady_from(plain)?,
+            (result, _) => result?,
+        };
         let lap = steady.lap;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
         let loads = if patch {

@@ -272,3 +272,66 @@ fn the_drift_of_the_warm_start_saves_laps_and_changes_the_cascade_below_its_tole
         "{laps_with} laps extrapolated, {laps_without} without"
     );
 }
+
+/// The two-mass exact driver's fallback: a bogus recorded drift fails within a short lap limit
+/// on its own, and the passage returns the lap of the periodic state itself, bit for bit.
+#[test]
+fn an_extrapolated_two_mass_start_that_fails_falls_back_to_the_periodic_state() {
+    let c = config(LoadWindow::Cell, 0.2);
+    let vehicle = Vehicle::WheeledQuarterCar(car(0.0, 0.1));
+    let r = road(&c, 0.1);
+    let periodic = Passage::new(&vehicle, c, DriverChoice::Exact)
+        .unwrap()
+        .steady_lap(&r, None)
+        .unwrap();
+    let WarmStart::General {
+        state,
+        modes,
+        flight,
+        ..
+    } = periodic.warm
+    else {
+        panic!("the two-mass exact path's warm start")
+    };
+    let short = PassageConfig {
+        steady: SteadySettings {
+            tol: c.steady.tol,
+            max_periods: 2,
+        },
+        ..c
+    };
+    let passage = Passage::new(&vehicle, short, DriverChoice::Exact).unwrap();
+    let Driver::ExactWheeled(driver) = passage.driver() else {
+        panic!("the two-mass exact driver")
+    };
+    let drift = vec![0.05, -0.2, 0.03, 0.3];
+    let shifted: Vec<f64> = state.iter().zip(&drift).map(|(x, d)| x + d).collect();
+    let alone = driver.propagator().steady_lap(
+        washboard_vehicle::exact::RoadView::from_spline(&r),
+        washboard_vehicle::exact2::WheeledState {
+            ys: shifted[0],
+            vs: shifted[1],
+            yu: shifted[2],
+            vu: shifted[3],
+            mode: modes[0],
+            flight: flight.first().copied().unwrap_or(false),
+        },
+        c.steady.tol,
+        2,
+    );
+    assert!(alone.is_err(), "the bogus start must fail alone");
+    let bogus = WarmStart::General {
+        state: state.clone(),
+        modes: modes.clone(),
+        flight: flight.clone(),
+        speed: Some(c.speed),
+        drift: Some(drift),
+        drift_change: None,
+    };
+    let fallback = passage.steady_lap(&r, Some(&bogus)).unwrap();
+    let plain = passage
+        .steady_lap(&r, Some(&WarmStart::general(state, modes, flight)))
+        .unwrap();
+    let bits = |l: &washboard_passage::Lap| l.loads.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&fallback), bits(&plain));
+}

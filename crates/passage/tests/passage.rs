@@ -225,3 +225,59 @@ fn a_decoupled_half_car_loads_the_road_like_its_two_quarter_cars() {
         );
     }
 }
+
+/// A recorded drift that no longer predicts (a bogus one here) sends the extrapolated start off
+/// the periodic lap, beyond a short lap limit; the exact driver then starts from the periodic
+/// state itself and returns its lap, bit for bit the lap of the plain warm start.
+#[test]
+fn an_extrapolated_start_that_fails_falls_back_to_the_periodic_state() {
+    let c = config(LoadWindow::Cell, 1e-12);
+    let vehicle = Vehicle::QuarterCar(car());
+    let r = road(&c);
+    let periodic = Passage::new(&vehicle, c, DriverChoice::Exact)
+        .unwrap()
+        .steady_lap(&r, None)
+        .unwrap();
+    let WarmStart::Exact { y, ydot, mode, .. } = periodic.warm else {
+        panic!("the exact path's warm start")
+    };
+    let short = PassageConfig {
+        steady: SteadySettings {
+            tol: c.steady.tol,
+            max_periods: 2,
+        },
+        ..c
+    };
+    let passage = Passage::new(&vehicle, short, DriverChoice::Exact).unwrap();
+    let Driver::Exact(_) = passage.driver() else {
+        panic!("the exact driver")
+    };
+    let bogus = WarmStart::Exact {
+        y,
+        ydot,
+        mode,
+        speed: Some(c.speed),
+        drift: Some([0.7, -0.4]),
+    };
+    // The extrapolated start alone finds no periodic lap within two laps ...
+    let alone = washboard_vehicle::exact::ExactQuarterCar::new(&car(), c.speed, c.spacing)
+        .unwrap()
+        .steady_lap(
+            washboard_vehicle::exact::RoadView::from_spline(&r),
+            washboard_vehicle::exact::State {
+                y: y + 0.7,
+                ydot: ydot - 0.4,
+                mode,
+            },
+            c.steady.tol,
+            2,
+        );
+    assert!(alone.is_err(), "the bogus start must fail alone");
+    // ... the passage falls back to the periodic state.
+    let fallback = passage.steady_lap(&r, Some(&bogus)).unwrap();
+    let plain = passage
+        .steady_lap(&r, Some(&WarmStart::exact(y, ydot, mode)))
+        .unwrap();
+    let bits = |l: &Lap| l.loads.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&fallback), bits(&plain));
+}
