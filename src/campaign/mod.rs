@@ -418,11 +418,15 @@ impl<'p> Campaign<'p> {
 
     fn remaining(&mut self, observer: &mut dyn Observer) -> Result<(), Error> {
         let mut warned_growth = stop::first_large_growth(&self.state).is_some();
+        // Whether a finished pass lifted off (a resumed run's included), kept as the passes go
+        // rather than searched for before each.
+        let mut lifted_off = self.state.passes.iter().any(PassRecord::lift_off);
+        let unilateral =
+            self.plan.passage.config().contact == washboard_vehicle::ContactLaw::Unilateral;
         while self.done() < self.plan.vehicles && self.stopped().is_none() {
-            let earlier_lift_off = self.state.passes.iter().any(PassRecord::lift_off);
-            let unilateral =
-                self.plan.passage.config().contact == washboard_vehicle::ContactLaw::Unilateral;
             let record = self.pass()?;
+            let earlier_lift_off = lifted_off;
+            lifted_off |= record.lift_off();
             // The first lift-off is reported as it happens; all of them are in the result.
             if record.lift_off() && !earlier_lift_off {
                 let w = if record.flights > 0 {
