@@ -128,8 +128,10 @@ impl<R: RoadCurvature + ?Sized> PiecewiseSmooth<2> for LumpedFlightModel<'_, R> 
             let (delta, n) = self.glued(t, y);
             g[1] = contact_switch(true, delta, n);
         } else {
-            self.inner.switching(&mode.suspension, t, y, &mut g[..1]);
-            g[1] = self.contact_force(mode, t, y);
+            // (one road lookup for both: the values of `inner.switching` and `contact_force`)
+            let (g0, force) = self.inner.switching_and_force(mode.suspension, t, y);
+            g[0] = g0;
+            g[1] = self.static_load - force;
         }
     }
 

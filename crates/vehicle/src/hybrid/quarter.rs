@@ -54,6 +54,32 @@ impl<'r, R: RoadCurvature + ?Sized> QuarterCarModel<'r, R> {
         }
     }
 
+    /// The suspension's switching function `g₀` (as [`PiecewiseSmooth::switching`]) and its
+    /// force F [N] (as [`Self::force`]) in `mode` at `(t, y)`, from one road lookup: the same
+    /// values as the two calls.
+    #[inline]
+    pub(super) fn switching_and_force(
+        &self,
+        mode: WheelMode,
+        t: f64,
+        y: &Vector2<f64>,
+    ) -> (f64, f64) {
+        let (u, ud, a) = self.road_at(t);
+        match mode {
+            WheelMode::Stick => {
+                let needed = -self.car.mass * a - self.car.suspension.spring_force(y[0] - u);
+                (
+                    needed.abs() - self.car.suspension.friction,
+                    -self.car.mass * a,
+                )
+            }
+            m => (
+                y[1] - ud,
+                slip_force(&self.car.suspension, m, y[0] - u, y[1] - ud),
+            ),
+        }
+    }
+
     /// The state with zero deflection and zero relative velocity at `t` (`y = u`, `ẏ = u̇`).
     pub fn at_road(&self, t: f64) -> Vector2<f64> {
         let (u, ud, _) = self.road_at(t);
