@@ -371,6 +371,26 @@ fn exact_propagation_and_adaptive_integrator_agree_over_100_vehicles() {
     }
 }
 
+/// A resumed run's summary (amplitudes, phases, per-pass rows, passes) and final road equal an
+/// uninterrupted run's, bit for bit.
+fn assert_resumed_identically(
+    full: &washboard::runner::RunReport,
+    resumed: &washboard::runner::RunReport,
+    dir_full: &std::path::Path,
+    dir: &std::path::Path,
+) {
+    for key in ["amplitudes", "phases", "per_pass", "passes"] {
+        assert_eq!(
+            full.summary[key], resumed.summary[key],
+            "{key} must be bit-identical after --resume"
+        );
+    }
+    assert_eq!(
+        std::fs::read(dir_full.join("road_final.csv")).unwrap(),
+        std::fs::read(dir.join("road_final.csv")).unwrap()
+    );
+}
+
 /// The two-mass exact path's warm start carries its recorded drift and drift change through
 /// the checkpoint, so a resumed run starts every vehicle from the same extrapolated state as an
 /// uninterrupted one: the same result bit for bit.
@@ -401,16 +421,7 @@ fn a_two_mass_run_resumes_to_the_identical_result() {
         "the checkpoint holds the recorded drift"
     );
     let resumed = run(&scenario(16), &options(&dir, true)).unwrap();
-    for key in ["amplitudes", "phases", "per_pass", "passes"] {
-        assert_eq!(
-            full.summary[key], resumed.summary[key],
-            "{key} must be bit-identical after --resume"
-        );
-    }
-    assert_eq!(
-        std::fs::read(dir_full.join("road_final.csv")).unwrap(),
-        std::fs::read(dir.join("road_final.csv")).unwrap()
-    );
+    assert_resumed_identically(&full, &resumed, &dir_full, &dir);
 }
 
 #[test]
@@ -450,16 +461,7 @@ fn resume_continues_to_the_identical_result() {
         },
     )
     .unwrap();
-    for key in ["amplitudes", "phases", "per_pass", "passes"] {
-        assert_eq!(
-            full.summary[key], resumed.summary[key],
-            "{key} must be bit-identical after --resume"
-        );
-    }
-    assert_eq!(
-        std::fs::read(dir_full.join("road_final.csv")).unwrap(),
-        std::fs::read(dir.join("road_final.csv")).unwrap()
-    );
+    assert_resumed_identically(&full, &resumed, &dir_full, &dir);
     // A checkpoint of another scenario is refused.
     let other = from_value(
         scenario_file("fig8-coulomb", &[("speed", json!(0.7))]),

@@ -2,6 +2,7 @@
 //! linear car against the closed-form tyre-force response times the patch filter, the momentum
 //! balance of the loads, the contact statistics and the warm start.
 
+use crate::passage::with_max_periods;
 use std::f64::consts::TAU;
 use washboard_integrator::Options;
 use washboard_passage::{
@@ -293,14 +294,7 @@ fn an_extrapolated_two_mass_start_that_fails_falls_back_to_the_periodic_state() 
     else {
         panic!("the two-mass exact path's warm start")
     };
-    let short = PassageConfig {
-        steady: SteadySettings {
-            tol: c.steady.tol,
-            max_periods: 2,
-        },
-        ..c
-    };
-    let passage = Passage::new(&vehicle, short, DriverChoice::Exact).unwrap();
+    let passage = Passage::new(&vehicle, with_max_periods(c, 2), DriverChoice::Exact).unwrap();
     let Driver::ExactWheeled(driver) = passage.driver() else {
         panic!("the two-mass exact driver")
     };

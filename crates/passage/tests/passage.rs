@@ -226,6 +226,17 @@ fn a_decoupled_half_car_loads_the_road_like_its_two_quarter_cars() {
     }
 }
 
+/// `c` with at most `laps` laps to find the periodic lap.
+pub(crate) fn with_max_periods(c: PassageConfig, laps: usize) -> PassageConfig {
+    PassageConfig {
+        steady: SteadySettings {
+            tol: c.steady.tol,
+            max_periods: laps,
+        },
+        ..c
+    }
+}
+
 /// A recorded drift that no longer predicts (a bogus one here) sends the extrapolated start off
 /// the periodic lap, beyond a short lap limit; the exact driver then starts from the periodic
 /// state itself and returns its lap, bit for bit the lap of the plain warm start.
@@ -241,14 +252,7 @@ fn an_extrapolated_start_that_fails_falls_back_to_the_periodic_state() {
     let WarmStart::Exact { y, ydot, mode, .. } = periodic.warm else {
         panic!("the exact path's warm start")
     };
-    let short = PassageConfig {
-        steady: SteadySettings {
-            tol: c.steady.tol,
-            max_periods: 2,
-        },
-        ..c
-    };
-    let passage = Passage::new(&vehicle, short, DriverChoice::Exact).unwrap();
+    let passage = Passage::new(&vehicle, with_max_periods(c, 2), DriverChoice::Exact).unwrap();
     let Driver::Exact(_) = passage.driver() else {
         panic!("the exact driver")
     };
