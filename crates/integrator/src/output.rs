@@ -157,7 +157,7 @@ pub struct Start<M, const N: usize> {
     pub t: f64,
     /// Start state.
     pub y: SVector<f64, N>,
-    /// Start mode; `None`: [`PiecewiseSmooth::initial_mode`] decides.
+    /// Start mode; `None`: [`PiecewiseSmooth::initial_mode`](crate::PiecewiseSmooth::initial_mode) decides.
     pub mode: Option<M>,
     /// Step size to try first [s] (e.g. the last one of a previous run); `None`: automatic.
     pub step: Option<f64>,

@@ -150,7 +150,7 @@ impl ExactQuarterCar {
     /// Equal sub-intervals into which each half knot interval is split for the event search:
     /// 1 normally; more when the half interval `Δx/(2v)` lasts longer than
     /// [`MAX_SUBINTERVAL_FRACTION`] of the shortest half period of the slip modes (very low
-    /// speed or coarse sampling), which keeps the search exact (also in [`LapStats`]).
+    /// speed or coarse sampling), which keeps the search exact (also in [`LapStats`](super::LapStats)).
     pub fn subintervals(&self) -> usize {
         self.sub
     }
