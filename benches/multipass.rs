@@ -1,9 +1,9 @@
 //! Benchmarks of the `multipass` study: the whole fig7/fig8 study the CLI's way (100 vehicles on
 //! 8 wavelengths × 256 samples, default tolerances, checkpoint after every passage, HB cascade
 //! predictions, CSV/SVG outputs) on the exact fast path; the whole fig7 study in memory
-//! (`washboard::run`: plan, campaign, predictions; no files); fig7 at 1 000 and 10 000 vehicles in
-//! memory and with checkpoints (a checkpoint costs the same at every passage, so the time per
-//! vehicle must not grow); and 10 vehicles of fig7 on the general adaptive integrator for the
+//! (`washboard::run`: plan, campaign, predictions; no files); fig7 at 1 000 vehicles and, glued,
+//! at 10 000 vehicles in memory and with checkpoints (a checkpoint costs the same at every
+//! passage, so the time per vehicle must not grow); and 10 vehicles of fig7 on the general adaptive integrator for the
 //! ratio between the two paths.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -53,15 +53,24 @@ fn study(c: &mut Criterion) {
     let mut long = c.benchmark_group("multipass_long");
     long.sample_size(10);
     long.warm_up_time(Duration::from_millis(1));
-    for vehicles in [1_000usize, 10_000] {
+    // 1 000 vehicles as shipped (unilateral contact: from vehicle 120 on the wheel flies and
+    // those passes are driven on the general path); 10 000 with the paper's glued contact, the
+    // exact path throughout. (Unilateral, fig7 finds no periodic lap within 500 laps near
+    // vehicle 1 700, where the road has roughened at the sample scale: an error naming
+    // solver.max_laps, not a benchmark.)
+    for (vehicles, contact, label) in [
+        (1_000usize, None, ""),
+        (10_000, Some("vehicle.contact=\"bilateral\""), "_glued"),
+    ] {
         let set = format!("study.vehicles={vehicles}");
-        let s = load("fig7-bilinear", &[set.as_str()]);
+        let sets: Vec<&str> = std::iter::once(set.as_str()).chain(contact).collect();
+        let s = load("fig7-bilinear", &sets);
         long.bench_function(
-            format!("fig7-bilinear/{vehicles}_vehicles_in_memory"),
+            format!("fig7-bilinear/{vehicles}_vehicles_in_memory{label}"),
             |b| b.iter(|| washboard::run(&s).unwrap()),
         );
         long.bench_function(
-            format!("fig7-bilinear/{vehicles}_vehicles_checkpointed"),
+            format!("fig7-bilinear/{vehicles}_vehicles_checkpointed{label}"),
             |b| b.iter(|| run(&s, &ctx).unwrap()),
         );
     }
