@@ -41,6 +41,80 @@ impl ExactQuarterCar {
         Ok(events)
     }
 
+    /// One slip sub-step of mode `md` from `rel` at `tau` to `tau_b` by `phi = e^{A (tau_b − tau)}`
+    /// (closed form, see the module docs): the particular solution `e₀ + e₁τ`, the homogeneous
+    /// part `ξ` at both ends and the end state.
+    #[inline(always)]
+    pub(super) fn slip_step(
+        &self,
+        md: &SlipMode,
+        rel: &Rel,
+        hr: &HalfRoad,
+        tau: f64,
+        tau_b: f64,
+        phi: &Mat2,
+    ) -> SlipStep {
+        let e1 = -6.0 * hr.p3 * self.inv_b;
+        let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
+        let xi = [rel.x - e0 - e1 * tau, rel.w - e1];
+        let xi1 = mat_vec(phi, xi);
+        SlipStep {
+            e0,
+            e1,
+            xi,
+            xi1,
+            x1: xi1[0] + e0 + e1 * tau_b,
+            w1: xi1[1] + e1,
+            tau_b,
+        }
+    }
+
+    /// The event screen of a slip sub-step started at relative velocity `w_start`: the rounding
+    /// bound of `w` and the rates `s·ẇ` at both ends (an interior minimum of `s·w` lies between
+    /// a negative and a positive one).
+    #[inline(always)]
+    fn slip_screen(
+        &self,
+        md: &SlipMode,
+        st: &SlipStep,
+        hr: &HalfRoad,
+        w_start: f64,
+    ) -> (f64, f64, f64) {
+        let s = md.sign;
+        let noise = 1e-13 * (st.xi1[1].abs() + st.e1.abs() + hr.ud0.abs() + w_start.abs());
+        let gda = s * (-self.b * st.xi[0] - md.a * st.xi[1]);
+        let gdb = s * (-self.b * st.xi1[0] - md.a * st.xi1[1]);
+        (noise, gda, gdb)
+    }
+
+    /// Ends a slip sub-step of mode `k` and length `dt` (to `st.tau_b`) without a switch: the end state, with
+    /// `FORCE` the force integrals, with `JAC` the transition `phi` and the rounding bound.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn finish_slip<const JAC: bool, const FORCE: bool>(
+        &self,
+        k: usize,
+        rel: &mut Rel,
+        st: &SlipStep,
+        dt: f64,
+        phi: &Mat2,
+        hr: &HalfRoad,
+        acc: &mut Acc,
+    ) {
+        let tau_b = st.tau_b;
+        rel.x = st.x1;
+        rel.w = st.w1;
+        if FORCE {
+            let uddot = 2.0 * hr.p2 + 6.0 * hr.p3 * tau_b;
+            let (fb, fdb) = self.slip_force(k, st.x1, st.w1, uddot);
+            self.accumulate(acc, dt, fb, fdb);
+        }
+        if JAC {
+            acc.jac = mat_mul(phi, &acc.jac);
+            Self::round_off(acc, st.xi1, st.e0, st.e1, tau_b);
+        }
+    }
+
     /// The common half step in one piece: slip over the whole half step (`sub = 1`) with no
     /// event on the way. Returns false, leaving `rel` and `acc` untouched, where
     /// [`Self::advance`] would take any other branch (stick, a sign change of `w` at either
@@ -61,33 +135,15 @@ impl ExactQuarterCar {
             return false;
         }
         let md = &self.slip[k];
-        let (tau, tau_b) = (0.0, self.half);
-        let e1 = -6.0 * hr.p3 * self.inv_b;
-        let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
-        let xi = [rel.x - e0 - e1 * tau, rel.w - e1];
-        let xi1 = mat_vec(&md.phi, xi);
-        let w1 = xi1[1] + e1;
-        let x1 = xi1[0] + e0 + e1 * tau_b;
+        let st = self.slip_step(md, rel, hr, 0.0, self.half, &md.phi);
         if !self.smooth {
+            let (noise, gda, gdb) = self.slip_screen(md, &st, hr, rel.w);
             let s = md.sign;
-            let noise = 1e-13 * (xi1[1].abs() + e1.abs() + hr.ud0.abs() + rel.w.abs());
-            let gda = s * (-self.b * xi[0] - md.a * xi[1]);
-            let gdb = s * (-self.b * xi1[0] - md.a * xi1[1]);
-            if s * rel.w < -noise || s * w1 < -noise || (gda < 0.0 && gdb > 0.0) {
+            if s * rel.w < -noise || s * st.w1 < -noise || (gda < 0.0 && gdb > 0.0) {
                 return false;
             }
         }
-        rel.x = x1;
-        rel.w = w1;
-        if FORCE {
-            let uddot = 2.0 * hr.p2 + 6.0 * hr.p3 * tau_b;
-            let (fb, fdb) = self.slip_force(k, x1, w1, uddot);
-            self.accumulate(acc, tau_b - tau, fb, fdb);
-        }
-        if JAC {
-            acc.jac = mat_mul(&md.phi, &acc.jac);
-            Self::round_off(acc, xi1, e0, e1, tau_b);
-        }
+        self.finish_slip::<JAC, FORCE>(k, rel, &st, self.half, &md.phi, hr, acc);
         true
     }
 
@@ -115,9 +171,6 @@ impl ExactQuarterCar {
             match rel.mode {
                 M::Slip(k) => {
                     let md = &self.slip[k];
-                    let e1 = -6.0 * hr.p3 * self.inv_b;
-                    let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
-                    let xi = [rel.x - e0 - e1 * tau, rel.w - e1];
                     let dt = tau_b - tau;
                     let full = tau == 0.0 && tau_b == h;
                     // `hint`: e^{A_k (tau_b − tau_a)} of both slip modes, precomputed by the caller.
@@ -126,12 +179,11 @@ impl ExactQuarterCar {
                         (false, Some(h)) if tau == tau_a => h[k],
                         _ => transition(md.a, self.b, dt),
                     };
-                    let xi1 = mat_vec(&phi, xi);
-                    let w1 = xi1[1] + e1;
-                    let x1 = xi1[0] + e0 + e1 * tau_b;
+                    let st = self.slip_step(md, rel, hr, tau, tau_b, &phi);
+                    let SlipStep { e0, e1, xi, w1, .. } = st;
                     if !self.smooth {
                         let s = md.sign;
-                        let noise = 1e-13 * (xi1[1].abs() + e1.abs() + hr.ud0.abs() + rel.w.abs());
+                        let (noise, gda, gdb) = self.slip_screen(md, &st, hr, rel.w);
                         let ga = s * rel.w;
                         if ga < -noise && !from_zero {
                             // w has the other sign already (a knot of a non-C¹ road): the
@@ -148,8 +200,6 @@ impl ExactQuarterCar {
                             continue;
                         }
                         let gb = s * w1;
-                        let gda = s * (-self.b * xi[0] - md.a * xi[1]);
-                        let gdb = s * (-self.b * xi1[0] - md.a * xi1[1]);
                         let mut bracket = None;
                         if gb < -noise {
                             bracket = Some(tau_b);
@@ -194,17 +244,7 @@ impl ExactQuarterCar {
                             continue;
                         }
                     }
-                    rel.x = x1;
-                    rel.w = w1;
-                    if FORCE {
-                        let uddot = 2.0 * hr.p2 + 6.0 * hr.p3 * tau_b;
-                        let (fb, fdb) = self.slip_force(k, x1, w1, uddot);
-                        self.accumulate(acc, dt, fb, fdb);
-                    }
-                    if JAC {
-                        acc.jac = mat_mul(&phi, &acc.jac);
-                        Self::round_off(acc, xi1, e0, e1, tau_b);
-                    }
+                    self.finish_slip::<JAC, FORCE>(k, rel, &st, dt, &phi, hr, acc);
                     return Ok(events);
                 }
                 M::Stick => {
@@ -436,4 +476,19 @@ impl ExactQuarterCar {
         }
         0.5 * (lo + hi)
     }
+}
+
+/// One slip sub-step in closed form ([`ExactQuarterCar::slip_step`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SlipStep {
+    /// The particular solution `x_p = e₀ + e₁τ` [m, m/s].
+    pub(super) e0: f64,
+    pub(super) e1: f64,
+    /// `ξ = (x − x_p, w − ẋ_p)` at the start and at the end.
+    pub(super) xi: [f64; 2],
+    pub(super) xi1: [f64; 2],
+    /// The end state `(x, w)` and the end time τ_b [s] into the half step.
+    pub(super) x1: f64,
+    pub(super) w1: f64,
+    pub(super) tau_b: f64,
 }

@@ -1,7 +1,7 @@
 //! One lap: reconciling the start state with the road, the forces, and the knot-by-knot drive
 //! with loads, statistics, probes and the lap map's Jacobian.
 
-use super::linalg::{IDENTITY, Mat2, ProbeHints, mat_vec, transition};
+use super::linalg::{IDENTITY, Mat2, ProbeHints, transition};
 use super::{
     Acc, ExactError, ExactQuarterCar, HalfRoad, Lap, LapStats, M, Mode, Rel, RoadView, State,
     TracePoint,
@@ -82,18 +82,14 @@ impl ExactQuarterCar {
     }
 
     /// The state at `tau` into a half step from `rel` in slip mode `k` without a switch on the
-    /// way, given `phi = e^{A_k tau}`: the closed form of [`Self::advance`] (the same
-    /// arithmetic, so the same bits as its switch-free step).
+    /// way, given `phi = e^{A_k tau}`: the closed form of [`Self::advance`] (its
+    /// [`Self::slip_step`], so the same bits as its switch-free step).
     #[inline(always)]
     fn slip_closed_form(&self, rel: &Rel, k: usize, hr: &HalfRoad, phi: &Mat2, tau: f64) -> Rel {
-        let md = &self.slip[k];
-        let e1 = -6.0 * hr.p3 * self.inv_b;
-        let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
-        let xi = [rel.x - e0, rel.w - e1];
-        let xi1 = mat_vec(phi, xi);
+        let st = self.slip_step(&self.slip[k], rel, hr, 0.0, tau, phi);
         Rel {
-            x: xi1[0] + e0 + e1 * tau,
-            w: xi1[1] + e1,
+            x: st.x1,
+            w: st.w1,
             mode: rel.mode,
         }
     }
