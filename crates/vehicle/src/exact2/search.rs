@@ -104,7 +104,7 @@ impl ExactWheeledQuarterCar {
             };
             let (gb, gdb) = sw.value_rate(z_b, ub, udb, qb, qdb);
             cache.next[i] = (gb, gdb);
-            if !(gb < 0.0 || (gda < 0.0 && gdb > 0.0) || hermite_dips(ga, gda, gb, gdb, dt)) {
+            if !needs_search(ga, gda, gb, gdb, dt) {
                 continue;
             }
             let nb = sw.noise(z_b, ub, qb);
@@ -161,9 +161,9 @@ impl ExactWheeledQuarterCar {
 
     /// Whether a whole piece of mode `md` from a start whose switching functions are known
     /// (`cache.valid`) to the end state `z_b` at piece time `s_b` has nothing for [`Self::search`]
-    /// to look into: every function ends non-negative, its rate does not turn from − to +, and
-    /// its Hermite screen shows no dip. Then `search` would return `None` at once (these are its
-    /// first tests, on the same numbers), and the end values are in `cache.next`.
+    /// to look into ([`needs_search`] false for every function). Then `search` would return
+    /// `None` at once (its first tests, on the same numbers), and the end values are in
+    /// `cache.next`.
     #[inline(always)]
     pub(crate) fn whole_piece_is_clean(
         &self,
@@ -179,7 +179,7 @@ impl ExactWheeledQuarterCar {
             let (ga, gda) = cache.g[i];
             let (gb, gdb) = sw.value_rate(z_b, ub, udb, qb, qdb);
             cache.next[i] = (gb, gdb);
-            if gb < 0.0 || (gda < 0.0 && gdb > 0.0) || hermite_dips(ga, gda, gb, gdb, s_b) {
+            if needs_search(ga, gda, gb, gdb, s_b) {
                 return false;
             }
         }
@@ -197,6 +197,14 @@ impl ExactWheeledQuarterCar {
     fn tolerance(&self, pr: &PieceRoad) -> f64 {
         1e-13 * (pr.t0 + self.half)
     }
+}
+
+/// Whether a switching function with values and rates `(g_a, ġ_a)`, `(g_b, ġ_b)` at the ends of
+/// a piece of length `dt` needs the interior search: it ends negative, its rate turns from
+/// falling to rising, or its Hermite interpolant dips near zero ([`hermite_dips`]).
+#[inline(always)]
+fn needs_search(ga: f64, gda: f64, gb: f64, gdb: f64, dt: f64) -> bool {
+    gb < 0.0 || (gda < 0.0 && gdb > 0.0) || hermite_dips(ga, gda, gb, gdb, dt)
 }
 
 /// The screen for a hidden double crossing: true when the cubic Hermite interpolant of `g` on
