@@ -10,7 +10,7 @@ use crate::lap::{
     Lap, LapStats, WheelContact, load_statistics, window_means, window_means_into,
     window_times_into,
 };
-use crate::warm::WarmStart;
+use crate::warm::{WarmStart, steady_from_extrapolated};
 use crate::wheeled::{LumpedUnilateralDriver, WheeledHalfDriver, WheeledQuarterDriver};
 use crate::work::PassageWork;
 use nalgebra::{Vector2, Vector4};
@@ -166,8 +166,8 @@ impl SteadyLapDriver for ExactDriver {
         // `WarmStart::exact_start`): on a road that changes steadily between vehicles the first
         // lap then lands near enough to the periodic state for one Newton step to meet the
         // tolerance (two laps instead of three). Only the start changes: the returned lap still
-        // met the tolerance, so the outputs move below it.
-        // (start, the warm start's periodic state where the start is extrapolated from it)
+        // met the tolerance, so the outputs move below it. `unextrapolated`: the periodic state
+        // itself, where the start was extrapolated from it.
         let (start, unextrapolated) = match warm {
             Some(w @ WarmStart::Exact { y, ydot, mode, .. }) => {
                 let (ys, vs, _) = w.exact_start(config.speed).unwrap_or((*y, *ydot, *mode));
@@ -207,7 +207,7 @@ impl SteadyLapDriver for ExactDriver {
                     .chain((0..n).map(|i| i as f64 * dx + w)),
             );
         }
-        let mut steady_from = |start| {
+        steady_from_extrapolated(start, unextrapolated, |start| {
             self.propagator.steady_trace_lap_into(
                 RoadView::from_spline(road),
                 start,
@@ -216,14 +216,7 @@ impl SteadyLapDriver for ExactDriver {
                 positions,
                 lap_work,
             )
-        };
-        // An extrapolated start that finds no periodic lap (a change of regime between the
-        // vehicles: the drift no longer predicts) is not the last word: the periodic state
-        // itself is tried before the passage fails.
-        match (steady_from(start), unextrapolated) {
-            (Err(_), Some(plain)) => steady_from(plain)?,
-            (result, _) => result?,
-        }
+        })?;
         let steady = lap_work.steady();
         let periodic = &steady.lap;
         if patch {

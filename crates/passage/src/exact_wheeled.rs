@@ -12,7 +12,7 @@ use crate::config::{LoadWindow, PassageConfig};
 use crate::driver::{SteadyLapDriver, check_general, check_road};
 use crate::error::PassageError;
 use crate::lap::{Lap, LapStats, WheelContact, load_statistics, window_means, window_times};
-use crate::warm::WarmStart;
+use crate::warm::{WarmStart, steady_from_extrapolated};
 use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::WheeledQuarterCar;
 use washboard_vehicle::exact::RoadView;
@@ -62,7 +62,8 @@ impl SteadyLapDriver for ExactWheeledDriver {
         warm: Option<&WarmStart>,
     ) -> Result<Lap, PassageError> {
         check_road(config, road)?;
-        // (start, the warm start's periodic state where the start is extrapolated from it)
+        // `unextrapolated`: the warm start's periodic state itself, where the start was
+        // extrapolated from it.
         let (start, unextrapolated) = match warm {
             None => (WheeledState::at_rest(), None),
             Some(w @ WarmStart::General { state, modes, .. }) => {
@@ -97,7 +98,7 @@ impl SteadyLapDriver for ExactWheeledDriver {
         } else {
             Vec::new()
         };
-        let steady_from = |start| {
+        let (steady, trace) = steady_from_extrapolated(start, unextrapolated, |start| {
             self.propagator.steady_trace_lap(
                 RoadView::from_spline(road),
                 start,
@@ -105,14 +106,7 @@ impl SteadyLapDriver for ExactWheeledDriver {
                 config.steady.max_periods,
                 &positions,
             )
-        };
-        // An extrapolated start that finds no periodic lap (a change of regime between the
-        // vehicles: the drift no longer predicts) is not the last word: the periodic state
-        // itself is tried before the passage fails.
-        let (steady, trace) = match (steady_from(start), unextrapolated) {
-            (Err(_), Some(plain)) => steady_from(plain)?,
-            (result, _) => result?,
-        };
+        })?;
         let lap = steady.lap;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
         let loads = if patch {

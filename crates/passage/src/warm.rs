@@ -55,6 +55,21 @@ pub enum WarmStart {
     },
 }
 
+/// The steady lap from an extrapolated `start` by `steady`, or, where that finds none and
+/// `plain` (the warm start's periodic state itself) is given, the steady lap from `plain`: a
+/// change of regime between the vehicles is where the drift stops predicting, and an
+/// extrapolation is not the last word before a passage fails.
+pub(crate) fn steady_from_extrapolated<S, T, E>(
+    start: S,
+    plain: Option<S>,
+    mut steady: impl FnMut(S) -> Result<T, E>,
+) -> Result<T, E> {
+    match (steady(start), plain) {
+        (Err(_), Some(plain)) => steady(plain),
+        (result, _) => result,
+    }
+}
+
 /// True when no wheel flies (an empty list included).
 fn all_grounded(flight: &[bool]) -> bool {
     flight.iter().all(|f| !f)
