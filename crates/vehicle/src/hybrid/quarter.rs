@@ -42,12 +42,24 @@ impl<'r, R: RoadCurvature + ?Sized> QuarterCarModel<'r, R> {
     #[inline]
     pub(super) fn needed_friction(&self, t: f64, y: &Vector2<f64>) -> f64 {
         let (u, _, a) = self.road_at(t);
+        self.needed_friction_on(y, u, a)
+    }
+
+    /// [`Self::needed_friction`] on the road `u` [m], `ü` [m/s²] under the wheel.
+    #[inline(always)]
+    fn needed_friction_on(&self, y: &Vector2<f64>, u: f64, a: f64) -> f64 {
         -self.car.mass * a - self.car.suspension.spring_force(y[0] - u)
     }
 
     /// Suspension force F [N] (tension positive) in `mode` at `(t, y)`; in stick `F = −m ü`.
     pub fn force(&self, mode: WheelMode, t: f64, y: &Vector2<f64>) -> f64 {
         let (u, ud, a) = self.road_at(t);
+        self.force_on(mode, y, (u, ud, a))
+    }
+
+    /// [`Self::force`] on the road `(u, u̇, ü)` under the wheel.
+    #[inline(always)]
+    fn force_on(&self, mode: WheelMode, y: &Vector2<f64>, (u, ud, a): (f64, f64, f64)) -> f64 {
         match mode {
             WheelMode::Stick => -self.car.mass * a,
             m => slip_force(&self.car.suspension, m, y[0] - u, y[1] - ud),
@@ -65,19 +77,13 @@ impl<'r, R: RoadCurvature + ?Sized> QuarterCarModel<'r, R> {
         y: &Vector2<f64>,
     ) -> (f64, f64) {
         let (u, ud, a) = self.road_at(t);
-        match mode {
+        let g = match mode {
             WheelMode::Stick => {
-                let needed = -self.car.mass * a - self.car.suspension.spring_force(y[0] - u);
-                (
-                    needed.abs() - self.car.suspension.friction,
-                    -self.car.mass * a,
-                )
+                self.needed_friction_on(y, u, a).abs() - self.car.suspension.friction
             }
-            m => (
-                y[1] - ud,
-                slip_force(&self.car.suspension, m, y[0] - u, y[1] - ud),
-            ),
-        }
+            _ => y[1] - ud,
+        };
+        (g, self.force_on(mode, y, (u, ud, a)))
     }
 
     /// The state with zero deflection and zero relative velocity at `t` (`y = u`, `ẏ = u̇`).
