@@ -160,32 +160,24 @@ impl PeriodicCubicSpline {
     #[inline]
     pub fn elevation_and_slope(&self, x: f64) -> (f64, f64) {
         let (i, s) = self.locate(x);
-        let [a, b, c, d] = self.coefficients[i];
-        (
-            a + s * (b + s * (c + s * d)),
-            b + s * (2.0 * c + s * 3.0 * d),
-        )
+        let c = &self.coefficients[i];
+        (value(c, s), slope(c, s))
     }
 
     /// Elevation u [m], slope du/dx [-] and curvature d²u/dx² [1/m] at `x` [m] in one lookup
-    /// (the same arithmetic as the three single evaluations, so the same bits).
+    /// (the three single evaluations' polynomials, so the same bits).
     #[inline]
     pub fn elevation_slope_curvature(&self, x: f64) -> (f64, f64, f64) {
         let (i, s) = self.locate(x);
-        let [a, b, c, d] = self.coefficients[i];
-        (
-            a + s * (b + s * (c + s * d)),
-            b + s * (2.0 * c + s * 3.0 * d),
-            2.0 * c + 6.0 * d * s,
-        )
+        let c = &self.coefficients[i];
+        (value(c, s), slope(c, s), curvature(c, s))
     }
 
     /// Curvature d²u/dx² [1/m] at `x` [m] (continuous; its derivative jumps at the knots).
     #[inline]
     pub fn curvature(&self, x: f64) -> f64 {
         let (i, s) = self.locate(x);
-        let [_, _, c, d] = self.coefficients[i];
-        2.0 * c + 6.0 * d * s
+        curvature(&self.coefficients[i], s)
     }
 }
 
@@ -193,16 +185,32 @@ impl RoadProfile for PeriodicCubicSpline {
     #[inline]
     fn elevation(&self, x: f64) -> f64 {
         let (i, s) = self.locate(x);
-        let [a, b, c, d] = self.coefficients[i];
-        a + s * (b + s * (c + s * d))
+        value(&self.coefficients[i], s)
     }
 
     #[inline]
     fn slope(&self, x: f64) -> f64 {
         let (i, s) = self.locate(x);
-        let [_, b, c, d] = self.coefficients[i];
-        b + s * (2.0 * c + s * 3.0 * d)
+        slope(&self.coefficients[i], s)
     }
+}
+
+/// The interval's cubic `a + b s + c s² + d s³` at local coordinate `s` [m] (Horner).
+#[inline(always)]
+fn value(&[a, b, c, d]: &[f64; 4], s: f64) -> f64 {
+    a + s * (b + s * (c + s * d))
+}
+
+/// Its first derivative at `s`.
+#[inline(always)]
+fn slope(&[_, b, c, d]: &[f64; 4], s: f64) -> f64 {
+    b + s * (2.0 * c + s * 3.0 * d)
+}
+
+/// Its second derivative at `s`.
+#[inline(always)]
+fn curvature(&[_, _, c, d]: &[f64; 4], s: f64) -> f64 {
+    2.0 * c + 6.0 * d * s
 }
 
 /// Checks the samples of a spline: at least [`PeriodicCubicSpline::MIN_SAMPLES`], all finite.
