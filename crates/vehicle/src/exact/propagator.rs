@@ -215,9 +215,9 @@ impl ExactQuarterCar {
             bucket_next,
             probed,
         } = work;
-        // The probes depend on the positions, the road's N and Δx and this car's Δx and v only: a campaign asks for the same
-        // ones every vehicle, so they are made again only when one of those changed (the same
-        // probes bit for bit either way).
+        // The probes depend on the positions, the road's N and Δx and this car's Δx and v only:
+        // a campaign asks for the same ones every vehicle, so they are made again only when one
+        // of those changed (the same probes bit for bit either way).
         let key = [
             road.len() as u64,
             road.spacing().to_bits(),
