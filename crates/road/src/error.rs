@@ -63,6 +63,27 @@ pub enum RoadError {
         /// The load N [N] there.
         load: f64,
     },
+    /// An iterative method did not meet its tolerance within its iteration bound; the input
+    /// may have been partly processed (see the method's documentation).
+    #[error("{what} did not converge within {limit} iterations")]
+    NoConvergence {
+        /// The method (e.g. `"slope limit"`).
+        what: &'static str,
+        /// The iteration bound that was reached.
+        limit: usize,
+    },
+    /// An index (e.g. a contact sample) lies outside the ring.
+    #[error("{what}: index {index} at position {position} is outside 0..{len}")]
+    IndexOutOfRange {
+        /// What the index is (e.g. `"contact sample"`).
+        what: &'static str,
+        /// Where in the input slice it was found.
+        position: usize,
+        /// The index given.
+        index: usize,
+        /// The number of samples.
+        len: usize,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {

@@ -13,7 +13,12 @@
 //!   resampled onto the ring (see [`import`]),
 //! - ISO 8608 random roads ([`Iso8608Road`], see [`iso8608`]),
 //! - the International Roughness Index of the ring ([`Iri`], see [`iri`]),
-//! - the ring written as an ASAM OpenCRG road file (see [`crg`]).
+//! - the ring written as an ASAM OpenCRG road file (see [`crg`]),
+//! - the building blocks of further road-evolution laws: relaxation (diffusion) exact per ring
+//!   mode and, in the same FFT round trip, Exner material transport ([`Relaxation`], see
+//!   [`relaxation`] and [`transport`]), the mass-conserving slope limit ([`limit_slope`], see
+//!   [`slope`]), local hardening ([`Hardening`], see [`hardening`]) and the rigid-wheel envelope
+//!   ([`RigidWheel`], see [`envelope`]).
 //!
 //! Conventions: SI units, `u` positive upward, `x` along the direction of travel; loads `N` [N]
 //! in the convention of `washboard-vehicle` (`N < 0` presses the road down).
@@ -40,26 +45,36 @@
 pub mod crg;
 pub mod deformation;
 pub mod deposition;
+pub mod envelope;
 mod error;
+pub mod hardening;
 mod harmonic;
 pub mod import;
 pub mod io;
 pub mod iri;
 pub mod iso8608;
 pub mod patch;
+pub mod relaxation;
 mod ring;
+pub mod slope;
 pub mod spline;
+pub mod transport;
 
 pub use deformation::DeformationLaw;
 pub use deposition::{Deposited, Deposition, LoadBasis};
+pub use envelope::{RigidWheel, WheelEnvelope, deposit_at_contact};
 pub use error::RoadError;
+pub use hardening::{Hardening, HardeningState};
 pub use harmonic::HarmonicRoad;
 pub use import::{JoinReport, LengthUnit, MeasuredProfile};
 pub use iri::Iri;
 pub use iso8608::{Iso8608Road, RoughnessClass};
 pub use patch::{ContactPatch, PatchWork};
+pub use relaxation::{Relaxation, mode_wavenumber, relaxation_factor};
 pub use ring::{Ring, wrap_onto_ring};
+pub use slope::{SlopeLimitReport, limit_slope, limit_slope_with};
 pub use spline::PeriodicCubicSpline;
+pub use transport::{Transport, transport_factor};
 
 /// What a wheel reads from the road at position `x` [m] along the ring.
 pub trait RoadProfile: Sync {

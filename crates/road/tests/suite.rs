@@ -5,9 +5,14 @@
 mod crg;
 mod deformation;
 mod deposition;
+mod envelope;
+mod hardening;
 mod import;
 mod io;
 mod iri;
 mod iso8608;
 mod patch;
+mod relaxation;
+mod slope;
 mod spline;
+mod transport;
