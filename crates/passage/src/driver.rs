@@ -2,21 +2,19 @@
 //! one lap's loads. One trait ([`SteadyLapDriver`]) for any vehicle model; [`Driver`] is the
 //! enum over the shipped ones (a new model joins by implementing the trait and adding a variant).
 
-use crate::config::{LoadWindow, PassageConfig};
+use crate::config::PassageConfig;
 use crate::error::PassageError;
+pub use crate::exact::ExactDriver;
 use crate::exact_wheeled::ExactWheeledDriver;
-use crate::general::{GeneralLap, general_lap};
-use crate::lap::{
-    Lap, LapStats, WheelContact, load_statistics, window_means, window_means_into,
-    window_times_into,
-};
-use crate::warm::{WarmStart, steady_from_extrapolated};
+use crate::general::{GeneralLap, Run, general_lap};
+use crate::lap::{Lap, WheelContact, load_statistics, window_means};
+use crate::transient::{axle_entry, entry_height};
+use crate::warm::WarmStart;
 use crate::wheeled::{LumpedUnilateralDriver, WheeledHalfDriver, WheeledQuarterDriver};
 use crate::work::PassageWork;
 use nalgebra::{Vector2, Vector4};
 use washboard_integrator::{Method, Start};
 use washboard_road::PeriodicCubicSpline;
-use washboard_vehicle::exact::{self, ExactQuarterCar, RoadView};
 use washboard_vehicle::hybrid::{HalfCarModel, QuarterCarModel, WheelMode};
 use washboard_vehicle::{HalfCar, QuarterCar};
 
@@ -46,6 +44,27 @@ pub trait SteadyLapDriver {
         let _ = work;
         *lap = self.steady_lap(config, road, warm)?;
         Ok(())
+    }
+
+    /// The transient passage into `lap` (see [`crate::transient`]): from the vehicle's entry
+    /// state on `road`, `approach_laps` laps, then one lap recorded as [`Self::steady_lap_into`]
+    /// records the periodic one (`laps` = `approach_laps + 1`, `residual` the recorded lap's
+    /// own). Takes no warm start; `work` is scratch only. The default (a driver without one)
+    /// is an error.
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        let _ = (config, road, approach_laps, work, lap);
+        Err(PassageError::InvalidConfig {
+            name: "passage",
+            value: f64::NAN,
+            requirement: "this driver has no transient passage",
+        })
     }
 
     /// The static load of each wheel [N] under gravity `g` [m/s²] (front first).
@@ -115,167 +134,6 @@ pub(crate) fn check_general(warm: &WarmStart, len: usize, wheels: usize) -> Resu
     }
 }
 
-/// The exact per-knot-interval propagation of the piecewise-linear quarter car.
-#[derive(Debug, Clone)]
-pub struct ExactDriver {
-    car: QuarterCar,
-    propagator: ExactQuarterCar,
-}
-
-impl ExactDriver {
-    /// The driver; errors where the exact path does not apply (cubic spring, bad parameters).
-    pub fn new(car: &QuarterCar, config: &PassageConfig) -> Result<Self, PassageError> {
-        config.validate()?;
-        // The passage's load statistics come from the loads (`load_statistics`), so the lap's
-        // own force integrals are not needed.
-        let propagator =
-            ExactQuarterCar::new(car, config.speed, config.spacing)?.without_force_statistics();
-        Ok(Self {
-            car: *car,
-            propagator,
-        })
-    }
-}
-
-impl SteadyLapDriver for ExactDriver {
-    fn exact_subintervals(&self) -> Option<usize> {
-        Some(self.propagator.subintervals())
-    }
-
-    fn steady_lap(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
-    ) -> Result<Lap, PassageError> {
-        let mut lap = Lap::empty();
-        self.steady_lap_into(config, road, warm, &mut PassageWork::new(), &mut lap)?;
-        Ok(lap)
-    }
-
-    fn steady_lap_into(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
-        work: &mut PassageWork,
-        lap: &mut Lap,
-    ) -> Result<(), PassageError> {
-        check_road(config, road)?;
-        // A warm start with a recorded drift at this speed starts extrapolated (see
-        // `WarmStart::exact_start`): on a road that changes steadily between vehicles the first
-        // lap then lands near enough to the periodic state for one Newton step to meet the
-        // tolerance (two laps instead of three). Only the start changes: the returned lap still
-        // met the tolerance, so the outputs move below it. `unextrapolated`: the periodic state
-        // itself, where the start was extrapolated from it.
-        let (start, unextrapolated) = match warm {
-            Some(w @ WarmStart::Exact { y, ydot, mode, .. }) => {
-                let (ys, vs, _) = w.exact_start(config.speed).unwrap_or((*y, *ydot, *mode));
-                let plain = exact::State {
-                    y: *y,
-                    ydot: *ydot,
-                    mode: *mode,
-                };
-                (
-                    exact::State {
-                        y: ys,
-                        ydot: vs,
-                        mode: *mode,
-                    },
-                    ((ys, vs) != (*y, *ydot)).then_some(plain),
-                )
-            }
-            Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
-            None => (exact::State::at_rest(0.0), None),
-        };
-        let (n, dx, w) = (config.samples, config.spacing, config.half_width());
-        let patch = matches!(config.window, LoadWindow::Patch { .. });
-        let PassageWork {
-            exact: lap_work,
-            positions,
-            ydot,
-            t_in,
-            t_out,
-        } = work;
-        // With a patch: ẏ where the patch starts and stops covering each sample, probed on the
-        // periodic lap itself. Point contact: the exact path's own cell means are the loads.
-        positions.clear();
-        if patch {
-            positions.extend(
-                (0..n)
-                    .map(|i| i as f64 * dx - w)
-                    .chain((0..n).map(|i| i as f64 * dx + w)),
-            );
-        }
-        steady_from_extrapolated(start, unextrapolated, |start| {
-            self.propagator.steady_trace_lap_into(
-                RoadView::from_spline(road),
-                start,
-                config.steady.tol,
-                config.steady.max_periods,
-                positions,
-                lap_work,
-            )
-        })?;
-        let steady = lap_work.steady();
-        let periodic = &steady.lap;
-        if patch {
-            ydot.clear();
-            ydot.extend(lap_work.trace().iter().map(|p| p.ydot));
-            window_times_into(t_in, n, dx, config.speed, -w, 0.0);
-            window_times_into(t_out, n, dx, config.speed, w, 0.0);
-            let change = periodic.end_state.ydot - periodic.start_state.ydot;
-            window_means_into(
-                &mut lap.loads,
-                t_in,
-                &ydot[..n],
-                t_out,
-                &ydot[n..],
-                change,
-                2.0 * w / config.speed,
-                -self.car.mass,
-            );
-        } else {
-            lap.loads.clear();
-            lap.loads.extend_from_slice(&periodic.loads);
-        }
-        let static_load = self.car.mass * config.gravity;
-        let (dynamic_load_coefficient, min_contact_force) =
-            load_statistics(&[(&lap.loads, static_load)]);
-        let end = periodic.end_state;
-        lap.contact.clear();
-        lap.contact.push(WheelContact::ALWAYS);
-        lap.stats = LapStats {
-            laps: steady.laps,
-            residual: steady.residual,
-            steps: periodic.stats.substeps,
-            events: periodic.stats.events,
-            dynamic_load_coefficient,
-            min_contact_force,
-        };
-        lap.warm = WarmStart::exact_after(warm, config.speed, (end.y, end.ydot, end.mode));
-        Ok(())
-    }
-
-    fn static_loads(&self, gravity: f64) -> Vec<f64> {
-        vec![self.car.mass * gravity]
-    }
-
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
-        match warm {
-            WarmStart::Exact { .. } if warm.is_finite() => Ok(()),
-            WarmStart::Exact { .. } => Err("the state is not finite".into()),
-            WarmStart::General { .. } => {
-                Err("belongs to the general integrator, this run uses the exact path".into())
-            }
-        }
-    }
-
-    fn describe(&self, _config: &PassageConfig) -> &'static str {
-        "exact per-knot-interval propagation (piecewise-linear quarter car)"
-    }
-}
-
 /// The event-aware adaptive integrator on any quarter car.
 #[derive(Debug, Clone, Copy)]
 pub struct QuarterCarDriver {
@@ -292,17 +150,19 @@ impl QuarterCarDriver {
     }
 }
 
-impl SteadyLapDriver for QuarterCarDriver {
-    fn steady_lap(
+impl QuarterCarDriver {
+    /// The lap `run` asks for (periodic from a warm start or rest, or transient from the entry).
+    fn lap(
         &self,
         config: &PassageConfig,
         road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
+        run: Run<'_>,
     ) -> Result<Lap, PassageError> {
         check_road(config, road)?;
         let model = QuarterCarModel::new(self.car, road, config.speed)?;
-        let start = match warm {
-            Some(w @ WarmStart::General { state, modes, .. }) => {
+        let start = match run {
+            Run::Transient { .. } => Start::new(0.0, Vector2::new(entry_height(road), 0.0)),
+            Run::Periodic(Some(w @ WarmStart::General { state, modes, .. })) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -311,14 +171,16 @@ impl SteadyLapDriver for QuarterCarDriver {
                     step: None,
                 }
             }
-            Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
-            None => Start::new(0.0, model.at_road(0.0)),
+            Run::Periodic(Some(w)) => {
+                return Err(PassageError::WarmStart(self.accepts(w).unwrap_err()));
+            }
+            Run::Periodic(None) => Start::new(0.0, model.at_road(0.0)),
         };
         let w = config.half_width();
         let lap: GeneralLap<WheelMode, 2> =
-            general_lap(&model, start, config, &[(-w, 0.0), (w, 0.0)])?;
+            general_lap(&model, start, config, &[(-w, 0.0), (w, 0.0)], run)?;
         let ydot = |k: usize| -> Vec<f64> { lap.samples[k].iter().map(|y| y[1]).collect() };
-        let lap_change = lap.solution.y[1] - lap.steady.start.y[1];
+        let lap_change = lap.solution.y[1] - lap.start.y[1];
         let loads = window_means(
             &lap.times[0],
             &ydot(0),
@@ -335,11 +197,34 @@ impl SteadyLapDriver for QuarterCarDriver {
             stats: lap.stats(dlc, min_contact),
             loads,
             warm: WarmStart::general(
-                lap.steady.start.y.iter().copied().collect(),
+                lap.next_state().iter().copied().collect(),
                 vec![lap.solution.mode],
                 Vec::new(),
             ),
         })
+    }
+}
+
+impl SteadyLapDriver for QuarterCarDriver {
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        self.lap(config, road, Run::Periodic(warm))
+    }
+
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        _work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        *lap = self.lap(config, road, Run::Transient { approach_laps })?;
+        Ok(())
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {
@@ -383,18 +268,24 @@ impl HalfCarDriver {
     }
 }
 
-impl SteadyLapDriver for HalfCarDriver {
-    fn steady_lap(
+impl HalfCarDriver {
+    /// The lap `run` asks for (periodic from a warm start or rest, or transient from the entry).
+    fn lap(
         &self,
         config: &PassageConfig,
         road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
+        run: Run<'_>,
     ) -> Result<Lap, PassageError> {
         check_road(config, road)?;
         let car = &self.car;
         let model = HalfCarModel::new(*car, road, config.speed)?;
-        let start = match warm {
-            Some(w @ WarmStart::General { state, modes, .. }) => {
+        let (sf, sr) = (car.front.distance, car.rear.distance);
+        let start = match run {
+            Run::Transient { .. } => {
+                let [z, theta, _, _] = axle_entry(road, sf, sr);
+                Start::new(0.0, Vector4::new(z, 0.0, theta, 0.0))
+            }
+            Run::Periodic(Some(w @ WarmStart::General { state, modes, .. })) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -403,13 +294,14 @@ impl SteadyLapDriver for HalfCarDriver {
                     step: None,
                 }
             }
-            Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
-            None => Start::new(0.0, Vector4::zeros()),
+            Run::Periodic(Some(w)) => {
+                return Err(PassageError::WarmStart(self.accepts(w).unwrap_err()));
+            }
+            Run::Periodic(None) => Start::new(0.0, Vector4::zeros()),
         };
-        let (sf, sr) = (car.front.distance, car.rear.distance);
         let w = config.half_width();
         let windows = [(-w, sf), (w, sf), (-w, -sr), (w, -sr)];
-        let lap: GeneralLap<[WheelMode; 2], 4> = general_lap(&model, start, config, &windows)?;
+        let lap: GeneralLap<[WheelMode; 2], 4> = general_lap(&model, start, config, &windows, run)?;
         let dt = 2.0 * w / config.speed;
         let wheelbase = sf + sr;
         let (m, j) = (car.mass, car.inertia);
@@ -419,8 +311,7 @@ impl SteadyLapDriver for HalfCarDriver {
             lap.samples[k].iter().map(|y| a * y[1] + b * y[3]).collect()
         };
         let change = |a: f64, b: f64| {
-            a * (lap.solution.y[1] - lap.steady.start.y[1])
-                + b * (lap.solution.y[3] - lap.steady.start.y[3])
+            a * (lap.solution.y[1] - lap.start.y[1]) + b * (lap.solution.y[3] - lap.start.y[3])
         };
         let front = window_means(
             &lap.times[0],
@@ -448,11 +339,34 @@ impl SteadyLapDriver for HalfCarDriver {
             stats: lap.stats(dlc, min_contact),
             loads,
             warm: WarmStart::general(
-                lap.steady.start.y.iter().copied().collect(),
+                lap.next_state().iter().copied().collect(),
                 lap.solution.mode.to_vec(),
                 Vec::new(),
             ),
         })
+    }
+}
+
+impl SteadyLapDriver for HalfCarDriver {
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        self.lap(config, road, Run::Periodic(warm))
+    }
+
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        _work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        *lap = self.lap(config, road, Run::Transient { approach_laps })?;
+        Ok(())
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {
@@ -522,6 +436,18 @@ impl SteadyLapDriver for Driver {
         lap: &mut Lap,
     ) -> Result<(), PassageError> {
         self.inner().steady_lap_into(config, road, warm, work, lap)
+    }
+
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        self.inner()
+            .transient_lap_into(config, road, approach_laps, work, lap)
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {

@@ -26,8 +26,11 @@ pub enum PassageError {
     /// The warm start belongs to another driver or vehicle.
     #[error("warm start: {0}")]
     WarmStart(String),
-    /// The vehicle's exact or general (event-aware integrator) path failed.
-    #[error(transparent)]
+    /// The vehicle's exact or general (event-aware integrator) path failed. Displayed as the
+    /// vehicle crate's message, except that a steady-state search that found no periodic lap
+    /// ([`washboard_vehicle::VehicleError::NotPeriodic`]) says what its last residuals did as
+    /// [`crate::residuals::classify_residuals`] reads them.
+    #[error("{}", vehicle_message(.0))]
     Vehicle(#[from] washboard_vehicle::VehicleError),
     /// The integrator failed while recording the lap.
     #[error(transparent)]
@@ -35,4 +38,20 @@ pub enum PassageError {
     /// The road spline could not be built.
     #[error(transparent)]
     Road(#[from] washboard_road::RoadError),
+}
+
+/// The message of a vehicle error (see [`PassageError::Vehicle`]).
+fn vehicle_message(error: &washboard_vehicle::VehicleError) -> String {
+    crate::residuals::not_periodic_message(error).unwrap_or_else(|| error.to_string())
+}
+
+impl PassageError {
+    /// True for the error of a steady-state search that found no periodic lap within its laps
+    /// (the one on which [`crate::PassageMode::Auto`] records a transient passage instead).
+    pub fn is_not_periodic(&self) -> bool {
+        matches!(
+            self,
+            PassageError::Vehicle(washboard_vehicle::VehicleError::NotPeriodic { .. })
+        )
+    }
 }

@@ -11,12 +11,19 @@
 use crate::config::{LoadWindow, PassageConfig};
 use crate::driver::{SteadyLapDriver, check_general, check_road};
 use crate::error::PassageError;
-use crate::lap::{Lap, LapStats, WheelContact, load_statistics, window_means, window_times};
+use crate::exact::relative;
+use crate::lap::{
+    Lap, LapStats, WheelContact, load_statistics, window_edges, window_means, window_times,
+};
+use crate::transient::entry_height;
 use crate::warm::{WarmStart, steady_from_extrapolated};
+use crate::work::PassageWork;
 use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::WheeledQuarterCar;
 use washboard_vehicle::exact::RoadView;
-use washboard_vehicle::exact2::{ExactWheeledQuarterCar, WheeledState};
+use washboard_vehicle::exact2::{
+    ExactWheeledQuarterCar, WheeledLap, WheeledState, WheeledTracePoint,
+};
 
 /// The exact propagation of the piecewise-linear two-mass quarter car (body, suspension with
 /// bilinear damping and Coulomb friction, wheel, linear tyre; unilateral or bilateral contact).
@@ -48,6 +55,73 @@ impl ExactWheeledDriver {
     pub fn propagator(&self) -> &ExactWheeledQuarterCar {
         &self.propagator
     }
+}
+
+impl ExactWheeledDriver {
+    /// The loads, contact and statistics of `recorded` (its `cell_loads`, or with a patch the
+    /// window means of the momentum probed into `trace` at [`window_edges`]), with
+    /// `(laps, residual, transient)`: on a transient lap the cell of sample 0 (which wraps
+    /// through the lap end) also gets the lap's change `−(p(T) − p(0)) / (Δx/v)`, the mean
+    /// force over the two parts of its window within the lap as
+    /// [`crate::lap::window_means`] defines it (a periodic lap's change is below its tolerance
+    /// and is left out, as before).
+    fn record(
+        &self,
+        config: &PassageConfig,
+        mut cell_loads: Vec<f64>,
+        recorded: &WheeledLap,
+        trace: &[WheeledTracePoint],
+        (laps, residual, transient): (usize, f64, bool),
+    ) -> (Vec<f64>, Vec<WheelContact>, LapStats) {
+        let (n, dx, w) = (config.samples, config.spacing, config.half_width());
+        let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
+        let (a, b) = (recorded.start_state, recorded.end_state);
+        let change = ms * (b.vs - a.vs) + mu * (b.vu - a.vu);
+        let loads = if matches!(config.window, LoadWindow::Patch { .. }) {
+            let p: Vec<f64> = trace.iter().map(|t| t.momentum).collect();
+            let t_in = window_times(n, dx, config.speed, -w, 0.0);
+            let t_out = window_times(n, dx, config.speed, w, 0.0);
+            window_means(
+                &t_in,
+                &p[..n],
+                &t_out,
+                &p[n..],
+                change,
+                2.0 * w / config.speed,
+                -1.0,
+            )
+        } else {
+            if transient {
+                cell_loads[0] += -change / (dx / config.speed);
+            }
+            cell_loads
+        };
+        let static_load = self.car.total_mass() * config.gravity;
+        let (dynamic_load_coefficient, min_contact_force) =
+            load_statistics(&[(&loads, static_load)]);
+        let contact = vec![WheelContact {
+            flights: recorded.stats.flights,
+            contact_fraction: recorded.stats.contact_time / recorded.duration,
+            longest_flight: recorded.stats.longest_flight,
+        }];
+        let stats = LapStats {
+            laps,
+            residual,
+            steps: recorded.stats.substeps,
+            events: recorded.stats.events,
+            dynamic_load_coefficient,
+            min_contact_force,
+        };
+        (loads, contact, stats)
+    }
+}
+
+/// The relative residual of a lap (the vehicle crate's norm): `max(|Δy|/Y, |Δv|/V)`.
+fn residual(lap: &WheeledLap) -> f64 {
+    let (a, b) = (lap.start_state.vector(), lap.end_state.vector());
+    let dy = (b[0] - a[0]).abs().max((b[2] - a[2]).abs());
+    let dv = (b[1] - a[1]).abs().max((b[3] - a[3]).abs());
+    relative(dy, lap.scale_y).max(relative(dv, lap.scale_v))
 }
 
 impl SteadyLapDriver for ExactWheeledDriver {
@@ -88,63 +162,24 @@ impl SteadyLapDriver for ExactWheeledDriver {
             }
             Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
         };
-        let (n, dx, w) = (config.samples, config.spacing, config.half_width());
-        let patch = matches!(config.window, LoadWindow::Patch { .. });
-        let positions: Vec<f64> = if patch {
-            (0..n)
-                .map(|i| i as f64 * dx - w)
-                .chain((0..n).map(|i| i as f64 * dx + w))
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let (steady, trace) = steady_from_extrapolated(start, unextrapolated, |start| {
+        let mut positions = Vec::new();
+        let positions = window_edges(config, &mut positions);
+        let (mut steady, trace) = steady_from_extrapolated(start, unextrapolated, |start| {
             self.propagator.steady_trace_lap(
                 RoadView::from_spline(road),
                 start,
                 config.steady.tol,
                 config.steady.max_periods,
-                &positions,
+                positions,
             )
         })?;
-        let lap = steady.lap;
-        let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
-        let loads = if patch {
-            let p: Vec<f64> = trace.iter().map(|t| t.momentum).collect();
-            let t_in = window_times(n, dx, config.speed, -w, 0.0);
-            let t_out = window_times(n, dx, config.speed, w, 0.0);
-            let (a, b) = (lap.start_state, lap.end_state);
-            let change = ms * (b.vs - a.vs) + mu * (b.vu - a.vu);
-            window_means(
-                &t_in,
-                &p[..n],
-                &t_out,
-                &p[n..],
-                change,
-                2.0 * w / config.speed,
-                -1.0,
-            )
-        } else {
-            lap.loads
-        };
-        let static_load = self.car.total_mass() * config.gravity;
-        let (dynamic_load_coefficient, min_contact_force) =
-            load_statistics(&[(&loads, static_load)]);
-        let end = lap.end_state;
+        let counts = (steady.laps, steady.residual, false);
+        let cell_loads = std::mem::take(&mut steady.lap.loads);
+        let (loads, contact, stats) = self.record(config, cell_loads, &steady.lap, &trace, counts);
+        let end = steady.lap.end_state;
         Ok(Lap {
-            contact: vec![WheelContact {
-                flights: lap.stats.flights,
-                contact_fraction: lap.stats.contact_time / lap.duration,
-                longest_flight: lap.stats.longest_flight,
-            }],
-            stats: LapStats {
-                laps: steady.laps,
-                residual: steady.residual,
-                steps: lap.stats.substeps,
-                events: lap.stats.events,
-                dynamic_load_coefficient,
-                min_contact_force,
-            },
+            contact,
+            stats,
             loads,
             warm: WarmStart::general_after(
                 warm,
@@ -154,6 +189,51 @@ impl SteadyLapDriver for ExactWheeledDriver {
                 vec![end.flight],
             ),
         })
+    }
+
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        _work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        check_road(config, road)?;
+        let view = RoadView::from_spline(road);
+        let u0 = entry_height(road);
+        let mut start = WheeledState {
+            ys: u0,
+            yu: u0,
+            ..WheeledState::at_rest()
+        };
+        for _ in 0..approach_laps {
+            start = self.propagator.drive_lap(view, start)?.end_state;
+        }
+        let mut positions = Vec::new();
+        let positions = window_edges(config, &mut positions);
+        // The propagator probes a lap only within its steady search: one lap of it, with a
+        // tolerance every residual meets, is the lap from `start` (driven twice there, once
+        // unprobed: the one lap more than the cell window costs).
+        let (mut recorded, trace) = if positions.is_empty() {
+            (self.propagator.drive_lap(view, start)?, Vec::new())
+        } else {
+            let (one, trace) =
+                self.propagator
+                    .steady_trace_lap(view, start, f64::MAX, 1, positions)?;
+            (one.lap, trace)
+        };
+        let counts = (approach_laps.saturating_add(1), residual(&recorded), true);
+        let cell_loads = std::mem::take(&mut recorded.loads);
+        let (loads, contact, stats) = self.record(config, cell_loads, &recorded, &trace, counts);
+        let end = recorded.end_state;
+        *lap = Lap {
+            contact,
+            stats,
+            loads,
+            warm: WarmStart::general(end.vector().to_vec(), vec![end.mode], vec![end.flight]),
+        };
+        Ok(())
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {

@@ -1,17 +1,50 @@
-//! The general path's lap: the event-aware integrator to the periodic steady state, then one
-//! lap sampled when each wheel is at every sample's window edges.
+//! The general path's lap: the event-aware integrator to the periodic steady state (or through
+//! the approach laps of a transient passage), then one lap sampled when each wheel is at every
+//! sample's window edges.
 
 use crate::config::PassageConfig;
 use crate::error::PassageError;
 use crate::lap::{LapStats, window_times};
+use crate::warm::WarmStart;
 use nalgebra::SVector;
-use washboard_integrator::{PiecewiseSmooth, Samples, Solution, Start, integrate_sampled};
-use washboard_vehicle::hybrid::{SteadyState, periodic_steady_state};
+use washboard_integrator::{
+    PiecewiseSmooth, Samples, Solution, Start, integrate, integrate_sampled,
+};
+use washboard_vehicle::hybrid::periodic_steady_state;
 
-/// One recorded steady lap of the general integrator.
+/// Which lap a driver records: the periodic one (from a warm start, or from the driver's rest
+/// state) or the one after the approach laps of a transient passage (from the entry state).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Run<'w> {
+    /// The periodic lap from this warm start (`None`: the driver's rest state).
+    Periodic(Option<&'w WarmStart>),
+    /// The lap after `approach_laps` laps from the entry state (see [`crate::transient`]).
+    Transient {
+        /// Laps driven before the recorded one.
+        approach_laps: usize,
+    },
+}
+
+impl<'w> Run<'w> {
+    /// The warm start of a periodic run (`None` for a transient one, which takes none).
+    pub fn warm(&self) -> Option<&'w WarmStart> {
+        match *self {
+            Run::Periodic(warm) => warm,
+            Run::Transient { .. } => None,
+        }
+    }
+}
+
+/// One recorded lap of the general integrator.
 pub(crate) struct GeneralLap<M, const N: usize> {
-    /// The periodic start.
-    pub steady: SteadyState<M, N>,
+    /// The start of the recorded lap (the periodic state, or the state after the approach).
+    pub start: Start<M, N>,
+    /// Laps driven, the recorded one included.
+    pub laps: usize,
+    /// Relative residual of the recorded lap (∞-norm of its state change over the state's).
+    pub residual: f64,
+    /// True for a periodic lap, false for a transient passage's.
+    pub periodic: bool,
     /// The end of the recorded lap.
     pub solution: Solution<M, N>,
     /// Per window list, the state when the wheel is at each sample's window edge (sample order).
@@ -24,8 +57,8 @@ impl<M, const N: usize> GeneralLap<M, N> {
     /// The lap statistics with its load statistics.
     pub fn stats(&self, dynamic_load_coefficient: f64, min_contact_force: f64) -> LapStats {
         LapStats {
-            laps: self.steady.periods,
-            residual: self.steady.residual,
+            laps: self.laps,
+            residual: self.residual,
             steps: self.solution.stats.steps,
             events: self.solution.stats.events,
             dynamic_load_coefficient,
@@ -34,14 +67,28 @@ impl<M, const N: usize> GeneralLap<M, N> {
     }
 }
 
-/// Drives `model` to its periodic steady state, then records one lap sampled whenever a wheel is
-/// at `x_i + shift` for every sample i, for each `(shift, offset)` in `windows` (`offset`: the
+impl<M, const N: usize> GeneralLap<M, N> {
+    /// The state for the next vehicle's warm start: the periodic start, or a transient lap's
+    /// end (the state the next lap would start from).
+    pub fn next_state(&self) -> &SVector<f64, N> {
+        if self.periodic {
+            &self.start.y
+        } else {
+            &self.solution.y
+        }
+    }
+}
+
+/// Drives `model` from `start` to its periodic steady state (`run` periodic) or through the
+/// approach laps (`run` transient), then records one lap sampled whenever a wheel is at
+/// `x_i + shift` for every sample i, for each `(shift, offset)` in `windows` (`offset`: the
 /// wheel's position relative to X = v t).
 pub(crate) fn general_lap<S, const N: usize>(
     model: &S,
     start: Start<S::Mode, N>,
     config: &PassageConfig,
     windows: &[(f64, f64)],
+    run: Run<'_>,
 ) -> Result<GeneralLap<S::Mode, N>, PassageError>
 where
     S: PiecewiseSmooth<N>,
@@ -49,8 +96,20 @@ where
 {
     let (n, spacing) = (config.samples, config.spacing);
     let period = n as f64 * spacing / config.speed;
-    let steady = periodic_steady_state(model, start, period, &config.options, &config.steady)?;
-    let t0 = steady.start.t;
+    // The periodic search's own residual, or none (a transient lap's is measured below).
+    let (start, laps, steady_residual) = match run {
+        Run::Periodic(_) => {
+            let steady =
+                periodic_steady_state(model, start, period, &config.options, &config.steady)?;
+            (steady.start, steady.periods, Some(steady.residual))
+        }
+        Run::Transient { approach_laps } => (
+            approach(model, start, period, config, approach_laps)?,
+            approach_laps.saturating_add(1),
+            None,
+        ),
+    };
+    let t0 = start.t;
     let times: Vec<Vec<f64>> = windows
         .iter()
         .map(|&(shift, offset)| window_times(n, spacing, config.speed, shift, offset))
@@ -71,7 +130,7 @@ where
         .collect();
     let lists: Vec<&[f64]> = sorted.iter().map(Vec::as_slice).collect();
     let (solution, sampled) =
-        integrate_sampled(model, steady.start, t0 + period, &config.options, &lists)?;
+        integrate_sampled(model, start, t0 + period, &config.options, &lists)?;
     let mut samples: Samples<N> = Vec::with_capacity(windows.len());
     for (k, order) in orders.iter().enumerate() {
         let mut unsorted = vec![SVector::<f64, N>::zeros(); n];
@@ -80,10 +139,38 @@ where
         }
         samples.push(unsorted);
     }
+    // The same norm as the periodic search's residual.
+    let residual = steady_residual.unwrap_or_else(|| {
+        let scale = solution.y.amax().max(start.y.amax()).max(f64::MIN_POSITIVE);
+        (solution.y - start.y).amax() / scale
+    });
     Ok(GeneralLap {
-        steady,
+        start,
+        laps,
+        residual,
+        periodic: steady_residual.is_some(),
         solution,
         samples,
         times,
     })
+}
+
+/// The start of the recorded lap of a transient passage: `entry` driven `laps` laps of
+/// `period` [s] in one integration (no stop at the lap boundaries; `entry` itself for 0).
+fn approach<S, const N: usize>(
+    model: &S,
+    entry: Start<S::Mode, N>,
+    period: f64,
+    config: &PassageConfig,
+    laps: usize,
+) -> Result<Start<S::Mode, N>, PassageError>
+where
+    S: PiecewiseSmooth<N>,
+    S::Mode: Copy + PartialEq,
+{
+    if laps == 0 {
+        return Ok(entry);
+    }
+    let end = entry.t + laps as f64 * period;
+    Ok(integrate(model, entry, end, &config.options, &mut ())?.restart())
 }

@@ -88,6 +88,25 @@ impl Lap {
     }
 }
 
+/// The wheel positions [m] where the load window starts and stops covering each sample,
+/// `x_i − a/2` (i = 0..N) then `x_i + a/2`, written into `positions` for a patch; empty for
+/// the cell (point contact, whose cell means the exact paths compute themselves).
+pub(crate) fn window_edges<'p>(
+    config: &crate::config::PassageConfig,
+    positions: &'p mut Vec<f64>,
+) -> &'p [f64] {
+    let (n, dx, w) = (config.samples, config.spacing, config.half_width());
+    positions.clear();
+    if matches!(config.window, crate::config::LoadWindow::Patch { .. }) {
+        positions.extend(
+            (0..n)
+                .map(|i| i as f64 * dx - w)
+                .chain((0..n).map(|i| i as f64 * dx + w)),
+        );
+    }
+    positions
+}
+
 /// Times within a lap of duration `N Δx / v` when a wheel at `v t + offset` is at the positions
 /// `i Δx + shift` (i = 0..N), wrapped into `[0, N Δx / v)`.
 pub fn window_times(n: usize, spacing: f64, speed: f64, shift: f64, offset: f64) -> Vec<f64> {

@@ -13,14 +13,24 @@
 //! - [`Lap`], [`LapStats`]: the loads and the statistics, each defined once (see [`lap`]: the
 //!   dynamic load coefficient is the spread of the window-mean loads on every path);
 //! - [`WarmStart`], [`ContactMode`]: the serialisable state handed to the next vehicle;
-//! - [`PassageWork`]: the buffers [`Passage::steady_lap_into`] reuses from lap to lap.
+//! - [`PassageWork`]: the buffers [`Passage::steady_lap_into`] reuses from lap to lap;
+//! - [`transient`]: the transient passage ([`Passage::transient_lap_into`]: from a defined
+//!   entry state, `approach_laps` laps, then one lap recorded) for vehicles without a periodic
+//!   lap, and [`Passage::lap_into`] choosing by [`PassageMode`] (`periodic`, `transient`,
+//!   `auto`: the periodic lap, else the transient one), with what each kind of passage models
+//!   and when to choose which;
+//! - [`residuals`]: what the residuals of a failed steady-state search did (falling at a rate,
+//!   growing, oscillating, no trend), which the error message says.
 
 mod config;
 mod driver;
 mod error;
+mod exact;
 mod exact_wheeled;
 mod general;
 pub mod lap;
+pub mod residuals;
+pub mod transient;
 mod warm;
 mod wheeled;
 mod work;
@@ -30,6 +40,8 @@ pub use driver::{Driver, ExactDriver, HalfCarDriver, QuarterCarDriver, SteadyLap
 pub use error::PassageError;
 pub use exact_wheeled::ExactWheeledDriver;
 pub use lap::{Lap, LapStats, WheelContact};
+pub use residuals::{ResidualTrend, classify_residuals};
+pub use transient::{DEFAULT_APPROACH_LAPS, PassageKind, PassageMode, PassageOutcome};
 pub use warm::{ContactMode, WarmStart};
 pub use wheeled::{LumpedUnilateralDriver, WheeledHalfDriver, WheeledQuarterDriver};
 pub use work::PassageWork;

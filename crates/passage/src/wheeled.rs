@@ -8,8 +8,9 @@ use crate::driver::{
     Driver, SteadyLapDriver, check_general, check_ring, check_road, general_words,
 };
 use crate::error::PassageError;
-use crate::general::{GeneralLap, general_lap};
+use crate::general::{GeneralLap, Run, general_lap};
 use crate::lap::{Lap, WheelContact, load_statistics, window_means};
+use crate::transient::{axle_entry, entry_height};
 use crate::warm::WarmStart;
 use crate::work::PassageWork;
 use nalgebra::SVector;
@@ -26,11 +27,11 @@ fn contacts<const W: usize, const N: usize>(
     lap: &GeneralLap<[AxleMode; W], N>,
     period: f64,
 ) -> Vec<WheelContact> {
-    let start = lap.steady.start.mode.unwrap_or(lap.solution.mode);
+    let start = lap.start.mode.unwrap_or(lap.solution.mode);
     (0..W)
         .map(|i| {
             let c = count_flights(
-                lap.steady.start.t,
+                lap.start.t,
                 period,
                 start[i].flight,
                 lap.solution.events.iter().map(|e| (e.t, e.to[i].flight)),
@@ -44,10 +45,11 @@ fn contacts<const W: usize, const N: usize>(
         .collect()
 }
 
-/// The warm start of a recorded lap (its periodic start state, its end modes and flights).
+/// The warm start of a recorded lap (its periodic start state, or a transient lap's end
+/// state, with its end modes and flights).
 fn warm_of<const W: usize, const N: usize>(lap: &GeneralLap<[AxleMode; W], N>) -> WarmStart {
     WarmStart::general(
-        lap.steady.start.y.iter().copied().collect(),
+        lap.next_state().iter().copied().collect(),
         lap.solution.mode.iter().map(|m| m.suspension).collect(),
         lap.solution.mode.iter().map(|m| m.flight).collect(),
     )
@@ -172,7 +174,7 @@ fn quarter_loads<const N: usize>(
         &q(0),
         &lap.times[1],
         &q(1),
-        p(&lap.solution.y) - p(&lap.steady.start.y),
+        p(&lap.solution.y) - p(&lap.start.y),
         2.0 * w / config.speed,
         -1.0,
     )
@@ -217,23 +219,32 @@ impl WheeledQuarterDriver {
     }
 }
 
-impl SteadyLapDriver for WheeledQuarterDriver {
-    fn steady_lap(
+impl WheeledQuarterDriver {
+    /// The lap `run` asks for (periodic from a warm start or the entry state, which is also
+    /// its rest state, or transient from the entry).
+    fn lap(
         &self,
         config: &PassageConfig,
         road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
+        run: Run<'_>,
     ) -> Result<Lap, PassageError> {
         check_road(config, road)?;
         let model =
             WheeledQuarterModel::new(self.car, road, config.speed, config.gravity, self.contact)?;
-        let u0 = road.elevation(0.0);
-        let mut start = start_of::<1, 4>(warm, SVector::<f64, 4>::from([u0, 0.0, u0, 0.0]))?;
+        let u0 = entry_height(road);
+        let rest = SVector::<f64, 4>::from([u0, 0.0, u0, 0.0]);
+        let mut start = start_of::<1, 4>(run.warm(), rest)?;
         start.mode = start
             .mode
             .map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
         let w = config.half_width();
-        let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
+        let lap = general_lap(
+            &OneWheel(&model),
+            start,
+            config,
+            &[(-w, 0.0), (w, 0.0)],
+            run,
+        )?;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
         let loads = quarter_loads(&lap, config, |y| ms * y[1] + mu * y[3]);
         let (dlc, min_contact) = unilateral_statistics(&[(&loads, model.static_load())]);
@@ -243,6 +254,29 @@ impl SteadyLapDriver for WheeledQuarterDriver {
             loads,
             warm: warm_of(&lap),
         })
+    }
+}
+
+impl SteadyLapDriver for WheeledQuarterDriver {
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        self.lap(config, road, Run::Periodic(warm))
+    }
+
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        _work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        *lap = self.lap(config, road, Run::Transient { approach_laps })?;
+        Ok(())
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {
@@ -279,34 +313,27 @@ impl WheeledHalfDriver {
     }
 }
 
-impl SteadyLapDriver for WheeledHalfDriver {
-    fn steady_lap(
+impl WheeledHalfDriver {
+    /// The lap `run` asks for (periodic from a warm start or the entry state, which is also
+    /// its rest state, or transient from the entry).
+    fn lap(
         &self,
         config: &PassageConfig,
         road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
+        run: Run<'_>,
     ) -> Result<Lap, PassageError> {
         check_road(config, road)?;
         let car = &self.car;
         let model = WheeledHalfModel::new(*car, road, config.speed, config.gravity, self.contact)?;
         let (sf, sr) = (car.body.front.distance, car.body.rear.distance);
-        let (uf, ur) = (road.elevation(sf), road.elevation(-sr));
         // at rest: the body on the chord of the two road points, each wheel on its road point
-        let rest = SVector::<f64, 8>::from([
-            (uf * sr + ur * sf) / (sf + sr),
-            0.0,
-            (uf - ur) / (sf + sr),
-            0.0,
-            uf,
-            0.0,
-            ur,
-            0.0,
-        ]);
-        let mut start = start_of::<2, 8>(warm, rest)?;
+        let [z, theta, uf, ur] = axle_entry(road, sf, sr);
+        let rest = SVector::<f64, 8>::from([z, 0.0, theta, 0.0, uf, 0.0, ur, 0.0]);
+        let mut start = start_of::<2, 8>(run.warm(), rest)?;
         start.mode = start.mode.map(|m| model.settle_contact(0.0, &start.y, m));
         let w = config.half_width();
         let windows = [(-w, sf), (w, sf), (-w, -sr), (w, -sr)];
-        let lap: GeneralLap<[AxleMode; 2], 8> = general_lap(&model, start, config, &windows)?;
+        let lap: GeneralLap<[AxleMode; 2], 8> = general_lap(&model, start, config, &windows, run)?;
         let dt = 2.0 * w / config.speed;
         let l = sf + sr;
         let (m, j) = (car.body.mass, car.body.inertia);
@@ -323,7 +350,7 @@ impl SteadyLapDriver for WheeledHalfDriver {
                 &a,
                 &lap.times[k + 1],
                 &b,
-                q(&lap.solution.y) - q(&lap.steady.start.y),
+                q(&lap.solution.y) - q(&lap.start.y),
                 dt,
                 -1.0,
             )
@@ -339,6 +366,29 @@ impl SteadyLapDriver for WheeledHalfDriver {
             loads,
             warm: warm_of(&lap),
         })
+    }
+}
+
+impl SteadyLapDriver for WheeledHalfDriver {
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        self.lap(config, road, Run::Periodic(warm))
+    }
+
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        _work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        *lap = self.lap(config, road, Run::Transient { approach_laps })?;
+        Ok(())
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {
@@ -391,20 +441,28 @@ impl LumpedUnilateralDriver {
         &self.glued
     }
 
+    /// The lap `run` asks for on the general path with the flight mode (periodic from a warm
+    /// start or the entry state, which is also its rest state, or transient from the entry).
     fn flight_lap(
         &self,
         config: &PassageConfig,
         road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
+        run: Run<'_>,
     ) -> Result<Lap, PassageError> {
         let model = LumpedFlightModel::new(self.car, road, config.speed, config.gravity)?;
         let u0 = road.elevation(0.0);
-        let mut start = start_of::<1, 2>(warm, SVector::<f64, 2>::from([u0, 0.0]))?;
+        let mut start = start_of::<1, 2>(run.warm(), SVector::<f64, 2>::from([u0, 0.0]))?;
         start.mode = start
             .mode
             .map(|[m]| [model.settle_contact(0.0, &start.y, m)]);
         let w = config.half_width();
-        let lap = general_lap(&OneWheel(&model), start, config, &[(-w, 0.0), (w, 0.0)])?;
+        let lap = general_lap(
+            &OneWheel(&model),
+            start,
+            config,
+            &[(-w, 0.0), (w, 0.0)],
+            run,
+        )?;
         let m = self.car.mass;
         let loads = quarter_loads(&lap, config, |y| m * y[1]);
         let (dlc, min_contact) = unilateral_statistics(&[(&loads, m * config.gravity)]);
@@ -462,15 +520,32 @@ impl SteadyLapDriver for LumpedUnilateralDriver {
     ) -> Result<(), PassageError> {
         check_road(config, road)?;
         let Some(converted) = self.glued_warm(warm)? else {
-            *lap = self.flight_lap(config, road, warm)?;
+            *lap = self.flight_lap(config, road, Run::Periodic(warm))?;
             return Ok(());
         };
         let glued_warm = converted.as_ref().or(warm);
         self.glued
             .steady_lap_into(config, road, glued_warm, work, lap)?;
         if lap.stats.min_contact_force < 0.0 {
-            *lap = self.flight_lap(config, road, glued_warm)?;
+            *lap = self.flight_lap(config, road, Run::Periodic(glued_warm))?;
         }
+        Ok(())
+    }
+
+    /// The transient passage on the general path with the flight mode from the start (it is
+    /// the unilateral model itself, exact in contact too), so that a lift-off anywhere in the
+    /// approach is flown, not glued: no glued lap first (unlike the periodic lap), and so no
+    /// bit-for-bit agreement with the bilateral car's transient where the wheel never lifts.
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        _work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        check_road(config, road)?;
+        *lap = self.flight_lap(config, road, Run::Transient { approach_laps })?;
         Ok(())
     }
 

@@ -4,4 +4,5 @@
 
 mod exact_wheeled;
 mod passage;
+mod transient;
 mod wheeled;

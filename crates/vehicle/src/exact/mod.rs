@@ -79,6 +79,7 @@ use crate::steady::Convergence;
 use washboard_road::PeriodicCubicSpline;
 
 mod events;
+pub mod flight;
 mod lap;
 mod linalg;
 mod propagator;

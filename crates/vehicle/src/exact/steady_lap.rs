@@ -72,11 +72,14 @@ impl ExactQuarterCar {
                 requirement: "at least 1",
             });
         }
+        let accel = Self::road_acceleration_range(road, self.speed);
         let mut z = start;
         let mut prev_residual = f64::INFINITY;
         let mut prev_end: Option<State> = None;
         let mut residual = f64::INFINITY;
         let mut newton_ok = true;
+        // Whether `z` is a Newton estimate (else the previous lap's end or the given start).
+        let mut from_newton = false;
         let mut history = ResidualHistory::new();
         let (mut floor, mut events) = (0.0_f64, 0usize);
         for laps in 1..=max_laps {
@@ -129,22 +132,30 @@ impl ExactQuarterCar {
                 return Ok(());
             }
             // A Newton step that made things worse: fall back to the previous lap's end state
-            // (a plain iteration) and stop trying Newton.
-            if residual > prev_residual {
+            // (a plain iteration) and stop trying Newton. Only a lap started from a Newton step
+            // is judged so: a plain lap whose residual grows is the lap map's own behaviour
+            // (near the edge of a stick band, say), and going back to its start would drive the
+            // same lap again, for ever.
+            if from_newton && residual > prev_residual {
                 if let Some(end) = prev_end {
                     newton_ok = false;
+                    from_newton = false;
                     z = end;
                     continue;
                 }
             }
             prev_residual = residual;
             prev_end = Some(lap.end_state);
-            z = if newton_ok {
+            // A lap that ends stuck where the friction holds over the whole next lap has
+            // reached a fixed point: the next lap sticks throughout and repeats. Newton would
+            // extrapolate instead, to the edge of the stick band (see [`Self::sticks_all_lap`]).
+            let newton = if newton_ok && !self.sticks_all_lap(road, lap.end_state, accel) {
                 self.newton_start(road, lap)
             } else {
                 None
-            }
-            .unwrap_or(lap.end_state);
+            };
+            from_newton = newton.is_some();
+            z = newton.unwrap_or(lap.end_state);
         }
         Err(ExactError::NotPeriodic {
             laps: max_laps,
@@ -154,6 +165,48 @@ impl ExactQuarterCar {
             history: history.recent(),
             events,
         })
+    }
+
+    /// The least and the largest road acceleration `ü` [m/s²] under the wheel over a lap of
+    /// `road` at `speed`: `ü = v² u''` is linear on each knot interval, so its extremes are
+    /// among the knot values of both sides.
+    pub(super) fn road_acceleration_range(road: RoadView<'_>, speed: f64) -> (f64, f64) {
+        let (v2, dx) = (speed * speed, road.spacing());
+        road.coefficients()
+            .iter()
+            .flat_map(|c| [2.0 * v2 * c[2], 2.0 * v2 * (c[2] + 3.0 * c[3] * dx)])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), a| {
+                (lo.min(a), hi.max(a))
+            })
+    }
+
+    /// Whether `state` sticks and its friction holds over a whole lap from it: the friction
+    /// force needed, `f = −m ü − c x` at the fixed deflection `x`, stays inside `[−R, R]` for
+    /// every road acceleration in `accel` (the lap's range, from
+    /// [`Self::road_acceleration_range`]; `f` is linear in `ü`, so its ends decide), with a
+    /// margin of `1e-9 R` for the rounding of `x` across the knots.
+    ///
+    /// Such a state is a fixed point of the lap map (a lap stuck throughout ends where it
+    /// started), while the lap map's Jacobian at the lap that reached it carries the slip
+    /// before the stick (the stick projection zeroes only its velocity row): on a road whose
+    /// friction holds the car all lap (a nearly flat one) the Newton estimate then lands on
+    /// the edge of the band of stuck fixed points, `|c x| = R`, where the car creeps along
+    /// the edge lap after lap at velocities far above the tolerance relative to the lap's
+    /// (the road ripple's) velocity scale, and never closes.
+    pub(super) fn sticks_all_lap(
+        &self,
+        road: RoadView<'_>,
+        state: State,
+        (accel_min, accel_max): (f64, f64),
+    ) -> bool {
+        if state.mode != Mode::Stick || self.friction <= 0.0 {
+            return false;
+        }
+        let x = state.y - road.coefficients()[0][0];
+        let limit = self.friction * (1.0 - 1e-9);
+        [accel_min, accel_max]
+            .iter()
+            .all(|&a| self.stick_force_needed(x, a).abs() <= limit)
     }
 
     /// Relative residual between a lap's end and start.

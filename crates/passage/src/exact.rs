@@ -1,0 +1,268 @@
+//! The exact per-knot-interval driver of the piecewise-linear lumped quarter car
+//! ([`ExactDriver`]): the periodic lap (lap iteration with Newton steps in the vehicle crate)
+//! and the transient passage (the approach laps driven one after another from the entry
+//! state), both recorded by one function.
+
+use crate::config::{LoadWindow, PassageConfig};
+use crate::driver::{SteadyLapDriver, check_road};
+use crate::error::PassageError;
+use crate::lap::{
+    Lap, LapStats, WheelContact, load_statistics, window_edges, window_means_into,
+    window_times_into,
+};
+use crate::transient::entry_height;
+use crate::warm::{WarmStart, steady_from_extrapolated};
+use crate::work::PassageWork;
+use washboard_road::PeriodicCubicSpline;
+use washboard_vehicle::QuarterCar;
+use washboard_vehicle::exact::{self, ExactQuarterCar, RoadView, TracePoint};
+
+/// Which lap [`ExactDriver::record`] records, with its counters.
+#[derive(Debug, Clone, Copy)]
+struct Recorded {
+    /// Laps driven, the recorded one included.
+    laps: usize,
+    /// Its relative residual.
+    residual: f64,
+    /// True for a transient lap: the cell that wraps through the lap end gets the lap's change
+    /// of momentum (see [`ExactDriver::record`]).
+    transient: bool,
+}
+
+/// The exact per-knot-interval propagation of the piecewise-linear quarter car.
+#[derive(Debug, Clone)]
+pub struct ExactDriver {
+    car: QuarterCar,
+    propagator: ExactQuarterCar,
+}
+
+impl ExactDriver {
+    /// The driver; errors where the exact path does not apply (cubic spring, bad parameters).
+    pub fn new(car: &QuarterCar, config: &PassageConfig) -> Result<Self, PassageError> {
+        config.validate()?;
+        // The passage's load statistics come from the loads (`load_statistics`), so the lap's
+        // own force integrals are not needed.
+        let propagator =
+            ExactQuarterCar::new(car, config.speed, config.spacing)?.without_force_statistics();
+        Ok(Self {
+            car: *car,
+            propagator,
+        })
+    }
+}
+
+impl ExactDriver {
+    /// Records `recorded` (a lap of the propagator, probed at [`window_edges`] into `trace`
+    /// with a patch) into `lap`: the loads, the contact and the statistics (not the warm
+    /// start). With a patch the loads are the window means of the probed `ẏ` (the lap's change
+    /// added to the windows that wrap through the lap end); with point contact the
+    /// propagator's cell means, and on a transient lap the cell of sample 0 (which wraps) also
+    /// gets the lap's change `−m (ẏ(T) − ẏ(0)) / (Δx/v)`, so that it is the mean force over the
+    /// two parts of its window within the lap, as [`crate::lap::window_means`] defines it (a
+    /// periodic lap's change is below its tolerance and is left out, as before).
+    fn record(
+        &self,
+        config: &PassageConfig,
+        recorded: &exact::Lap,
+        trace: &[TracePoint],
+        (ydot, t_in, t_out): (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>),
+        counts: Recorded,
+        lap: &mut Lap,
+    ) {
+        let (n, dx, w) = (config.samples, config.spacing, config.half_width());
+        let change = recorded.end_state.ydot - recorded.start_state.ydot;
+        if matches!(config.window, LoadWindow::Patch { .. }) {
+            ydot.clear();
+            ydot.extend(trace.iter().map(|p| p.ydot));
+            window_times_into(t_in, n, dx, config.speed, -w, 0.0);
+            window_times_into(t_out, n, dx, config.speed, w, 0.0);
+            window_means_into(
+                &mut lap.loads,
+                t_in,
+                &ydot[..n],
+                t_out,
+                &ydot[n..],
+                change,
+                2.0 * w / config.speed,
+                -self.car.mass,
+            );
+        } else {
+            lap.loads.clear();
+            lap.loads.extend_from_slice(&recorded.loads);
+            if counts.transient {
+                lap.loads[0] += -self.car.mass * change / (dx / config.speed);
+            }
+        }
+        let static_load = self.car.mass * config.gravity;
+        let (dynamic_load_coefficient, min_contact_force) =
+            load_statistics(&[(&lap.loads, static_load)]);
+        lap.contact.clear();
+        lap.contact.push(WheelContact::ALWAYS);
+        lap.stats = LapStats {
+            laps: counts.laps,
+            residual: counts.residual,
+            steps: recorded.stats.substeps,
+            events: recorded.stats.events,
+            dynamic_load_coefficient,
+            min_contact_force,
+        };
+    }
+}
+
+/// `d / s`, with 0/0 = 0 and d/0 = ∞ (the vehicle crate's relative residual).
+pub(crate) fn relative(d: f64, s: f64) -> f64 {
+    if s > 0.0 {
+        d / s
+    } else if d == 0.0 {
+        0.0
+    } else {
+        f64::INFINITY
+    }
+}
+
+impl SteadyLapDriver for ExactDriver {
+    fn exact_subintervals(&self) -> Option<usize> {
+        Some(self.propagator.subintervals())
+    }
+
+    fn steady_lap(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+    ) -> Result<Lap, PassageError> {
+        let mut lap = Lap::empty();
+        self.steady_lap_into(config, road, warm, &mut PassageWork::new(), &mut lap)?;
+        Ok(lap)
+    }
+
+    fn steady_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        warm: Option<&WarmStart>,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        check_road(config, road)?;
+        // A warm start with a recorded drift at this speed starts extrapolated (see
+        // `WarmStart::exact_start`): on a road that changes steadily between vehicles the first
+        // lap then lands near enough to the periodic state for one Newton step to meet the
+        // tolerance (two laps instead of three). Only the start changes: the returned lap still
+        // met the tolerance, so the outputs move below it. `unextrapolated`: the periodic state
+        // itself, where the start was extrapolated from it.
+        let (start, unextrapolated) = match warm {
+            Some(w @ WarmStart::Exact { y, ydot, mode, .. }) => {
+                let (ys, vs, _) = w.exact_start(config.speed).unwrap_or((*y, *ydot, *mode));
+                let plain = exact::State {
+                    y: *y,
+                    ydot: *ydot,
+                    mode: *mode,
+                };
+                (
+                    exact::State {
+                        y: ys,
+                        ydot: vs,
+                        mode: *mode,
+                    },
+                    ((ys, vs) != (*y, *ydot)).then_some(plain),
+                )
+            }
+            Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
+            None => (exact::State::at_rest(0.0), None),
+        };
+        let PassageWork {
+            exact: lap_work,
+            positions,
+            ydot,
+            t_in,
+            t_out,
+        } = work;
+        // With a patch: ẏ where the patch starts and stops covering each sample, probed on the
+        // periodic lap itself. Point contact: the exact path's own cell means are the loads.
+        let positions = window_edges(config, positions);
+        steady_from_extrapolated(start, unextrapolated, |start| {
+            self.propagator.steady_trace_lap_into(
+                RoadView::from_spline(road),
+                start,
+                config.steady.tol,
+                config.steady.max_periods,
+                positions,
+                lap_work,
+            )
+        })?;
+        let steady = lap_work.steady();
+        let recorded = Recorded {
+            laps: steady.laps,
+            residual: steady.residual,
+            transient: false,
+        };
+        self.record(
+            config,
+            &steady.lap,
+            lap_work.trace(),
+            (ydot, t_in, t_out),
+            recorded,
+            lap,
+        );
+        let end = steady.lap.end_state;
+        lap.warm = WarmStart::exact_after(warm, config.speed, (end.y, end.ydot, end.mode));
+        Ok(())
+    }
+
+    fn transient_lap_into(
+        &self,
+        config: &PassageConfig,
+        road: &PeriodicCubicSpline,
+        approach_laps: usize,
+        work: &mut PassageWork,
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        check_road(config, road)?;
+        let view = RoadView::from_spline(road);
+        let mut start = exact::State::at_rest(entry_height(road));
+        for _ in 0..approach_laps {
+            start = self.propagator.drive_lap(view, start)?.end_state;
+        }
+        let positions = window_edges(config, &mut work.positions);
+        let (recorded, trace) = if positions.is_empty() {
+            (self.propagator.drive_lap(view, start)?, Vec::new())
+        } else {
+            self.propagator.trace_lap(view, start, positions)?
+        };
+        let (dy, dv) = (
+            recorded.end_state.y - recorded.start_state.y,
+            recorded.end_state.ydot - recorded.start_state.ydot,
+        );
+        let residual =
+            relative(dy.abs(), recorded.scale_y).max(relative(dv.abs(), recorded.scale_ydot));
+        let counts = Recorded {
+            laps: approach_laps.saturating_add(1),
+            residual,
+            transient: true,
+        };
+        let buffers = (&mut work.ydot, &mut work.t_in, &mut work.t_out);
+        self.record(config, &recorded, &trace, buffers, counts, lap);
+        let end = recorded.end_state;
+        lap.warm = WarmStart::exact(end.y, end.ydot, end.mode);
+        Ok(())
+    }
+
+    fn static_loads(&self, gravity: f64) -> Vec<f64> {
+        vec![self.car.mass * gravity]
+    }
+
+    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+        match warm {
+            WarmStart::Exact { .. } if warm.is_finite() => Ok(()),
+            WarmStart::Exact { .. } => Err("the state is not finite".into()),
+            WarmStart::General { .. } => {
+                Err("belongs to the general integrator, this run uses the exact path".into())
+            }
+        }
+    }
+
+    fn describe(&self, _config: &PassageConfig) -> &'static str {
+        "exact per-knot-interval propagation (piecewise-linear quarter car)"
+    }
+}

@@ -1,0 +1,169 @@
+//! The sign changes of a switching function on an interval, found by splitting the interval
+//! where its derivatives change sign until the function is monotone on every piece, then
+//! bracketing and polishing (safeguarded Newton with bisection) on each piece.
+
+/// A switching function's value and its first two derivatives at one time: `[g, ġ, g̈]`.
+pub(super) type Jet = [f64; 3];
+
+/// The most sign changes kept (a function whose `level`-th derivative changes sign at most once
+/// has at most `level + 1` roots; 8 is room for `level ≤ 2`).
+const MAX_ROOTS: usize = 8;
+
+/// Sign changes of `g` on `[a, b]`, in time order: `(τ, falling)` where `falling` means `g` goes
+/// from `≥ 0` to `< 0`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Roots {
+    list: [(f64, bool); MAX_ROOTS],
+    len: usize,
+}
+
+impl Roots {
+    fn new() -> Self {
+        Self {
+            list: [(0.0, false); MAX_ROOTS],
+            len: 0,
+        }
+    }
+
+    fn push(&mut self, root: (f64, bool)) {
+        if self.len < MAX_ROOTS {
+            self.list[self.len] = root;
+            self.len += 1;
+        }
+    }
+
+    /// The roots found, in time order.
+    pub(super) fn as_slice(&self) -> &[(f64, bool)] {
+        &self.list[..self.len]
+    }
+
+    /// The first falling root after `after` [s].
+    pub(super) fn first_falling(&self, after: f64) -> Option<f64> {
+        self.as_slice()
+            .iter()
+            .find(|(t, falling)| *falling && *t > after)
+            .map(|r| r.0)
+    }
+}
+
+/// The sign changes of `eval(τ)[0]` on `[a, b]`, where `eval(τ)[level]` (`level` 1 or 2)
+/// changes sign at most once on `[a, b]` (**assumption**, stated by the caller: a homogeneous
+/// solution on a piece shorter than its half period, or a polynomial of degree `level`), located
+/// to `tol` [s]. A value of exactly zero counts as non-negative.
+pub(super) fn sign_changes(
+    eval: impl Fn(f64) -> Jet,
+    a: f64,
+    b: f64,
+    level: usize,
+    tol: f64,
+) -> Roots {
+    // Breakpoints between which every derivative below the current level keeps its sign.
+    let mut points = [0.0; MAX_ROOTS];
+    let mut n = 2;
+    points[0] = a;
+    points[1] = b;
+    for lev in (1..=level.min(2)).rev() {
+        let mut next = [0.0; MAX_ROOTS];
+        let mut m = 0;
+        for i in 0..n - 1 {
+            let (p, q) = (points[i], points[i + 1]);
+            next[m] = p;
+            m += 1;
+            let (gp, gq) = (eval(p)[lev], eval(q)[lev]);
+            if (gp >= 0.0) != (gq >= 0.0) && m < MAX_ROOTS - 1 {
+                let r = polish(
+                    |t| eval(t)[lev],
+                    |t| eval(t).get(lev + 1).copied(),
+                    p,
+                    q,
+                    tol,
+                );
+                if r > p && r < q {
+                    next[m] = r;
+                    m += 1;
+                }
+            }
+        }
+        next[m] = points[n - 1];
+        m += 1;
+        points = next;
+        n = m;
+    }
+    let mut roots = Roots::new();
+    for i in 0..n - 1 {
+        let (p, q) = (points[i], points[i + 1]);
+        let (gp, gq) = (eval(p)[0], eval(q)[0]);
+        if (gp >= 0.0) != (gq >= 0.0) {
+            let r = polish(|t| eval(t)[0], |t| Some(eval(t)[1]), p, q, tol);
+            roots.push((r, gp >= 0.0));
+        }
+    }
+    roots
+}
+
+/// The root of the monotone `f` in `[lo, hi]` (`f(lo)` and `f(hi)` of opposite sign, zero
+/// counting as non-negative) to `tol` [s]: Newton on `df` while it stays in the bracket and its
+/// steps at least halve, bisection otherwise (and where `df` is not given). Returns the end of
+/// the bracket on the side where `f < 0` starts or ends, so the root's sign test is consistent.
+fn polish(
+    f: impl Fn(f64) -> f64,
+    df: impl Fn(f64) -> Option<f64>,
+    lo: f64,
+    hi: f64,
+    tol: f64,
+) -> f64 {
+    let lo_nonneg = f(lo) >= 0.0;
+    let (mut a, mut b) = (lo, hi);
+    let mut t = 0.5 * (a + b);
+    let mut last_step = b - a;
+    for _ in 0..200 {
+        let g = f(t);
+        if (g >= 0.0) == lo_nonneg {
+            a = t;
+        } else {
+            b = t;
+        }
+        if b - a <= tol {
+            break;
+        }
+        let newton = df(t).map(|d| t - g / d);
+        match newton {
+            Some(tn) if tn.is_finite() && tn > a && tn < b && (tn - t).abs() <= 0.5 * last_step => {
+                last_step = (tn - t).abs();
+                t = tn;
+            }
+            _ => {
+                last_step = b - a;
+                t = 0.5 * (a + b);
+            }
+        }
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_roots_of_a_cubic_with_three_are_found_in_order() {
+        // (t − 0.1)(t − 0.5)(t − 0.8): rises through 0.1 and 0.8, falls through 0.5.
+        let eval = |t: f64| {
+            let (a, b, c) = (0.1, 0.5, 0.8);
+            let g = (t - a) * (t - b) * (t - c);
+            let g1 = (t - b) * (t - c) + (t - a) * (t - c) + (t - a) * (t - b);
+            let g2 = 2.0 * ((t - a) + (t - b) + (t - c));
+            [g, g1, g2]
+        };
+        let r = sign_changes(eval, 0.0, 1.0, 2, 1e-15);
+        let got = r.as_slice();
+        assert_eq!(got.len(), 3);
+        for ((t, falling), (want, wf)) in got.iter().zip([(0.1, false), (0.5, true), (0.8, false)])
+        {
+            assert!((t - want).abs() < 1e-14, "{t} vs {want}");
+            assert_eq!(*falling, wf);
+        }
+        assert_eq!(r.first_falling(0.0), Some(got[1].0));
+        assert_eq!(r.first_falling(0.6), None);
+    }
+}
