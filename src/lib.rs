@@ -8,21 +8,16 @@
 //! then write). The physics lives in the member crates, re-exported here: [`integrator`],
 //! [`road`], [`vehicle`], [`passage`] (one vehicle's steady lap), [`spectrum`], [`harmonic`].
 
-pub mod campaign;
-pub mod compute;
-pub mod error;
-pub mod groups;
-pub mod ignored;
-pub mod json;
-pub mod limits;
-pub mod output;
-pub mod plan;
-pub mod plot;
-pub mod progress;
-pub mod runner;
-pub mod scenario;
-pub mod studies;
-pub mod sweep;
+pub use washboard_campaign as campaign;
+pub use washboard_campaign::progress;
+pub use washboard_compute as compute;
+pub use washboard_error as error;
+pub use washboard_outputs::{output, runner, studies};
+pub use washboard_plan as plan;
+pub use washboard_plot as plot;
+pub use washboard_scenario as scenario;
+pub use washboard_scenario::{groups, ignored, json, limits};
+pub use washboard_sweep as sweep;
 
 pub use error::{Error, ScenarioError};
 pub use scenario::Scenario;

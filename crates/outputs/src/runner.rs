@@ -1,0 +1,185 @@
+//! Loading a scenario file (with `--set` overrides) and running it into an output folder.
+
+use crate::output::OutputDir;
+use crate::studies::{self, Compute, StudyResult};
+use serde_json::{Map, Value};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use washboard_error::{Error, ScenarioError};
+use washboard_plan::{Plan, PlanOptions, StudyPlan};
+use washboard_scenario::{self as scenario, ProfileSpec, Scenario};
+
+/// Reads, overrides and validates a scenario file. Relative profile paths are resolved against
+/// the scenario file's folder.
+pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, Error> {
+    let bad = |source: ScenarioError| Error::Scenario {
+        file: path.to_path_buf(),
+        source,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        bad(ScenarioError::new(
+            "",
+            format!("cannot read the scenario file: {e}"),
+        ))
+    })?;
+    // Parsed strictly and with path tracking: a duplicate key, or a number JSON cannot hold
+    // (`1e999` overflows f64), names its field and line; trailing characters are rejected.
+    let tree: Value = washboard_scenario::json::parse(&text).map_err(|e| {
+        bad(ScenarioError::new(
+            e.path,
+            format!("not valid JSON: {}", e.message),
+        ))
+    })?;
+    load_value(tree, path, overrides)
+}
+
+/// Overrides and validates a scenario given as a JSON tree. `origin` is the file it came from
+/// (or stands for): errors name it, its stem is the default `name`, and its folder resolves
+/// relative profile paths.
+pub fn load_value(mut tree: Value, origin: &Path, overrides: &[String]) -> Result<Scenario, Error> {
+    let path = origin;
+    let bad = |source: ScenarioError| Error::Scenario {
+        file: path.to_path_buf(),
+        source,
+    };
+    for assignment in overrides {
+        scenario::apply_override(&mut tree, assignment).map_err(bad)?;
+    }
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scenario");
+    let mut scenario = scenario::from_value(tree, stem).map_err(bad)?;
+    if let ProfileSpec::File { path: profile, .. } = &mut scenario.road.profile
+        && profile.is_relative()
+        && let Some(folder) = path.parent()
+    {
+        *profile = folder.join(&*profile);
+    }
+    if let ProfileSpec::File { path: profile, .. } = &scenario.road.profile {
+        // Checked here so that `check` rejects it too; read (and checked again) by the study.
+        washboard_road::io::check_profile_file(profile)
+            .map_err(|e| bad(ScenarioError::new("road.profile.path", e.to_string())))?;
+    }
+    washboard_scenario::ignored::check_overrides(&scenario, overrides).map_err(bad)?;
+    Ok(scenario)
+}
+
+/// How to run a scenario.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Output folder (default `out/<name>/`).
+    pub out: Option<PathBuf>,
+    /// Continue a multipass run from its checkpoint.
+    pub resume: bool,
+    /// Show a progress bar.
+    pub progress: bool,
+    /// Run even where the plan's cost estimate exceeds its limit (`--force`).
+    pub force: bool,
+}
+
+/// What a finished run wrote.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// The output folder.
+    pub out_dir: PathBuf,
+    /// The full `summary.json` contents.
+    pub summary: Value,
+    /// Warnings (also in the summary).
+    pub warnings: Vec<String>,
+}
+
+/// The summary's common fields followed by the study's own.
+fn summary(
+    scenario: &Scenario,
+    elapsed_s: f64,
+    fields: Map<String, Value>,
+    warnings: &[String],
+) -> Value {
+    let mut map = Map::new();
+    map.insert("study".into(), scenario.study.kind().into());
+    map.insert("name".into(), scenario.name.clone().into());
+    if let Some(d) = &scenario.description {
+        map.insert("description".into(), d.clone().into());
+    }
+    map.insert(
+        "groups".into(),
+        washboard_scenario::groups::dimensionless_groups(scenario),
+    );
+    map.insert("elapsed_s".into(), elapsed_s.into());
+    map.extend(fields);
+    map.insert(
+        "warnings".into(),
+        warnings.iter().cloned().map(Value::from).collect(),
+    );
+    Value::Object(map)
+}
+
+/// The plan of a validated scenario (what `washboard check` builds): everything `run` would
+/// reject is rejected here, as bad input (exit 2).
+pub fn plan(scenario: &Scenario, force: bool) -> Result<Plan, Error> {
+    Plan::with_options(scenario, PlanOptions { force })
+}
+
+/// Runs a validated scenario and writes its outputs (the CLI's path: plan, compute with
+/// checkpoints in the output folder, then write) into a folder held by this run alone
+/// ([`OutputDir`]: a lock, stale temporaries removed, the previous `summary.json` removed before
+/// and the new one written after every other file). A folder this run created is removed
+/// again if the run fails before writing anything.
+pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunReport, Error> {
+    // Planned before anything is written: bad input leaves no folder behind.
+    let plan = plan(scenario, options.force)?;
+    let out_dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    let folder = OutputDir::open(&out_dir)?;
+    let how = Compute {
+        progress: options.progress,
+        checkpoint_dir: Some(out_dir.clone()),
+        resume: options.resume && matches!(plan.study, StudyPlan::Multipass(_)),
+    };
+    let start = Instant::now();
+    let result = match studies::compute(&plan, &how) {
+        Ok(result) => result,
+        Err(e) => {
+            // Only removes an empty folder: checkpoints of a long run are kept.
+            folder.abandon();
+            return Err(e);
+        }
+    };
+    write_into(scenario, &result, &folder, start.elapsed().as_secs_f64())
+}
+
+/// Writes a computed result into `out_dir` (created if needed, locked while writing): the
+/// study's files first, `summary.json` last, each atomically; `elapsed_s` [s] goes into the
+/// summary.
+pub fn write(
+    scenario: &Scenario,
+    result: &StudyResult,
+    out_dir: &Path,
+    elapsed_s: f64,
+) -> Result<RunReport, Error> {
+    let folder = OutputDir::open(out_dir)?;
+    write_into(scenario, result, &folder, elapsed_s)
+}
+
+fn write_into(
+    scenario: &Scenario,
+    result: &StudyResult,
+    folder: &OutputDir,
+    elapsed_s: f64,
+) -> Result<RunReport, Error> {
+    let output = result.outputs(scenario)?;
+    // Fields the study ignores come first (washboard_scenario::ignored), then the study's own warnings.
+    let mut warnings = washboard_scenario::ignored::warnings(scenario);
+    warnings.extend(output.warnings);
+    let summary = summary(scenario, elapsed_s, output.summary, &warnings);
+    let text = serde_json::to_string_pretty(&summary)?;
+    folder.write_outputs(scenario.study.kind(), &output.files, text.as_bytes())?;
+    Ok(RunReport {
+        out_dir: folder.path().to_path_buf(),
+        summary,
+        warnings,
+    })
+}

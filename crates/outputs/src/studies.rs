@@ -1,0 +1,139 @@
+//! The studies a scenario can run: [`compute`] runs a [`Plan`] in memory into a typed
+//! [`StudyResult`]; [`StudyResult::outputs`] turns it into the summary fields and files, which
+//! [`crate::runner`] completes with the common fields and writes. Each study file is the adapter
+//! of one study (its result's outputs).
+
+use crate::checkpoint::{self, CheckpointObserver};
+use crate::output::OutputFile;
+use serde_json::{Map, Value};
+use std::path::PathBuf;
+use washboard_campaign::{Campaign, MultipassResult, Observer, Observers, ProgressObserver};
+use washboard_error::Error;
+use washboard_plan::{Plan, StudyPlan};
+use washboard_scenario::Scenario;
+
+pub mod amplification;
+pub mod hb_validation;
+pub mod map;
+pub mod multipass;
+pub mod multipass_metrics;
+pub mod multipass_traffic;
+pub mod road_crg;
+pub mod steady_state;
+
+/// What a study produces: the study-specific fields of `summary.json` and the other files.
+#[derive(Debug, Clone, Default)]
+pub struct StudyOutput {
+    /// Study-specific summary fields (the runner adds `study`, `name`, `groups`, `elapsed_s`).
+    pub summary: Map<String, Value>,
+    /// Tables and plots written beside `summary.json`.
+    pub files: Vec<OutputFile>,
+    /// Warnings to print on stderr (they also belong in `summary`).
+    pub warnings: Vec<String>,
+}
+
+/// Where and how a study runs.
+#[derive(Debug, Clone)]
+pub struct RunContext {
+    /// The output folder (exists when the study runs); long studies checkpoint here.
+    pub out_dir: PathBuf,
+    /// Continue from a checkpoint in `out_dir` (multipass).
+    pub resume: bool,
+    /// Show a progress bar (only on a terminal).
+    pub progress: bool,
+}
+
+/// The typed result of a study, one variant per study.
+#[derive(Debug, Clone)]
+pub enum StudyResult {
+    /// `amplification`.
+    Amplification(amplification::AmplificationResult),
+    /// `map`.
+    Map(map::MapResult),
+    /// `steady_state`.
+    SteadyState(Box<steady_state::SteadyStateResult>),
+    /// `hb_validation`.
+    HbValidation(hb_validation::ValidationGrid),
+    /// `multipass`.
+    Multipass(Box<MultipassResult>),
+}
+
+impl StudyResult {
+    /// The study's summary fields and files (`scenario` names the plots).
+    pub fn outputs(&self, scenario: &Scenario) -> Result<StudyOutput, Error> {
+        match self {
+            StudyResult::Amplification(r) => Ok(amplification::outputs(r)),
+            StudyResult::Map(r) => map::result_outputs(r, scenario),
+            StudyResult::SteadyState(r) => steady_state::outputs(r, &scenario.name),
+            StudyResult::HbValidation(g) => hb_validation::outputs(g, &scenario.name),
+            StudyResult::Multipass(r) => multipass::outputs(r, &scenario.name),
+        }
+    }
+}
+
+/// How a study is computed: the progress bar, and for `multipass` the checkpoint folder.
+#[derive(Debug, Clone, Default)]
+pub struct Compute {
+    /// Show a progress bar (only on a terminal).
+    pub progress: bool,
+    /// Write checkpoints of a multipass campaign into this folder (opt-in; the CLI always does).
+    pub checkpoint_dir: Option<PathBuf>,
+    /// Continue from the checkpoint in `checkpoint_dir` (an error when there is none).
+    pub resume: bool,
+}
+
+/// Computes the plan's study in memory.
+pub fn compute(plan: &Plan, how: &Compute) -> Result<StudyResult, Error> {
+    let s = &plan.scenario;
+    Ok(match &plan.study {
+        StudyPlan::Amplification { linear, p } => {
+            StudyResult::Amplification(amplification::compute(s, linear, *p)?)
+        }
+        StudyPlan::Map { .. } => StudyResult::Map(map::compute_result(s)?),
+        StudyPlan::SteadyState { car, road } => {
+            StudyResult::SteadyState(Box::new(washboard_compute::steady::compute(s, car, road)?))
+        }
+        StudyPlan::HbValidation { .. } => {
+            StudyResult::HbValidation(hb_validation::compute_study(s, how.progress)?)
+        }
+        StudyPlan::Multipass(m) => {
+            let campaign = match (&how.checkpoint_dir, how.resume) {
+                (Some(dir), true) => Campaign::from_state(m, checkpoint::load(dir, m)?)?,
+                (None, true) => {
+                    return Err(Error::Needs {
+                        what: "resume".into(),
+                        needs: "a checkpoint folder",
+                    });
+                }
+                (_, false) => Campaign::new(m)?,
+            };
+            let mut progress = ProgressObserver::new(&s.name, how.progress);
+            let mut checkpoints = how
+                .checkpoint_dir
+                .as_ref()
+                .map(|dir| CheckpointObserver::new(dir, m));
+            // The library computes silently; the CLI (a checkpoint folder) shows the bar and
+            // prints warnings as they happen.
+            let mut list: Vec<&mut dyn Observer> = Vec::new();
+            if how.progress || how.checkpoint_dir.is_some() {
+                list.push(&mut progress);
+            }
+            if let Some(c) = checkpoints.as_mut() {
+                list.push(c);
+            }
+            StudyResult::Multipass(Box::new(campaign.finish(&mut Observers(list))?))
+        }
+    })
+}
+
+/// Runs the scenario's study the CLI's way (plan, compute with checkpoints in `ctx.out_dir`,
+/// outputs).
+pub fn run(scenario: &Scenario, ctx: &RunContext) -> Result<StudyOutput, Error> {
+    let plan = Plan::new(scenario)?;
+    let how = Compute {
+        progress: ctx.progress,
+        checkpoint_dir: Some(ctx.out_dir.clone()),
+        resume: ctx.resume && matches!(plan.study, StudyPlan::Multipass(_)),
+    };
+    compute(&plan, &how)?.outputs(scenario)
+}

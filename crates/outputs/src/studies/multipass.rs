@@ -1,0 +1,170 @@
+//! The `multipass` study's outputs: K vehicles drive one after another over a periodic road
+//! ring, each deforming it (the paper's Figs 7–8). The computation is the campaign
+//! ([`washboard_campaign`]) on the plan ([`washboard_plan::MultipassPlan`]); this file writes its
+//! typed result ([`MultipassResult`]) as the summary fields and files.
+//!
+//! Files: `cascade.csv` (per vehicle: A_j, φ_j, each available prediction's A_j and its
+//! difference), `cascade.svg`, `road_final.csv` (x, u); the CLI adds the checkpoint
+//! (`checkpoint.json`, `checkpoint_rows.jsonl`, see [`crate::checkpoint`]).
+
+use super::StudyOutput;
+use crate::output::{Csv, OutputFile};
+use serde_json::{Value, json};
+use washboard_campaign::{MultipassResult, Prediction};
+use washboard_error::Error;
+use washboard_plot::{cascade, cascade::Cascade};
+
+pub use crate::checkpoint::CHECKPOINT;
+pub use washboard_campaign::PassRecord;
+
+/// The summary fields and files of a multipass result; `name` titles the plot.
+pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
+    let (vehicles, harmonics) = (r.vehicles, r.harmonics);
+    let amplitudes = &r.amplitudes;
+    let per_pass: Vec<Value> = r
+        .per_pass
+        .iter()
+        .enumerate()
+        .map(|(k, c)| json!({ "vehicle": k + 1, "V": c.v, "delta_eps": c.delta_eps }))
+        .collect();
+    let mut prediction_json = serde_json::Map::new();
+    for p in &r.predictions {
+        let value = match &p.result {
+            Ok((amps, phs)) => {
+                let diff: Vec<f64> = amps[vehicles]
+                    .iter()
+                    .zip(&amplitudes[vehicles])
+                    .map(|(a, b)| b - a)
+                    .collect();
+                json!({ "amplitudes": amps, "phases": phs, "final_difference": diff })
+            }
+            Err(reason) => json!({ "error": reason }),
+        };
+        prediction_json.insert(p.name.into(), value);
+    }
+
+    // cascade.csv: numeric amplitudes and phases, then each prediction and its difference.
+    let mut header = vec!["vehicle".to_string()];
+    header.extend((1..=harmonics).map(|j| format!("A{j}")));
+    header.extend((1..=harmonics).map(|j| format!("phi{j}")));
+    let available: Vec<&Prediction> = r.predictions.iter().filter(|p| p.result.is_ok()).collect();
+    for p in &available {
+        header.extend((1..=harmonics).map(|j| format!("{}_A{j}", p.name)));
+        header.extend((1..=harmonics).map(|j| format!("{}_diff_A{j}", p.name)));
+    }
+    let mut csv = Csv::new(header);
+    for k in 0..=vehicles {
+        let mut row = vec![k as f64];
+        row.extend(&amplitudes[k]);
+        row.extend(&r.phases[k]);
+        for p in &available {
+            if let Ok((amps, _)) = &p.result {
+                row.extend(&amps[k]);
+                row.extend(amps[k].iter().zip(&amplitudes[k]).map(|(a, b)| b - a));
+            }
+        }
+        csv.push(row);
+    }
+    let [svg, png] = crate::output::svg_and_png(
+        "cascade",
+        Cascade {
+            amplitudes,
+            predictions: available
+                .iter()
+                .filter_map(|p| p.result.as_ref().ok().map(|(a, _)| (p.name, a.as_slice())))
+                .map(|(key, a)| (cascade::prediction_name(key, harmonics), a))
+                .collect(),
+            title: &format!("{name}: road harmonics over {vehicles} vehicles"),
+        }
+        .to_svg()?,
+    )?;
+    let road_csv = washboard_road::io::format_csv(&washboard_road::io::Profile::from_ring(&r.road));
+
+    let mut summary = serde_json::Map::new();
+    summary.insert("amplitudes".into(), json!(amplitudes));
+    summary.insert("phases".into(), json!(r.phases));
+    summary.insert("per_pass".into(), Value::Array(per_pass));
+    if let Some(s) = &r.short_wave {
+        summary.insert(
+            "short_wave".into(),
+            json!({
+                "max_growth_factor": s.max_growth_factor,
+                "wavenumber": s.wavenumber,
+                "wavelength": std::f64::consts::TAU / s.wavenumber,
+                "bin": s.bin,
+                "at_nyquist": s.at_nyquist,
+                "base_growth_factor": s.base_growth_factor,
+                "law": "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k a/2)^2|",
+            }),
+        );
+    }
+    summary.insert("passes".into(), json!(r.passes));
+    if let Some(t) = &r.traffic {
+        super::multipass_traffic::insert(&mut summary, t);
+    }
+    summary.insert("lift_off_vehicles".into(), json!(r.lift_off_vehicles));
+    summary.insert("predictions".into(), Value::Object(prediction_json));
+    let n = &r.numerics;
+    summary.insert(
+        "numerics".into(),
+        json!({
+            "driver": n.driver,
+            "interpolation": "periodic C2 cubic spline through the samples (as seen through the contact patch)",
+            "road_load": if n.patch {
+                "mean wheel force while the contact patch [x_i - a/2, x_i + a/2] covers sample i (exact, from momentum)"
+            } else {
+                "mean wheel force while the wheel crosses cell [x_i - dx/2, x_i + dx/2] (exact, from momentum)"
+            },
+            "load_window": n.load_window,
+            "samples": n.samples,
+            "spacing": n.spacing,
+            "total_steps": n.total_steps,
+            "total_events": n.total_events,
+            "max_residual": n.max_residual,
+        }),
+    );
+    // The exact path's event search split each half knot interval (reported only then).
+    if let (Some(pieces), Some(Value::Object(numerics))) =
+        (n.exact_subintervals, summary.get_mut("numerics"))
+        && pieces > 1
+    {
+        numerics.insert(
+            "exact_subintervals".into(),
+            json!({
+                "per_half_interval": pieces,
+                "why": "a half knot interval lasts longer than half the shortest damped half period of the car: it is split so that the event search sees at most one sign change of the relative acceleration per piece (the result stays exact)",
+            }),
+        );
+    }
+    summary.insert(
+        "spectrum".into(),
+        json!({
+            "bands": "third octave, base 2, referred to 1 cycle/m (spectrum.csv)",
+            "dominant_wavelength": {
+                "initial": r.initial_metrics.dominant_wavelength,
+                "final": r.metrics.last().map(|m| m.road.dominant_wavelength),
+            },
+            "most_unstable_wavelength": super::multipass_metrics::most_unstable_wavelength(r),
+        }),
+    );
+    summary.insert(
+        "deposition".into(),
+        super::multipass_metrics::deposition_json(&r.deposition),
+    );
+    if let Some(stopped) = super::multipass_metrics::stopped_json(r) {
+        summary.insert("stopped".into(), stopped);
+    }
+    let mut files = vec![
+        csv.into_file("cascade.csv"),
+        svg,
+        png,
+        OutputFile::text("road_final.csv", road_csv),
+    ];
+    files.extend(super::multipass_metrics::files(r, name, &r.class)?);
+    files.extend(super::road_crg::files(r, name)?);
+    Ok(StudyOutput {
+        summary,
+        files,
+        warnings: r.warnings.clone(),
+    })
+}

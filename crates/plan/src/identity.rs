@@ -1,0 +1,279 @@
+//! The run identity: a canonical digest of what a scenario means.
+//!
+//! The validated scenario is written as canonical JSON — every field (defaults filled in),
+//! object keys sorted, numbers in their shortest round-trip form, no whitespace — and hashed
+//! with SHA-256. Free text (`name`, `description`) does not enter; a file road enters by the
+//! digest of its samples (not its path, so a moved folder keeps its identity). A release that
+//! adds a field with a default that keeps the old meaning must leave it out of the canonical
+//! form while it has that default, so old digests stay valid.
+
+use super::digest::sha256_hex;
+use serde_json::{Value, json};
+use washboard_scenario::{
+    DeformationSpec, MapGroup, MapQuantity, ProfileSpec, QuarterGroup, Scenario, SolverMethod,
+    StudySpec, VehicleSpec,
+};
+use washboard_vehicle::{ContactLaw, Suspension, Wheel};
+
+fn suspension(s: &Suspension) -> Value {
+    json!({
+        "stiffness": s.stiffness, "damping": s.damping, "bilinear": s.bilinear,
+        "friction": s.friction, "cubic_stiffness": s.cubic_stiffness,
+    })
+}
+
+fn wheel(w: &Wheel) -> Value {
+    json!({ "mass": w.mass, "tyre": { "stiffness": w.tyre.stiffness, "damping": w.tyre.damping } })
+}
+
+fn map_group(g: MapGroup) -> &'static str {
+    washboard_scenario::groups::key(g)
+}
+
+fn quarter_group(g: QuarterGroup) -> &'static str {
+    match g {
+        QuarterGroup::Eta => "eta",
+        QuarterGroup::Beta => "beta",
+        QuarterGroup::Zeta => "zeta",
+        QuarterGroup::R => "r",
+    }
+}
+
+/// The scenario's meaning as canonical JSON (see the module docs); `ring` is the resolved
+/// initial road for a file profile (its samples' digest stands for the file).
+pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
+    let mut vehicle = match &s.vehicle {
+        VehicleSpec::QuarterCar {
+            car,
+            contact_length,
+            wheel: w,
+            ..
+        } => {
+            let mut v = json!({
+                "type": "quarter_car", "mass": car.mass, "suspension": suspension(&car.suspension),
+                "contact_length": contact_length,
+            });
+            if let Some(w) = w {
+                v["wheel"] = wheel(w);
+            }
+            v
+        }
+        VehicleSpec::HalfCar {
+            car,
+            contact_length,
+            wheels,
+            ..
+        } => {
+            let mut v = json!({
+                "type": "half_car", "mass": car.mass, "inertia": car.inertia,
+                "front": { "distance": car.front.distance, "suspension": suspension(&car.front.suspension) },
+                "rear": { "distance": car.rear.distance, "suspension": suspension(&car.rear.suspension) },
+                "contact_length": contact_length,
+            });
+            if let Some([f, r]) = wheels {
+                v["front"]["wheel"] = wheel(f);
+                v["rear"]["wheel"] = wheel(r);
+            }
+            v
+        }
+    };
+    // The bilateral (glued) contact was the only one before `vehicle.contact`; the unilateral
+    // default is the same motion wherever no wheel lifts off, so it stays out of the canonical
+    // form and the bilateral one is named.
+    if s.vehicle.contact() == ContactLaw::Bilateral {
+        vehicle["contact"] = json!("bilateral");
+    }
+    let profile = match &s.road.profile {
+        ProfileSpec::Harmonic {
+            wavelength,
+            amplitude,
+            phase,
+        } => {
+            json!({ "type": "harmonic", "wavelength": wavelength, "amplitude": amplitude, "phase": phase })
+        }
+        ProfileSpec::File {
+            wavelength,
+            amplitude,
+            path,
+            ..
+        } => {
+            let samples = ring.map_or_else(
+                || format!("unread:{}", path.display()),
+                |r| {
+                    let bytes: Vec<u8> = r.iter().flat_map(|v| v.to_bits().to_le_bytes()).collect();
+                    sha256_hex(&bytes)
+                },
+            );
+            json!({ "type": "file", "wavelength": wavelength, "amplitude": amplitude, "samples_sha256": samples })
+        }
+        // The generated road is a function of these fields alone (platform-stable generator).
+        ProfileSpec::Iso8608 {
+            road, wavelength, ..
+        } => {
+            let amplitudes = match road.amplitudes {
+                washboard_road::iso8608::Amplitudes::Fixed => "fixed",
+                washboard_road::iso8608::Amplitudes::Rayleigh => "rayleigh",
+            };
+            json!({ "type": "iso8608", "wavelength": wavelength, "psd": road.gd_n0,
+                    "waviness": road.waviness, "seed": road.seed,
+                    "wavelengths": road.wavelengths.map(|(a, b)| [a, b]), "amplitudes": amplitudes })
+        }
+    };
+    let mut deformation = match s.deformation {
+        DeformationSpec::Linear { p } => json!({ "law": "linear", "p": p }),
+        DeformationSpec::Power { p, exponent } => {
+            json!({ "law": "power", "p": p, "exponent": exponent })
+        }
+    };
+    // The load basis is written except for the linear law's default (so the digests of the
+    // paper's runs stay as they were); the power law's default changed from the dynamic to the
+    // total load, so it is always written there. The decay only where there is one.
+    let power = matches!(s.deformation, DeformationSpec::Power { .. });
+    if power || s.deposition.load != washboard_scenario::LoadBasis::Dynamic {
+        deformation["load"] = json!(s.deposition.load.name());
+    }
+    if s.deposition.decay != 1.0 {
+        deformation["decay"] = json!({ "exponent": s.deposition.decay });
+    }
+    let method = match s.solver.method {
+        SolverMethod::Auto => "auto",
+        SolverMethod::Exact => "exact",
+        SolverMethod::Dopri5 => "dopri5",
+        SolverMethod::Dop853 => "dop853",
+    };
+    let study = match &s.study {
+        StudySpec::Amplification => json!({ "type": "amplification" }),
+        StudySpec::Map { quantity, x, y } => {
+            let q = match quantity {
+                MapQuantity::Amplification => "V",
+                MapQuantity::GrowthSign => "growth_sign",
+                MapQuantity::DeltaEps => "delta_eps",
+            };
+            let axis = |a: &washboard_scenario::Axis<MapGroup>| json!({ "group": map_group(a.group), "from": a.from, "to": a.to, "n": a.n });
+            json!({ "type": "map", "quantity": q, "x": axis(x), "y": axis(y) })
+        }
+        StudySpec::SteadyState {
+            harmonics,
+            mhb_harmonics,
+        } => {
+            json!({ "type": "steady_state", "harmonics": harmonics, "mhb_harmonics": mhb_harmonics })
+        }
+        StudySpec::HbValidation {
+            x,
+            y,
+            harmonics,
+            mhb_harmonics,
+        } => {
+            let axis = |a: &washboard_scenario::Axis<QuarterGroup>| json!({ "group": quarter_group(a.group), "from": a.from, "to": a.to, "n": a.n });
+            json!({ "type": "hb_validation", "x": axis(x), "y": axis(y),
+                    "harmonics": harmonics, "mhb_harmonics": mhb_harmonics })
+        }
+        StudySpec::Multipass {
+            vehicles,
+            harmonics,
+            stop,
+            snapshot_every,
+            passes_per_vehicle,
+        } => {
+            let mut study =
+                json!({ "type": "multipass", "vehicles": vehicles, "harmonics": harmonics });
+            // Left out while absent, so the digests of runs without them stay as they were.
+            if !stop.is_empty() {
+                study["stop"] = json!({ "amplitude_ratio": stop.amplitude_ratio, "iri": stop.iri,
+                                        "lift_off_fraction": stop.lift_off_fraction });
+            }
+            if let Some(every) = snapshot_every {
+                study["snapshot_every"] = json!(every);
+            }
+            if *passes_per_vehicle != 1 {
+                study["passes_per_vehicle"] = json!(passes_per_vehicle);
+            }
+            study
+        }
+    };
+    let mut out = json!({
+        "vehicle": vehicle,
+        "road": { "profile": profile, "ring_wavelengths": s.road.ring_wavelengths,
+                  "samples_per_wavelength": s.road.samples_per_wavelength },
+        "speed": s.speed,
+        "deformation": deformation,
+        "gravity": s.gravity,
+        "solver": { "method": method, "rtol": s.solver.rtol, "atol": s.solver.atol,
+                    "steady_tol": s.solver.steady_tol, "max_laps": s.solver.max_laps },
+        "study": study,
+    });
+    if let (Some(t), Value::Object(map)) = (&s.traffic, &mut out) {
+        // The classes replace the top-level vehicle and speed (which hold the first class).
+        map.remove("vehicle");
+        map.remove("speed");
+        map.insert("traffic".into(), traffic(s, t));
+    }
+    out
+}
+
+/// The canonical traffic: each class's vehicle written as the top-level one would be.
+fn traffic(s: &Scenario, t: &washboard_scenario::traffic::TrafficSpec) -> Value {
+    use washboard_scenario::traffic::SpeedSpec;
+    let classes: Vec<Value> = t
+        .classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let one = washboard_scenario::traffic::class_scenario(s, i, c.speed.reference());
+            let speed = match c.speed {
+                SpeedSpec::Fixed(v) => json!(v),
+                SpeedSpec::Uniform { min, max } => {
+                    json!({ "distribution": "uniform", "min": min, "max": max })
+                }
+                SpeedSpec::Normal {
+                    mean,
+                    std,
+                    min,
+                    max,
+                } => {
+                    json!({ "distribution": "normal", "mean": mean, "std": std, "min": min, "max": max })
+                }
+            };
+            json!({ "name": c.name, "share": c.share, "speed": speed,
+                    "vehicle": canonical(&one, None)["vehicle"].clone() })
+        })
+        .collect();
+    json!({ "seed": t.seed, "order": t.order.name(), "classes": classes })
+}
+
+/// The canonical text of a JSON value: keys sorted at every level (whatever map type
+/// serde_json was built with), no whitespace, numbers as serde_json writes them (shortest
+/// round-trip form).
+pub fn canonical_text(value: &Value) -> String {
+    match value {
+        Value::Object(map) => {
+            let mut keys: Vec<&String> = map.keys().collect();
+            keys.sort();
+            let fields: Vec<String> = keys
+                .into_iter()
+                .map(|k| format!("{}:{}", Value::from(k.as_str()), canonical_text(&map[k])))
+                .collect();
+            format!("{{{}}}", fields.join(","))
+        }
+        Value::Array(items) => {
+            let items: Vec<String> = items.iter().map(canonical_text).collect();
+            format!("[{}]", items.join(","))
+        }
+        other => other.to_string(),
+    }
+}
+
+/// The SHA-256 of the canonical JSON text.
+pub fn digest(canonical: &Value) -> String {
+    sha256_hex(canonical_text(canonical).as_bytes())
+}
+
+/// The identity a multipass checkpoint must match: the digest with `study.vehicles` left out
+/// (it may be raised to extend a finished run).
+pub fn resume_identity(canonical: &Value) -> String {
+    let mut c = canonical.clone();
+    if let Some(study) = c.get_mut("study").and_then(Value::as_object_mut) {
+        study.remove("vehicles");
+    }
+    digest(&c)
+}

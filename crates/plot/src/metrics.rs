@@ -1,0 +1,122 @@
+//! Stacked panels of per-pass quantities over the pass number (the `metrics.svg` of a
+//! multipass run): one panel per quantity, a shared horizontal axis.
+
+use super::{padded_range, plot_error};
+use crate::PlotError;
+use plotters::prelude::*;
+
+/// One panel: its axis title and the values per pass (index = pass number; non-finite values
+/// are skipped).
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// Vertical axis title, with the unit.
+    pub label: String,
+    /// Curves of the panel: legend label and values per pass.
+    pub curves: Vec<(String, Vec<f64>)>,
+}
+
+/// Stacked panels over the pass number.
+#[derive(Debug, Clone)]
+pub struct MetricsPlot {
+    /// Caption.
+    pub title: String,
+    /// The panels, top to bottom.
+    pub panels: Vec<Panel>,
+}
+
+const COLOURS: [RGBColor; 3] = [BLACK, RGBColor(200, 40, 40), RGBColor(40, 90, 200)];
+
+impl MetricsPlot {
+    /// Renders the panels as SVG text (900 px wide, 220 px a panel). Passes beyond 2000 are
+    /// drawn every ⌈passes/2000⌉-th (the file stays small; the CSV holds every pass).
+    pub fn to_svg(&self) -> Result<String, PlotError> {
+        let passes = self
+            .panels
+            .iter()
+            .flat_map(|p| p.curves.iter().map(|c| c.1.len()))
+            .max()
+            .unwrap_or(0);
+        let stride = passes.div_ceil(2000).max(1);
+        let height = 60 + 220 * self.panels.len().max(1) as u32;
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
+            root.fill(&WHITE).map_err(plot_error)?;
+            let root = root
+                .titled(&self.title, ("sans-serif", 20))
+                .map_err(plot_error)?;
+            let areas = root.split_evenly((self.panels.len().max(1), 1));
+            let x1 = (passes.max(2) - 1) as f64;
+            for (panel, area) in self.panels.iter().zip(&areas) {
+                let (y0, y1) =
+                    padded_range(panel.curves.iter().flat_map(|c| c.1.iter().copied()), 1e-12);
+                let mut chart = ChartBuilder::on(area)
+                    .margin(8)
+                    .x_label_area_size(35)
+                    .y_label_area_size(80)
+                    .build_cartesian_2d(0.0..x1, y0..y1)
+                    .map_err(plot_error)?;
+                chart
+                    .configure_mesh()
+                    .x_desc("pass")
+                    .y_desc(&panel.label)
+                    .y_label_formatter(&|v| format!("{v:.3e}"))
+                    .draw()
+                    .map_err(plot_error)?;
+                for (i, (name, values)) in panel.curves.iter().enumerate() {
+                    let style = ShapeStyle::from(COLOURS[i % COLOURS.len()]).stroke_width(2);
+                    let points: Vec<(f64, f64)> = values
+                        .iter()
+                        .enumerate()
+                        .step_by(stride)
+                        .filter(|(_, v)| v.is_finite())
+                        .map(|(k, &v)| (k as f64, v))
+                        .collect();
+                    chart
+                        .draw_series(LineSeries::new(points, style))
+                        .map_err(plot_error)?
+                        .label(name)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                }
+                chart
+                    .configure_series_labels()
+                    .background_style(WHITE.mix(0.8))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(plot_error)?;
+            }
+            root.present().map_err(plot_error)?;
+        }
+        Ok(svg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draws_every_panel_and_legend() {
+        let plot = MetricsPlot {
+            title: "t".into(),
+            panels: vec![
+                Panel {
+                    label: "IRI [m/km]".into(),
+                    curves: vec![("iri".into(), (0..30).map(f64::from).collect())],
+                },
+                Panel {
+                    label: "force [N]".into(),
+                    curves: vec![
+                        ("min".into(), vec![1.0; 30]),
+                        ("max".into(), vec![f64::NAN; 30]),
+                    ],
+                },
+            ],
+        };
+        let svg = plot.to_svg().unwrap();
+        assert!(svg.starts_with("<svg"));
+        for label in ["IRI [m/km]", "force [N]", "iri", "min", "max"] {
+            assert!(svg.contains(label), "{label}");
+        }
+    }
+}

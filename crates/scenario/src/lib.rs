@@ -1,0 +1,596 @@
+//! The scenario contract (docs/scenarios.md): JSON → validated [`Scenario`].
+//!
+//! Parsing keeps the dotted path of every field so that each error names it
+//! (`vehicle.front.suspension.stiffness: must be > 0, got -4`). Unknown fields are errors.
+//! `--set PATH=VALUE` overrides are applied to the JSON tree before parsing, so they are
+//! validated exactly like the file's own values.
+
+use serde::Deserialize;
+use serde_json::{Map, Value};
+use washboard_error::ScenarioError;
+use washboard_vehicle::{ContactLaw, HalfCar, QuarterCar, Wheel};
+
+pub mod deposition;
+pub mod groups;
+pub mod ignored;
+pub mod json;
+pub mod limits;
+mod parse;
+mod road;
+pub mod stop;
+pub mod traffic;
+mod vehicle;
+mod wheel;
+pub use deposition::{DepositionSpec, LoadBasis};
+pub use parse::from_value;
+use parse::{count, finite, join, parse_at, positive, split_tag, unknown_kind};
+use road::RawRoad;
+
+/// A validated scenario, SI units throughout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Name of the run (defaults to the file stem); the default output folder is `out/<name>/`.
+    pub name: String,
+    /// Free text: what the scenario reproduces and which parameters were chosen.
+    pub description: Option<String>,
+    /// The vehicle. With `traffic`: the first class's vehicle (the reference vehicle of the
+    /// dimensionless groups and of every check of one vehicle).
+    pub vehicle: VehicleSpec,
+    /// The road ring.
+    pub road: RoadSpec,
+    /// Vehicle speed v [m/s]. With `traffic`: the first class's reference speed
+    /// ([`traffic::SpeedSpec::reference`]).
+    pub speed: f64,
+    /// Mixed traffic in place of the top-level `vehicle` and `speed` (`multipass` only).
+    pub traffic: Option<traffic::TrafficSpec>,
+    /// The permanent deformation law Δu(N) (default: linear with p = 0, a rigid road).
+    pub deformation: DeformationSpec,
+    /// How the lap's loads enter the law: `deformation.load` and `deformation.decay`.
+    pub deposition: DepositionSpec,
+    /// Solver settings.
+    pub solver: SolverSpec,
+    /// Gravitational acceleration g [m/s²] for the static wheel load (default 9.81).
+    pub gravity: f64,
+    /// What to compute.
+    pub study: StudySpec,
+}
+
+/// The vehicle model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VehicleSpec {
+    /// The quarter car of the paper's §3.
+    QuarterCar {
+        /// Mass and suspension (with a wheel: the sprung body and the suspension between body
+        /// and wheel).
+        car: QuarterCar,
+        /// Tyre contact patch length a [m] (0: point contact).
+        contact_length: f64,
+        /// The unsprung wheel and its tyre (`None`: the paper's lumped model).
+        wheel: Option<Wheel>,
+        /// How the wheel meets the road (`vehicle.contact`, default unilateral).
+        contact: ContactLaw,
+    },
+    /// The pitch-plane half car of the paper's §2.
+    HalfCar {
+        /// Mass, inertia, axles (with wheels: the sprung body).
+        car: HalfCar,
+        /// Tyre contact patch length a [m] (0: point contact).
+        contact_length: f64,
+        /// The front and rear wheels with their tyres (`None`: the paper's lumped model).
+        wheels: Option<[Wheel; 2]>,
+        /// How the wheels meet the road (`vehicle.contact`, default unilateral).
+        contact: ContactLaw,
+    },
+}
+
+impl VehicleSpec {
+    /// Tyre contact patch length a [m].
+    pub fn contact_length(&self) -> f64 {
+        match self {
+            VehicleSpec::QuarterCar { contact_length, .. }
+            | VehicleSpec::HalfCar { contact_length, .. } => *contact_length,
+        }
+    }
+
+    /// How the wheels meet the road.
+    pub fn contact(&self) -> ContactLaw {
+        match self {
+            VehicleSpec::QuarterCar { contact, .. } | VehicleSpec::HalfCar { contact, .. } => {
+                *contact
+            }
+        }
+    }
+
+    /// True when the vehicle has wheels and tyres (the two-mass models).
+    pub fn has_wheels(&self) -> bool {
+        match self {
+            VehicleSpec::QuarterCar { wheel, .. } => wheel.is_some(),
+            VehicleSpec::HalfCar { wheels, .. } => wheels.is_some(),
+        }
+    }
+
+    /// True when every suspension element is linear (no ζ, R or cubic term).
+    pub fn is_linear(&self) -> bool {
+        match self {
+            VehicleSpec::QuarterCar { car, .. } => car.suspension.is_linear(),
+            VehicleSpec::HalfCar { car, .. } => {
+                car.front.suspension.is_linear() && car.rear.suspension.is_linear()
+            }
+        }
+    }
+
+    /// Total mass m [kg] carried by the wheels (static load m·g; the wheels' own masses
+    /// included).
+    pub fn mass(&self) -> f64 {
+        match self {
+            VehicleSpec::QuarterCar { car, wheel, .. } => car.mass + wheel.map_or(0.0, |w| w.mass),
+            VehicleSpec::HalfCar { car, wheels, .. } => {
+                car.mass + wheels.map_or(0.0, |[f, r]| f.mass + r.mass)
+            }
+        }
+    }
+}
+
+/// The road ring: `ring_wavelengths` base wavelengths, `samples_per_wavelength` samples each
+/// (given so, or derived from `road.length` and `road.spacing`: see `scenario/road.rs`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoadSpec {
+    /// The initial profile.
+    pub profile: ProfileSpec,
+    /// Number n_w of base wavelengths on the ring.
+    pub ring_wavelengths: usize,
+    /// Samples per base wavelength.
+    pub samples_per_wavelength: usize,
+}
+
+impl RoadSpec {
+    /// Sample spacing Δx [m].
+    pub fn spacing(&self) -> f64 {
+        self.profile.wavelength() / self.samples_per_wavelength as f64
+    }
+
+    /// Number of samples on the ring.
+    pub fn samples(&self) -> usize {
+        self.ring_wavelengths * self.samples_per_wavelength
+    }
+
+    /// Base wavenumber Ω_w = 2π/λ [rad/m].
+    pub fn wavenumber(&self) -> f64 {
+        std::f64::consts::TAU / self.profile.wavelength()
+    }
+}
+
+/// The initial road profile.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ProfileSpec {
+    /// `u0(x) = amplitude · cos(2π x / wavelength + phase)`.
+    Harmonic {
+        /// Base wavelength λ [m].
+        wavelength: f64,
+        /// Amplitude û [m].
+        amplitude: f64,
+        /// Phase φ [rad].
+        phase: f64,
+    },
+    /// A measured profile read from a text file of `x, u` rows in `unit`, any spacing,
+    /// resampled onto the ring as one period (see `washboard_road::import`).
+    File {
+        /// Path of the CSV file (relative paths are relative to the scenario file).
+        path: std::path::PathBuf,
+        /// Base wavelength λ [m] whose harmonics are tracked (default with `road.length`: the
+        /// ring length).
+        wavelength: f64,
+        /// Reference amplitude û [m] for the dimensionless groups (default: the base harmonic's).
+        amplitude: Option<f64>,
+        /// Unit of both columns (`"m"`, default, or `"mm"`).
+        unit: washboard_road::LengthUnit,
+    },
+    /// An ISO 8608 random road (`washboard_road::iso8608`).
+    Iso8608 {
+        /// PSD `G_d(n0)` [m³], waviness, seed, band [m] and amplitude law.
+        road: washboard_road::Iso8608Road,
+        /// The class `road.profile.class` named, if the PSD was given that way.
+        class: Option<washboard_road::RoughnessClass>,
+        /// Base wavelength λ [m] whose harmonics are tracked (default: the ring length, so that
+        /// harmonic j is the ring mode of wavelength L/j).
+        wavelength: f64,
+    },
+}
+
+impl ProfileSpec {
+    /// Base wavelength λ [m].
+    pub fn wavelength(&self) -> f64 {
+        match self {
+            ProfileSpec::Harmonic { wavelength, .. }
+            | ProfileSpec::File { wavelength, .. }
+            | ProfileSpec::Iso8608 { wavelength, .. } => *wavelength,
+        }
+    }
+
+    /// Reference amplitude û [m] where it is known from the scenario alone.
+    pub fn amplitude(&self) -> Option<f64> {
+        match self {
+            ProfileSpec::Harmonic { amplitude, .. } => Some(*amplitude),
+            ProfileSpec::File { amplitude, .. } => *amplitude,
+            ProfileSpec::Iso8608 { .. } => None,
+        }
+    }
+}
+
+/// The permanent deformation law applied after every passage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DeformationSpec {
+    /// `Δu = p·N`, p [m/N].
+    Linear {
+        /// Deformation factor p [m/N].
+        p: f64,
+    },
+    /// `Δu = p·sgn(N)·|N|^k`, p [m/N^k].
+    Power {
+        /// Deformation factor p [m/N^k].
+        p: f64,
+        /// Exponent k [-].
+        exponent: f64,
+    },
+}
+
+impl DeformationSpec {
+    /// The factor p (its units depend on the law).
+    pub fn p(&self) -> f64 {
+        match self {
+            DeformationSpec::Linear { p } | DeformationSpec::Power { p, .. } => *p,
+        }
+    }
+}
+
+/// Which integrator drives the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverMethod {
+    /// The exact per-interval propagation for the piecewise-linear quarter car, else Dopri5.
+    Auto,
+    /// Exact per-knot-interval propagation (quarter car without cubic spring only).
+    Exact,
+    /// Event-aware Dormand–Prince 5(4).
+    Dopri5,
+    /// Event-aware Dormand–Prince 8(5,3).
+    Dop853,
+}
+
+/// Solver settings.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSpec {
+    /// Relative tolerance of the adaptive integrator.
+    pub rtol: f64,
+    /// Absolute tolerance of the adaptive integrator [state units].
+    pub atol: f64,
+    /// Integrator choice.
+    pub method: SolverMethod,
+    /// Relative residual at which a lap (period) start state counts as repeating.
+    pub steady_tol: f64,
+    /// Most run-in laps (periods) before a steady state is declared not found.
+    pub max_laps: usize,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        // rtol 1e-9 / atol 1e-12 give ≥ 8 correct digits on the reference problems (see the
+        // integrator's tests); a steady-state residual of 1e-10 lies below that.
+        Self {
+            rtol: 1e-9,
+            atol: 1e-12,
+            method: SolverMethod::Auto,
+            steady_tol: 1e-10,
+            max_laps: 500,
+        }
+    }
+}
+
+/// A dimensionless group that a map varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapGroup {
+    /// η: varies the speed.
+    Eta,
+    /// μ = J/(m s_f²): varies the inertia.
+    Mu,
+    /// ξ = c_r/c_f: varies the rear stiffness (d_r/c_r kept).
+    Xi,
+    /// γ = s_r/s_f: varies the rear distance.
+    Gamma,
+    /// β̂ = 2κβ: varies both dampings, d/c equal.
+    BetaHat,
+}
+
+/// A dimensionless group of the quarter car that `hb_validation` varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QuarterGroup {
+    /// η = vΩ_w/ω0: varies the speed.
+    Eta,
+    /// β = d/(m ω0): varies the damping.
+    Beta,
+    /// ζ: the bilinear ratio.
+    Zeta,
+    /// r = R/(c û): varies the friction force.
+    R,
+}
+
+/// One axis of a map: `n` values of `group` from `from` to `to`, evenly spaced.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis<G> {
+    /// The group varied along this axis.
+    pub group: G,
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of values (≥ 2).
+    pub n: usize,
+}
+
+impl<G> Axis<G> {
+    /// The `n` evenly spaced values from `from` to `to`.
+    pub fn values(&self) -> Vec<f64> {
+        let step = (self.to - self.from) / (self.n - 1) as f64;
+        (0..self.n).map(|i| self.from + step * i as f64).collect()
+    }
+}
+
+/// What a map shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum MapQuantity {
+    /// The amplification V.
+    #[serde(rename = "V")]
+    Amplification,
+    /// sgn(V − 1).
+    #[serde(rename = "growth_sign")]
+    GrowthSign,
+    /// The phase shift Δε [rad].
+    #[serde(rename = "delta_eps")]
+    DeltaEps,
+}
+
+/// The study to run and its own inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StudySpec {
+    /// V and Δε of one passage (linear vehicle).
+    Amplification,
+    /// A quantity over two dimensionless groups.
+    Map {
+        /// What is shown.
+        quantity: MapQuantity,
+        /// Horizontal axis.
+        x: Axis<MapGroup>,
+        /// Vertical axis.
+        y: Axis<MapGroup>,
+    },
+    /// The quarter car's steady state on the harmonic road, numeric and harmonic balance.
+    SteadyState {
+        /// Force harmonics 0..H reported.
+        harmonics: usize,
+        /// Harmonics of the multi-harmonic balance.
+        mhb_harmonics: usize,
+    },
+    /// First-order and multi-harmonic balance against the time domain over two groups.
+    HbValidation {
+        /// Horizontal axis.
+        x: Axis<QuarterGroup>,
+        /// Vertical axis.
+        y: Axis<QuarterGroup>,
+        /// Force harmonics 0..H compared.
+        harmonics: usize,
+        /// Harmonics of the multi-harmonic balance.
+        mhb_harmonics: usize,
+    },
+    /// K vehicles, one after another, each deforming the road.
+    Multipass {
+        /// Number of vehicles K.
+        vehicles: usize,
+        /// Harmonics 1..H of the base wavenumber tracked (also the multi-harmonic balance's H in
+        /// the cascade prediction).
+        harmonics: usize,
+        /// When the run ends before K vehicles (see [`stop`]).
+        stop: stop::StopSpec,
+        /// Write the road after every this many vehicles to `roads.csv` (`None`: no snapshots).
+        snapshot_every: Option<usize>,
+        /// Represented passes per simulated passage M ≥ 1 (`study.passes_per_vehicle`; `vehicles`
+        /// counts simulated passages, K·M are represented).
+        passes_per_vehicle: usize,
+    },
+}
+
+impl StudySpec {
+    /// The study's `type` string as written in scenarios and summaries.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            StudySpec::Amplification => "amplification",
+            StudySpec::Map { .. } => "map",
+            StudySpec::SteadyState { .. } => "steady_state",
+            StudySpec::HbValidation { .. } => "hb_validation",
+            StudySpec::Multipass { .. } => "multipass",
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parsing
+
+/// Applies one `PATH=VALUE` override to a JSON tree. `VALUE` is parsed as JSON (numbers,
+/// strings in quotes, objects …); a bare word that is not JSON is taken as a string. Missing
+/// intermediate objects are created; the result is validated like the file itself.
+pub fn apply_override(tree: &mut Value, assignment: &str) -> Result<(), ScenarioError> {
+    let Some((path, raw)) = assignment.split_once('=') else {
+        return Err(ScenarioError::new(
+            "--set",
+            format!("expected PATH=VALUE, got `{assignment}`"),
+        ));
+    };
+    let path = path.trim();
+    if path.is_empty() || path.split('.').any(str::is_empty) {
+        return Err(ScenarioError::new(
+            "--set",
+            format!("bad field path `{path}`"),
+        ));
+    }
+    let raw = raw.trim();
+    // JSON has no NaN or infinity: name them rather than report a string where a number belongs.
+    if let Ok(number) = raw.parse::<f64>()
+        && !number.is_finite()
+    {
+        return Err(ScenarioError::new(
+            path,
+            format!("must be a finite number, got {raw}"),
+        ));
+    }
+    // JSON where it looks like JSON (strictly: duplicate keys are errors), else a bare word.
+    let value: Value = match crate::json::parse(raw) {
+        Ok(v) => v,
+        Err(e) if raw.starts_with(['{', '[', '"']) => {
+            return Err(ScenarioError::new(
+                join(path, &e.path),
+                format!("--set {path}: not valid JSON: {}", e.message),
+            ));
+        }
+        Err(_) => Value::String(raw.to_string()),
+    };
+    let mut node = tree;
+    let keys: Vec<&str> = path.split('.').collect();
+    for (i, key) in keys.iter().enumerate() {
+        let Value::Object(map) = node else {
+            return Err(ScenarioError::new(
+                keys[..i].join("."),
+                format!("--set {path}: not an object, cannot set a field inside it"),
+            ));
+        };
+        if i + 1 == keys.len() {
+            map.insert(key.to_string(), value);
+            return Ok(());
+        }
+        node = map
+            .entry(key.to_string())
+            .or_insert_with(|| Value::Object(Map::new()));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn base() -> Value {
+        json!({
+            "vehicle": { "type": "quarter_car", "mass": 1.0,
+                "suspension": { "stiffness": 1.0, "damping": 0.2, "bilinear": 0.5 } },
+            "road": { "profile": { "type": "harmonic", "wavelength": std::f64::consts::TAU, "amplitude": 1.0 },
+                      "ring_wavelengths": 8, "samples_per_wavelength": 256 },
+            "speed": 1.5,
+            "deformation": { "law": "linear", "p": 0.01 },
+            "study": { "type": "multipass", "vehicles": 100, "harmonics": 10 }
+        })
+    }
+
+    fn err(v: Value) -> ScenarioError {
+        from_value(v, "x").unwrap_err()
+    }
+
+    #[test]
+    fn contract_example_parses_with_defaults() {
+        let s = from_value(base(), "fig7").unwrap();
+        assert_eq!(s.name, "fig7");
+        assert_eq!(s.solver, SolverSpec::default());
+        assert_eq!(s.gravity, 9.81);
+        assert_eq!(
+            s.study,
+            StudySpec::Multipass {
+                vehicles: 100,
+                harmonics: 10,
+                stop: stop::StopSpec::default(),
+                snapshot_every: None,
+                passes_per_vehicle: 1,
+            }
+        );
+        assert_eq!(s.road.samples(), 2048);
+    }
+
+    #[test]
+    fn errors_name_the_field_path() {
+        let mut v = base();
+        v["vehicle"]["suspension"]["stiffness"] = json!(-4.0);
+        let e = err(v);
+        assert_eq!(e.path, "vehicle.suspension.stiffness");
+        assert_eq!(
+            e.to_string(),
+            "vehicle.suspension.stiffness: must be > 0, got -4"
+        );
+
+        let mut v = base();
+        v["vehicle"]["suspension"]["stifness"] = json!(1.0);
+        assert_eq!(err(v).path, "vehicle.suspension.stifness");
+
+        let mut v = base();
+        v["road"]["samples_per_wavelength"] = json!("many");
+        assert_eq!(err(v).path, "road.samples_per_wavelength");
+
+        let mut v = base();
+        v["bogus"] = json!(1);
+        assert_eq!(err(v).path, "bogus");
+
+        let mut v = base();
+        v["study"]["type"] = json!("amplification");
+        v["study"].as_object_mut().unwrap().remove("vehicles");
+        v["study"].as_object_mut().unwrap().remove("harmonics");
+        assert_eq!(
+            err(v).path,
+            "study.type",
+            "nonlinear vehicle in amplification"
+        );
+    }
+
+    #[test]
+    fn multipass_combinations_are_checked_before_running() {
+        let mut v = base();
+        v["study"]["harmonics"] = json!(129);
+        assert_eq!(
+            err(v).path,
+            "study.harmonics",
+            "256 samples per wavelength resolve 128"
+        );
+        let mut v = base();
+        v["vehicle"]["suspension"]["cubic_stiffness"] = json!(0.1);
+        v["solver"] = json!({ "method": "exact" });
+        assert_eq!(err(v).path, "solver.method");
+    }
+
+    #[test]
+    fn overrides_are_validated_like_the_file() {
+        let mut v = base();
+        apply_override(&mut v, "speed=20").unwrap();
+        assert_eq!(from_value(v.clone(), "x").unwrap().speed, 20.0);
+        apply_override(&mut v, "vehicle.suspension.damping=-1").unwrap();
+        assert_eq!(err(v.clone()).path, "vehicle.suspension.damping");
+        assert!(apply_override(&mut v, "speed").is_err());
+        assert!(apply_override(&mut v, "speed.x=1").is_err());
+    }
+
+    /// An array where an object (or a value) is meant is an error at its path, never read
+    /// positionally; a duplicate key inside a `--set` value is an error too.
+    #[test]
+    fn arrays_and_duplicate_keys_are_errors_with_the_field_path() {
+        let mut v = base();
+        apply_override(&mut v, "solver=[1,2]").unwrap();
+        let e = err(v);
+        assert_eq!(e.path, "solver");
+        assert!(e.message.contains("[1,2]"), "{e}");
+        let mut v = base();
+        v["road"]["profile"]["amplitude"] = json!([1.0]);
+        assert_eq!(err(v).path, "road.profile.amplitude");
+        let mut v = base();
+        let e = apply_override(&mut v, r#"solver={"rtol": 1e-6, "rtol": 1e-3}"#).unwrap_err();
+        assert_eq!(e.path, "solver.rtol");
+        assert!(e.message.contains("duplicate key"), "{e}");
+    }
+}
