@@ -418,3 +418,58 @@ fn an_amplification_at_undamped_resonance_is_bad_input_naming_the_speed() {
     off["speed"] = json!(0.9);
     assert!(plan(&from_value(off, "near").unwrap(), false).is_ok());
 }
+
+/// An observer that fails after `after` passages (a failing checkpoint writer, say).
+struct FailAfter {
+    after: usize,
+}
+
+impl washboard::campaign::Observer for FailAfter {
+    fn passed(&mut self, state: &washboard::campaign::CampaignState) -> Result<(), Error> {
+        if state.passes.len() == self.after {
+            return Err(Error::CheckpointWriter("failed on purpose"));
+        }
+        Ok(())
+    }
+}
+
+/// A campaign that fails keeps what it computed: the result of the vehicles done before the
+/// error, bit for bit the result of a run planned for just those vehicles, with the failure
+/// and the last good vehicle named.
+#[test]
+fn a_failed_campaign_keeps_the_vehicles_it_computed() {
+    let multipass = |vehicles: usize| {
+        let s = scenario_file(
+            "fig7-bilinear",
+            &[
+                ("study.vehicles", json!(vehicles)),
+                ("vehicle.contact", json!("bilateral")),
+            ],
+        );
+        let p = plan(&s, false).unwrap();
+        match p.study {
+            washboard::plan::StudyPlan::Multipass(m) => *m,
+            _ => unreachable!("a multipass scenario"),
+        }
+    };
+    let long = multipass(6);
+    let failed = washboard::campaign::Campaign::new(&long)
+        .unwrap()
+        .finish_keeping(&mut FailAfter { after: 3 })
+        .unwrap_err();
+    assert!(matches!(failed.error, Error::CheckpointWriter(_)));
+    let partial = failed.partial.expect("the vehicles done are kept");
+    let failure = partial.failure.as_ref().expect("the failure is recorded");
+    assert_eq!(failure.last_good_vehicle, 3);
+    assert_eq!(failure.failed_vehicle, 4);
+    assert!(failure.reason.contains("failed on purpose"));
+    let short = multipass(3);
+    let done = washboard::campaign::Campaign::new(&short)
+        .unwrap()
+        .finish(&mut ())
+        .unwrap();
+    assert_eq!(partial.vehicles, 3);
+    assert_eq!(partial.amplitudes, done.amplitudes);
+    assert_eq!(partial.phases, done.phases);
+    assert_eq!(partial.road.samples(), done.road.samples());
+}

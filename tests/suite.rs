@@ -19,6 +19,7 @@ mod stop_conditions;
 mod sweep;
 mod traffic;
 mod traffic_files;
+mod transient_passages;
 
 /// A test file not listed in its crate's `tests/suite.rs` would silently never run (every crate
 /// sets `autotests = false`): every `tests/*.rs` file of the workspace is a module of its suite,

@@ -30,12 +30,22 @@ pub mod result;
 pub mod stop;
 
 pub use observer::{Observer, Observers, ProgressObserver};
-pub use result::{MultipassResult, Numerics, Prediction};
+pub use result::{MultipassResult, Numerics, Prediction, RunFailure};
+
+/// A campaign that stopped on an error: the error, and the result of the vehicles done before
+/// it (`None` when no vehicle was done or the result could not be formed).
+#[derive(Debug)]
+pub struct Failed {
+    /// Why the run stopped.
+    pub error: Error,
+    /// What it computed before (its [`MultipassResult::failure`] set).
+    pub partial: Option<Box<MultipassResult>>,
+}
 
 use metrics::{MetricsWork, PassMetrics, RoadMetrics};
 use serde::{Deserialize, Serialize};
 use washboard_error::Error;
-use washboard_passage::{Lap, PassageWork, WarmStart};
+use washboard_passage::{Lap, PassageKind, PassageWork, WarmStart};
 use washboard_plan::MultipassPlan;
 use washboard_road::{PatchWork, PeriodicCubicSpline, Ring};
 use washboard_spectrum::{Analyser, Analysis, Harmonic, Tracker};
@@ -78,6 +88,14 @@ pub struct PassRecord {
     /// Longest flight of any wheel in the lap [s] (0 without flights).
     #[serde(default, skip_serializing_if = "is_zero_f64")]
     pub longest_flight: f64,
+    /// True where the passage recorded was transient (`solver.passage`: no periodic lap, or
+    /// transient asked for); absent from a checkpoint while false.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub transient: bool,
+}
+
+fn is_false(v: &bool) -> bool {
+    !*v
 }
 
 fn is_zero(v: &usize) -> bool {
@@ -289,8 +307,9 @@ impl<'p> Campaign<'p> {
             }
             none => none.insert(PeriodicCubicSpline::new(seen, plan.ring.spacing())?),
         };
-        passage
-            .steady_lap_into(
+        let outcome = passage
+            .lap_into(
+                plan.passage_mode,
                 spline,
                 self.state.warm[class].as_ref(),
                 &mut work.passage,
@@ -390,6 +409,7 @@ impl<'p> Campaign<'p> {
                 .iter()
                 .map(|c| c.longest_flight)
                 .fold(0.0, f64::max),
+            transient: outcome.kind == PassageKind::Transient,
         });
         // The next vehicle of this class starts warm from this lap; the previous warm start
         // goes back to the lap's storage (a general path's state vectors are reused by a driver
@@ -464,13 +484,42 @@ impl<'p> Campaign<'p> {
     }
 
     /// Runs the remaining vehicles and computes the typed result.
-    pub fn finish(mut self, observer: &mut dyn Observer) -> Result<MultipassResult, Error> {
-        self.run(observer)?;
-        result::compute(
+    pub fn finish(self, observer: &mut dyn Observer) -> Result<MultipassResult, Error> {
+        self.finish_keeping(observer).map_err(|failed| failed.error)
+    }
+
+    /// [`Campaign::finish`], keeping what a failed run computed: on an error the result of the
+    /// vehicles done before it (with [`MultipassResult::failure`] saying why and where it
+    /// stopped), so that a failed run still has its tables and plots.
+    pub fn finish_keeping(
+        mut self,
+        observer: &mut dyn Observer,
+    ) -> Result<MultipassResult, Failed> {
+        let ran = self.run(observer);
+        let done = self.state.passes.len();
+        let computed = result::compute(
             self.plan,
             self.state,
             self.initial_metrics,
             self.band_centres,
-        )
+        );
+        match (ran, computed) {
+            (Ok(()), Ok(result)) => Ok(result),
+            (Ok(()), Err(error)) => Err(Failed {
+                error,
+                partial: None,
+            }),
+            (Err(error), computed) => {
+                let partial = computed.ok().filter(|_| done > 0).map(|mut r| {
+                    r.failure = Some(RunFailure {
+                        reason: error.to_string(),
+                        failed_vehicle: done + 1,
+                        last_good_vehicle: done,
+                    });
+                    Box::new(r)
+                });
+                Err(Failed { error, partial })
+            }
+        }
     }
 }

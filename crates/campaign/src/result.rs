@@ -48,6 +48,17 @@ pub struct Numerics {
     pub exact_subintervals: Option<usize>,
 }
 
+/// Why a multipass run failed, and where.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFailure {
+    /// The error, as the CLI prints it.
+    pub reason: String,
+    /// The vehicle whose passage failed (1-based).
+    pub failed_vehicle: usize,
+    /// The last vehicle whose passage was done (0: none).
+    pub last_good_vehicle: usize,
+}
+
 /// Everything a multipass campaign computes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MultipassResult {
@@ -71,6 +82,11 @@ pub struct MultipassResult {
     pub passes: Vec<PassRecord>,
     /// Vehicles whose wheel would lift off.
     pub lift_off_vehicles: Vec<usize>,
+    /// Vehicles whose passage was transient (`solver.passage`), in order.
+    pub transient_vehicles: Vec<usize>,
+    /// Why the run stopped before its planned vehicles (`None` for a run that finished or was
+    /// stopped by `study.stop`): the result then holds the vehicles done before the failure.
+    pub failure: Option<RunFailure>,
     /// The analytic predictions.
     pub predictions: Vec<Prediction>,
     /// How it was computed.
@@ -194,8 +210,13 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
 
 /// The warning for passages accepted with their periodicity residual stalled at its round-off
 /// floor above the tolerance (each record holds its residual, so a resumed run says the same).
+/// The periodic passages accepted above the tolerance (a transient passage's residual is its
+/// recorded lap's own change of state, not a periodicity residual: it is left out).
 fn stalled_warning(passes: &[PassRecord], tol: f64) -> Option<String> {
-    let stalled: Vec<&PassRecord> = passes.iter().filter(|p| p.residual > tol).collect();
+    let stalled: Vec<&PassRecord> = passes
+        .iter()
+        .filter(|p| !p.transient && p.residual > tol)
+        .collect();
     let worst = stalled
         .iter()
         .max_by(|a, b| a.residual.total_cmp(&b.residual))?;
@@ -258,6 +279,25 @@ pub fn compute(
             passes.len(),
             &lift_off[..lift_off.len().min(10)],
             if lift_off.len() > 10 { ", ..." } else { "" }
+        ));
+    }
+    let transient: Vec<usize> = passes
+        .iter()
+        .filter(|p| p.transient)
+        .map(|p| p.vehicle)
+        .collect();
+    if !transient.is_empty()
+        && !matches!(
+            plan.passage_mode,
+            washboard_passage::PassageMode::Transient { .. }
+        )
+    {
+        warnings.push(format!(
+            "{} of {} passages found no periodic lap within solver.max_laps and recorded a transient passage (vehicles {:?}{}): the vehicle's motion does not settle on this road (solver.passage = \"auto\"; see passes.csv's `transient` column)",
+            transient.len(),
+            passes.len(),
+            &transient[..transient.len().min(10)],
+            if transient.len() > 10 { ", ..." } else { "" }
         ));
     }
     warnings.extend(stalled_warning(&passes, plan.passage.config().steady.tol));
@@ -329,6 +369,8 @@ pub fn compute(
         short_wave,
         passes,
         lift_off_vehicles: lift_off,
+        transient_vehicles: transient,
+        failure: None,
         predictions,
         numerics,
         road: ring,

@@ -140,12 +140,22 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunReport, Error
         resume: options.resume && matches!(plan.study, StudyPlan::Multipass(_)),
     };
     let start = Instant::now();
-    let result = match studies::compute(&plan, &how) {
+    let result = match studies::compute_keeping(&plan, &how) {
         Ok(result) => result,
-        Err(e) => {
+        Err(studies::Failure {
+            error,
+            partial: Some(partial),
+        }) => {
+            // A failed run keeps what it computed: every table and plot of the vehicles done,
+            // and a summary with `"status": "failed"`; the checkpoint stays for `--resume`.
+            // The run's error is what the caller gets (exit code 1), also if writing fails.
+            let _ = write_into(scenario, &partial, &folder, start.elapsed().as_secs_f64());
+            return Err(error);
+        }
+        Err(studies::Failure { error, .. }) => {
             // Only removes an empty folder: checkpoints of a long run are kept.
             folder.abandon();
-            return Err(e);
+            return Err(error);
         }
     };
     write_into(scenario, &result, &folder, start.elapsed().as_secs_f64())

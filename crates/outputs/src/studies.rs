@@ -82,8 +82,32 @@ pub struct Compute {
     pub resume: bool,
 }
 
+/// A study that failed: the error, and for a multipass run the result of the vehicles done
+/// before it (its `failure` set), which the CLI writes beside the error.
+#[derive(Debug)]
+pub struct Failure {
+    /// Why the study failed.
+    pub error: Error,
+    /// What it computed before the failure, where anything was.
+    pub partial: Option<StudyResult>,
+}
+
+impl From<Error> for Failure {
+    fn from(error: Error) -> Self {
+        Failure {
+            error,
+            partial: None,
+        }
+    }
+}
+
 /// Computes the plan's study in memory.
 pub fn compute(plan: &Plan, how: &Compute) -> Result<StudyResult, Error> {
+    compute_keeping(plan, how).map_err(|f| f.error)
+}
+
+/// [`compute`], keeping what a failed multipass run computed before its error.
+pub fn compute_keeping(plan: &Plan, how: &Compute) -> Result<StudyResult, Failure> {
     let s = &plan.scenario;
     Ok(match &plan.study {
         StudyPlan::Amplification { linear, p } => {
@@ -103,7 +127,8 @@ pub fn compute(plan: &Plan, how: &Compute) -> Result<StudyResult, Error> {
                     return Err(Error::Needs {
                         what: "resume".into(),
                         needs: "a checkpoint folder",
-                    });
+                    }
+                    .into());
                 }
                 (_, false) => Campaign::new(m)?,
             };
@@ -121,7 +146,15 @@ pub fn compute(plan: &Plan, how: &Compute) -> Result<StudyResult, Error> {
             if let Some(c) = checkpoints.as_mut() {
                 list.push(c);
             }
-            StudyResult::Multipass(Box::new(campaign.finish(&mut Observers(list))?))
+            match campaign.finish_keeping(&mut Observers(list)) {
+                Ok(result) => StudyResult::Multipass(Box::new(result)),
+                Err(failed) => {
+                    return Err(Failure {
+                        error: failed.error,
+                        partial: failed.partial.map(StudyResult::Multipass),
+                    });
+                }
+            }
         }
     })
 }

@@ -10,8 +10,8 @@
 use super::digest::sha256_hex;
 use serde_json::{Value, json};
 use washboard_scenario::{
-    DeformationSpec, MapGroup, MapQuantity, ProfileSpec, QuarterGroup, Scenario, SolverMethod,
-    StudySpec, VehicleSpec,
+    DEFAULT_APPROACH_LAPS, DeformationSpec, MapGroup, MapQuantity, PassageChoice, ProfileSpec,
+    QuarterGroup, Scenario, SolverMethod, StudySpec, VehicleSpec,
 };
 use washboard_vehicle::{ContactLaw, Suspension, Wheel};
 
@@ -141,6 +141,21 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
         SolverMethod::Dopri5 => "dopri5",
         SolverMethod::Dop853 => "dop853",
     };
+    let mut solver = json!({ "method": method, "rtol": s.solver.rtol, "atol": s.solver.atol,
+                             "steady_tol": s.solver.steady_tol, "max_laps": s.solver.max_laps });
+    // The passage kind and the approach laps arrived later: written only where they differ
+    // from their defaults, so the digests of earlier runs stay valid.
+    let passage = match s.solver.passage {
+        PassageChoice::Auto => None,
+        PassageChoice::Periodic => Some("periodic"),
+        PassageChoice::Transient => Some("transient"),
+    };
+    if let Some(name) = passage {
+        solver["passage"] = json!(name);
+    }
+    if s.solver.approach_laps != DEFAULT_APPROACH_LAPS {
+        solver["approach_laps"] = json!(s.solver.approach_laps);
+    }
     let study = match &s.study {
         StudySpec::Amplification => json!({ "type": "amplification" }),
         StudySpec::Map { quantity, x, y } => {
@@ -198,8 +213,7 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
         "speed": s.speed,
         "deformation": deformation,
         "gravity": s.gravity,
-        "solver": { "method": method, "rtol": s.solver.rtol, "atol": s.solver.atol,
-                    "steady_tol": s.solver.steady_tol, "max_laps": s.solver.max_laps },
+        "solver": solver,
         "study": study,
     });
     if let (Some(t), Value::Object(map)) = (&s.traffic, &mut out) {

@@ -6,10 +6,12 @@ use super::traffic::FleetPlan;
 use crate::solver::{integrator_options, steady_settings};
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
-use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, Vehicle};
+use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, PassageMode, Vehicle};
 use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, Ring};
 use washboard_scenario::stop::StopSpec;
-use washboard_scenario::{DeformationSpec, Scenario, SolverMethod, StudySpec, VehicleSpec};
+use washboard_scenario::{
+    DeformationSpec, PassageChoice, Scenario, SolverMethod, SolverSpec, StudySpec, VehicleSpec,
+};
 use washboard_spectrum::{Analyser, Harmonic};
 use washboard_vehicle::{Suspension, WheeledHalfCar, WheeledQuarterCar};
 
@@ -61,6 +63,9 @@ pub struct MultipassPlan {
     pub scaling: Option<Result<super::scaling::ScalingError, String>>,
     /// The configured vehicle and its driver.
     pub passage: Passage,
+    /// What each passage records: the periodic lap, the transient one, or the periodic one
+    /// where it is found and else the transient one (`solver.passage`, `solver.approach_laps`).
+    pub passage_mode: PassageMode,
     /// The linear part of the vehicle (ζ, R, c₃ dropped), or why there is none.
     pub linear: Result<LinearVehicle, String>,
     /// The short-wave report, or why it cannot be computed (then it is omitted with a warning;
@@ -198,6 +203,16 @@ fn short_wave(s: &Scenario, linear: &LinearVehicle) -> Result<ShortWave, String>
     })
 }
 
+/// The passage kind a scenario's solver settings ask for.
+pub fn passage_mode(solver: &SolverSpec) -> PassageMode {
+    let approach_laps = solver.approach_laps;
+    match solver.passage {
+        PassageChoice::Periodic => PassageMode::Periodic,
+        PassageChoice::Transient => PassageMode::Transient { approach_laps },
+        PassageChoice::Auto => PassageMode::Auto { approach_laps },
+    }
+}
+
 fn invalid(path: &str, message: impl Into<String>) -> Error {
     Error::Invalid(ScenarioError::new(path, message))
 }
@@ -332,6 +347,7 @@ impl MultipassPlan {
             passes_per_vehicle,
             scaling,
             passage,
+            passage_mode: passage_mode(&s.solver),
             linear,
             short_wave,
             resume_identity: String::new(),

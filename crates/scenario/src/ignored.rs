@@ -109,6 +109,16 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
                 s.gravity != 9.81,
             ));
             out.push(entry(
+                "solver.passage",
+                &format!("{why}: its steady state is periodic by construction"),
+                s.solver.passage != crate::PassageChoice::Auto,
+            ));
+            out.push(entry(
+                "solver.approach_laps",
+                &format!("{why}: there are no transient passages"),
+                s.solver.approach_laps != crate::DEFAULT_APPROACH_LAPS,
+            ));
+            out.push(entry(
                 "vehicle.contact_length",
                 &format!("{why}: the tyre patch is not modelled here"),
                 s.vehicle.contact_length() != 0.0,

@@ -257,6 +257,25 @@ pub enum SolverMethod {
     Dop853,
 }
 
+/// Approach laps of a transient passage by default (`solver.approach_laps`): two laps from
+/// the static entry state let the entry transient of a damped car decay by the square of its
+/// per-lap factor before the recorded lap (docs/numerics.md).
+pub const DEFAULT_APPROACH_LAPS: usize = 2;
+
+/// What a multipass passage records (`solver.passage`; see docs/numerics.md, "Passages").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PassageChoice {
+    /// The periodic lap where one is found within `solver.max_laps`, else the transient one
+    /// (with a warning and a count in the summary): the default.
+    Auto,
+    /// The periodic lap of the vehicle circling the ring; a run stops where none is found.
+    Periodic,
+    /// The lap after `solver.approach_laps` laps from the vehicle's static entry state: what one
+    /// vehicle leaves on a road whose motion need not settle.
+    Transient,
+}
+
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -271,6 +290,11 @@ pub struct SolverSpec {
     pub steady_tol: f64,
     /// Most run-in laps (periods) before a steady state is declared not found.
     pub max_laps: usize,
+    /// What a multipass passage records: periodic, transient or auto (the default).
+    pub passage: PassageChoice,
+    /// Laps of the ring a transient passage drives from its entry state before the recorded
+    /// one (default 2).
+    pub approach_laps: usize,
 }
 
 impl Default for SolverSpec {
@@ -283,6 +307,8 @@ impl Default for SolverSpec {
             method: SolverMethod::Auto,
             steady_tol: 1e-10,
             max_laps: 500,
+            passage: PassageChoice::Auto,
+            approach_laps: DEFAULT_APPROACH_LAPS,
         }
     }
 }

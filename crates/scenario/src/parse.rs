@@ -478,6 +478,12 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
     positive("solver.atol", raw.solver.atol)?;
     positive("solver.steady_tol", raw.solver.steady_tol)?;
     count("solver.max_laps", raw.solver.max_laps, 1, 1_000_000)?;
+    count(
+        "solver.approach_laps",
+        raw.solver.approach_laps,
+        0,
+        1_000_000,
+    )?;
     let geometry = road::ring_geometry(&raw.road)?;
     let name = match raw.name {
         Some(n) if n.trim().is_empty() => {

@@ -102,7 +102,25 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
     if let Some(t) = &r.traffic {
         super::multipass_traffic::insert(&mut summary, t);
     }
+    summary.insert("status".into(), json!(status(r)));
+    if let Some(f) = &r.failure {
+        summary.insert(
+            "failure".into(),
+            json!({
+                "reason": f.reason,
+                "failed_vehicle": f.failed_vehicle,
+                "last_good_vehicle": f.last_good_vehicle,
+                "resume": "run again with --resume to continue from the checkpoint",
+            }),
+        );
+    }
     summary.insert("lift_off_vehicles".into(), json!(r.lift_off_vehicles));
+    if !r.transient_vehicles.is_empty() {
+        summary.insert(
+            "transient_passages".into(),
+            json!({ "count": r.transient_vehicles.len(), "vehicles": r.transient_vehicles }),
+        );
+    }
     summary.insert("predictions".into(), Value::Object(prediction_json));
     let n = &r.numerics;
     summary.insert(
@@ -167,4 +185,16 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         files,
         warnings: r.warnings.clone(),
     })
+}
+
+/// The run's status: `failed` (an error after `last_good_vehicle`), `stopped` (a `study.stop`
+/// condition ended it) or `completed`.
+pub fn status(r: &MultipassResult) -> &'static str {
+    if r.failure.is_some() {
+        "failed"
+    } else if r.stopped.is_some() {
+        "stopped"
+    } else {
+        "completed"
+    }
 }

@@ -40,8 +40,9 @@ pub fn most_unstable_wavelength(r: &MultipassResult) -> Option<f64> {
 /// vehicle k and that vehicle's lap. `speed` and `class` are the vehicle's: with traffic the
 /// pass's class name and drawn speed (the initial row's speed is then empty and its class
 /// `initial`); without, the one vehicle's speed and type on every row. With flights (see
-/// `MultipassResult::flight_columns`) three flight columns follow; with pass scaling (M > 1) a last column
-/// `represented_passes` gives k·M (left out for M = 1, so those files stay as they were).
+/// `MultipassResult::flight_columns`) three flight columns follow; with pass scaling (M > 1) a column
+/// `represented_passes` gives k·M (left out for M = 1, so those files stay as they were), and a
+/// last column `transient` (1/0) where any passage was transient.
 fn passes_csv(r: &MultipassResult, class: &str) -> String {
     let scaled = r.deposition.passes_per_vehicle > 1;
     let mut out = String::from(
@@ -54,11 +55,13 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
     if flights {
         out.push_str(",flights,contact_fraction,longest_flight_s");
     }
-    out.push_str(if scaled {
-        ",represented_passes\n"
-    } else {
-        "\n"
-    });
+    if scaled {
+        out.push_str(",represented_passes");
+    }
+    // a `transient` column (1 for a transient passage, 0 for a periodic one) where any passage
+    // was transient (`solver.passage`), so the files of runs without them stay as they were
+    let transient = !r.transient_vehicles.is_empty();
+    out.push_str(if transient { ",transient\n" } else { "\n" });
     let represented =
         |vehicle: usize| scaled.then_some(Some((vehicle * r.deposition.passes_per_vehicle) as f64));
     let no_flights: &[Option<f64>] = if flights { &[None, None, None] } else { &[] };
@@ -82,6 +85,7 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
         .into_iter()
         .chain(no_flights.iter().copied())
         .chain(represented(0))
+        .chain(transient.then_some(None))
         .collect::<Vec<_>>(),
     );
     for ((p, m), v) in r.passes.iter().zip(&r.metrics).zip(&r.per_pass) {
@@ -117,6 +121,7 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
                     .flatten(),
             )
             .chain(represented(p.vehicle))
+            .chain(transient.then_some(Some(f64::from(u8::from(p.transient)))))
             .collect::<Vec<_>>(),
         );
     }
