@@ -343,10 +343,12 @@ fn shards_merged_equal_the_unsharded_sweep_and_slurm_selects_the_same_cases() {
 fn a_failing_case_is_recorded_and_the_others_go_on() {
     let dir = fresh("failing");
     let mut sweep = fig7_sweep();
-    // One lap cannot reach the periodic state (residual 0.69 > 1e-10): that case fails.
+    // One lap cannot reach the periodic state (residual 0.69 > 1e-10): under the periodic
+    // passage (not the default `auto`, which would record a transient one) that case fails.
     sweep["axes"] = json!([
         { "path": "solver.max_laps", "values": [500, 1, 400] },
-        { "path": "study.vehicles", "values": [2] }
+        { "path": "study.vehicles", "values": [2] },
+        { "path": "solver.passage", "values": ["periodic"] }
     ]);
     sweep["columns"] = json!(["amplitudes[-1][0]", "amplitude"]);
     let file = write_sweep(&dir, &sweep);
@@ -365,21 +367,21 @@ fn a_failing_case_is_recorded_and_the_others_go_on() {
         "{stderr}"
     );
     let rows = table(&out);
-    let status: Vec<&str> = rows[1..].iter().map(|r| r[5].as_str()).collect();
+    let status: Vec<&str> = rows[1..].iter().map(|r| r[6].as_str()).collect();
     assert_eq!(status, ["ok", "failed", "ok"]);
-    assert_eq!(rows[2][6], "1", "exit code of a failed run");
+    assert_eq!(rows[2][7], "1", "exit code of a failed run");
     assert!(
-        rows[2][7].contains("no periodic state after 1 laps"),
+        rows[2][8].contains("no periodic state after 1 laps"),
         "{:?}",
         rows[2]
     );
-    assert_eq!(rows[2][3], "", "no value for a failed case");
+    assert_eq!(rows[2][4], "", "no value for a failed case");
     assert!(
-        rows[1..].iter().all(|r| r[4].is_empty()),
+        rows[1..].iter().all(|r| r[5].is_empty()),
         "the unknown column is empty"
     );
     // max_laps 500 and 400 both converge in fewer laps: the same amplitudes.
-    assert_eq!(rows[1][3], rows[3][3]);
+    assert_eq!(rows[1][4], rows[3][4]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -494,7 +494,7 @@ impl<'p> Campaign<'p> {
     pub fn finish_keeping(
         mut self,
         observer: &mut dyn Observer,
-    ) -> Result<MultipassResult, Failed> {
+    ) -> Result<MultipassResult, Box<Failed>> {
         let ran = self.run(observer);
         let done = self.state.passes.len();
         let computed = result::compute(
@@ -505,10 +505,10 @@ impl<'p> Campaign<'p> {
         );
         match (ran, computed) {
             (Ok(()), Ok(result)) => Ok(result),
-            (Ok(()), Err(error)) => Err(Failed {
+            (Ok(()), Err(error)) => Err(Box::new(Failed {
                 error,
                 partial: None,
-            }),
+            })),
             (Err(error), computed) => {
                 let partial = computed.ok().filter(|_| done > 0).map(|mut r| {
                     r.failure = Some(RunFailure {
@@ -518,7 +518,7 @@ impl<'p> Campaign<'p> {
                     });
                     Box::new(r)
                 });
-                Err(Failed { error, partial })
+                Err(Box::new(Failed { error, partial }))
             }
         }
     }

@@ -142,19 +142,19 @@ pub fn run(scenario: &Scenario, options: &RunOptions) -> Result<RunReport, Error
     let start = Instant::now();
     let result = match studies::compute_keeping(&plan, &how) {
         Ok(result) => result,
-        Err(studies::Failure {
-            error,
-            partial: Some(partial),
-        }) => {
-            // A failed run keeps what it computed: every table and plot of the vehicles done,
-            // and a summary with `"status": "failed"`; the checkpoint stays for `--resume`.
-            // The run's error is what the caller gets (exit code 1), also if writing fails.
-            let _ = write_into(scenario, &partial, &folder, start.elapsed().as_secs_f64());
-            return Err(error);
-        }
-        Err(studies::Failure { error, .. }) => {
-            // Only removes an empty folder: checkpoints of a long run are kept.
-            folder.abandon();
+        Err(failure) => {
+            let studies::Failure { error, partial } = *failure;
+            match partial {
+                // A failed run keeps what it computed: every table and plot of the vehicles
+                // done, and a summary with `"status": "failed"`; the checkpoint stays for
+                // `--resume`. The run's error is what the caller gets (exit code 1), also if
+                // writing fails.
+                Some(partial) => {
+                    let _ = write_into(scenario, &partial, &folder, start.elapsed().as_secs_f64());
+                }
+                // Only removes an empty folder: checkpoints of a long run are kept.
+                None => folder.abandon(),
+            }
             return Err(error);
         }
     };

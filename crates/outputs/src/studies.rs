@@ -92,12 +92,12 @@ pub struct Failure {
     pub partial: Option<StudyResult>,
 }
 
-impl From<Error> for Failure {
+impl From<Error> for Box<Failure> {
     fn from(error: Error) -> Self {
-        Failure {
+        Box::new(Failure {
             error,
             partial: None,
-        }
+        })
     }
 }
 
@@ -107,7 +107,7 @@ pub fn compute(plan: &Plan, how: &Compute) -> Result<StudyResult, Error> {
 }
 
 /// [`compute`], keeping what a failed multipass run computed before its error.
-pub fn compute_keeping(plan: &Plan, how: &Compute) -> Result<StudyResult, Failure> {
+pub fn compute_keeping(plan: &Plan, how: &Compute) -> Result<StudyResult, Box<Failure>> {
     let s = &plan.scenario;
     Ok(match &plan.study {
         StudyPlan::Amplification { linear, p } => {
@@ -149,10 +149,10 @@ pub fn compute_keeping(plan: &Plan, how: &Compute) -> Result<StudyResult, Failur
             match campaign.finish_keeping(&mut Observers(list)) {
                 Ok(result) => StudyResult::Multipass(Box::new(result)),
                 Err(failed) => {
-                    return Err(Failure {
+                    return Err(Box::new(Failure {
                         error: failed.error,
                         partial: failed.partial.map(StudyResult::Multipass),
-                    });
+                    }));
                 }
             }
         }
