@@ -95,6 +95,16 @@ fn main() -> ExitCode {
             for warning in &report.warnings {
                 eprintln!("warning: {warning}");
             }
+            // The end-of-run answer on stderr: the headline numbers before → after, why the
+            // run stopped, the count of warnings, where the files are.
+            if let Some(lines) =
+                washboard::studies::multipass_results::console_lines(&report.summary)
+            {
+                for line in lines {
+                    eprintln!("{}: {line}", scenario.name);
+                }
+                eprintln!("{}: files in {}", scenario.name, report.out_dir.display());
+            }
             println!("{}", report.out_dir.join("summary.json").display());
             Ok(())
         }),

@@ -7,6 +7,7 @@ mod cli;
 mod cli_bad_input;
 mod deposition;
 mod deposition_io;
+mod headline;
 mod layers;
 mod multipass;
 mod paper_section2;

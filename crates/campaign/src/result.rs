@@ -87,6 +87,8 @@ pub struct MultipassResult {
     /// Why the run stopped before its planned vehicles (`None` for a run that finished or was
     /// stopped by `study.stop`): the result then holds the vehicles done before the failure.
     pub failure: Option<RunFailure>,
+    /// The `study.stop.iri` threshold [m/km], where one is given.
+    pub stop_iri: Option<f64>,
     /// The analytic predictions.
     pub predictions: Vec<Prediction>,
     /// How it was computed.
@@ -371,6 +373,7 @@ pub fn compute(
         lift_off_vehicles: lift_off,
         transient_vehicles: transient,
         failure: None,
+        stop_iri: plan.stop.iri,
         predictions,
         numerics,
         road: ring,

@@ -17,6 +17,7 @@ pub mod hb_validation;
 pub mod map;
 pub mod multipass;
 pub mod multipass_metrics;
+pub mod multipass_results;
 pub mod multipass_traffic;
 pub mod road_crg;
 pub mod steady_state;

@@ -103,6 +103,7 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         super::multipass_traffic::insert(&mut summary, t);
     }
     summary.insert("status".into(), json!(status(r)));
+    summary.insert("results".into(), super::multipass_results::results(r));
     if let Some(f) = &r.failure {
         summary.insert(
             "failure".into(),
@@ -183,7 +184,13 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
     Ok(StudyOutput {
         summary,
         files,
-        warnings: r.warnings.clone(),
+        warnings: r
+            .warnings
+            .iter()
+            .cloned()
+            .chain(super::multipass_results::unresolved_warning(r))
+            .chain(super::multipass_results::stop_met_initially_warning(r))
+            .collect(),
     })
 }
 
