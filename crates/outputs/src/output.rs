@@ -64,10 +64,24 @@ fn write_atomic_with(
         name.push(format!(".{}{TMP_SUFFIX}", std::process::id()));
         path.with_file_name(name)
     };
-    let written = std::fs::File::create(&tmp).and_then(|mut file| {
-        write(&mut file)?;
-        file.flush()
-    });
+    // A temporary of this name left behind (a killed run of the same pid, or one planted as a
+    // symbolic link to another file) is removed, never followed: `remove_file` unlinks the
+    // link itself, and `create_new` refuses to open anything that exists (a link included,
+    // dangling or not), so the bytes go into a fresh regular file or nowhere.
+    match std::fs::symlink_metadata(&tmp) {
+        Ok(meta) if !meta.is_dir() => {
+            std::fs::remove_file(&tmp).map_err(|e| Error::io(&tmp, e))?;
+        }
+        _ => {}
+    }
+    let written = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&tmp)
+        .and_then(|mut file| {
+            write(&mut file)?;
+            file.flush()
+        });
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
         return Err(Error::io(&tmp, e));
@@ -196,8 +210,9 @@ impl OutputDir {
         &self.dir
     }
 
-    /// Removes `<name>.<digits>.tmp` files (the pattern of [`write_atomic`]); the lock
-    /// guarantees that no live writer owns one.
+    /// Removes `<name>.<digits>.tmp` entries of any type but a folder (the pattern of
+    /// [`write_atomic`]; links are unlinked, not followed); the lock guarantees that no live
+    /// writer owns one.
     fn remove_stale_temporaries(&self) -> Result<(), Error> {
         let entries = std::fs::read_dir(&self.dir).map_err(|e| Error::io(&self.dir, e))?;
         for entry in entries.flatten() {
@@ -209,7 +224,9 @@ impl OutputDir {
             let is_ours = stem
                 .rsplit_once('.')
                 .is_some_and(|(_, pid)| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()));
-            if is_ours && entry.file_type().is_ok_and(|t| t.is_file()) {
+            // any file type but a folder: a stale temporary may be a symbolic link (removing
+            // a link never touches its target)
+            if is_ours && entry.file_type().is_ok_and(|t| !t.is_dir()) {
                 std::fs::remove_file(entry.path()).map_err(|e| Error::io(entry.path(), e))?;
             }
         }
@@ -537,5 +554,25 @@ mod tests {
             .collect();
         assert_eq!(names.len(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A temporary planted as a symbolic link to another file is removed, not followed: the
+    /// write lands in the output file and the link's target keeps its bytes.
+    #[cfg(unix)]
+    #[test]
+    fn a_planted_temporary_link_is_never_followed() {
+        let dir = std::env::temp_dir().join(format!("washboard-tmp-link-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("precious.txt");
+        std::fs::write(&target, b"keep me").unwrap();
+        let out = dir.join("summary.json");
+        let tmp = dir.join(format!("summary.json.{}{TMP_SUFFIX}", std::process::id()));
+        std::os::unix::fs::symlink(&target, &tmp).unwrap();
+        write_atomic(&out, b"{}").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"keep me");
+        assert_eq!(std::fs::read(&out).unwrap(), b"{}");
+        assert!(std::fs::symlink_metadata(&tmp).is_err(), "the link is gone");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
