@@ -163,11 +163,12 @@ pub fn written_during_run(study_kind: &str) -> &'static [&'static str] {
 /// stale temporary files. The lock is released when the value is dropped.
 ///
 /// **The lock.** [`LOCK_FILE`] is created with `create_new` (atomic on local file systems) and
-/// holds the process id, the command line and the start time (Unix seconds). A second run into
-/// the same folder fails with [`Error::OutputInUse`] (exit code 2) naming that run. A lock whose
-/// process is gone (a run that was killed) is stale and taken over: on Linux a process is
-/// alive when `/proc/<pid>` exists; elsewhere no lock is ever taken for stale (delete the file by
-/// hand). Two runs taking over the same stale lock at the same instant are told apart by
+/// holds the process id, its place (host name, boot id and pid namespace: see [`place`]), the
+/// command line and the start time (Unix seconds). A second run into the same folder fails with
+/// [`Error::OutputInUse`] (exit code 2) naming that run. A lock is taken over only when its
+/// holder is proven gone: recorded at this process's place, and its pid absent from `/proc`. A
+/// lock from another host of a shared file system, another boot or another container (or with
+/// no place) is never taken over (delete the file by hand once you know that run is dead). Two runs taking over the same stale lock at the same instant are told apart by
 /// `create_new`: one of them gets the folder, the other exits 2.
 #[derive(Debug)]
 pub struct OutputDir {
@@ -293,6 +294,24 @@ fn remove_if_present(path: &Path) -> Result<(), Error> {
     }
 }
 
+/// Where a process runs, as far as its lock must tell: the host name, the kernel's boot id and
+/// the pid namespace (`/proc/sys/kernel/hostname`, `/proc/sys/kernel/random/boot_id`, the link
+/// `/proc/self/ns/pid`). Two processes with the same place share one pid space, so a pid of the
+/// same place that `/proc` does not list is a process that is gone; on another host, after a
+/// reboot or in another container the pid says nothing. `None` where any part is unknown (no
+/// `/proc`): such a lock is never taken over automatically.
+fn place() -> Option<String> {
+    let read = |p: &str| {
+        std::fs::read_to_string(p)
+            .ok()
+            .map(|s| s.trim().to_string())
+    };
+    let host = read("/proc/sys/kernel/hostname")?;
+    let boot = read("/proc/sys/kernel/random/boot_id")?;
+    let namespace = std::fs::read_link("/proc/self/ns/pid").ok()?;
+    Some(format!("{host} {boot} {}", namespace.display()))
+}
+
 /// What this process writes into its lock file.
 fn lock_contents() -> String {
     let command: Vec<String> = std::env::args().collect();
@@ -301,8 +320,9 @@ fn lock_contents() -> String {
         .map(|d| d.as_secs())
         .unwrap_or(0);
     format!(
-        "pid {}\ncommand {}\nstarted {started}\n",
+        "pid {}\nplace {}\ncommand {}\nstarted {started}\n",
         std::process::id(),
+        place().unwrap_or_else(|| "unknown".into()),
         command.join(" ")
     )
 }
@@ -314,14 +334,19 @@ fn lock_pid(text: &str) -> Option<u32> {
         .and_then(|p| p.trim().parse().ok())
 }
 
-/// Whether process `pid` is alive: `/proc/<pid>` exists on Linux; without `/proc` every
-/// process counts as alive (a lock is then never taken over automatically).
-fn process_alive(pid: u32) -> bool {
-    let proc_root = Path::new("/proc");
-    if !proc_root.join("self").exists() {
-        return true;
-    }
-    proc_root.join(pid.to_string()).exists()
+/// The place (see [`place`]) recorded in a lock file's text.
+fn lock_place(text: &str) -> Option<&str> {
+    text.lines().find_map(|l| l.strip_prefix("place "))
+}
+
+/// Whether the holder of a lock with `text` is proven gone: its place is this process's place
+/// (same host, boot and pid namespace) and `/proc` does not list its pid. A lock from another
+/// host, boot or container, or without a place (an older washboard), is never proven gone.
+fn holder_gone(text: &str) -> bool {
+    let (Some(pid), Some(theirs), Some(ours)) = (lock_pid(text), lock_place(text), place()) else {
+        return false;
+    };
+    theirs == ours && !Path::new("/proc").join(pid.to_string()).exists()
 }
 
 /// Creates the lock file, taking over a stale one once.
@@ -346,8 +371,8 @@ fn take_lock(lock: &Path) -> Result<(), Error> {
         Err(_) => {}
     }
     let text = std::fs::read_to_string(lock).unwrap_or_default();
-    match lock_pid(&text) {
-        Some(pid) if !process_alive(pid) => {
+    match holder_gone(&text) {
+        true => {
             // Stale: remove it only if it still is the same stale lock, then race for it.
             if std::fs::read_to_string(lock).unwrap_or_default() == text {
                 let _ = std::fs::remove_file(lock);
@@ -360,8 +385,8 @@ fn take_lock(lock: &Path) -> Result<(), Error> {
                 Err(e) => Err(Error::io(lock, e)),
             }
         }
-        // Alive, or unreadable (being written this instant, or not ours): in use.
-        _ => Err(busy(if text.is_empty() {
+        // Alive, elsewhere, or unreadable (being written this instant): in use.
+        false => Err(busy(if text.is_empty() {
             "a run whose lock file is empty or unreadable"
         } else {
             &text
@@ -498,7 +523,8 @@ mod tests {
     }
 
     /// One run per folder: a live holder (this process) makes the second open fail with the
-    /// holder named; a lock of a dead process is taken over.
+    /// holder named; a lock of a dead process of this place is taken over, one from another
+    /// place (host, boot, pid namespace) or without a place never.
     #[test]
     fn a_folder_is_locked_and_a_stale_lock_is_taken_over() {
         let dir = fresh_dir("lock");
@@ -515,10 +541,28 @@ mod tests {
         let mut child = std::process::Command::new("true").spawn().unwrap();
         let dead = child.id();
         child.wait().unwrap();
-        std::fs::write(dir.join(LOCK_FILE), format!("pid {dead}\ncommand killed\n")).unwrap();
+        let here = place().expect("Linux: /proc tells the place");
+        // The same dead pid on another host (or boot, or container) proves nothing: refused.
+        for elsewhere in [String::from("other-host 0 pid:[1]"), String::new()] {
+            let text = if elsewhere.is_empty() {
+                format!("pid {dead}\ncommand an older washboard without a place\n")
+            } else {
+                format!("pid {dead}\nplace {elsewhere}\ncommand elsewhere\n")
+            };
+            std::fs::write(dir.join(LOCK_FILE), &text).unwrap();
+            let err = OutputDir::open(&dir).unwrap_err();
+            assert_eq!(err.exit_code(), 2, "{text}");
+            assert_eq!(std::fs::read_to_string(dir.join(LOCK_FILE)).unwrap(), text);
+        }
+        std::fs::write(
+            dir.join(LOCK_FILE),
+            format!("pid {dead}\nplace {here}\ncommand killed\n"),
+        )
+        .unwrap();
         let taken = OutputDir::open(&dir).unwrap();
         let now = std::fs::read_to_string(dir.join(LOCK_FILE)).unwrap();
         assert_eq!(lock_pid(&now), Some(std::process::id()));
+        assert_eq!(lock_place(&now), Some(here.as_str()));
         drop(taken);
         std::fs::remove_dir_all(&dir).unwrap();
     }
