@@ -547,3 +547,46 @@ fn the_shipped_sweep_validates_and_its_cases_run() {
     assert!(linear[5].parse::<f64>().unwrap() < 1e-12, "{linear:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A sweep folder belongs to one sweep: a second sweep over another base scenario into it is
+/// refused (exit 2, naming `--out`) and leaves the first sweep's files as they were; the same
+/// sweep again (as its shards do) is welcome.
+#[test]
+fn another_sweep_into_the_same_folder_is_refused() {
+    let dir = fresh("two-sweeps");
+    let mut first = fig7_sweep();
+    first["axes"] = json!([{ "path": "study.vehicles", "values": [1] }]);
+    let file = write_sweep(&dir, &first);
+    let out = dir.join("out");
+    ok(&run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let table_before = std::fs::read(out.join("sweep.csv")).unwrap();
+    let mut second = first.clone();
+    second["base"] = json!(scenario("fig8-coulomb.json"));
+    let other = dir.join("other.json");
+    std::fs::write(&other, serde_json::to_string(&second).unwrap()).unwrap();
+    let refused = run(&[
+        "sweep",
+        other.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(refused.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains("--out") && stderr.contains("another sweep"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read(out.join("sweep.csv")).unwrap(), table_before);
+    ok(&run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -122,10 +122,34 @@ pub fn expanded_json(sweep: &Sweep) -> Value {
 
 /// Creates the sweep folder and writes `sweep.json` (the same bytes from every shard; left
 /// alone when it already holds them, and a shard that lost a race to write them is fine).
+///
+/// **A folder holds one sweep.** The folder belongs to the sweep of its base scenario: another
+/// sweep over another base scenario into the same folder is refused (exit 2, nothing written),
+/// so two sweeps never mix their cases and tables; the shards, SLURM tasks and Dask workers of
+/// one sweep (the same base) share it, each case locked by its run as any run folder. Changing
+/// only the axes or columns of a sweep keeps the folder (cases already finished for the same
+/// scenario are reused).
 pub fn prepare(plan: &Plan) -> Result<(), Error> {
-    std::fs::create_dir_all(plan.dir.join("cases")).map_err(|e| Error::io(&plan.dir, e))?;
-    let text = serde_json::to_string_pretty(&expanded_json(&plan.sweep))?;
+    let expanded = expanded_json(&plan.sweep);
+    let text = serde_json::to_string_pretty(&expanded)?;
     let file = plan.dir.join("sweep.json");
+    if let Some(held) = std::fs::read(&file)
+        .ok()
+        .and_then(|bytes| serde_json::from_slice::<Value>(&bytes).ok())
+        && held.get("base") != Some(&expanded["base"])
+    {
+        return Err(Error::Scenario {
+            file: plan.sweep.file.clone(),
+            source: washboard_error::ScenarioError::new(
+                "--out",
+                format!(
+                    "{} holds another sweep (its sweep.json has another base scenario): choose another --out, or remove that folder",
+                    plan.dir.display()
+                ),
+            ),
+        });
+    }
+    std::fs::create_dir_all(plan.dir.join("cases")).map_err(|e| Error::io(&plan.dir, e))?;
     let same = || std::fs::read(&file).is_ok_and(|bytes| bytes == text.as_bytes());
     if same() {
         return Ok(());
