@@ -119,8 +119,13 @@ def test_a_bad_field_raises_scenario_error_naming_it(cli, root, tmp_path):
     with pytest.raises(washboard.ScenarioError) as e:
         washboard.run(root / "scenarios" / "fig7-bilinear.json", overrides={"vehicle.suspension.dampin": 1})
     assert e.value.path == "vehicle.suspension.dampin"
+    # One lap cannot reach the periodic state: under the periodic passage (the default `auto`
+    # would record a transient one instead) the run fails.
     with pytest.raises(washboard.RunError):
-        washboard.run(root / "scenarios" / "fig7-bilinear.json", overrides={"solver.max_laps": 1, "study.vehicles": 1})
+        washboard.run(
+            root / "scenarios" / "fig7-bilinear.json",
+            overrides={"solver.max_laps": 1, "study.vehicles": 1, "solver.passage": "periodic"},
+        )
 
 
 def test_check_gives_the_cli_groups(cli, root):
