@@ -13,6 +13,7 @@ mod multipass;
 mod paper_section2;
 mod paper_section3;
 mod pass_metrics;
+mod pass_theory;
 mod plots;
 mod road_profiles;
 mod road_scenarios;

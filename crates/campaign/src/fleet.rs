@@ -2,15 +2,15 @@
 //! sequence driven, and the linear cascade predicted for that sequence.
 //!
 //! **Prediction.** A linear vehicle maps the road's harmonic j, `U_j`, to
-//! `(1 + p G(v, jΩ_w) f(jΩ_w)²) U_j` in one pass (G the passage gain, f = sinc(k a/2) its contact
-//! patch): for a sequence of vehicles the prediction after k passes is the product of the
+//! `(1 + p G(v, jΩ_w) T(jΩ_w)) U_j` in one pass (G the passage gain, T the per-pass transfer of
+//! `washboard_plan::pass_theory`: `sinc²(k a/2)` for a patch, `sinc(k Δx/2)` for point contact):
+//! for a sequence of vehicles the prediction after k passes is the product of the
 //! factors of passes 1..k, each with its class's vehicle, patch and the pass's speed. It assumes
 //! every class linear and the linear law Δu = p·N; the first- and multi-harmonic balance
 //! cascades assume one quarter car at one speed and are left out for traffic (with the reason).
 
 use super::Prediction;
 use num_complex::Complex64;
-use washboard_harmonic::linear::contact_patch_factor;
 use washboard_plan::MultipassPlan;
 use washboard_plan::traffic::{Draw, FleetPlan};
 use washboard_spectrum::Harmonic;
@@ -88,17 +88,13 @@ fn linear(
     let harmonics = initial.len();
     let omega_w = plan.ring.wavenumber();
     let base = initial[0].amplitude;
-    // Per class and harmonic: p·f², and the factor at a fixed speed (computed once).
+    let theory = fleet.theory(p, plan.ring.spacing())?;
+    // Per class and harmonic the factor 1 + z at a fixed speed (computed once).
     let mut fixed: Vec<Option<Vec<Complex64>>> = Vec::with_capacity(fleet.classes.len());
     let factor = |class: usize, speed: f64, j: usize| -> Result<Complex64, String> {
-        let c = &fleet.classes[class];
-        let lin = c.linear.as_ref().map_err(Clone::clone)?;
-        let k = j as f64 * omega_w;
-        let f = contact_patch_factor(k, c.vehicle.contact_length());
-        let g = lin
-            .passage_gain(speed, k)
-            .map_err(|e| format!("class `{}` at {speed} m/s: {e}", c.name))?;
-        Ok(Complex64::new(1.0, 0.0) + g * (p * f * f))
+        theory
+            .factor_at(class, speed, j as f64 * omega_w)
+            .map_err(|e| format!("at {speed} m/s: {e}"))
     };
     for (i, c) in fleet.classes.iter().enumerate() {
         fixed.push(if c.speed.is_fixed() {

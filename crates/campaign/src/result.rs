@@ -7,9 +7,9 @@ use super::{CampaignState, PassRecord};
 use num_complex::Complex64;
 use washboard_error::Error;
 use washboard_harmonic::hb1::QuarterCarGroups;
-use washboard_harmonic::linear::contact_patch_factor;
 use washboard_harmonic::mhb::{CascadeConfig, HbOrder, MhbConfig, predict_cascade};
 use washboard_harmonic::{CascadeTables, linear_cascade};
+use washboard_plan::pass_theory;
 use washboard_plan::{MultipassPlan, ShortWave};
 use washboard_road::Ring;
 use washboard_scenario::VehicleSpec;
@@ -145,9 +145,17 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
     let a = plan.vehicle.contact_length();
     let omega_w = plan.ring.wavenumber();
     let base = initial[0].amplitude;
-    let transfer: Vec<f64> = (0..=harmonics)
-        .map(|j| contact_patch_factor(j as f64 * omega_w, a))
-        .collect();
+    // The per-pass transfers of the one linear theory (washboard_plan::pass_theory): what the
+    // wheel sees (the patch; 1 for point contact) times the load window (the patch, or the
+    // sample's cell for point contact). The linear cascade takes their product, the
+    // harmonic-balance cascades each factor where it acts.
+    let dx = plan.ring.spacing();
+    let per_harmonic = |f: &dyn Fn(f64) -> f64| -> Vec<f64> {
+        (0..=harmonics).map(|j| f(j as f64 * omega_w)).collect()
+    };
+    let transfer = per_harmonic(&|k| pass_theory::transfer(k, a, dx));
+    let seen = per_harmonic(&|k| pass_theory::seen_factor(k, a));
+    let load = per_harmonic(&|k| pass_theory::load_factor(k, a, dx));
     // Linear frequency response, harmonic by harmonic (exact for a linear vehicle).
     if plan.vehicle.is_linear() {
         let coefficients: Vec<Complex64> = initial.iter().map(|h| h.coefficient).collect();
@@ -191,7 +199,8 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
                     vehicles,
                     harmonics,
                     order,
-                    transfer: Some(transfer.clone()),
+                    seen_transfer: Some(seen.clone()),
+                    load_transfer: Some(load.clone()),
                     initial: Some(initial_u.clone()),
                 };
                 predict_cascade(&config)

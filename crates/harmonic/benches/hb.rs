@@ -70,7 +70,8 @@ fn bench_hb(c: &mut Criterion) {
         vehicles: 100,
         harmonics: 10,
         order: HbOrder::Multi(MhbConfig::new(10)),
-        transfer: None,
+        seen_transfer: None,
+        load_transfer: None,
         initial: None,
     };
     c.bench_function("cascade_mhb_h10_100_vehicles_bilinear", |b| {

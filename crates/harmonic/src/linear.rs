@@ -45,7 +45,8 @@
 //! (`F < 0`, the wheel presses harder) and `Δu = p·F < 0` lowers it.
 //!
 //! Short waves: for wavenumber `k` the per-pass factor with a contact patch is
-//! `|1 + p G(k) f(k)²|` ([`growth_factor`]), `f(k) = sinc(k a / 2)` ([`contact_patch_factor`]): the
+//! `|1 + p G(k) f(k)²|` ([`growth_factor`]), `f(k) = sinc(k a / 2)` ([`contact_patch_factor`]; with
+//! point contact the load window is the sample's cell instead: the plan's `pass_theory`): the
 //! patch filters both what the wheel sees and where its force goes.
 //!
 //! ## References
@@ -378,15 +379,10 @@ pub fn growth_factor(gain: Complex64, p: f64, patch: f64) -> f64 {
 }
 
 /// The uniform contact-patch factor `sinc(k a / 2) = sin(k a/2) / (k a/2)` [-] for wavenumber `k`
-/// [rad/m] and contact length `a` [m] (1 at `k a = 0`).
+/// [rad/m] and contact length `a` [m] (1 at `k a = 0`): [`washboard_road::patch::sinc`], the
+/// one `sinc` of the workspace.
 pub fn contact_patch_factor(wavenumber: f64, contact_length: f64) -> f64 {
-    let x = 0.5 * wavenumber * contact_length;
-    if x.abs() < 1e-4 {
-        // Taylor: the error of 1 − x²/6 is x⁴/120 < 1e-18 here.
-        1.0 - x * x / 6.0
-    } else {
-        x.sin() / x
-    }
+    washboard_road::patch::sinc(0.5 * wavenumber * contact_length)
 }
 
 /// Amplitude and phase tables `[k][j − 1]` (k = 0..=K vehicles, j = 1..=H) of a cascade.
@@ -394,8 +390,10 @@ pub type CascadeTables = (Vec<Vec<f64>>, Vec<Vec<f64>>);
 
 /// The linear cascade of a road's harmonics over `vehicles` passages of a linear vehicle: each
 /// passage multiplies harmonic j (wavenumber `j Ω_w`, `omega_w` [rad/m]) by
-/// `1 + p G(j Ω_w) f_j²` (exact for a linear vehicle and the linear law, `p` [m/N]), with
-/// `transfer[j] = f_j` the contact-patch factors (index 0..=H) and `initial[j − 1]` the complex
+/// `1 + p G(j Ω_w) T_j` (exact for a linear vehicle and the linear law, `p` [m/N]), with
+/// `transfer[j] = T_j` the per-pass transfers (index 0..=H: what the wheel sees times the load
+/// window, `sinc²(j Ω_w a/2)` for a patch, `sinc(j Ω_w Δx/2)` for point contact's cell means)
+/// and `initial[j − 1]` the complex
 /// coefficient `c_j` of harmonic j of the initial road. Amplitudes `2|c_j|/base`, phases
 /// `arg c_j` [rad], at speed `speed` [m/s].
 ///
@@ -417,14 +415,14 @@ pub fn linear_cascade(
         return Err(HarmonicError::InvalidParameter {
             name: "transfer",
             value: transfer.len() as f64,
-            reason: "one contact-patch factor per harmonic 0..=H",
+            reason: "one per-pass transfer per harmonic 0..=H",
         });
     }
     let mut amps = vec![vec![0.0; harmonics]; vehicles + 1];
     let mut phases = vec![vec![0.0; harmonics]; vehicles + 1];
     for j in 1..=harmonics {
         let g = vehicle.passage_gain(speed, j as f64 * omega_w)?;
-        let factor = Complex64::new(1.0, 0.0) + g * (p * transfer[j] * transfer[j]);
+        let factor = Complex64::new(1.0, 0.0) + g * (p * transfer[j]);
         let mut u = initial[j - 1];
         for k in 0..=vehicles {
             amps[k][j - 1] = 2.0 * u.norm() / base;
@@ -490,9 +488,10 @@ mod tests {
 
     #[test]
     fn patch_factor_continuous_at_switch() {
-        // Both branches agree at the switch point to round-off (x⁴/120 ≈ 1e-18 truncation).
-        let a = contact_patch_factor(2e-4 * (1.0 - 1e-12), 1.0);
-        let b = contact_patch_factor(2e-4 * (1.0 + 1e-12), 1.0);
+        // Both branches of road's sinc agree at its switch point |z| = 1e-3 (k a = 2e-3) to
+        // round-off (truncation z⁶/5040 ≈ 2e-22).
+        let a = contact_patch_factor(2e-3 * (1.0 - 1e-12), 1.0);
+        let b = contact_patch_factor(2e-3 * (1.0 + 1e-12), 1.0);
         assert!((a - b).abs() < 1e-15);
     }
 }

@@ -29,7 +29,8 @@ fn config(
         vehicles,
         harmonics,
         order,
-        transfer: None,
+        seen_transfer: None,
+        load_transfer: None,
         initial: None,
     }
 }
@@ -72,7 +73,8 @@ fn linear_cascade_is_v_to_the_k_with_k_delta_eps() {
 
 #[test]
 fn linear_multi_harmonic_road_with_contact_patch_factors() {
-    // With factors f_j the wheel sees f_j U_j and the road receives p̂ f_j N_j, so each harmonic
+    // With seen factors f_j (and no separate load window) the wheel sees f_j U_j and the road
+    // receives p̂ f_j N_j, so each harmonic
     // of a linear car is multiplied per pass by 1 + p̂ f_j² G(jη).
     let h = 5;
     let groups = QuarterCarGroups {
@@ -90,7 +92,7 @@ fn linear_multi_harmonic_road_with_contact_patch_factors() {
         .map(|j| Complex64::from_polar(1.0 / (1 + j) as f64, 0.4 * j as f64))
         .collect();
     let mut cfg = config(groups, p_hat, 20, h, HbOrder::Multi(MhbConfig::new(h)));
-    cfg.transfer = Some(transfer.clone());
+    cfg.seen_transfer = Some(transfer.clone());
     cfg.initial = Some(initial.clone());
     let res = predict_cascade(&cfg).unwrap();
     for j in 1..=h {
@@ -101,6 +103,20 @@ fn linear_multi_harmonic_road_with_contact_patch_factors() {
         assert!(
             (res.spectra[20][j] - expect).norm() <= 1e-11 * expect.norm(),
             "harmonic {j}"
+        );
+    }
+    // A load window other than what the wheel sees (point contact's cell means): the wheel
+    // sees f_j U_j, the road receives p̂ l_j N_j, so the factor is 1 + p̂ f_j l_j G(jη).
+    let load: Vec<f64> = (0..=h).map(|j| 1.0 - 0.03 * j as f64).collect();
+    cfg.load_transfer = Some(load.clone());
+    let res = predict_cascade(&cfg).unwrap();
+    for j in 1..=h {
+        let t = transfer[j] * load[j];
+        let factor = c(1.0, 0.0) + g_lin(groups.beta, j as f64 * groups.eta) * (p_hat * t);
+        let expect = initial[j] * factor.powu(20);
+        assert!(
+            (res.spectra[20][j] - expect).norm() <= 1e-11 * expect.norm(),
+            "harmonic {j} with a separate load window"
         );
     }
 }
@@ -277,11 +293,20 @@ fn cascade_errors_are_structured() {
         Err(HarmonicError::LengthMismatch { .. })
     ));
     cfg.order = HbOrder::First;
-    cfg.transfer = Some(vec![1.0; 2]);
+    cfg.seen_transfer = Some(vec![1.0; 2]);
     assert!(matches!(
         predict_cascade(&cfg),
         Err(HarmonicError::LengthMismatch {
-            what: "transfer",
+            what: "seen_transfer",
+            ..
+        })
+    ));
+    cfg.seen_transfer = None;
+    cfg.load_transfer = Some(vec![1.0; 2]);
+    assert!(matches!(
+        predict_cascade(&cfg),
+        Err(HarmonicError::LengthMismatch {
+            what: "load_transfer",
             ..
         })
     ));

@@ -14,6 +14,9 @@ mod digest;
 pub mod identity;
 pub mod linear;
 mod multipass;
+pub mod pass_theory;
+#[cfg(test)]
+mod pass_theory_tests;
 pub mod ring;
 pub mod scaling;
 pub mod solver;

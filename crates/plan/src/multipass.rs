@@ -3,9 +3,10 @@
 
 use super::ring::initial_ring_with_warnings;
 use super::traffic::FleetPlan;
+use crate::pass_theory::PassTheory;
 use crate::solver::{integrator_options, steady_settings};
 use washboard_error::{Error, ScenarioError};
-use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
+use washboard_harmonic::linear::LinearVehicle;
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, PassageMode, Vehicle};
 use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, Ring};
 use washboard_scenario::stop::StopSpec;
@@ -15,8 +16,9 @@ use washboard_scenario::{
 use washboard_spectrum::{Analyser, Harmonic};
 use washboard_vehicle::{Suspension, WheeledHalfCar, WheeledQuarterCar};
 
-/// The linear per-pass growth factor `|1 + p G(k) f(k)²|` at its largest over the resolved
-/// wavenumbers of the ring (bins 1..=N/2), with where it lies.
+/// The linear per-pass growth factor `|1 + p G(k) T(k)|` ([`crate::pass_theory`]; a fleet's
+/// share-weighted geometric mean) at its largest over the resolved wavenumbers of the ring
+/// (bins 1..=N/2), with where it lies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShortWave {
     /// The largest growth factor [-].
@@ -177,30 +179,34 @@ pub fn vehicle_warnings(vehicle: &VehicleSpec) -> Vec<String> {
 }
 
 fn short_wave(s: &Scenario, linear: &LinearVehicle) -> Result<ShortWave, String> {
-    let n = s.road.samples();
-    let ks = washboard_spectrum::wavenumbers(n, s.road.spacing());
-    let a = s.vehicle.contact_length();
-    let p = s.deformation.p();
-    let growth = |k: f64| {
-        linear
-            .growth_factor(s.speed, k, p, contact_patch_factor(k, a))
-            .map_err(|e| format!("short-wave growth: {e}"))
-    };
-    let mut best = (f64::NEG_INFINITY, 0usize);
-    for (m, &k) in ks.iter().enumerate().skip(1) {
-        let g = growth(k)?;
-        if g > best.0 {
-            best = (g, m);
-        }
+    let theory = PassTheory::single(
+        linear,
+        s.speed,
+        s.vehicle.contact_length(),
+        s.deformation.p(),
+        s.road.spacing(),
+    );
+    ShortWave::of(&theory, s)
+}
+
+impl ShortWave {
+    /// The report of `theory` over the ring of `s`: its per-pass growth factor
+    /// ([`PassTheory::growth`]) at its largest over bins 1..=N/2 and at the base wavenumber.
+    ///
+    /// # Errors
+    /// A gain that does not exist (named with its class).
+    pub fn of(theory: &PassTheory<'_>, s: &Scenario) -> Result<Self, String> {
+        let m = theory
+            .max_over_ring(s.road.samples(), s.road.wavenumber(), |t, k| t.growth(k))
+            .map_err(|e| format!("short-wave growth: {e}"))?;
+        Ok(Self {
+            max_growth_factor: m.max,
+            wavenumber: m.wavenumber,
+            bin: m.bin,
+            at_nyquist: m.at_nyquist,
+            base_growth_factor: m.base,
+        })
     }
-    let base = growth(s.road.wavenumber())?;
-    Ok(ShortWave {
-        max_growth_factor: best.0,
-        wavenumber: ks[best.1],
-        bin: best.1,
-        at_nyquist: best.1 == ks.len() - 1,
-        base_growth_factor: base,
-    })
 }
 
 /// The passage kind a scenario's solver settings ask for.
@@ -323,8 +329,18 @@ impl MultipassPlan {
             ));
         }
         let linear = linear_part(&s.vehicle);
-        let scaling = (passes_per_vehicle > 1)
-            .then(|| super::scaling::estimate(s, &linear, vehicles, passes_per_vehicle));
+        let scaling = (passes_per_vehicle > 1).then(|| {
+            let theory = linear.as_ref().map_err(Clone::clone).map(|l| {
+                PassTheory::single(
+                    l,
+                    s.speed,
+                    s.vehicle.contact_length(),
+                    s.deformation.p(),
+                    s.road.spacing(),
+                )
+            });
+            super::scaling::estimate(s, theory.as_ref(), vehicles, passes_per_vehicle)
+        });
         let short_wave = linear
             .as_ref()
             .map_err(Clone::clone)
@@ -359,15 +375,29 @@ impl MultipassPlan {
         .with_traffic(s, vehicles)
     }
 
-    /// The plan with the traffic of `s` (if any) planned; a mixed fleet's short-wave report is
-    /// the fleet's ([`super::traffic::short_wave`]).
+    /// The plan with the traffic of `s` (if any) planned; a mixed fleet's short-wave report and
+    /// pass-scaling estimate are the fleet's ([`FleetPlan::theory`]).
     fn with_traffic(mut self, s: &Scenario, vehicles: usize) -> Result<Self, Error> {
         let Some(t) = &s.traffic else {
             return Ok(self);
         };
         let fleet = FleetPlan::new(s, t, vehicles)?;
+        let theory = fleet.theory(s.deformation.p(), s.road.spacing());
         if !fleet.is_one_vehicle() {
-            self.short_wave = super::traffic::short_wave(s, &fleet);
+            self.short_wave = theory
+                .as_ref()
+                .map_err(Clone::clone)
+                .and_then(|t| ShortWave::of(t, s));
+        }
+        if self.passes_per_vehicle > 1 {
+            // Every class's steps carry the error, each as often as its share: the fleet's
+            // estimate (not the first class's alone).
+            self.scaling = Some(super::scaling::estimate(
+                s,
+                theory.as_ref(),
+                vehicles,
+                self.passes_per_vehicle,
+            ));
         }
         self.fleet = Some(fleet);
         Ok(self)

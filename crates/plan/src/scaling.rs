@@ -1,14 +1,16 @@
 //! The error of pass scaling (`study.passes_per_vehicle` M) and when it is warned about.
 //!
 //! **Derivation.** Under the linear law a linear vehicle multiplies every road mode of
-//! wavenumber k by `g = 1 + z` per passage, `z = p·G(k)·f(k)²` (passage gain G, patch factor f;
-//! V = |g|). One scaled step holds the loads fixed over its M passes, so it multiplies the mode
+//! wavenumber k by `g = 1 + z` per passage, `z = p·G(k)·T(k)` (passage gain G, per-pass
+//! transfer T of [`crate::pass_theory`]; V = |g|). One scaled step holds the loads fixed over its M passes, so it multiplies the mode
 //! by `h = 1 + M z` instead of `g^M`: it is the forward-Euler step of size M of the pass-by-pass
 //! evolution. With `ln h − M ln g = −M(M−1) z²/2 + O(M³ z³)`, the relative error of one step is
 //! `≈ M(M−1)|z|²/2`, and the logarithmic errors of K steps add: `E ≈ K·M(M−1)|z|²/2`. Equal to
 //! 0 for M = 1; it grows as the square of `M|z|`, so `M·|g − 1| ≪ 1` is the condition for
 //! scaling to be accurate. With a decay the per-pass z shrinks by `n^(b−1) ≤ 1`, so the bound
-//! with the first pass's z is conservative.
+//! with the first pass's z is conservative. A fleet's steps are each one class's: their
+//! logarithmic errors add, class c's in a share s_c of the steps, so `E ≈ K·M(M−1)/2·
+//! max_k Σ_c s_c|z_c(k)|²` (all classes at their reference speeds).
 //!
 //! **Assumptions, checked or stated where they are used:** the linear law (the power law has
 //! no linear growth factor: the estimate is not made and a warning says so); the vehicle's
@@ -19,7 +21,7 @@
 //! is 1.30e-2, 5.19e-2, 0.117, 0.247 where the base's measured error against M = 1 is 1.09e-2,
 //! 4.18e-2, 8.80e-2, 0.165; the maximum over all wavenumbers is ten times larger there).
 
-use washboard_harmonic::linear::{LinearVehicle, contact_patch_factor};
+use crate::pass_theory::PassTheory;
 use washboard_scenario::{DeformationSpec, Scenario};
 
 /// The relative cascade error `E` above which pass scaling is warned about [-]: a per-mille
@@ -32,7 +34,8 @@ pub const SCALING_ERROR_WARNING: f64 = 1e-3;
 pub struct ScalingError {
     /// Represented passes per simulated passage M.
     pub passes_per_vehicle: usize,
-    /// The largest `|z| = |g − 1|` [-] over the ring's resolved wavenumbers.
+    /// The largest `|z| = |g − 1|` [-] over the ring's resolved wavenumbers (a fleet's
+    /// share-weighted root mean square `(Σ_c s_c|z_c|²)^½`).
     pub max_change: f64,
     /// The wavelength [m] where it lies.
     pub wavelength: f64,
@@ -46,49 +49,40 @@ pub struct ScalingError {
     pub base_total: f64,
 }
 
-/// The estimate for `vehicles` K simulated passages of M represented ones each, or why it
-/// cannot be made (the power law, no linear part, a gain that does not exist).
+/// The estimate for `vehicles` K simulated passages of M represented ones each, from the linear
+/// theory of a pass `theory` ([`crate::pass_theory`]: one vehicle, or every class of a fleet
+/// with its share), or why it cannot be made (the power law, no linear part, a gain that does
+/// not exist).
+///
+/// A fleet's steps carry each class's error as often as its share: the per-step error is
+/// `M(M−1)/2·Σ_c s_c|z_c(k)|²` ([`PassTheory::mean_square_change`]), maximised over the ring's
+/// wavenumbers; `max_change` and `base_change` report its root, `(Σ_c s_c|z_c|²)^½` (`|z|` for
+/// one vehicle).
 pub fn estimate(
     s: &Scenario,
-    linear: &Result<LinearVehicle, String>,
+    theory: Result<&PassTheory<'_>, &String>,
     vehicles: usize,
     passes_per_vehicle: usize,
 ) -> Result<ScalingError, String> {
-    let DeformationSpec::Linear { p } = s.deformation else {
+    let DeformationSpec::Linear { .. } = s.deformation else {
         return Err("the power law has no linear growth factor to bound it by".into());
     };
-    let linear = linear.as_ref().map_err(Clone::clone)?;
-    let (n, a) = (s.road.samples(), s.vehicle.contact_length());
-    let ks = washboard_spectrum::wavenumbers(n, s.road.spacing());
-    let mut best = (0.0_f64, f64::INFINITY);
-    for &k in ks.iter().skip(1) {
-        let gain = linear
-            .passage_gain(s.speed, k)
-            .map_err(|e| format!("passage gain: {e}"))?;
-        let f = contact_patch_factor(k, a);
-        let z = (p * f * f * gain).norm();
-        if z > best.0 {
-            best = (z, std::f64::consts::TAU / k);
-        }
-    }
-    let base = {
-        let k = s.road.wavenumber();
-        let gain = linear
-            .passage_gain(s.speed, k)
-            .map_err(|e| format!("passage gain: {e}"))?;
-        let f = contact_patch_factor(k, a);
-        (p * f * f * gain).norm()
-    };
+    let theory = theory.map_err(Clone::clone)?;
+    let m2 = theory
+        .max_over_ring(s.road.samples(), s.road.wavenumber(), |t, k| {
+            t.mean_square_change(k)
+        })
+        .map_err(|e| format!("passage gain: {e}"))?;
     let m = passes_per_vehicle as f64;
-    let per_step = |z: f64| m * (m - 1.0) * z * z / 2.0;
+    let per_step = |z2: f64| m * (m - 1.0) * z2 / 2.0;
     Ok(ScalingError {
         passes_per_vehicle,
-        max_change: best.0,
-        wavelength: best.1,
-        per_step: per_step(best.0),
-        total: vehicles as f64 * per_step(best.0),
-        base_change: base,
-        base_total: vehicles as f64 * per_step(base),
+        max_change: m2.max.sqrt(),
+        wavelength: std::f64::consts::TAU / m2.wavenumber,
+        per_step: per_step(m2.max),
+        total: vehicles as f64 * per_step(m2.max),
+        base_change: m2.base.sqrt(),
+        base_total: vehicles as f64 * per_step(m2.base),
     })
 }
 

@@ -28,6 +28,7 @@
 //! `cᵢ(D) ≤ D·sᵢ` with the counts summing to D gives `cᵢ(D) = D·sᵢ` exactly, the deficits
 //! return to 0 and the pattern repeats with period D.
 
+use crate::pass_theory::{PassTheory, TheoryClass};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use washboard_error::{Error, ScenarioError};
@@ -289,42 +290,40 @@ impl FleetPlan {
     }
 }
 
-/// The short-wave report of a mixed fleet: per resolved wavenumber the share-weighted geometric
-/// mean of the classes' linear growth factors, `exp Σ_c s_c ln g_c(k)`, each class at its
-/// reference speed — the long-run growth per pass of a sequence with these shares (exact for
-/// fixed speeds: the factors of a linear vehicle multiply, whatever their order; a speed
-/// distribution enters by its reference speed only). Errors say why it cannot be computed.
-pub fn short_wave(s: &Scenario, fleet: &FleetPlan) -> Result<super::ShortWave, String> {
-    use washboard_harmonic::linear::contact_patch_factor;
-    let n = s.road.samples();
-    let ks = washboard_spectrum::wavenumbers(n, s.road.spacing());
-    let p = s.deformation.p();
-    let growth = |k: f64| -> Result<f64, String> {
-        let mut log = 0.0;
-        for c in &fleet.classes {
-            let lin = c.linear.as_ref().map_err(Clone::clone)?;
-            let f = contact_patch_factor(k, c.vehicle.contact_length());
-            let g = lin
-                .growth_factor(c.speed.reference(), k, p, f)
-                .map_err(|e| format!("short-wave growth of class `{}`: {e}", c.name))?;
-            log += c.share * g.ln();
-        }
-        Ok(log.exp())
-    };
-    let mut best = (f64::NEG_INFINITY, 0usize);
-    for (m, &k) in ks.iter().enumerate().skip(1) {
-        let g = growth(k)?;
-        if g > best.0 {
-            best = (g, m);
-        }
+impl FleetPlan {
+    /// The fleet's linear theory of a pass ([`crate::pass_theory`]) under the factor `p` [m/N]
+    /// on a ring of spacing `Δx` [m]: each class with its share, linear part, reference speed
+    /// and contact length. Its growth is the share-weighted geometric mean of the classes'
+    /// factors, `exp Σ_c s_c ln|g_c(k)|` — the long-run growth per pass of a sequence with these
+    /// shares (exact for fixed speeds: the factors of a linear vehicle multiply, whatever their
+    /// order; a speed distribution enters by its reference speed only).
+    ///
+    /// # Errors
+    /// A class without a linear part (why, named with the class).
+    pub fn theory(&self, p: f64, spacing: f64) -> Result<PassTheory<'_>, String> {
+        let classes = self
+            .classes
+            .iter()
+            .map(|c| {
+                let linear = c
+                    .linear
+                    .as_ref()
+                    .map_err(|e| format!("class `{}`: {e}", c.name))?;
+                Ok(TheoryClass {
+                    name: &c.name,
+                    share: c.share,
+                    linear,
+                    speed: c.speed.reference(),
+                    contact_length: c.vehicle.contact_length(),
+                })
+            })
+            .collect::<Result<_, String>>()?;
+        Ok(PassTheory {
+            classes,
+            p,
+            spacing,
+        })
     }
-    Ok(super::ShortWave {
-        max_growth_factor: best.0,
-        wavenumber: ks[best.1],
-        bin: best.1,
-        at_nyquist: best.1 == ks.len() - 1,
-        base_growth_factor: growth(s.road.wavenumber())?,
-    })
 }
 
 impl FleetPlan {

@@ -28,9 +28,13 @@ pub struct CascadeConfig {
     pub harmonics: usize,
     /// The harmonic balance used for each passage.
     pub order: HbOrder,
-    /// Optional contact-patch factors `f_0..=f_H` (length H + 1, index = harmonic): the wheel
-    /// sees `f_j U_j` and the force is spread as `Δu_j = p̂ f_j N_j` (e.g. `sinc(j Ω_w a/2)`).
-    pub transfer: Option<Vec<f64>>,
+    /// Optional factors `f_0..=f_H` of what the wheel sees (length H + 1, index = harmonic): it
+    /// sees `f_j U_j` (a contact patch: `sinc(j Ω_w a/2)`; point contact: 1). `None`: all 1.
+    pub seen_transfer: Option<Vec<f64>>,
+    /// Optional factors `l_0..=l_H` of the load window (length H + 1): the force is spread as
+    /// `Δu_j = p̂ l_j N_j` (a patch: its `sinc(j Ω_w a/2)`; point contact: the cell mean
+    /// `sinc(j Ω_w Δx/2)`). `None`: the seen factors (a patch, both filters equal).
+    pub load_transfer: Option<Vec<f64>>,
     /// Initial road `U_0..=U_H` (length H + 1); `None`: `u0 = cos θ` (U_1 = 1).
     pub initial: Option<Vec<Complex64>>,
 }
@@ -50,6 +54,20 @@ pub struct CascadeResult {
     /// Per passage: whether the MHB balanced the exact `sgn(x')` (false for first order, for
     /// r = 0, and where it fell back to the regularised friction), length K.
     pub exact_friction: Vec<bool>,
+}
+
+/// Per-harmonic factors `0..=h` of `name`: the given ones (length h + 1, finite), or all 1.
+fn factors(name: &'static str, given: Option<&[f64]>, h: usize) -> Result<Vec<f64>, HarmonicError> {
+    match given {
+        Some(f) => {
+            check_len(name, f.len(), h + 1)?;
+            if let Some(bad) = f.iter().find(|v| !v.is_finite()) {
+                return Err(invalid(name, *bad, "factors must be finite"));
+            }
+            Ok(f.to_vec())
+        }
+        None => Ok(vec![1.0; h + 1]),
+    }
 }
 
 /// Spectral pass-by-pass prediction of the road's harmonics under K identical quarter cars.
@@ -76,15 +94,10 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
     if !config.p_hat.is_finite() {
         return Err(invalid("p_hat", config.p_hat, "must be finite"));
     }
-    let transfer = match &config.transfer {
-        Some(f) => {
-            check_len("transfer", f.len(), h + 1)?;
-            if let Some(bad) = f.iter().find(|v| !v.is_finite()) {
-                return Err(invalid("transfer", *bad, "factors must be finite"));
-            }
-            f.clone()
-        }
-        None => vec![1.0; h + 1],
+    let seen = factors("seen_transfer", config.seen_transfer.as_deref(), h)?;
+    let load = match &config.load_transfer {
+        Some(_) => factors("load_transfer", config.load_transfer.as_deref(), h)?,
+        None => seen.clone(),
     };
     let mut road = match &config.initial {
         Some(u) => {
@@ -120,7 +133,7 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
             vehicle,
             source: Box::new(e),
         };
-        let seen: Vec<Complex64> = road.iter().zip(&transfer).map(|(u, f)| u * *f).collect();
+        let seen: Vec<Complex64> = road.iter().zip(&seen).map(|(u, f)| u * *f).collect();
         let force = match solver.as_mut() {
             None => {
                 newton_iterations.push(0);
@@ -135,7 +148,7 @@ pub fn predict_cascade(config: &CascadeConfig) -> Result<CascadeResult, Harmonic
                 sol.force
             }
         };
-        for ((u, n), f) in road.iter_mut().zip(&force).zip(&transfer) {
+        for ((u, n), f) in road.iter_mut().zip(&force).zip(&load) {
             *u += *n * (config.p_hat * f);
         }
         spectra.push(road.clone());

@@ -94,7 +94,11 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
                 "bin": s.bin,
                 "at_nyquist": s.at_nyquist,
                 "base_growth_factor": s.base_growth_factor,
-                "law": "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k a/2)^2|",
+                "law": if r.numerics.patch {
+                    "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k a/2)^2|"
+                } else {
+                    "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k dx/2)| (point contact: the cell-mean load window)"
+                },
             }),
         );
     }

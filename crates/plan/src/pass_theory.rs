@@ -1,0 +1,231 @@
+//! The linear theory of one pass, written once: the per-pass change of each ring mode that the
+//! short-wave report, the pass-scaling error estimate and the campaign's linear predictions
+//! read.
+//!
+//! Under the linear law a linear vehicle multiplies a road mode of wavenumber k [rad/m] by
+//! `g(k) = 1 + z(k)` per passage, with
+//!
+//! `z(k) = p·G(v, k)·T(k)`,  `T(k) = sinc(k a/2)·sinc(k w/2)`,
+//!
+//! p [m/N] the law's factor, G the vehicle's passage gain at speed v, and T the two filters a
+//! mode passes in one passage: what the wheel sees (the contact patch of length a, the moving
+//! average `sinc(k a/2)`; 1 for point contact, whose wheel reads the spline of the samples) and
+//! the load window each sample receives the mean force over (the patch, `w = a`; the sample's
+//! cell, `w = Δx`, for point contact: see docs/numerics.md, "Road loads: cell means"). With a
+//! patch T is `sinc²(k a/2)`; with point contact `sinc(k Δx/2)`, which matters near the Nyquist
+//! wavenumber (`2/π` there).
+//!
+//! A fleet of classes c with shares s_c (each pass one class) multiplies the mode by
+//! `Π_c g_c^(n s_c)` over n passes on average: its per-pass growth factor is
+//! `exp(Σ_c s_c ln|g_c|)`.
+//!
+//! **Assumptions** (stated here, checked where they can fail): the linear law (the power law has
+//! no per-mode factor; callers refuse it), the vehicle's linear part (bilinear, friction and cubic
+//! terms dropped: [`LinearVehicle`]), every class at its reference speed (a speed distribution is
+//! represented by its reference speed), and a gain that exists (an undamped resonance returns
+//! the harmonic crate's error, named with its class).
+
+use num_complex::Complex64;
+use washboard_harmonic::linear::LinearVehicle;
+use washboard_road::patch::sinc;
+
+/// The per-pass transfer `T(k)` [-] of a road mode of wavenumber `k` [rad/m] (see the module
+/// docs): `sinc(k a/2)` (the seen road) times `sinc(k w/2)` (the load window), for a contact
+/// length `a` [m] and ring spacing `Δx` [m]; `w = a`, or `Δx` for point contact (`a = 0`).
+pub fn transfer(wavenumber: f64, contact_length: f64, spacing: f64) -> f64 {
+    seen_factor(wavenumber, contact_length) * load_factor(wavenumber, contact_length, spacing)
+}
+
+/// What the wheel sees of a mode of wavenumber `k` [rad/m] through a patch of length `a` [m]:
+/// `sinc(k a/2)` [-] (1 for point contact).
+pub fn seen_factor(wavenumber: f64, contact_length: f64) -> f64 {
+    sinc(0.5 * wavenumber * contact_length)
+}
+
+/// The load window's factor [-] on a mode of wavenumber `k` [rad/m]: the mean over the patch of
+/// length `a` [m], or over the cell `Δx` [m] for point contact, `sinc(k w/2)`.
+pub fn load_factor(wavenumber: f64, contact_length: f64, spacing: f64) -> f64 {
+    let window = if contact_length > 0.0 {
+        contact_length
+    } else {
+        spacing
+    };
+    sinc(0.5 * wavenumber * window)
+}
+
+/// One vehicle class as the linear theory sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct TheoryClass<'a> {
+    /// The class's name (in error messages; empty for a single vehicle).
+    pub name: &'a str,
+    /// Its share of the passes [-] (1 for a single vehicle; the shares sum to 1).
+    pub share: f64,
+    /// Its linear part.
+    pub linear: &'a LinearVehicle,
+    /// Its (reference) speed [m/s].
+    pub speed: f64,
+    /// Its contact length a [m] (0: point contact).
+    pub contact_length: f64,
+}
+
+/// The linear theory of one pass of a fleet over a ring of spacing Δx (see the module docs).
+#[derive(Debug, Clone)]
+pub struct PassTheory<'a> {
+    /// The classes (one for a single vehicle).
+    pub classes: Vec<TheoryClass<'a>>,
+    /// The law's factor p [m/N] per pass.
+    pub p: f64,
+    /// The ring's sample spacing Δx [m].
+    pub spacing: f64,
+}
+
+/// The largest of a per-mode quantity over the ring's resolved wavenumbers (bins 1..=N/2) and
+/// its value at the base wavenumber.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModeMax {
+    /// The largest value.
+    pub max: f64,
+    /// Its FFT bin (1..=N/2).
+    pub bin: usize,
+    /// Its wavenumber [rad/m].
+    pub wavenumber: f64,
+    /// True when it lies at the Nyquist bin N/2.
+    pub at_nyquist: bool,
+    /// The value at the base wavenumber.
+    pub base: f64,
+}
+
+impl<'a> PassTheory<'a> {
+    /// The theory of one vehicle (`linear` at `speed` [m/s] with contact length `a` [m]) under
+    /// the factor `p` [m/N] on a ring of spacing `Δx` [m].
+    pub fn single(
+        linear: &'a LinearVehicle,
+        speed: f64,
+        contact_length: f64,
+        p: f64,
+        spacing: f64,
+    ) -> Self {
+        Self {
+            classes: vec![TheoryClass {
+                name: "",
+                share: 1.0,
+                linear,
+                speed,
+                contact_length,
+            }],
+            p,
+            spacing,
+        }
+    }
+
+    /// `z_c(k) = p·G_c(v_c, k)·T_c(k)` [-] of class `class` at wavenumber `k` [rad/m].
+    ///
+    /// # Errors
+    /// A gain that does not exist (undamped resonance), naming the class.
+    pub fn change(&self, class: usize, wavenumber: f64) -> Result<Complex64, String> {
+        let c = &self.classes[class];
+        self.change_at(class, c.speed, wavenumber)
+    }
+
+    /// `z_c(k)` [-] of class `class` at speed `speed` [m/s] (a drawn speed) and wavenumber `k`
+    /// [rad/m].
+    ///
+    /// # Errors
+    /// As [`PassTheory::change`].
+    pub fn change_at(
+        &self,
+        class: usize,
+        speed: f64,
+        wavenumber: f64,
+    ) -> Result<Complex64, String> {
+        let c = &self.classes[class];
+        let gain = c
+            .linear
+            .passage_gain(speed, wavenumber)
+            .map_err(|e| self.named(class, e))?;
+        Ok(gain * (self.p * transfer(wavenumber, c.contact_length, self.spacing)))
+    }
+
+    /// The complex per-pass factor `g_c(k) = 1 + z_c(k)` [-] of class `class` at speed
+    /// `speed` [m/s] and wavenumber `k` [rad/m].
+    ///
+    /// # Errors
+    /// As [`PassTheory::change`].
+    pub fn factor_at(
+        &self,
+        class: usize,
+        speed: f64,
+        wavenumber: f64,
+    ) -> Result<Complex64, String> {
+        Ok(Complex64::new(1.0, 0.0) + self.change_at(class, speed, wavenumber)?)
+    }
+
+    /// The fleet's per-pass growth factor `exp(Σ_c s_c ln|1 + z_c(k)|)` [-] at `k` [rad/m]
+    /// (`|1 + z|` for one vehicle).
+    ///
+    /// # Errors
+    /// As [`PassTheory::change`].
+    pub fn growth(&self, wavenumber: f64) -> Result<f64, String> {
+        if let [c] = self.classes.as_slice() {
+            return Ok(self.factor_at(0, c.speed, wavenumber)?.norm());
+        }
+        let mut log = 0.0;
+        for (i, c) in self.classes.iter().enumerate() {
+            log += c.share * self.factor_at(i, c.speed, wavenumber)?.norm().ln();
+        }
+        Ok(log.exp())
+    }
+
+    /// The share-weighted mean of `|z_c(k)|²` [-] at `k` [rad/m]: what the pass-scaling error
+    /// of a step of each class adds on average (see [`crate::scaling`]).
+    ///
+    /// # Errors
+    /// As [`PassTheory::change`].
+    pub fn mean_square_change(&self, wavenumber: f64) -> Result<f64, String> {
+        let mut sum = 0.0;
+        for (i, c) in self.classes.iter().enumerate() {
+            sum += c.share * self.change(i, wavenumber)?.norm_sqr();
+        }
+        Ok(sum)
+    }
+
+    /// The largest of `value(k)` over the resolved wavenumbers of a ring of `samples` N
+    /// samples (bins 1..=N/2; the first of equal values), and `value` at `base` [rad/m].
+    ///
+    /// # Errors
+    /// The first error of `value`.
+    pub fn max_over_ring(
+        &self,
+        samples: usize,
+        base: f64,
+        value: impl Fn(&Self, f64) -> Result<f64, String>,
+    ) -> Result<ModeMax, String> {
+        let ks = washboard_spectrum::wavenumbers(samples, self.spacing);
+        let mut best = (f64::NEG_INFINITY, 0usize);
+        for (m, &k) in ks.iter().enumerate().skip(1) {
+            let g = value(self, k)?;
+            if g > best.0 {
+                best = (g, m);
+            }
+        }
+        if best.1 == 0 {
+            return Err(format!(
+                "a ring of {samples} samples resolves no wavenumber"
+            ));
+        }
+        Ok(ModeMax {
+            max: best.0,
+            bin: best.1,
+            wavenumber: ks[best.1],
+            at_nyquist: best.1 == ks.len() - 1,
+            base: value(self, base)?,
+        })
+    }
+
+    fn named(&self, class: usize, e: impl std::fmt::Display) -> String {
+        match self.classes[class].name {
+            "" => e.to_string(),
+            name => format!("class `{name}`: {e}"),
+        }
+    }
+}
