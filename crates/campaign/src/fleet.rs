@@ -88,7 +88,12 @@ fn linear(
     let harmonics = initial.len();
     let omega_w = plan.ring.wavenumber();
     let base = initial[0].amplitude;
-    let theory = fleet.theory(p, plan.ring.spacing())?;
+    if plan.laws.hardening.is_some() {
+        return Err("deformation.hardening changes the law's factor every pass; the linear prediction assumes a constant p".into());
+    }
+    // With relaxation and transport: each pass's factor of the pass theory (slope limit
+    // assumed inactive).
+    let theory = fleet.theory(p, plan.ring.spacing())?.with_laws(&plan.laws);
     // Per class and harmonic the factor 1 + z at a fixed speed (computed once).
     let mut fixed: Vec<Option<Vec<Complex64>>> = Vec::with_capacity(fleet.classes.len());
     let factor = |class: usize, speed: f64, j: usize| -> Result<Complex64, String> {

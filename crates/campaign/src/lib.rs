@@ -23,6 +23,7 @@
 
 pub mod deposition;
 pub mod fleet;
+pub mod laws;
 pub mod metrics;
 mod observer;
 pub mod progress;
@@ -138,6 +139,8 @@ pub struct CampaignState {
     pub metrics: Vec<PassMetrics>,
     /// The road after every `study.snapshot_every`-th vehicle: (vehicle, samples).
     pub snapshots: Vec<(usize, Vec<f64>)>,
+    /// The accumulated settlement S_i of every sample (`deformation.hardening`; `None` without).
+    pub settled: Option<washboard_road::HardeningState>,
 }
 
 /// Why a lap that did not close failed, from the passages so far: the events per lap and the
@@ -201,6 +204,8 @@ struct Work {
     rows: Vec<Vec<Harmonic>>,
     /// Band PSD rows for the remaining vehicles' metrics, each with room for every band.
     bands: Vec<Vec<Option<f64>>>,
+    /// The road laws' buffers (relaxation engine, compression loads, increments).
+    laws: laws::LawWork,
 }
 
 /// A multipass campaign: the plan, the state and the working buffers.
@@ -224,6 +229,10 @@ impl<'p> Campaign<'p> {
             passes: Vec::new(),
             metrics: Vec::new(),
             snapshots: Vec::new(),
+            settled: plan
+                .laws
+                .hardening
+                .map(|_| washboard_road::HardeningState::new(plan.ring.len())),
         };
         Self::from_state(plan, state)
     }
@@ -269,6 +278,7 @@ impl<'p> Campaign<'p> {
                 speed_passage: None,
                 rows,
                 bands,
+                laws: laws::LawWork::new(&plan.laws, plan.ring.len(), plan.ring.spacing())?,
             },
             state,
             initial_metrics,
@@ -325,10 +335,17 @@ impl<'p> Campaign<'p> {
         // Loads or road increments overflow when the road has blown up over the passes (a growth
         // factor above 1 compounded far past any physical validity) or when the vehicle's forces
         // are out of range from the start: say which, with the cure, not only the sample.
-        let deposited = plan
-            .deposition_for(class)
-            .apply(&mut self.state.ring, &lap.loads, vehicle)
-            .map_err(|e| {
+        let deposited = laws::deposit(
+            &plan.deposition_for(class),
+            &plan.laws,
+            plan.passes_per_vehicle,
+            &mut self.state.ring,
+            &lap.loads,
+            vehicle,
+            self.state.settled.as_mut(),
+            &mut work.laws,
+        )
+        .map_err(|e| {
                 let growth = self
                     .state
                     .tracker

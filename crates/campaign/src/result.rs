@@ -136,6 +136,9 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
             result: Err("deformation.decay changes the law's factor every pass; the predictions assume a constant p".into()),
         }];
     }
+    if !plan.laws.is_none() {
+        return law_predictions(plan, p, initial, vehicles);
+    }
     // A scaled step (loads held over M passes) is the linear law with the factor M·p: the
     // predictions are those of the step the campaign takes, so they measure the vehicle model,
     // not the scaling (whose error against M = 1 is estimated in `plan.scaling`). On the total
@@ -217,6 +220,70 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
         });
     }
     out
+}
+
+/// The predictions with road laws: the linear cascade of the pass theory with relaxation and
+/// transport (`washboard_plan::pass_theory`; a step of M passes with its loads held: the law's
+/// factor, the transport's mobility and the diffusivity times M), which assumes the slope
+/// limit inactive; none with hardening (its factor changes every pass, as the decay's) and no
+/// harmonic-balance cascade (they model the vertical law alone).
+fn law_predictions(
+    plan: &MultipassPlan,
+    p: f64,
+    initial: &[Harmonic],
+    vehicles: usize,
+) -> Vec<Prediction> {
+    let no_hb = Prediction {
+        name: "hb1",
+        result: Err("the harmonic-balance cascades model the vertical law alone, not deformation.relaxation, .transport or .hardening".into()),
+    };
+    if plan.laws.hardening.is_some() {
+        return vec![
+            Prediction {
+                name: "linear",
+                result: Err("deformation.hardening changes the law's factor every pass; the linear prediction assumes a constant p".into()),
+            },
+            no_hb,
+        ];
+    }
+    if !plan.vehicle.is_linear() {
+        return vec![no_hb];
+    }
+    let m = plan.passes_per_vehicle;
+    let result = plan.linear.clone().and_then(|lin| {
+        let theory = washboard_plan::pass_theory::PassTheory {
+            diffusivity: plan.laws.step_diffusivity(m),
+            transport: plan.laws.step_transport(m).flux_per_load(),
+            ..washboard_plan::pass_theory::PassTheory::single(
+                &lin,
+                plan.speed,
+                plan.vehicle.contact_length(),
+                p * m as f64,
+                plan.ring.spacing(),
+            )
+        };
+        let base = initial[0].amplitude;
+        let omega_w = plan.ring.wavenumber();
+        let mut amps = vec![Vec::with_capacity(initial.len()); vehicles + 1];
+        let mut phases = vec![Vec::with_capacity(initial.len()); vehicles + 1];
+        for (j, h) in initial.iter().enumerate() {
+            let factor = theory.factor_at(0, plan.speed, (j + 1) as f64 * omega_w)?;
+            let mut u = h.coefficient;
+            for k in 0..=vehicles {
+                amps[k].push(2.0 * u.norm() / base);
+                phases[k].push(u.arg());
+                u *= factor;
+            }
+        }
+        Ok((amps, phases))
+    });
+    vec![
+        Prediction {
+            name: "linear",
+            result,
+        },
+        no_hb,
+    ]
 }
 
 /// The warning for passages accepted with their periodicity residual stalled at its round-off

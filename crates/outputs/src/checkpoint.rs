@@ -35,7 +35,10 @@ pub const CHECKPOINT: &str = "checkpoint.json";
 /// Name of the append-only rows file in the output folder.
 pub const CHECKPOINT_ROWS: &str = "checkpoint_rows.jsonl";
 /// Version of the checkpoint format.
-pub const FORMAT: u32 = 4;
+pub const FORMAT: u32 = 5;
+/// The previous format, still resumed where it means the same: format 4 had no `settled`, so
+/// a run without `deformation.hardening` resumes from it.
+pub const PREVIOUS_FORMAT: u32 = 4;
 
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -45,6 +48,10 @@ struct StateFile {
     passes: usize,
     road: Vec<f64>,
     warm: Vec<Option<WarmStart>>,
+    /// The hardening's accumulated settlement S_i per sample, bit for bit (format 5; absent
+    /// without `deformation.hardening`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    settled: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -166,6 +173,7 @@ impl CheckpointObserver {
             passes: state.passes.len(),
             road: state.ring.snapshot(),
             warm: state.warm.clone(),
+            settled: state.settled.as_ref().map(|h| h.settled().to_vec()),
         })?)
     }
 
@@ -234,15 +242,19 @@ impl Observer for CheckpointObserver {
     }
 }
 
+/// A checkpoint refused: bad input naming the file and the field.
+fn refuse(file: &Path, field: &str, message: String) -> Error {
+    Error::Scenario {
+        file: file.to_path_buf(),
+        source: ScenarioError::new(format!("--resume: {field}").trim_end_matches(": "), message),
+    }
+}
+
 /// Loads and checks the checkpoint in `dir` against `plan`. Everything that does not fit —
 /// no checkpoint, one that does not parse, another scenario, a field of the wrong size or a
 /// non-finite value — is bad input (exit 2) naming the checkpoint file and the field.
 pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
     let path = dir.join(CHECKPOINT);
-    let refuse = |file: &Path, field: &str, message: String| Error::Scenario {
-        file: file.to_path_buf(),
-        source: ScenarioError::new(format!("--resume: {field}").trim_end_matches(": "), message),
-    };
     if !path.exists() {
         return Err(refuse(
             &path,
@@ -256,7 +268,8 @@ pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
     let state: StateFile = serde_json::from_str(&text)
         .map_err(|e| refuse(&path, "", format!("not a checkpoint: {e}")))?;
-    if state.format != FORMAT {
+    let old_without_hardening = state.format == PREVIOUS_FORMAT && plan.laws.hardening.is_none();
+    if state.format != FORMAT && !old_without_hardening {
         return Err(refuse(
             &path,
             "format",
@@ -449,9 +462,11 @@ pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
         }
         tracker.push(from_row(&parsed.row))?;
     }
+    let settled = settled_state(&path, plan, state.settled)?;
     let mut ring = plan.ring.clone();
     ring.samples_mut().copy_from_slice(&state.road);
     Ok(CampaignState {
+        settled,
         ring,
         tracker,
         warm: state.warm,
@@ -459,4 +474,39 @@ pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
         metrics,
         snapshots,
     })
+}
+
+/// The hardening's settlement of a checkpoint: present exactly when the plan hardens, one
+/// finite non-negative value per sample.
+fn settled_state(
+    path: &Path,
+    plan: &MultipassPlan,
+    settled: Option<Vec<f64>>,
+) -> Result<Option<washboard_road::HardeningState>, Error> {
+    match (settled, plan.laws.hardening.is_some()) {
+        (None, false) => Ok(None),
+        (None, true) => Err(refuse(
+            path,
+            "settled",
+            "missing: deformation.hardening needs the accumulated settlement".into(),
+        )),
+        (Some(_), false) => Err(refuse(
+            path,
+            "settled",
+            "present, but this run has no deformation.hardening".into(),
+        )),
+        (Some(values), true) => {
+            let n = plan.ring.len();
+            if values.len() != n {
+                return Err(refuse(
+                    path,
+                    "settled",
+                    format!("holds {} samples, the ring has {n}", values.len()),
+                ));
+            }
+            washboard_road::HardeningState::from_settled(values)
+                .map(Some)
+                .map_err(|e| refuse(path, "settled", e.to_string()))
+        }
+    }
 }

@@ -135,6 +135,25 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
     if s.deposition.decay != 1.0 {
         deformation["decay"] = json!({ "exponent": s.deposition.decay });
     }
+    // The road laws only where set (absent: the digests of earlier runs stay as they were);
+    // every field of a set law is written, defaults filled in.
+    let laws = &s.deposition.laws;
+    if let Some(r) = &laws.relaxation {
+        let mut v = json!({ "diffusivity": r.diffusivity, "per_second": r.per_second,
+                            "interval": r.interval });
+        if let Some(theta) = r.repose_angle {
+            v["repose_angle"] = json!(theta);
+        }
+        deformation["relaxation"] = v;
+    }
+    if let Some(t) = &laws.transport {
+        deformation["transport"] = json!({ "coefficient": t.coefficient,
+            "rolling_resistance": t.rolling_resistance, "traction": t.traction });
+    }
+    if let Some(h) = &laws.hardening {
+        deformation["hardening"] = json!({ "settlement_scale": h.settlement_scale,
+            "exponent": h.exponent });
+    }
     let method = match s.solver.method {
         SolverMethod::Auto => "auto",
         SolverMethod::Exact => "exact",

@@ -18,6 +18,7 @@ pub mod pass_theory;
 #[cfg(test)]
 mod pass_theory_tests;
 pub mod ring;
+pub mod road_laws;
 pub mod scaling;
 pub mod solver;
 pub mod traffic;

@@ -4,6 +4,7 @@
 use super::ring::initial_ring_with_warnings;
 use super::traffic::FleetPlan;
 use crate::pass_theory::PassTheory;
+use crate::road_laws::RoadLaws;
 use crate::solver::{integrator_options, steady_settings};
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::LinearVehicle;
@@ -83,6 +84,8 @@ pub struct MultipassPlan {
     pub road_warnings: Vec<String>,
     /// Mixed traffic (`None`: every pass is `vehicle` at `speed` through `passage` and `patch`).
     pub fleet: Option<FleetPlan>,
+    /// Relaxation, transport and hardening (none by default; [`crate::road_laws`]).
+    pub laws: RoadLaws,
 }
 
 /// The passage configuration of a scenario.
@@ -178,14 +181,15 @@ pub fn vehicle_warnings(vehicle: &VehicleSpec) -> Vec<String> {
     out
 }
 
-fn short_wave(s: &Scenario, linear: &LinearVehicle) -> Result<ShortWave, String> {
+fn short_wave(s: &Scenario, linear: &LinearVehicle, laws: &RoadLaws) -> Result<ShortWave, String> {
     let theory = PassTheory::single(
         linear,
         s.speed,
         s.vehicle.contact_length(),
         s.deformation.p(),
         s.road.spacing(),
-    );
+    )
+    .with_laws(laws);
     ShortWave::of(&theory, s)
 }
 
@@ -328,6 +332,7 @@ impl MultipassPlan {
                 "the initial road has no base harmonic to normalise by",
             ));
         }
+        let laws = RoadLaws::new(&s.deposition.laws, s.deposition.load)?;
         let linear = linear_part(&s.vehicle);
         let scaling = (passes_per_vehicle > 1).then(|| {
             let theory = linear.as_ref().map_err(Clone::clone).map(|l| {
@@ -338,13 +343,14 @@ impl MultipassPlan {
                     s.deformation.p(),
                     s.road.spacing(),
                 )
+                .with_laws(&laws)
             });
             super::scaling::estimate(s, theory.as_ref(), vehicles, passes_per_vehicle)
         });
         let short_wave = linear
             .as_ref()
             .map_err(Clone::clone)
-            .and_then(|l| short_wave(s, l));
+            .and_then(|l| short_wave(s, l, &laws));
         Self {
             vehicles,
             harmonics,
@@ -371,6 +377,7 @@ impl MultipassPlan {
             snapshot_every,
             road_warnings,
             fleet: None,
+            laws,
         }
         .with_traffic(s, vehicles)
     }
@@ -382,7 +389,10 @@ impl MultipassPlan {
             return Ok(self);
         };
         let fleet = FleetPlan::new(s, t, vehicles)?;
-        let theory = fleet.theory(s.deformation.p(), s.road.spacing());
+        let laws = self.laws;
+        let theory = fleet
+            .theory(s.deformation.p(), s.road.spacing())
+            .map(|t| t.with_laws(&laws));
         if !fleet.is_one_vehicle() {
             self.short_wave = theory
                 .as_ref()

@@ -15,6 +15,22 @@
 //! patch T is `sinc²(k a/2)`; with point contact `sinc(k Δx/2)`, which matters near the Nyquist
 //! wavenumber (`2/π` there).
 //!
+//! **Road laws** ([`crate::road_laws`]). With relaxation (diffusivity D per pass [m²]) and Exner
+//! transport (`κ(C_rr − τ)` [m²/N]) the pass maps the mode by
+//!
+//! `g(k) = e^(−D k²)·(1 + z(k) + z_T(k))`,  `z_T(k) = t(k)·κ(C_rr − τ)·N̂_c/û = −t(k)·κ(C_rr − τ)·G·T`,
+//!
+//! with `t(k) = −ik` ([`washboard_road::transport_factor`]; 0 at the Nyquist wavenumber): the
+//! transport reads the compression-positive load `N_c = Σ S_w − load`, whose mode is minus the
+//! dynamic load's, `N̂_c = −G·T·û` (the passage gain's load through the same load window), and
+//! the relaxation acts on the road after deposition and transport (the campaign's order). The
+//! uniform parts (the static load, the mean) move no mode. **Hardening** linearised around the
+//! uniform state (every sample settled by S̄ after m passes) is a uniform factor on p,
+//! `p_m = p(1 + S̄_m/s₀)^(−β)`, with `S̄_{m+1} = S̄_m + p_m Σ S_w`: the caller passes p_m. This
+//! leaves out the coupling through the settlement's own mode (a road mode perturbs S_i, which
+//! perturbs p_i), of relative size `β p Σ S_w/(s₀ + S̄)` per pass — small while a pass settles
+//! the road by far less than s₀.
+//!
 //! A fleet of classes c with shares s_c (each pass one class) multiplies the mode by
 //! `Π_c g_c^(n s_c)` over n passes on average: its per-pass growth factor is
 //! `exp(Σ_c s_c ln|g_c|)`.
@@ -77,6 +93,10 @@ pub struct PassTheory<'a> {
     pub p: f64,
     /// The ring's sample spacing Δx [m].
     pub spacing: f64,
+    /// The relaxation's diffusivity per pass D [m²] (0: none).
+    pub diffusivity: f64,
+    /// The transport's `κ(C_rr − τ)` [m²/N] per pass (0: none).
+    pub transport: f64,
 }
 
 /// The largest of a per-mode quantity over the ring's resolved wavenumbers (bins 1..=N/2) and
@@ -97,7 +117,7 @@ pub struct ModeMax {
 
 impl<'a> PassTheory<'a> {
     /// The theory of one vehicle (`linear` at `speed` [m/s] with contact length `a` [m]) under
-    /// the factor `p` [m/N] on a ring of spacing `Δx` [m].
+    /// the factor `p` [m/N] on a ring of spacing `Δx` [m], without road laws.
     pub fn single(
         linear: &'a LinearVehicle,
         speed: f64,
@@ -115,10 +135,24 @@ impl<'a> PassTheory<'a> {
             }],
             p,
             spacing,
+            diffusivity: 0.0,
+            transport: 0.0,
         }
     }
 
-    /// `z_c(k) = p·G_c(v_c, k)·T_c(k)` [-] of class `class` at wavenumber `k` [rad/m].
+    /// The theory with the road laws `laws` of one pass (relaxation and transport; hardening
+    /// enters through p, see the module docs).
+    pub fn with_laws(self, laws: &crate::road_laws::RoadLaws) -> Self {
+        Self {
+            diffusivity: laws.diffusivity,
+            transport: laws.transport.map_or(0.0, |t| t.flux_per_load()),
+            ..self
+        }
+    }
+
+    /// `z_c(k) + z_T,c(k)` [-] of class `class` at wavenumber `k` [rad/m]: the mode's change
+    /// by the vertical law (`z = p·G_c(v_c, k)·T_c(k)`) and by the transport, before the
+    /// relaxation (module docs).
     ///
     /// # Errors
     /// A gain that does not exist (undamped resonance), naming the class.
@@ -127,8 +161,8 @@ impl<'a> PassTheory<'a> {
         self.change_at(class, c.speed, wavenumber)
     }
 
-    /// `z_c(k)` [-] of class `class` at speed `speed` [m/s] (a drawn speed) and wavenumber `k`
-    /// [rad/m].
+    /// [`PassTheory::change`] of class `class` at speed `speed` [m/s] (a drawn speed) and
+    /// wavenumber `k` [rad/m].
     ///
     /// # Errors
     /// As [`PassTheory::change`].
@@ -143,11 +177,18 @@ impl<'a> PassTheory<'a> {
             .linear
             .passage_gain(speed, wavenumber)
             .map_err(|e| self.named(class, e))?;
-        Ok(gain * (self.p * transfer(wavenumber, c.contact_length, self.spacing)))
+        // The dynamic load's mode per unit road mode, through the seen and load filters.
+        let load = gain * transfer(wavenumber, c.contact_length, self.spacing);
+        if self.transport == 0.0 {
+            return Ok(load * self.p);
+        }
+        // The transport reads N_c = Σ S_w − load (compression positive): N̂_c = −load.
+        let moved = washboard_road::transport_factor(wavenumber, self.spacing) * self.transport;
+        Ok(load * self.p - moved * load)
     }
 
-    /// The complex per-pass factor `g_c(k) = 1 + z_c(k)` [-] of class `class` at speed
-    /// `speed` [m/s] and wavenumber `k` [rad/m].
+    /// The complex per-pass factor `g_c(k) = e^(−D k²)(1 + z_c(k) + z_T,c(k))` [-] of class
+    /// `class` at speed `speed` [m/s] and wavenumber `k` [rad/m].
     ///
     /// # Errors
     /// As [`PassTheory::change`].
@@ -157,7 +198,11 @@ impl<'a> PassTheory<'a> {
         speed: f64,
         wavenumber: f64,
     ) -> Result<Complex64, String> {
-        Ok(Complex64::new(1.0, 0.0) + self.change_at(class, speed, wavenumber)?)
+        let change = Complex64::new(1.0, 0.0) + self.change_at(class, speed, wavenumber)?;
+        if self.diffusivity == 0.0 {
+            return Ok(change);
+        }
+        Ok(change * washboard_road::relaxation_factor(wavenumber, self.diffusivity))
     }
 
     /// The fleet's per-pass growth factor `exp(Σ_c s_c ln|1 + z_c(k)|)` [-] at `k` [rad/m]
@@ -176,8 +221,9 @@ impl<'a> PassTheory<'a> {
         Ok(log.exp())
     }
 
-    /// The share-weighted mean of `|z_c(k)|²` [-] at `k` [rad/m]: what the pass-scaling error
-    /// of a step of each class adds on average (see [`crate::scaling`]).
+    /// The share-weighted mean of `|z_c(k) + z_T,c(k)|²` [-] at `k` [rad/m]: what the
+    /// pass-scaling error of a step of each class adds on average (see [`crate::scaling`]; the
+    /// relaxation of a step, `e^(−M D k²)`, is exact and adds none).
     ///
     /// # Errors
     /// As [`PassTheory::change`].

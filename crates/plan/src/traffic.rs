@@ -322,6 +322,8 @@ impl FleetPlan {
             classes,
             p,
             spacing,
+            diffusivity: 0.0,
+            transport: 0.0,
         })
     }
 }

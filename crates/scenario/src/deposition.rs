@@ -27,6 +27,9 @@ pub struct DepositionSpec {
     pub load: LoadBasis,
     /// Decay exponent b in (0, 1] (`deformation.decay.exponent`; 1: no decay).
     pub decay: f64,
+    /// Relaxation, transport and hardening (`deformation.relaxation`, `.transport`,
+    /// `.hardening`; none by default).
+    pub laws: super::road_laws::RoadLawsSpec,
 }
 
 impl DepositionSpec {
@@ -40,6 +43,7 @@ impl DepositionSpec {
                 LoadBasis::Dynamic
             },
             decay: 1.0,
+            laws: super::road_laws::RoadLawsSpec::default(),
         }
     }
 }
@@ -81,6 +85,7 @@ pub(super) fn take(rest: &mut Value, power: bool) -> Result<DepositionSpec, Scen
         }
         spec.decay = b;
     }
+    spec.laws = super::road_laws::take(rest, spec.load == LoadBasis::Total)?;
     Ok(spec)
 }
 

@@ -10,7 +10,7 @@
 //!
 //! | study | field | why |
 //! |---|---|---|
-//! | `amplification`, `map` | `solver`, `gravity`, `road.ring_wavelengths`, `road.samples_per_wavelength`, `road.profile.phase`, `deformation.load`, `deformation.decay` | one passage in the frequency domain: no integration, no static load, no ring; V and Δε do not depend on the road's phase, come from the dynamic force (the total load adds a uniform settlement only) and the first pass has decay factor 1 |
+//! | `amplification`, `map` | `solver`, `gravity`, `road.ring_wavelengths`, `road.samples_per_wavelength`, `road.profile.phase`, `deformation.load`, `deformation.decay`, `deformation.relaxation`, `deformation.transport`, `deformation.hardening` | one passage in the frequency domain: no integration, no static load, no ring; V and Δε do not depend on the road's phase, come from the dynamic force (the total load adds a uniform settlement only), the first pass has decay factor 1, and the road laws act on the ring |
 //! | `map` | the parameter its axis group sets: `eta` → `speed`, `mu` → `vehicle.inertia`, `xi` → `vehicle.rear.suspension.stiffness`, `gamma` → `vehicle.rear.distance`, `beta_hat` → every `damping` | set at every grid point |
 //! | `steady_state`, `hb_validation` | `deformation`, `gravity`, `vehicle.contact_length`, `road.ring_wavelengths`, `road.samples_per_wavelength` | one steady state on the analytic (rigid, unsampled) harmonic road, with point contact |
 //! | `hb_validation` | `eta` → `speed`, `beta` → `vehicle.suspension.damping`, `zeta` → `vehicle.suspension.bilinear`, `r` → `vehicle.suspension.friction` | set at every grid point |
@@ -88,6 +88,18 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
                 &format!("{why}: the first pass has the decay factor 1"),
                 s.deposition.decay != 1.0,
             ));
+            let laws = &s.deposition.laws;
+            for (path, set) in [
+                ("deformation.relaxation", laws.relaxation.is_some()),
+                ("deformation.transport", laws.transport.is_some()),
+                ("deformation.hardening", laws.hardening.is_some()),
+            ] {
+                out.push(entry(
+                    path,
+                    &format!("{why}: V and Δε are the vertical law's (the road laws act on the sampled ring of `multipass`)"),
+                    set,
+                ));
+            }
         }
         StudySpec::SteadyState { .. } | StudySpec::HbValidation { .. } => {
             let why = format!(

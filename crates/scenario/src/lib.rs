@@ -17,6 +17,7 @@ pub mod json;
 pub mod limits;
 mod parse;
 mod road;
+pub mod road_laws;
 pub mod stop;
 pub mod traffic;
 mod vehicle;
@@ -25,6 +26,7 @@ pub use deposition::{DepositionSpec, LoadBasis};
 pub use parse::from_value;
 use parse::{count, finite, join, parse_at, positive, split_tag, unknown_kind};
 use road::RawRoad;
+pub use road_laws::{HardeningSpec, RelaxationSpec, RoadLawsSpec, TransportSpec};
 
 /// A validated scenario, SI units throughout.
 #[derive(Debug, Clone, PartialEq)]
