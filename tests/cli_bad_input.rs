@@ -465,3 +465,85 @@ fn a_profile_that_is_not_a_regular_file_is_rejected_naming_the_field() {
         assert!(text(&out.stderr).contains(kind), "{}", text(&out.stderr));
     }
 }
+
+#[test]
+fn bad_road_laws_are_rejected_naming_the_field() {
+    // Each road law's bad values (issue 16): negative rates and coefficients, a non-positive
+    // settlement scale, a repose angle outside (0°, 90°), per_second without its interval,
+    // hardening on the dynamic load.
+    let mut base = quarter_car();
+    base["study"] = json!({ "type": "multipass", "vehicles": 1, "harmonics": 2 });
+    let law =
+        |name: &str, value: Value| with(base.clone(), &format!("/deformation/{name}"), Some(value));
+    let cases = [
+        (
+            law("relaxation", json!({ "diffusivity": -1.0 })),
+            "deformation.relaxation.diffusivity",
+        ),
+        (
+            law("relaxation", json!({ "per_second": -1.0, "interval": 1.0 })),
+            "deformation.relaxation.per_second",
+        ),
+        (
+            law("relaxation", json!({ "per_second": 1e-6 })),
+            "deformation.relaxation.interval",
+        ),
+        (
+            law("relaxation", json!({ "repose_angle": 90.0 })),
+            "deformation.relaxation.repose_angle",
+        ),
+        (
+            law("relaxation", json!({ "repose_angle": 0.0 })),
+            "deformation.relaxation.repose_angle",
+        ),
+        (
+            law("transport", json!({ "coefficient": -1.0 })),
+            "deformation.transport.coefficient",
+        ),
+        (
+            law(
+                "transport",
+                json!({ "coefficient": 1e-6, "rolling_resistance": -0.1 }),
+            ),
+            "deformation.transport.rolling_resistance",
+        ),
+        (
+            law(
+                "hardening",
+                json!({ "settlement_scale": 0.01, "exponent": 1.0 }),
+            ),
+            "deformation.hardening",
+        ),
+    ];
+    for (value, path) in cases {
+        assert_bad_value(value, path);
+    }
+    let mut total = base.clone();
+    total["deformation"]["load"] = json!("total");
+    for (value, path) in [
+        (
+            json!({ "settlement_scale": -0.01, "exponent": 1.0 }),
+            "deformation.hardening.settlement_scale",
+        ),
+        (
+            json!({ "settlement_scale": 0.01, "exponent": -1.0 }),
+            "deformation.hardening.exponent",
+        ),
+    ] {
+        assert_bad_value(
+            with(total.clone(), "/deformation/hardening", Some(value)),
+            path,
+        );
+    }
+    // A non-finite traction (JSON has no infinity: a number beyond the f64 range).
+    let tmp = TempDir::new("traction");
+    let good = serde_json::to_string_pretty(&law(
+        "transport",
+        json!({ "coefficient": 1e-6, "traction": 12345.0 }),
+    ))
+    .unwrap();
+    let huge = good.replace("12345.0", "1e999");
+    assert_ne!(huge, good, "the replacement must hit");
+    let file = tmp.write("traction.json", huge.as_bytes());
+    assert_rejected(&file, &[], "deformation.transport.traction");
+}

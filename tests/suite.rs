@@ -15,6 +15,7 @@ mod paper_section3;
 mod pass_metrics;
 mod pass_theory;
 mod plots;
+mod road_laws;
 mod road_profiles;
 mod road_scenarios;
 mod stop_conditions;

@@ -150,13 +150,11 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
     let base = initial[0].amplitude;
     // The per-pass transfers of the one linear theory (washboard_plan::pass_theory): what the
     // wheel sees (the patch; 1 for point contact) times the load window (the patch, or the
-    // sample's cell for point contact). The linear cascade takes their product, the
-    // harmonic-balance cascades each factor where it acts.
+    // sample's cell for point contact), each where it acts.
     let dx = plan.ring.spacing();
     let per_harmonic = |f: &dyn Fn(f64) -> f64| -> Vec<f64> {
         (0..=harmonics).map(|j| f(j as f64 * omega_w)).collect()
     };
-    let transfer = per_harmonic(&|k| pass_theory::transfer(k, a, dx));
     let seen = per_harmonic(&|k| pass_theory::seen_factor(k, a));
     let load = per_harmonic(&|k| pass_theory::load_factor(k, a, dx));
     // Linear frequency response, harmonic by harmonic (exact for a linear vehicle).
@@ -168,7 +166,8 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
                 plan.speed,
                 omega_w,
                 p,
-                &transfer,
+                &seen,
+                &load,
                 &coefficients,
                 vehicles,
                 base,

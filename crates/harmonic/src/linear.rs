@@ -390,39 +390,43 @@ pub type CascadeTables = (Vec<Vec<f64>>, Vec<Vec<f64>>);
 
 /// The linear cascade of a road's harmonics over `vehicles` passages of a linear vehicle: each
 /// passage multiplies harmonic j (wavenumber `j Ω_w`, `omega_w` [rad/m]) by
-/// `1 + p G(j Ω_w) T_j` (exact for a linear vehicle and the linear law, `p` [m/N]), with
-/// `transfer[j] = T_j` the per-pass transfers (index 0..=H: what the wheel sees times the load
-/// window, `sinc²(j Ω_w a/2)` for a patch, `sinc(j Ω_w Δx/2)` for point contact's cell means)
-/// and `initial[j − 1]` the complex
+/// `1 + p G(j Ω_w) f_j l_j` (exact for a linear vehicle and the linear law, `p` [m/N]), with
+/// `seen[j] = f_j` what the wheel sees of it (the patch's `sinc(j Ω_w a/2)`; 1 for point
+/// contact) and `load[j] = l_j` the load window's factor (the patch's, or the cell mean
+/// `sinc(j Ω_w Δx/2)` for point contact), index 0..=H, and `initial[j − 1]` the complex
 /// coefficient `c_j` of harmonic j of the initial road. Amplitudes `2|c_j|/base`, phases
 /// `arg c_j` [rad], at speed `speed` [m/s].
 ///
 /// # Errors
-/// `transfer` shorter than H + 1, or a passage gain that does not exist (undamped resonance).
+/// `seen` or `load` shorter than H + 1, or a passage gain that does not exist (undamped
+/// resonance).
 #[allow(clippy::too_many_arguments)]
 pub fn linear_cascade(
     vehicle: &LinearVehicle,
     speed: f64,
     omega_w: f64,
     p: f64,
-    transfer: &[f64],
+    seen: &[f64],
+    load: &[f64],
     initial: &[Complex64],
     vehicles: usize,
     base: f64,
 ) -> Result<CascadeTables, HarmonicError> {
     let harmonics = initial.len();
-    if transfer.len() <= harmonics {
-        return Err(HarmonicError::InvalidParameter {
-            name: "transfer",
-            value: transfer.len() as f64,
-            reason: "one per-pass transfer per harmonic 0..=H",
-        });
+    for (name, factors) in [("seen", seen), ("load", load)] {
+        if factors.len() <= harmonics {
+            return Err(HarmonicError::InvalidParameter {
+                name,
+                value: factors.len() as f64,
+                reason: "one factor per harmonic 0..=H",
+            });
+        }
     }
     let mut amps = vec![vec![0.0; harmonics]; vehicles + 1];
     let mut phases = vec![vec![0.0; harmonics]; vehicles + 1];
     for j in 1..=harmonics {
         let g = vehicle.passage_gain(speed, j as f64 * omega_w)?;
-        let factor = Complex64::new(1.0, 0.0) + g * (p * transfer[j]);
+        let factor = Complex64::new(1.0, 0.0) + g * (p * seen[j] * load[j]);
         let mut u = initial[j - 1];
         for k in 0..=vehicles {
             amps[k][j - 1] = 2.0 * u.norm() / base;

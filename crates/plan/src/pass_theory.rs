@@ -177,14 +177,17 @@ impl<'a> PassTheory<'a> {
             .linear
             .passage_gain(speed, wavenumber)
             .map_err(|e| self.named(class, e))?;
-        // The dynamic load's mode per unit road mode, through the seen and load filters.
-        let load = gain * transfer(wavenumber, c.contact_length, self.spacing);
+        let seen = seen_factor(wavenumber, c.contact_length);
+        let window = load_factor(wavenumber, c.contact_length, self.spacing);
+        // (p·f)·l: for a patch (f = l) the rounding of the earlier p·f² exactly.
+        let vertical = gain * (self.p * seen * window);
         if self.transport == 0.0 {
-            return Ok(load * self.p);
+            return Ok(vertical);
         }
-        // The transport reads N_c = Σ S_w − load (compression positive): N̂_c = −load.
+        // The transport reads N_c = Σ S_w − load (compression positive): N̂_c = −G·T·û.
+        let load = gain * (seen * window);
         let moved = washboard_road::transport_factor(wavenumber, self.spacing) * self.transport;
-        Ok(load * self.p - moved * load)
+        Ok(vertical - moved * load)
     }
 
     /// The complex per-pass factor `g_c(k) = e^(−D k²)(1 + z_c(k) + z_T,c(k))` [-] of class
@@ -268,10 +271,41 @@ impl<'a> PassTheory<'a> {
         })
     }
 
+    /// The root of [`PassTheory::mean_square_change`] [-] at `k` [rad/m]: `|z + z_T|` itself
+    /// for one vehicle (no square root of a square: its rounding is the norm's).
+    ///
+    /// # Errors
+    /// As [`PassTheory::change`].
+    pub fn rms_change(&self, wavenumber: f64) -> Result<f64, String> {
+        if let [_] = self.classes.as_slice() {
+            return Ok(self.change(0, wavenumber)?.norm());
+        }
+        Ok(self.mean_square_change(wavenumber)?.sqrt())
+    }
+
     fn named(&self, class: usize, e: impl std::fmt::Display) -> String {
         match self.classes[class].name {
             "" => e.to_string(),
             name => format!("class `{name}`: {e}"),
         }
     }
+}
+
+/// The hardened law's factor `p_m` [m/N] of passes m = 1..=`passes` on a road settling
+/// uniformly under the compression `load` N [N] (the linearisation of the module docs):
+/// `p_m = p(1 + S̄_m/s₀)^(−β)`, `S̄_1 = 0`, `S̄_{m+1} = S̄_m + p_m·N`.
+pub fn hardened_factors(
+    p: f64,
+    hardening: &washboard_road::Hardening,
+    load: f64,
+    passes: usize,
+) -> Vec<f64> {
+    let mut settled = 0.0;
+    (0..passes)
+        .map(|_| {
+            let pm = p * hardening.factor(settled);
+            settled += (pm * load).max(0.0);
+            pm
+        })
+        .collect()
 }

@@ -129,3 +129,29 @@ fn the_fleet_scaling_estimate_weighs_every_class_by_its_share() {
         factor * first
     );
 }
+
+#[test]
+fn hardened_factors_follow_the_uniform_settlement() {
+    // β = 1, s₀ = 0.01 m, p N = 0.005 m per pass: p_1 = p, S̄_2 = 0.005, p_2 = p/1.5,
+    // S̄_3 = 0.005 + 0.005/1.5, p_3 = p/(1 + S̄_3/s₀). Exact arithmetic up to rounding (1e-15).
+    let h = washboard_road::Hardening {
+        settlement_scale: 0.01,
+        exponent: 1.0,
+    };
+    let (p, load) = (1e-3, 5.0);
+    let f = crate::pass_theory::hardened_factors(p, &h, load, 3);
+    let s3 = 0.005 + 0.005 / 1.5;
+    let expected = [p, p / 1.5, p / (1.0 + s3 / 0.01)];
+    for (got, want) in f.iter().zip(expected) {
+        assert!((got - want).abs() <= 1e-15 * want, "{got} vs {want}");
+    }
+    let none = washboard_road::Hardening {
+        settlement_scale: 0.01,
+        exponent: 0.0,
+    };
+    assert!(
+        crate::pass_theory::hardened_factors(p, &none, load, 4)
+            .iter()
+            .all(|&x| x == p)
+    );
+}

@@ -68,21 +68,21 @@ pub fn estimate(
         return Err("the power law has no linear growth factor to bound it by".into());
     };
     let theory = theory.map_err(Clone::clone)?;
-    let m2 = theory
+    let rms = theory
         .max_over_ring(s.road.samples(), s.road.wavenumber(), |t, k| {
-            t.mean_square_change(k)
+            t.rms_change(k)
         })
         .map_err(|e| format!("passage gain: {e}"))?;
     let m = passes_per_vehicle as f64;
-    let per_step = |z2: f64| m * (m - 1.0) * z2 / 2.0;
+    let per_step = |z: f64| m * (m - 1.0) * z * z / 2.0;
     Ok(ScalingError {
         passes_per_vehicle,
-        max_change: m2.max.sqrt(),
-        wavelength: std::f64::consts::TAU / m2.wavenumber,
-        per_step: per_step(m2.max),
-        total: vehicles as f64 * per_step(m2.max),
-        base_change: m2.base.sqrt(),
-        base_total: vehicles as f64 * per_step(m2.base),
+        max_change: rms.max,
+        wavelength: std::f64::consts::TAU / rms.wavenumber,
+        per_step: per_step(rms.max),
+        total: vehicles as f64 * per_step(rms.max),
+        base_change: rms.base,
+        base_total: vehicles as f64 * per_step(rms.base),
     })
 }
 
