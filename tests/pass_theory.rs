@@ -66,9 +66,23 @@ fn a_coarse_point_contact_cascade_grows_by_the_predicted_factor_with_the_cell_fa
         let turn = (phase(k) - phase(k - 1) - factor.arg() + PI).rem_euclid(TAU) - PI;
         assert!(turn.abs() <= 2e-6, "vehicle {k}: phase step off by {turn}");
     }
-    // The spline the wheel reads is the only approximation left: its fundamental differs from
-    // the sampled cosine's by O((kΔx)⁴) ≈ 1e-4·(some small constant), times |z| = 0.016.
-    assert!(worst <= 2e-6, "per-pass factor off by {worst} (relative)");
+    // What is left is the spline the wheel reads (the theory's seen factor is 1 for point
+    // contact): the periodic cubic spline through the samples of cos(kx) has the fundamental
+    // sinc⁴(θ/2)·3/(2 + cos θ), θ = kΔx (its B-spline form), 4.0e-5 below 1 at θ = π/8, so the
+    // load and the change z = pGT are that much smaller: |Δg|/|g| ≲ 4.0e-5·|z| (aliases of the
+    // spline fold back with their own, smaller, gains: a margin of 1.5).
+    let theta = 2.0 * x;
+    let spline = (x.sin() / x).powi(4) * 3.0 / (2.0 + theta.cos());
+    let z = (g * (p * x.sin() / x)).norm();
+    let bound = 1.5 * (1.0 - spline) * z / factor.norm();
+    let uncorrected = (amp(vehicles) / amp(0)).powf(1.0 / vehicles as f64) / without - 1.0;
+    println!(
+        "per-pass factor: measured {:.9}, theory {:.9}, without the cell factor {without:.9}; worst relative error {worst:.3e} (bound {bound:.3e}), without the cell factor {uncorrected:.3e}",
+        amp(vehicles).powf(1.0 / vehicles as f64),
+        factor.norm()
+    );
+    assert!(worst <= bound, "per-pass factor off by {worst} > {bound} (relative)");
+    assert!(uncorrected.abs() > 10.0 * bound, "without the cell factor: {uncorrected}");
     // The campaign's linear prediction carries the same factor.
     let predicted = summary["predictions"]["linear"]["amplitudes"][vehicles][0]
         .as_f64()
@@ -78,5 +92,4 @@ fn a_coarse_point_contact_cascade_grows_by_the_predicted_factor_with_the_cell_fa
         (predicted - expected).abs() <= 1e-12 * expected,
         "prediction {predicted} vs {expected}"
     );
-    println!("per-pass factor: worst relative error {worst:e}");
 }
