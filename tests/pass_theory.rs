@@ -81,8 +81,14 @@ fn a_coarse_point_contact_cascade_grows_by_the_predicted_factor_with_the_cell_fa
         amp(vehicles).powf(1.0 / vehicles as f64),
         factor.norm()
     );
-    assert!(worst <= bound, "per-pass factor off by {worst} > {bound} (relative)");
-    assert!(uncorrected.abs() > 10.0 * bound, "without the cell factor: {uncorrected}");
+    assert!(
+        worst <= bound,
+        "per-pass factor off by {worst} > {bound} (relative)"
+    );
+    assert!(
+        uncorrected.abs() > 10.0 * bound,
+        "without the cell factor: {uncorrected}"
+    );
     // The campaign's linear prediction carries the same factor.
     let predicted = summary["predictions"]["linear"]["amplitudes"][vehicles][0]
         .as_f64()
