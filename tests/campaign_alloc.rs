@@ -144,3 +144,28 @@ fn the_general_path_allocates_the_same_at_every_pass() {
         mean(&late)
     );
 }
+
+#[test]
+fn the_road_laws_allocate_nothing_after_the_first_pass() {
+    // Relaxation (with the slope limit), transport and hardening on the total load: their
+    // buffers (the FFT engine, the compression loads, the increments) are sized once.
+    let laws = [
+        ("deformation", "load", Value::from("total")),
+        (
+            "deformation",
+            "relaxation",
+            serde_json::json!({ "diffusivity": 1e-4, "repose_angle": 30.0 }),
+        ),
+        (
+            "deformation",
+            "transport",
+            serde_json::json!({ "coefficient": 1e-7, "rolling_resistance": 0.2 }),
+        ),
+        (
+            "deformation",
+            "hardening",
+            serde_json::json!({ "settlement_scale": 0.01, "exponent": 1.0 }),
+        ),
+    ];
+    assert_allocation_free("road laws, patch", &plan("fig7-bilinear", 40, &laws));
+}
