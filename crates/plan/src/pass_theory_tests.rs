@@ -155,3 +155,48 @@ fn hardened_factors_follow_the_uniform_settlement() {
             .all(|&x| x == p)
     );
 }
+
+#[test]
+fn the_run_identity_holds_the_road_laws_only_where_set() {
+    // Absent laws leave the canonical form (so every earlier id and checkpoint) as it was; each
+    // set law enters it, and changing any of its fields changes the digest.
+    use crate::identity::{canonical, digest};
+    let mut v = scenario(32, 0.01, 2, 1);
+    v["vehicle"] = car(1.0, 0.2, 0.0);
+    v["speed"] = json!(0.8);
+    let id = |v: &Value| digest(&canonical(&from_value(v.clone(), "t").unwrap(), None));
+    let plain = canonical(&from_value(v.clone(), "t").unwrap(), None);
+    assert!(plain["deformation"].get("relaxation").is_none());
+    assert!(plain["deformation"].get("transport").is_none());
+    assert!(plain["deformation"].get("hardening").is_none());
+    let base = id(&v);
+    let mut ids = vec![base.clone()];
+    for (name, law) in [
+        ("relaxation", json!({ "diffusivity": 1e-4 })),
+        ("relaxation", json!({ "diffusivity": 2e-4 })),
+        (
+            "relaxation",
+            json!({ "diffusivity": 1e-4, "repose_angle": 30.0 }),
+        ),
+        ("transport", json!({ "coefficient": 1e-6 })),
+        ("transport", json!({ "coefficient": 1e-6, "traction": 0.1 })),
+    ] {
+        let mut w = v.clone();
+        w["deformation"][name] = law;
+        ids.push(id(&w));
+    }
+    let mut w = v.clone();
+    w["deformation"]["load"] = json!("total");
+    let total = id(&w);
+    w["deformation"]["hardening"] = json!({ "settlement_scale": 0.01, "exponent": 1.0 });
+    ids.push(total);
+    ids.push(id(&w));
+    let mut unique = ids.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(
+        unique.len(),
+        ids.len(),
+        "every law and field changes the id: {ids:?}"
+    );
+}
