@@ -239,3 +239,30 @@ fn a_run_with_every_road_law_resumes_to_the_identical_result() {
     let _ = std::fs::remove_dir_all(&full_dir);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_format_4_checkpoint_resumes_while_hardening_is_off() {
+    // Format 5 only added the hardening's `settled`: a format-4 checkpoint (none) means the
+    // same for a run without hardening and resumes bit for bit.
+    let v = |vehicles: usize| {
+        scenario(
+            json!({ "law": "linear", "p": 0.01, "relaxation": { "diffusivity": 1e-3 } }),
+            0.5,
+            32,
+            vehicles,
+        )
+    };
+    let full_dir = out_dir("v4-full");
+    let full = run_in(&v(6), &full_dir, false);
+    let dir = out_dir("v4-part");
+    run_in(&v(3), &dir, false);
+    let path = dir.join("checkpoint.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\"format\":5"), "{text}");
+    std::fs::write(&path, text.replace("\"format\":5", "\"format\":4")).unwrap();
+    let resumed = run_in(&v(6), &dir, true);
+    assert_eq!(full.summary["amplitudes"], resumed.summary["amplitudes"]);
+    // (Under a hardening run a format-4 state is refused: crates/outputs/src/checkpoint.rs.)
+    let _ = std::fs::remove_dir_all(&full_dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}
