@@ -1,5 +1,5 @@
 //! The road's own laws besides the vertical deformation: `deformation.relaxation`,
-//! `deformation.transport` and `deformation.hardening` (issue 16). All optional: absent, the
+//! `deformation.transport` and `deformation.hardening`. All optional: absent, the
 //! road is what the vertical law leaves (every earlier scenario unchanged).
 //!
 //! - `relaxation`: `{"diffusivity": D [m² per pass], "per_second": D_t [m²/s], "interval": Δt
