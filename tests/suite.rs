@@ -10,6 +10,7 @@ mod deposition_io;
 mod headline;
 mod layers;
 mod multipass;
+mod paths;
 mod paper_section2;
 mod paper_section3;
 mod pass_metrics;

@@ -95,7 +95,8 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             wavelength,
             amplitude,
             path,
-            ..
+            unit,
+            columns,
         } => {
             let samples = ring.map_or_else(
                 || format!("unread:{}", path.display()),
@@ -104,7 +105,21 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
                     sha256_hex(&bytes)
                 },
             );
-            json!({ "type": "file", "wavelength": wavelength, "amplitude": amplitude, "samples_sha256": samples })
+            let mut profile = json!({ "type": "file", "wavelength": wavelength, "amplitude": amplitude, "samples_sha256": samples });
+            // Written only when given (picked columns) or when the columns' units differ, so the
+            // digests of two-column files stay as they were; the samples' digest already holds
+            // what they read.
+            if let Some(c) = columns {
+                let column = |c: &washboard_road::Column| match c {
+                    washboard_road::Column::Index(i) => json!(i),
+                    washboard_road::Column::Name(name) => json!(name),
+                };
+                profile["columns"] = json!({ "x": column(&c.x), "u": column(&c.u) });
+            }
+            if unit.x != unit.u {
+                profile["unit"] = json!({ "x": unit.x.symbol(), "u": unit.u.symbol() });
+            }
+            profile
         }
         // The generated road is a function of these fields alone (platform-stable generator).
         ProfileSpec::Iso8608 {

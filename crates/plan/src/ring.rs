@@ -2,13 +2,15 @@
 //! `check` rejects what `run` would).
 
 use washboard_error::{Error, ScenarioError};
+use washboard_road::import::ImportError;
 use washboard_road::{HarmonicRoad, Ring};
 use washboard_scenario::{ProfileSpec, Scenario};
 
 /// The initial ring: sampled from the harmonic profile, or read from the CSV file and checked
 /// against the scenario (a regular file of at most [`washboard_road::io::MAX_PROFILE_BYTES`], the sample count
 /// `ring_wavelengths × samples_per_wavelength`, the span `ring_wavelengths × wavelength`, finite
-/// values). Errors name `road.profile.path` in the CSV file, or the road field.
+/// values). Errors name `road.profile.path` in the CSV file, `road.profile.columns.x` or `.u`
+/// for a picked column the file does not have, or the road field.
 pub fn initial_ring(s: &Scenario) -> Result<Ring, Error> {
     initial_ring_with_warnings(s).map(|(ring, _)| ring)
 }
@@ -39,6 +41,7 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
             path,
             wavelength,
             unit,
+            columns,
             ..
         } => {
             let bad = |message: String| Error::Scenario {
@@ -47,8 +50,16 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
             };
             // Regular files only (a FIFO would block the read forever), of bounded size.
             let text = washboard_road::io::read_text(path).map_err(|e| bad(e.to_string()))?;
-            let profile = washboard_road::import::parse_measured(&text, path, *unit)
-                .map_err(|e| bad(e.to_string()))?;
+            let profile =
+                washboard_road::import::parse_measured_columns(&text, path, columns.as_ref(), *unit)
+                    .map_err(|e| match e {
+                        ImportError::Road(e) => bad(e.to_string()),
+                        // A pick the file does not have is the scenario's field that is wrong.
+                        ImportError::Column(e) => Error::Invalid(ScenarioError::new(
+                            format!("road.profile.columns.{}", e.axis.name()),
+                            format!("{} in {}", e.message, e.source.display()),
+                        )),
+                    })?;
             let (ring, seam) = Ring::from_measured(
                 &profile,
                 *wavelength,

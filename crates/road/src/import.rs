@@ -1,13 +1,16 @@
 //! Tolerant import of measured road profiles, resampled onto the ring.
 //!
 //! # Reading
-//! Text of `x, u` rows in the stated [`LengthUnit`] (both columns), with
+//! Text of `x, u` rows in the stated [`LengthUnit`] (both columns, or one per column:
+//! [`ColumnUnits`]), or of rows with more columns of which [`Columns`] picks x and u (by
+//! 0-based index or header name: a survey `x, left, right` read one wheel path at a time), with
 //! - any spacing: `x` only has to increase strictly;
 //! - an optional header: a first non-blank line whose first field is not a number;
 //! - separators `,`, `;`, spaces or tabs (runs of them count as one); `.` as decimal point;
 //! - blank lines and lines starting with `#` ignored.
 //!
-//! Errors name the source and the 1-based line: a line without exactly two fields, a field that
+//! Errors name the source and the 1-based line: a line without exactly two fields (with
+//! [`Columns`]: without as many fields as the first data line), a field that
 //! is not a number, NaN or infinity, an `x` that does not increase, fewer than 4 points (the last
 //! line is named).
 //!
@@ -55,6 +58,14 @@ impl LengthUnit {
             "m" => Some(LengthUnit::Metre),
             "mm" => Some(LengthUnit::Millimetre),
             _ => None,
+        }
+    }
+
+    /// `"m"` or `"mm"`: the symbol [`LengthUnit::from_symbol`] reads.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            LengthUnit::Metre => "m",
+            LengthUnit::Millimetre => "mm",
         }
     }
 
@@ -120,8 +131,123 @@ impl JoinReport {
     }
 }
 
-/// Parses a measured profile from `text` in `unit`; `source` names it in errors (see the module
-/// doc for the rules).
+/// A column of a measured profile: its 0-based index on a line, or its name in the header line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Column {
+    /// The 0-based index of the field on each line.
+    Index(usize),
+    /// The field of the header line (split like the data lines) that holds this name.
+    Name(String),
+}
+
+impl std::fmt::Display for Column {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Column::Index(i) => write!(f, "{i}"),
+            Column::Name(name) => write!(f, "{name:?}"),
+        }
+    }
+}
+
+/// Which columns of a file with more than two hold the profile's `x` and `u`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Columns {
+    /// The column of the position x (default the first, index 0).
+    pub x: Column,
+    /// The column of the elevation u (default the second, index 1).
+    pub u: Column,
+}
+
+impl Default for Columns {
+    fn default() -> Self {
+        Columns {
+            x: Column::Index(0),
+            u: Column::Index(1),
+        }
+    }
+}
+
+/// The unit of each column of a measured profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ColumnUnits {
+    /// Unit of the positions x.
+    pub x: LengthUnit,
+    /// Unit of the elevations u.
+    pub u: LengthUnit,
+}
+
+impl ColumnUnits {
+    /// The same unit for both columns.
+    pub fn both(unit: LengthUnit) -> Self {
+        ColumnUnits { x: unit, u: unit }
+    }
+}
+
+/// Which column of the profile a [`ColumnError`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    /// The positions.
+    X,
+    /// The elevations.
+    U,
+}
+
+impl Axis {
+    /// `"x"` or `"u"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::X => "x",
+            Axis::U => "u",
+        }
+    }
+}
+
+/// Why a measured profile could not be read.
+#[derive(Debug)]
+pub enum ImportError {
+    /// A line of the file is wrong ([`RoadError::Parse`], naming the file and the line).
+    Road(RoadError),
+    /// A picked column does not exist in the file.
+    Column(ColumnError),
+}
+
+impl std::fmt::Display for ImportError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ImportError::Road(e) => e.fmt(f),
+            ImportError::Column(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for ImportError {}
+
+/// A picked column that the file does not have: an index past its last column, a name its
+/// header does not hold, a name in a file without a header, or x and u on the same column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnError {
+    /// The file.
+    pub source: std::path::PathBuf,
+    /// Which pick is wrong (`x` or `u`).
+    pub axis: Axis,
+    /// What is wrong, naming the file's columns.
+    pub message: String,
+}
+
+impl std::fmt::Display for ColumnError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: column {}: {}",
+            self.source.display(),
+            self.axis.name(),
+            self.message
+        )
+    }
+}
+
+/// Parses a measured profile from `text` in `unit` (both columns); `source` names it in errors
+/// (see the module doc for the rules). Every line holds exactly the two fields `x, u`.
 ///
 /// Errors: [`RoadError::Parse`] naming `source` and the line.
 pub fn parse_measured(
@@ -129,15 +255,48 @@ pub fn parse_measured(
     source: &Path,
     unit: LengthUnit,
 ) -> Result<MeasuredProfile, RoadError> {
-    let err = |line: usize, message: String| RoadError::Parse {
-        path: source.to_path_buf(),
-        line,
-        message,
+    parse_measured_columns(text, source, None, ColumnUnits::both(unit)).map_err(|e| match e {
+        ImportError::Road(e) => e,
+        // Without picked columns no column error arises; kept as a parse error all the same.
+        ImportError::Column(e) => RoadError::Parse {
+            path: e.source,
+            line: 0,
+            message: e.message,
+        },
+    })
+}
+
+/// Parses a measured profile whose x and u stand in `columns` of a file with any number of
+/// columns (`None`: exactly the two columns `x, u`, as [`parse_measured`]), each in its own unit.
+///
+/// With `columns`, the first data line fixes the number of fields every data line must have; a
+/// [`Column::Name`] is looked up among the header's fields (the header is split like the data
+/// lines); the other columns are not read (they may hold anything). `x` is scaled by
+/// `units.x.metres()`, `u` by `units.u.metres()` (a multiplication by 1 for metres, so a file
+/// in metres is read bit for bit as written).
+///
+/// Errors: [`ImportError::Road`] ([`RoadError::Parse`] naming `source` and the line) or
+/// [`ImportError::Column`] naming the pick and the file's columns.
+pub fn parse_measured_columns(
+    text: &str,
+    source: &Path,
+    columns: Option<&Columns>,
+    units: ColumnUnits,
+) -> Result<MeasuredProfile, ImportError> {
+    let err = |line: usize, message: String| {
+        ImportError::Road(RoadError::Parse {
+            path: source.to_path_buf(),
+            line,
+            message,
+        })
     };
-    let scale = unit.metres();
+    let (x_scale, u_scale) = (units.x.metres(), units.u.metres());
     let (mut x, mut u, mut lines) = (Vec::new(), Vec::new(), Vec::new());
     let mut first_content = true;
     let mut last_line = 0;
+    let mut header: Option<Vec<String>> = None;
+    // With picked columns: (x index, u index, fields per line, the line that fixed them).
+    let mut picked: Option<(usize, usize, usize, usize)> = None;
     for (idx, raw) in text.lines().enumerate() {
         let line_no = idx + 1;
         last_line = line_no;
@@ -152,19 +311,69 @@ pub fn parse_measured(
         if std::mem::replace(&mut first_content, false)
             && fields.first().is_none_or(|f| f.parse::<f64>().is_err())
         {
+            header = Some(fields.iter().map(|f| f.to_string()).collect());
             continue; // header
         }
-        if fields.len() != 2 {
-            return Err(err(
-                line_no,
-                format!(
-                    "expected 2 fields `x, u` (separated by `,`, `;` or blanks), found {}",
-                    fields.len()
-                ),
-            ));
-        }
+        let (xi, ui) = match columns {
+            None => {
+                if fields.len() != 2 {
+                    let hint = if fields.len() > 2 {
+                        " (pick two of them with road.profile.columns)"
+                    } else {
+                        ""
+                    };
+                    return Err(err(
+                        line_no,
+                        format!(
+                            "expected 2 fields `x, u` (separated by `,`, `;` or blanks), found {}{hint}",
+                            fields.len()
+                        ),
+                    ));
+                }
+                (0, 1)
+            }
+            Some(columns) => {
+                let (xi, ui, n, at) = match picked {
+                    Some(p) => p,
+                    None => {
+                        let n = fields.len();
+                        let resolve = |column: &Column, axis: Axis| {
+                            resolve_column(column, axis, n, header.as_deref(), source)
+                        };
+                        let xi = resolve(&columns.x, Axis::X)?;
+                        let ui = resolve(&columns.u, Axis::U)?;
+                        if xi == ui {
+                            return Err(ImportError::Column(ColumnError {
+                                source: source.to_path_buf(),
+                                axis: Axis::U,
+                                message: format!(
+                                    "{} is column {ui}, the column of x too",
+                                    columns.u
+                                ),
+                            }));
+                        }
+                        let p = (xi, ui, n, line_no);
+                        picked = Some(p);
+                        p
+                    }
+                };
+                if fields.len() != n {
+                    return Err(err(
+                        line_no,
+                        format!(
+                            "expected {n} fields as on line {at} (separated by `,`, `;` or blanks), found {}",
+                            fields.len()
+                        ),
+                    ));
+                }
+                (xi, ui)
+            }
+        };
         let mut values = [0.0; 2];
-        for (v, (field, name)) in values.iter_mut().zip(fields.iter().zip(["x", "u"])) {
+        for (v, (field, name)) in values
+            .iter_mut()
+            .zip([fields[xi], fields[ui]].iter().zip(["x", "u"]))
+        {
             *v = field
                 .parse::<f64>()
                 .map_err(|e| err(line_no, format!("{name} = {field:?} is not a number: {e}")))?;
@@ -172,7 +381,7 @@ pub fn parse_measured(
                 return Err(err(line_no, format!("{name} = {field} is not finite")));
             }
         }
-        let (xv, uv) = (values[0] * scale, values[1] * scale);
+        let (xv, uv) = (values[0] * x_scale, values[1] * u_scale);
         if let (Some(&prev), Some(&prev_line)) = (x.last(), lines.last())
             && xv <= prev
         {
@@ -181,7 +390,7 @@ pub fn parse_measured(
                 format!(
                     "x = {} must increase (line {prev_line} has x = {})",
                     values[0],
-                    prev / scale
+                    prev / x_scale
                 ),
             ));
         }
@@ -201,6 +410,50 @@ pub fn parse_measured(
         lines,
         source: source.to_path_buf(),
     })
+}
+
+/// The 0-based index of `column` on lines of `n` fields, with the file's `header` if it has one.
+fn resolve_column(
+    column: &Column,
+    axis: Axis,
+    n: usize,
+    header: Option<&[String]>,
+    source: &Path,
+) -> Result<usize, ImportError> {
+    let fail = |message: String| {
+        ImportError::Column(ColumnError {
+            source: source.to_path_buf(),
+            axis,
+            message,
+        })
+    };
+    let names = || match header {
+        Some(h) => format!("header: {}", h.join(", ")),
+        None => "no header line".to_string(),
+    };
+    match column {
+        Column::Index(i) if *i < n => Ok(*i),
+        Column::Index(i) => Err(fail(format!(
+            "index {i} out of range: the file has {n} column{} (0 … {}; {})",
+            if n == 1 { "" } else { "s" },
+            n.saturating_sub(1),
+            names()
+        ))),
+        Column::Name(name) => {
+            let Some(h) = header else {
+                return Err(fail(format!(
+                    "no column named {name:?}: the file has no header line (its first line is data); pick the column by its 0-based index"
+                )));
+            };
+            match h.iter().position(|f| f == name) {
+                Some(i) if i < n => Ok(i),
+                Some(i) => Err(fail(format!(
+                    "{name:?} is column {i} of the header, but the data lines have {n} fields"
+                ))),
+                None => Err(fail(format!("no column named {name:?} ({})", names()))),
+            }
+        }
+    }
 }
 
 impl MeasuredProfile {

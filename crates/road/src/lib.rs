@@ -66,7 +66,7 @@ pub use envelope::{RigidWheel, WheelEnvelope, deposit_at_contact};
 pub use error::RoadError;
 pub use hardening::{Hardening, HardeningState};
 pub use harmonic::HarmonicRoad;
-pub use import::{JoinReport, LengthUnit, MeasuredProfile};
+pub use import::{Column, ColumnUnits, Columns, JoinReport, LengthUnit, MeasuredProfile};
 pub use iri::Iri;
 pub use iso8608::{Iso8608Road, RoughnessClass};
 pub use patch::{ContactPatch, PatchWork};

@@ -10,6 +10,7 @@
 //!
 //! | study | field | why |
 //! |---|---|---|
+//! | every study but `multipass` | `road.profile.type` (not harmonic) and a file profile's `road.profile.columns`, `road.profile.unit` | the study uses a harmonic road of the profile's wavelength, the file is not read |
 //! | `amplification`, `map` | `solver`, `gravity`, `road.ring_wavelengths`, `road.samples_per_wavelength`, `road.profile.phase`, `deformation.load`, `deformation.decay`, `deformation.relaxation`, `deformation.transport`, `deformation.hardening` | one passage in the frequency domain: no integration, no static load, no ring; V and Δε do not depend on the road's phase, come from the dynamic force (the total load adds a uniform settlement only), the first pass has decay factor 1, and the road laws act on the ring |
 //! | `map` | the parameter its axis group sets: `eta` → `speed`, `mu` → `vehicle.inertia`, `xi` → `vehicle.rear.suspension.stiffness`, `gamma` → `vehicle.rear.distance`, `beta_hat` → every `damping` | set at every grid point |
 //! | `steady_state`, `hb_validation` | `deformation`, `gravity`, `vehicle.contact_length`, `road.ring_wavelengths`, `road.samples_per_wavelength` | one steady state on the analytic (rigid, unsampled) harmonic road, with point contact |
@@ -51,11 +52,20 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
         ProfileSpec::File { .. } | ProfileSpec::Iso8608 { .. } => 0.0,
     };
     if !matches!(s.study, StudySpec::Multipass { .. }) {
+        let why = "only `multipass` drives over the sampled ring: this study uses a harmonic road of the profile's wavelength";
         out.push(entry(
             "road.profile.type",
-            "only `multipass` drives over the sampled ring: this study uses a harmonic road of the profile's wavelength",
+            why,
             !matches!(s.road.profile, ProfileSpec::Harmonic { .. }),
         ));
+        if let ProfileSpec::File { unit, columns, .. } = &s.road.profile {
+            out.push(entry("road.profile.columns", why, columns.is_some()));
+            out.push(entry(
+                "road.profile.unit",
+                why,
+                *unit != washboard_road::ColumnUnits::default(),
+            ));
+        }
     }
     let no_ring = "the study uses the analytic harmonic road, not the sampled ring";
     match &s.study {
@@ -192,12 +202,11 @@ fn map_group_fields(group: MapGroup, vehicle: &VehicleSpec) -> Vec<(&'static str
     }
 }
 
-/// True when `set_path` (a `--set` path) sets the field `field` or a field inside it.
+/// True when `set_path` (a `--set` path) sets the field `field` or a field inside it: a key
+/// below it or an element of it (`road.profile.wavelengths[0]` is inside
+/// `road.profile.wavelengths`, see [`crate::path::within`]).
 fn covers(field: &str, set_path: &str) -> bool {
-    set_path == field
-        || set_path
-            .strip_prefix(field)
-            .is_some_and(|rest| rest.starts_with('.'))
+    crate::path::within(set_path, field)
 }
 
 /// Rejects a `--set PATH=VALUE` whose field the study ignores or overrides.

@@ -3,8 +3,9 @@
 //!
 //! serde_json keeps the last of two equal keys (`"speed": 0.8, "speed": 1.5` runs at 1.5), and
 //! serde's derived structs accept a JSON array as a struct written positionally
-//! (`--set 'solver=[1,2]'` would become rtol = 1, atol = 2). The scenario format has no list
-//! anywhere, so both are errors here, each naming the field path (and, for a file, its line).
+//! (`--set 'solver=[1,2]'` would become rtol = 1, atol = 2). The scenario format has lists in
+//! [`LIST_FIELDS`] only, so both are errors elsewhere, each naming the field path (and, for a
+//! file, its line); list elements are named by index (`traffic.classes[1].speed`).
 
 use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Number, Value};
@@ -130,7 +131,7 @@ pub const LIST_FIELDS: &[&str] = &["road.profile.wavelengths", "traffic.classes"
 pub fn first_array(value: &Value, path: &str) -> Option<(String, String)> {
     match value {
         Value::Array(items) => {
-            if LIST_FIELDS.contains(&without_indices(path).as_str()) {
+            if LIST_FIELDS.contains(&crate::path::without_indices(path).as_str()) {
                 items
                     .iter()
                     .enumerate()
@@ -149,21 +150,6 @@ pub fn first_array(value: &Value, path: &str) -> Option<(String, String)> {
         }),
         _ => None,
     }
-}
-
-/// `a[0].b[12].c` → `a.b.c`.
-fn without_indices(path: &str) -> String {
-    let mut out = String::with_capacity(path.len());
-    let mut depth = 0;
-    for ch in path.chars() {
-        match ch {
-            '[' => depth += 1,
-            ']' => depth -= 1,
-            _ if depth == 0 => out.push(ch),
-            _ => {}
-        }
-    }
-    out
 }
 
 #[cfg(test)]

@@ -16,6 +16,7 @@ pub mod ignored;
 pub mod json;
 pub mod limits;
 mod parse;
+pub mod path;
 mod road;
 pub mod road_laws;
 pub mod stop;
@@ -174,8 +175,9 @@ pub enum ProfileSpec {
         /// Phase φ [rad].
         phase: f64,
     },
-    /// A measured profile read from a text file of `x, u` rows in `unit`, any spacing,
-    /// resampled onto the ring as one period (see `washboard_road::import`).
+    /// A measured profile read from a text file of `x, u` rows (or of rows with more columns,
+    /// two of them picked by `columns`), any spacing, resampled onto the ring as one period
+    /// (see `washboard_road::import`).
     File {
         /// Path of the CSV file (relative paths are relative to the scenario file).
         path: std::path::PathBuf,
@@ -184,8 +186,12 @@ pub enum ProfileSpec {
         wavelength: f64,
         /// Reference amplitude û [m] for the dimensionless groups (default: the base harmonic's).
         amplitude: Option<f64>,
-        /// Unit of both columns (`"m"`, default, or `"mm"`).
-        unit: washboard_road::LengthUnit,
+        /// Unit of each column (`road.profile.unit`: `"m"`, default, or `"mm"` for both, or
+        /// `{"x": …, "u": …}`).
+        unit: washboard_road::ColumnUnits,
+        /// The columns holding x and u (`road.profile.columns`; `None`: exactly two columns
+        /// `x, u`).
+        columns: Option<washboard_road::Columns>,
     },
     /// An ISO 8608 random road (`washboard_road::iso8608`).
     Iso8608 {
@@ -446,9 +452,16 @@ impl StudySpec {
 // ---------------------------------------------------------------------------------------------
 // Parsing
 
-/// Applies one `PATH=VALUE` override to a JSON tree. `VALUE` is parsed as JSON (numbers,
-/// strings in quotes, objects …); a bare word that is not JSON is taken as a string. Missing
-/// intermediate objects are created; the result is validated like the file itself.
+/// Applies one `PATH=VALUE` override to a JSON tree. `PATH` is a [`path::FieldPath`]: keys
+/// joined by `.`, a list element by its index (`traffic.classes[1].share`,
+/// `road.profile.wavelengths[0]`). `VALUE` is parsed as JSON (numbers, strings in quotes,
+/// objects …); a bare word that is not JSON is taken as a string. Missing intermediate objects
+/// are created (never list elements: an index must name an element the list has); the result is
+/// validated like the file itself.
+///
+/// Errors (a [`ScenarioError`] naming the path): a malformed path (at `--set`), a field inside
+/// something that is not an object, an index on something that is not a list, an index out of
+/// range (`traffic.classes[9]: index 9 out of range (2 classes)`), a value that is not valid JSON.
 pub fn apply_override(tree: &mut Value, assignment: &str) -> Result<(), ScenarioError> {
     let Some((path, raw)) = assignment.split_once('=') else {
         return Err(ScenarioError::new(
@@ -457,12 +470,8 @@ pub fn apply_override(tree: &mut Value, assignment: &str) -> Result<(), Scenario
         ));
     };
     let path = path.trim();
-    if path.is_empty() || path.split('.').any(str::is_empty) {
-        return Err(ScenarioError::new(
-            "--set",
-            format!("bad field path `{path}`"),
-        ));
-    }
+    let parsed = path::FieldPath::parse(path)
+        .map_err(|why| ScenarioError::new("--set", format!("bad field path `{path}`: {why}")))?;
     let raw = raw.trim();
     // JSON has no NaN or infinity: name them rather than report a string where a number belongs.
     if let Ok(number) = raw.parse::<f64>()
@@ -484,24 +493,92 @@ pub fn apply_override(tree: &mut Value, assignment: &str) -> Result<(), Scenario
         }
         Err(_) => Value::String(raw.to_string()),
     };
+    let segments = &parsed.segments;
     let mut node = tree;
-    let keys: Vec<&str> = path.split('.').collect();
-    for (i, key) in keys.iter().enumerate() {
-        let Value::Object(map) = node else {
-            return Err(ScenarioError::new(
-                keys[..i].join("."),
-                format!("--set {path}: not an object, cannot set a field inside it"),
-            ));
-        };
-        if i + 1 == keys.len() {
-            map.insert(key.to_string(), value);
-            return Ok(());
+    for (i, segment) in segments.iter().enumerate() {
+        let last = i + 1 == segments.len();
+        match *segment {
+            path::Segment::Key(key) => {
+                let Value::Object(map) = node else {
+                    return Err(ScenarioError::new(
+                        path::render(&segments[..i]),
+                        format!("--set {path}: not an object, cannot set a field inside it"),
+                    ));
+                };
+                if last {
+                    map.insert(key.to_string(), value);
+                    return Ok(());
+                }
+                node = match segments[i + 1] {
+                    path::Segment::Index(j) => map.get_mut(key).ok_or_else(|| {
+                        let list = path::render(&segments[..=i]);
+                        ScenarioError::new(
+                            format!("{list}[{j}]"),
+                            format!("index {j} out of range ({list} is not given)"),
+                        )
+                    })?,
+                    path::Segment::Key(_) => map
+                        .entry(key.to_string())
+                        .or_insert_with(|| Value::Object(Map::new())),
+                };
+            }
+            path::Segment::Index(j) => {
+                let items = match node {
+                    Value::Array(items) => items,
+                    other => {
+                        return Err(ScenarioError::new(
+                            path::render(&segments[..i]),
+                            format!(
+                                "--set {path}: not a list ({}), cannot take an element of it",
+                                kind_of(other)
+                            ),
+                        ));
+                    }
+                };
+                let n = items.len();
+                let Some(item) = items.get_mut(j) else {
+                    let noun = match segments[i - 1] {
+                        path::Segment::Key(key) => plural(key, n),
+                        path::Segment::Index(_) => plural("elements", n),
+                    };
+                    return Err(ScenarioError::new(
+                        path::render(&segments[..=i]),
+                        format!("index {j} out of range ({n} {noun})"),
+                    ));
+                };
+                if last {
+                    *item = value;
+                    return Ok(());
+                }
+                node = item;
+            }
         }
-        node = map
-            .entry(key.to_string())
-            .or_insert_with(|| Value::Object(Map::new()));
     }
     Ok(())
+}
+
+/// What a JSON value is, for messages: `a number`, `an object`, ….
+fn kind_of(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "a list",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// A list field's name as the noun for `n` of its elements: `2 classes`, `1 class`,
+/// `1 wavelength`.
+fn plural(list: &str, n: usize) -> &str {
+    if n != 1 {
+        list
+    } else if let Some(stem) = list.strip_suffix("sses") {
+        &list[..stem.len() + 2]
+    } else {
+        list.strip_suffix('s').unwrap_or(list)
+    }
 }
 
 #[cfg(test)]
@@ -602,6 +679,84 @@ mod tests {
         assert_eq!(err(v.clone()).path, "vehicle.suspension.damping");
         assert!(apply_override(&mut v, "speed").is_err());
         assert!(apply_override(&mut v, "speed.x=1").is_err());
+    }
+
+    fn fleet() -> Value {
+        let mut v = base();
+        let car = v["vehicle"].clone();
+        let map = v.as_object_mut().unwrap();
+        map.remove("vehicle");
+        map.remove("speed");
+        v["traffic"] = json!({ "classes": [
+            { "name": "car", "share": 0.9, "vehicle": car, "speed": 0.8 },
+            { "name": "truck", "share": 0.1, "vehicle": car, "speed": 1.2 } ] });
+        v
+    }
+
+    /// `--set` reaches into list elements by index; the value set is the one the scenario holds.
+    #[test]
+    fn overrides_reach_list_elements_by_index() {
+        let mut v = fleet();
+        apply_override(&mut v, "traffic.classes[0].share=0.7").unwrap();
+        apply_override(&mut v, "traffic.classes[1].share=0.3").unwrap();
+        apply_override(&mut v, "traffic.classes[1].speed=1.5").unwrap();
+        apply_override(&mut v, r#"traffic.classes[1].vehicle.contact="bilateral""#).unwrap();
+        let s = from_value(v, "x").unwrap();
+        let t = s.traffic.unwrap();
+        assert_eq!((t.classes[0].share, t.classes[1].share), (0.7, 0.3));
+        assert_eq!(t.classes[1].speed, traffic::SpeedSpec::Fixed(1.5));
+        assert_eq!(t.classes[1].vehicle.contact(), ContactLaw::Bilateral);
+        assert_eq!(t.classes[0].vehicle.contact(), ContactLaw::Unilateral);
+        // A whole element replaced.
+        let mut v = fleet();
+        let car = v["traffic"]["classes"][0].clone();
+        let mut bus = car.clone();
+        bus["name"] = json!("bus");
+        apply_override(&mut v, &format!("traffic.classes[1]={bus}")).unwrap();
+        assert_eq!(v["traffic"]["classes"][1]["name"], "bus");
+
+        let mut v = base();
+        v["road"]["profile"] =
+            json!({ "type": "iso8608", "class": "C", "seed": 1, "wavelengths": [0.5, 20.0] });
+        apply_override(&mut v, "road.profile.wavelengths[0]=0.25").unwrap();
+        assert_eq!(v["road"]["profile"]["wavelengths"], json!([0.25, 20.0]));
+    }
+
+    #[test]
+    fn a_bad_index_names_the_path() {
+        let mut v = fleet();
+        let e = apply_override(&mut v, "traffic.classes[9].share=0.3").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "traffic.classes[9]: index 9 out of range (2 classes)"
+        );
+        let e = apply_override(&mut v, "speed[0]=1").unwrap_err();
+        assert_eq!(e.path, "speed[0]", "speed is not given in a fleet: {e}");
+        let mut v = base();
+        let e = apply_override(&mut v, "speed[0]=1").unwrap_err();
+        assert_eq!(e.path, "speed");
+        assert!(e.message.contains("not a list (a number)"), "{e}");
+        let e = apply_override(&mut v, "road.profile.wavelengths[0]=1").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "road.profile.wavelengths[0]: index 0 out of range (road.profile.wavelengths is not given)"
+        );
+        let e = apply_override(&mut v, "vehicle[0].mass=1").unwrap_err();
+        assert_eq!(e.path, "vehicle");
+        assert!(e.message.contains("not a list (an object)"), "{e}");
+        for bad in ["traffic.classes[01].share=1", "a[-1]=1", "a[x]=1", "a..b=1", "[0]=1"] {
+            let e = apply_override(&mut v, bad).unwrap_err();
+            assert_eq!(e.path, "--set", "{bad}: {e}");
+            assert!(e.message.contains("bad field path"), "{e}");
+        }
+        let mut v = fleet();
+        v["traffic"]["classes"] = json!([v["traffic"]["classes"][0].clone()]);
+        let e = apply_override(&mut v, "traffic.classes[1].share=1").unwrap_err();
+        assert_eq!(e.message, "index 1 out of range (1 class)");
+        // An element's value is validated like the file's, the error at the element's path.
+        let mut v = fleet();
+        apply_override(&mut v, "traffic.classes[1].speed=-1").unwrap();
+        assert_eq!(err(v).path, "traffic.classes[1].speed");
     }
 
     /// An array where an object (or a value) is meant is an error at its path, never read

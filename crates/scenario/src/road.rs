@@ -19,7 +19,7 @@ use serde::Deserialize;
 use serde_json::Value;
 use washboard_error::ScenarioError;
 use washboard_road::iso8608::{Amplitudes, DEFAULT_WAVINESS};
-use washboard_road::{Iso8608Road, LengthUnit, RoughnessClass};
+use washboard_road::{Column, ColumnUnits, Columns, Iso8608Road, LengthUnit, RoughnessClass};
 
 /// The `road` block as written.
 #[derive(Deserialize)]
@@ -47,7 +47,8 @@ struct RawFileProfile {
     path: std::path::PathBuf,
     wavelength: Option<f64>,
     amplitude: Option<f64>,
-    unit: Option<String>,
+    unit: Option<Value>,
+    columns: Option<Value>,
 }
 
 #[derive(Deserialize)]
@@ -275,20 +276,14 @@ pub(super) fn profile(
             if let Some(a) = raw.amplitude {
                 positive("road.profile.amplitude", a)?;
             }
-            let unit = match raw.unit.as_deref() {
-                None => LengthUnit::Metre,
-                Some(symbol) => LengthUnit::from_symbol(symbol).ok_or_else(|| {
-                    ScenarioError::new(
-                        "road.profile.unit",
-                        format!("must be \"m\" or \"mm\", got \"{symbol}\""),
-                    )
-                })?,
-            };
+            let unit = file_units(raw.unit)?;
+            let columns = raw.columns.map(file_columns).transpose()?;
             Ok(ProfileSpec::File {
                 path: raw.path,
                 wavelength,
                 amplitude: raw.amplitude,
                 unit,
+                columns,
             })
         }
         "iso8608" => {
@@ -371,4 +366,101 @@ pub(super) fn profile(
             &["harmonic", "file", "iso8608"],
         )),
     }
+}
+
+/// One unit symbol at `path`: `"m"` or `"mm"`.
+fn unit_symbol(path: &str, value: &Value) -> Result<LengthUnit, ScenarioError> {
+    value
+        .as_str()
+        .and_then(LengthUnit::from_symbol)
+        .ok_or_else(|| ScenarioError::new(path, format!("must be \"m\" or \"mm\", got {value}")))
+}
+
+/// `road.profile.unit` of a file profile: one symbol for both columns (default `"m"`), or
+/// `{"x": …, "u": …}`, each `"m"` (default) or `"mm"`.
+fn file_units(value: Option<Value>) -> Result<ColumnUnits, ScenarioError> {
+    let path = "road.profile.unit";
+    match value {
+        None => Ok(ColumnUnits::default()),
+        Some(Value::Object(map)) => {
+            let mut units = ColumnUnits::default();
+            for (key, v) in &map {
+                let at = join(path, key);
+                match key.as_str() {
+                    "x" => units.x = unit_symbol(&at, v)?,
+                    "u" => units.u = unit_symbol(&at, v)?,
+                    _ => {
+                        return Err(ScenarioError::new(
+                            at,
+                            "unknown field, expected `x` or `u` (the unit of that column)",
+                        ));
+                    }
+                }
+            }
+            Ok(units)
+        }
+        Some(v @ Value::String(_)) => unit_symbol(path, &v).map(ColumnUnits::both),
+        Some(other) => Err(ScenarioError::new(
+            path,
+            format!(
+                "must be \"m\" or \"mm\" (both columns) or {{\"x\": unit, \"u\": unit}}, got {other}"
+            ),
+        )),
+    }
+}
+
+/// `road.profile.columns` of a file profile: `{"x": column, "u": column}`, each a 0-based index
+/// or a header name (defaults: x the first column, u the second).
+fn file_columns(value: Value) -> Result<Columns, ScenarioError> {
+    let path = "road.profile.columns";
+    let Value::Object(map) = value else {
+        return Err(ScenarioError::new(
+            path,
+            format!("must be an object {{\"x\": column, \"u\": column}}, got {value}"),
+        ));
+    };
+    let mut columns = Columns::default();
+    for (key, v) in map {
+        let at = join(path, &key);
+        if key != "x" && key != "u" {
+            return Err(ScenarioError::new(
+                at,
+                "unknown field, expected `x` or `u` (the column of that quantity)",
+            ));
+        }
+        let column = match &v {
+            Value::Number(n) if n.as_u64().is_some() => {
+                let i = n.as_u64().unwrap_or_default();
+                Column::Index(usize::try_from(i).map_err(|_| {
+                    ScenarioError::new(&at, format!("column index {i} is too large"))
+                })?)
+            }
+            Value::String(name)
+                if !name.is_empty()
+                    && !name.contains(|c: char| c == ',' || c == ';' || c.is_whitespace()) =>
+            {
+                Column::Name(name.clone())
+            }
+            Value::String(name) => {
+                return Err(ScenarioError::new(
+                    at,
+                    format!(
+                        "{name:?} cannot be a header name: the header is split at `,`, `;` and blanks like the data lines"
+                    ),
+                ));
+            }
+            _ => {
+                return Err(ScenarioError::new(
+                    at,
+                    format!("must be a 0-based column index or a header name, got {v}"),
+                ));
+            }
+        };
+        if key == "x" {
+            columns.x = column;
+        } else {
+            columns.u = column;
+        }
+    }
+    Ok(columns)
 }

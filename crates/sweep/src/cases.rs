@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 use washboard_error::{Error, ScenarioError};
 use washboard_scenario as scenario;
+use washboard_scenario::path::within;
 
 /// One case of a sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -168,9 +169,7 @@ fn bad(file: &Path, path: impl Into<String>, message: impl Into<String>) -> Erro
 /// at or inside (`axes[i].path` when the field does not exist, else the value:
 /// `axes[i].values[j]`), or `axes` for an error elsewhere (a combination of values).
 pub fn attribute_error(sweep: &Sweep, case: &Case, error: &ScenarioError) -> Error {
-    let at_or_above = |axis: &str| {
-        error.path == axis || axis.starts_with(&format!("{}.", error.path)) || error.path.is_empty()
-    };
+    let at_or_above = |axis: &str| within(axis, &error.path) || error.path.is_empty();
     let unknown =
         error.message.starts_with("unknown field") || error.message.starts_with("unknown variant");
     let described = case
@@ -180,7 +179,7 @@ pub fn attribute_error(sweep: &Sweep, case: &Case, error: &ScenarioError) -> Err
         .collect::<Vec<_>>()
         .join(" ");
     for (a, axis) in sweep.axes.iter().enumerate() {
-        let inside = error.path == axis.path || error.path.starts_with(&format!("{}.", axis.path));
+        let inside = within(&error.path, &axis.path);
         if unknown && at_or_above(&axis.path) && !error.path.is_empty() {
             return bad(
                 &sweep.file,

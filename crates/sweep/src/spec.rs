@@ -33,7 +33,8 @@ impl Combine {
 /// One swept field: its dotted scenario path and the values it takes (JSON, as for `--set`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepAxis {
-    /// Dotted scenario field path, e.g. `vehicle.suspension.damping`.
+    /// Scenario field path as for `--set` ([`washboard_scenario::path`]), e.g.
+    /// `vehicle.suspension.damping` or `traffic.classes[1].share`.
     pub path: String,
     /// The values, in order; ranges are expanded here.
     pub values: Vec<Value>,
@@ -255,7 +256,16 @@ fn axis(file: &Path, at: &str, value: Value) -> Result<SweepAxis, Error> {
         }
     }
     let path = match map.get("path") {
-        Some(Value::String(p)) if !p.is_empty() && !p.split('.').any(str::is_empty) => p.clone(),
+        Some(Value::String(p)) => match washboard_scenario::path::FieldPath::parse(p) {
+            Ok(_) => p.clone(),
+            Err(why) => {
+                return Err(bad(
+                    file,
+                    format!("{at}.path"),
+                    format!("`{p}` is not a scenario field path (keys joined by `.`, list elements as `[i]`): {why}"),
+                ));
+            }
+        },
         Some(other) => {
             return Err(bad(
                 file,
@@ -459,6 +469,14 @@ mod tests {
                 "axes[0].values[1]",
             ),
             (json!([{ "path": "", "values": [1] }]), "axes[0].path"),
+            (
+                json!([{ "path": "traffic.classes[01].share", "values": [1] }]),
+                "axes[0].path",
+            ),
+            (
+                json!([{ "path": "traffic.classes[].share", "values": [1] }]),
+                "axes[0].path",
+            ),
             (json!([]), "axes"),
             (
                 json!([{ "path": "speed", "values": [1] }, { "path": "speed", "values": [2] }]),
