@@ -162,7 +162,12 @@ fn the_glued_gravel_fleet_is_two_sets() {
     );
     let plain = washboard::runner::load(&file, &[]).unwrap();
     assert!(
-        plain.traffic.unwrap().classes.iter().all(|c| c.vehicle.contact() == ContactLaw::Unilateral)
+        plain
+            .traffic
+            .unwrap()
+            .classes
+            .iter()
+            .all(|c| c.vehicle.contact() == ContactLaw::Unilateral)
     );
     let tmp = TempDir::new("paths-glued");
     let mut args = vec!["check".to_string(), file.display().to_string()];
@@ -207,11 +212,11 @@ fn a_zip_sweep_over_the_truck_share() {
     let table = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     let rows: Vec<Vec<&str>> = table.lines().map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 4, "{table}");
-    for (row, (car, truck, trucks)) in
-        rows[1..]
-            .iter()
-            .zip([("0.9", "0.1", "1"), ("0.8", "0.2", "2"), ("0.7", "0.3", "3")])
-    {
+    for (row, (car, truck, trucks)) in rows[1..].iter().zip([
+        ("0.9", "0.1", "1"),
+        ("0.8", "0.2", "2"),
+        ("0.7", "0.3", "3"),
+    ]) {
         // The id hashes the canonical JSON of the overrides, keys sorted, the paths as written.
         let id = fnv1a(&format!(
             r#"{{"traffic.classes[0].share":{car},"traffic.classes[1].share":{truck}}}"#
@@ -307,21 +312,29 @@ fn a_three_column_survey_read_one_wheel_path_at_a_time() {
     )
     .unwrap();
     let path = |f: &str| dir.join(f).display().to_string();
-    let reference_right = bits(&ring_of(json!({ "type": "file", "path": path("right.csv") })));
-    let reference_left = bits(&ring_of(json!({ "type": "file", "path": path("left.csv") })));
+    let reference_right = bits(&ring_of(
+        json!({ "type": "file", "path": path("right.csv") }),
+    ));
+    let reference_left = bits(&ring_of(
+        json!({ "type": "file", "path": path("left.csv") }),
+    ));
     assert_ne!(reference_left, reference_right);
     for columns in [
         json!({ "u": "right" }),
         json!({ "x": "x", "u": "right" }),
         json!({ "x": 0, "u": 2 }),
     ] {
-        let ring = ring_of(json!({ "type": "file", "path": path("survey.csv"), "columns": columns }));
+        let ring =
+            ring_of(json!({ "type": "file", "path": path("survey.csv"), "columns": columns }));
         assert_eq!(bits(&ring), reference_right, "{columns}");
     }
-    let ring = ring_of(json!({ "type": "file", "path": path("survey.csv"), "columns": { "u": "left" } }));
+    let ring =
+        ring_of(json!({ "type": "file", "path": path("survey.csv"), "columns": { "u": "left" } }));
     assert_eq!(bits(&ring), reference_left);
     // Picked columns on a two-column file read what the default reads.
-    let ring = ring_of(json!({ "type": "file", "path": path("right.csv"), "columns": { "x": 0, "u": 1 } }));
+    let ring = ring_of(
+        json!({ "type": "file", "path": path("right.csv"), "columns": { "x": 0, "u": 1 } }),
+    );
     assert_eq!(bits(&ring), reference_right);
 
     // The run identity names the columns when given, and stays as it was without them.
@@ -353,26 +366,44 @@ fn a_unit_per_column_scales_that_column_only_and_exactly() {
     // u written in mm with 4 decimals; the metre file holds exactly what the mm text means
     // scaled by 1e-3 (the parsed mm value times 1e-3, written with every digit).
     let mm: Vec<String> = right.iter().map(|u| format!("{:.4}", u * 1e3)).collect();
-    let metres: Vec<f64> = mm.iter().map(|t| t.parse::<f64>().unwrap() * 1e-3).collect();
-    let u_mm: String = (0..x.len()).map(|i| format!("{};{}\n", x[i], mm[i])).collect();
-    let u_m: String = (0..x.len()).map(|i| format!("{};{}\n", x[i], metres[i])).collect();
+    let metres: Vec<f64> = mm
+        .iter()
+        .map(|t| t.parse::<f64>().unwrap() * 1e-3)
+        .collect();
+    let u_mm: String = (0..x.len())
+        .map(|i| format!("{};{}\n", x[i], mm[i]))
+        .collect();
+    let u_m: String = (0..x.len())
+        .map(|i| format!("{};{}\n", x[i], metres[i]))
+        .collect();
     std::fs::write(dir.join("u_mm.csv"), u_mm).unwrap();
     std::fs::write(dir.join("u_m.csv"), u_m).unwrap();
     let path = |f: &str| dir.join(f).display().to_string();
     let reference = bits(&ring_of(json!({ "type": "file", "path": path("u_m.csv") })));
-    let scaled = ring_of(json!({ "type": "file", "path": path("u_mm.csv"), "unit": { "u": "mm" } }));
+    let scaled =
+        ring_of(json!({ "type": "file", "path": path("u_mm.csv"), "unit": { "u": "mm" } }));
     assert_eq!(bits(&scaled), reference);
-    let same = ring_of(json!({ "type": "file", "path": path("u_mm.csv"), "unit": { "x": "m", "u": "mm" } }));
+    let same = ring_of(
+        json!({ "type": "file", "path": path("u_mm.csv"), "unit": { "x": "m", "u": "mm" } }),
+    );
     assert_eq!(bits(&same), reference);
     // x in mm, u in m: the same exact scaling of x alone.
     let x_mm: Vec<String> = x.iter().map(|x| format!("{:.3}", x * 1e3)).collect();
-    let x_m: Vec<f64> = x_mm.iter().map(|t| t.parse::<f64>().unwrap() * 1e-3).collect();
-    let a: String = (0..x.len()).map(|i| format!("{} {}\n", x_mm[i], right[i])).collect();
-    let b: String = (0..x.len()).map(|i| format!("{} {}\n", x_m[i], right[i])).collect();
+    let x_m: Vec<f64> = x_mm
+        .iter()
+        .map(|t| t.parse::<f64>().unwrap() * 1e-3)
+        .collect();
+    let a: String = (0..x.len())
+        .map(|i| format!("{} {}\n", x_mm[i], right[i]))
+        .collect();
+    let b: String = (0..x.len())
+        .map(|i| format!("{} {}\n", x_m[i], right[i]))
+        .collect();
     std::fs::write(dir.join("x_mm.csv"), a).unwrap();
     std::fs::write(dir.join("x_m.csv"), b).unwrap();
     let reference = bits(&ring_of(json!({ "type": "file", "path": path("x_m.csv") })));
-    let scaled = ring_of(json!({ "type": "file", "path": path("x_mm.csv"), "unit": { "x": "mm" } }));
+    let scaled =
+        ring_of(json!({ "type": "file", "path": path("x_mm.csv"), "unit": { "x": "mm" } }));
     assert_eq!(bits(&scaled), reference);
     // The one-string form still means both columns.
     let s = from_value(
@@ -383,7 +414,10 @@ fn a_unit_per_column_scales_that_column_only_and_exactly() {
     let ProfileSpec::File { unit, .. } = s.road.profile else {
         panic!("a file road")
     };
-    assert_eq!(unit, washboard::road::ColumnUnits::both(washboard::road::LengthUnit::Millimetre));
+    assert_eq!(
+        unit,
+        washboard::road::ColumnUnits::both(washboard::road::LengthUnit::Millimetre)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -437,7 +471,10 @@ fn a_column_or_unit_the_file_does_not_have_exits_2_naming_the_field() {
             "road.profile.columns",
         ),
         (
-            scenario("survey.csv", json!({ "columns": { "u": 2 }, "unit": { "u": "cm" } })),
+            scenario(
+                "survey.csv",
+                json!({ "columns": { "u": 2 }, "unit": { "u": "cm" } }),
+            ),
             r#"road.profile.unit.u: must be "m" or "mm", got "cm""#,
         ),
         (

@@ -158,7 +158,15 @@ fn bad_iso8608_fields_are_named() {
         ),
         (
             json!({ "type": "iso8608", "class": "A", "seed": 1, "wavelengths": [2.0, 1.0] }),
-            "road.profile.wavelengths",
+            "road.profile.wavelengths[1]",
+        ),
+        (
+            json!({ "type": "iso8608", "class": "A", "seed": 1, "wavelengths": [-2.0, 1.0] }),
+            "road.profile.wavelengths[0]",
+        ),
+        (
+            json!({ "type": "iso8608", "class": "A", "seed": 1, "wavelengths": [0.5, "x"] }),
+            "road.profile.wavelengths[1]",
         ),
         // the default base wavelength (25.6 m) lies outside the band
         (

@@ -50,16 +50,20 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
             };
             // Regular files only (a FIFO would block the read forever), of bounded size.
             let text = washboard_road::io::read_text(path).map_err(|e| bad(e.to_string()))?;
-            let profile =
-                washboard_road::import::parse_measured_columns(&text, path, columns.as_ref(), *unit)
-                    .map_err(|e| match e {
-                        ImportError::Road(e) => bad(e.to_string()),
-                        // A pick the file does not have is the scenario's field that is wrong.
-                        ImportError::Column(e) => Error::Invalid(ScenarioError::new(
-                            format!("road.profile.columns.{}", e.axis.name()),
-                            format!("{} in {}", e.message, e.source.display()),
-                        )),
-                    })?;
+            let profile = washboard_road::import::parse_measured_columns(
+                &text,
+                path,
+                columns.as_ref(),
+                *unit,
+            )
+            .map_err(|e| match e {
+                ImportError::Road(e) => bad(e.to_string()),
+                // A pick the file does not have is the scenario's field that is wrong.
+                ImportError::Column(e) => Error::Invalid(ScenarioError::new(
+                    format!("road.profile.columns.{}", e.axis.name()),
+                    format!("{} in {}", e.message, e.source.display()),
+                )),
+            })?;
             let (ring, seam) = Ring::from_measured(
                 &profile,
                 *wavelength,

@@ -226,3 +226,69 @@ fn the_seam_warning_says_how_much_of_the_road_it_is() {
         "{report:?}"
     );
 }
+
+#[test]
+fn picked_columns_read_x_and_u_from_wider_files() {
+    use washboard_road::import::{
+        Axis, Column, ColumnUnits, Columns, ImportError, parse_measured_columns,
+    };
+    let text = "x;left;right;note\n0;1;10;a\n1;2;20;b\n2;3;30;c\n3;4;40;d\n";
+    let source = Path::new("survey.csv");
+    let pick = |x: Column, u: Column| Columns { x, u };
+    let both_m = ColumnUnits::default();
+    let p = parse_measured_columns(
+        text,
+        source,
+        Some(&pick(Column::Index(0), Column::Name("right".into()))),
+        both_m,
+    )
+    .unwrap();
+    assert_eq!(
+        (p.x, p.u),
+        (vec![0.0, 1.0, 2.0, 3.0], vec![10.0, 20.0, 30.0, 40.0])
+    );
+    // x from a named column, u in mm: only u is scaled.
+    let p = parse_measured_columns(
+        text,
+        source,
+        Some(&pick(Column::Name("left".into()), Column::Index(0))),
+        ColumnUnits {
+            x: LengthUnit::Metre,
+            u: LengthUnit::Millimetre,
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        (p.x, p.u),
+        (vec![1.0, 2.0, 3.0, 4.0], vec![0.0, 1e-3, 2e-3, 3e-3])
+    );
+    let column_error =
+        |columns: Columns| match parse_measured_columns(text, source, Some(&columns), both_m) {
+            Err(ImportError::Column(e)) => (e.axis, e.message),
+            other => panic!("expected a column error, got {other:?}"),
+        };
+    let (axis, message) = column_error(pick(Column::Index(0), Column::Name("centre".into())));
+    assert_eq!(axis, Axis::U);
+    assert_eq!(
+        message,
+        r#"no column named "centre" (header: x, left, right, note)"#
+    );
+    let (axis, message) = column_error(pick(Column::Index(4), Column::Index(1)));
+    assert_eq!(axis, Axis::X);
+    assert!(
+        message.starts_with("index 4 out of range: the file has 4 columns"),
+        "{message}"
+    );
+    // A ragged line is an error of that line.
+    let ragged = "x,left,right\n0,1,2\n1,2\n2,3,4\n3,4,5\n";
+    match parse_measured_columns(ragged, source, Some(&Columns::default()), both_m) {
+        Err(ImportError::Road(RoadError::Parse { line, message, .. })) => {
+            assert_eq!(line, 3);
+            assert!(
+                message.contains("expected 3 fields as on line 2"),
+                "{message}"
+            );
+        }
+        other => panic!("expected a parse error, got {other:?}"),
+    }
+}

@@ -302,6 +302,21 @@ mod tests {
     }
 
     #[test]
+    fn a_field_covers_its_keys_and_its_list_elements() {
+        assert!(covers(
+            "road.profile.wavelengths",
+            "road.profile.wavelengths[0]"
+        ));
+        assert!(covers("road.profile.columns", "road.profile.columns.u"));
+        assert!(covers("traffic.classes", "traffic.classes[1].share"));
+        assert!(!covers("traffic.classes[1]", "traffic.classes[10].share"));
+        assert!(!covers(
+            "road.profile.wavelength",
+            "road.profile.wavelengths[0]"
+        ));
+    }
+
+    #[test]
     fn optional_fields_a_study_ignores_warn_required_ones_do_not() {
         let mut v = quarter(json!({"type": "steady_state"}));
         v["vehicle"]["contact_length"] = json!(0.5);

@@ -744,7 +744,13 @@ mod tests {
         let e = apply_override(&mut v, "vehicle[0].mass=1").unwrap_err();
         assert_eq!(e.path, "vehicle");
         assert!(e.message.contains("not a list (an object)"), "{e}");
-        for bad in ["traffic.classes[01].share=1", "a[-1]=1", "a[x]=1", "a..b=1", "[0]=1"] {
+        for bad in [
+            "traffic.classes[01].share=1",
+            "a[-1]=1",
+            "a[x]=1",
+            "a..b=1",
+            "[0]=1",
+        ] {
             let e = apply_override(&mut v, bad).unwrap_err();
             assert_eq!(e.path, "--set", "{bad}: {e}");
             assert!(e.message.contains("bad field path"), "{e}");

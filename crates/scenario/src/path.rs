@@ -186,7 +186,10 @@ mod tests {
         assert!(within("traffic.classes[1]", "traffic.classes[1]"));
         assert!(!within("traffic.classes[1]", "traffic.classes[1].share"));
         assert!(!within("traffic.classes[10]", "traffic.classes[1]"));
-        assert!(!within("vehicle.suspension.dampingx", "vehicle.suspension.damping"));
+        assert!(!within(
+            "vehicle.suspension.dampingx",
+            "vehicle.suspension.damping"
+        ));
         assert_eq!(without_indices("a[0].b[12].c"), "a.b.c");
     }
 }

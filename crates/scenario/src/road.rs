@@ -322,7 +322,12 @@ pub(super) fn profile(
             let wavelengths = match raw.wavelengths {
                 None => None,
                 Some([lo, hi]) => {
-                    let field = join(path, "wavelengths");
+                    // The element that breaks the order is named: λ_min first, then λ_max.
+                    let field = if lo.is_finite() && lo > 0.0 {
+                        "road.profile.wavelengths[1]"
+                    } else {
+                        "road.profile.wavelengths[0]"
+                    };
                     if !(lo.is_finite() && lo > 0.0 && hi.is_finite() && hi > lo) {
                         return Err(ScenarioError::new(
                             field,

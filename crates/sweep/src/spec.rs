@@ -262,7 +262,9 @@ fn axis(file: &Path, at: &str, value: Value) -> Result<SweepAxis, Error> {
                 return Err(bad(
                     file,
                     format!("{at}.path"),
-                    format!("`{p}` is not a scenario field path (keys joined by `.`, list elements as `[i]`): {why}"),
+                    format!(
+                        "`{p}` is not a scenario field path (keys joined by `.`, list elements as `[i]`): {why}"
+                    ),
                 ));
             }
         },
