@@ -405,6 +405,18 @@ fn a_unit_per_column_scales_that_column_only_and_exactly() {
     let scaled =
         ring_of(json!({ "type": "file", "path": path("x_mm.csv"), "unit": { "x": "mm" } }));
     assert_eq!(bits(&scaled), reference);
+    // The run identity names a per-column unit (the samples' digest already differs).
+    let s = from_value(
+        file_scenario(json!({ "type": "file", "path": path("x_mm.csv"), "unit": { "x": "mm" } })),
+        "x",
+    )
+    .unwrap();
+    let ring = initial_ring(&s).unwrap();
+    let canonical = identity::canonical(&s, Some(ring.samples()));
+    assert_eq!(
+        canonical["road"]["profile"]["unit"],
+        json!({ "x": "mm", "u": "m" })
+    );
     // The one-string form still means both columns.
     let s = from_value(
         file_scenario(json!({ "type": "file", "path": path("x_m.csv"), "unit": "mm" })),
