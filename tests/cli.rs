@@ -545,9 +545,21 @@ fn a_held_output_folder_is_refused_and_a_stale_lock_taken_over() {
     std::fs::create_dir_all(&out_dir).unwrap();
     let mut holder = Command::new("sleep").arg("60").spawn().unwrap();
     let lock = out_dir.join(".washboard.lock");
+    // The place a lock records (host name, boot id, pid namespace): this test's, which the CLI
+    // it starts shares; a lock is taken over only when its holder is gone from this place.
+    let read = |p: &str| std::fs::read_to_string(p).unwrap().trim().to_string();
+    let place = format!(
+        "{} {} {}",
+        read("/proc/sys/kernel/hostname"),
+        read("/proc/sys/kernel/random/boot_id"),
+        std::fs::read_link("/proc/self/ns/pid").unwrap().display()
+    );
     std::fs::write(
         &lock,
-        format!("pid {}\ncommand washboard run other.json\n", holder.id()),
+        format!(
+            "pid {}\nplace {place}\ncommand washboard run other.json\n",
+            holder.id()
+        ),
     )
     .unwrap();
     let args = [

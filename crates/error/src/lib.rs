@@ -79,7 +79,7 @@ pub enum Error {
     /// The output folder is held by another run (its lock file exists and its process is
     /// alive): exit code 2.
     #[error(
-        "{}: in use by another washboard run ({holder}); wait for it or choose another --out (the lock {} of a run that was killed is taken over automatically once its process is gone)",
+        "{}: in use by another washboard run ({holder}); wait for it or choose another --out (the lock {} of a run that was killed on this host is taken over automatically once its process is gone; one from another host or container is not: delete it once that run is dead)",
         dir.display(),
         lock.display()
     )]
