@@ -72,8 +72,9 @@ fn bad(file: &Path, path: impl Into<String>, message: impl Into<String>) -> Erro
 pub fn load(file: &Path) -> Result<Sweep, Error> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| bad(file, "", format!("cannot read the sweep file: {e}")))?;
-    let tree: Value =
-        serde_json::from_str(&text).map_err(|e| bad(file, "", format!("not valid JSON: {e}")))?;
+    // Strict, as a scenario file is read: a key given twice is an error naming its path.
+    let tree: Value = washboard_scenario::json::parse(&text)
+        .map_err(|e| bad(file, &e.path, format!("not valid JSON: {}", e.message)))?;
     let folder = file.parent().unwrap_or(Path::new(""));
     from_value(tree, file, folder)
 }
@@ -94,11 +95,16 @@ pub fn from_value(tree: Value, file: &Path, folder: &Path) -> Result<Sweep, Erro
                     format!("cannot read the scenario `{}`: {e}", path.display()),
                 )
             })?;
-            let tree: Value = serde_json::from_str(&text).map_err(|e| {
+            let tree: Value = washboard_scenario::json::parse(&text).map_err(|e| {
+                let at = if e.path.is_empty() {
+                    String::new()
+                } else {
+                    format!(" at {}", e.path)
+                };
                 bad(
                     file,
                     "base",
-                    format!("`{}` is not valid JSON: {e}", path.display()),
+                    format!("`{}` is not valid JSON{at}: {}", path.display(), e.message),
                 )
             })?;
             (tree, path)
