@@ -50,6 +50,7 @@ fn every_headline_number_equals_its_computation_from_the_csvs() {
     );
     let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     v["study"]["vehicles"] = json!(40);
+    let wavelength = v["road"]["profile"]["wavelength"].as_f64().unwrap();
     let s = from_value(v, "fig7").unwrap();
     let dir = out_dir("fig7");
     let report = run(
@@ -121,7 +122,7 @@ fn every_headline_number_equals_its_computation_from_the_csvs() {
         }
     };
     let changes: Vec<f64> = phi.windows(2).map(|w| wrap(w[1] - w[0])).collect();
-    let omega = std::f64::consts::TAU / 6.283185307179586;
+    let omega = std::f64::consts::TAU / wavelength;
     let drift = -changes.iter().sum::<f64>() / changes.len() as f64 / omega;
     let got = f(&r["drift_m_per_pass"]);
     assert!(

@@ -16,9 +16,9 @@
 //!   `growth_per_pass`) and `resolved`: false where it lies at the ring's longest mode (the ring
 //!   is too short to tell where the growth peaks) or at the Nyquist wavenumber (the sample
 //!   scale);
-//! - `drift_m_per_pass`: the base harmonic's crests move by `−Δε/Ω_w` per pass (`u = A cos(Ω_w x
-//!   + φ)` has its crest at `x = −φ/Ω_w`), averaged over the passes where its phase is defined;
-//!   positive in the driving direction;
+//! - `drift_m_per_pass`: the base harmonic's crests move by `−Δε/Ω_w` per pass (the crest of
+//!   `u = A cos(Ω_w x + φ)` lies at `x = −φ/Ω_w`), averaged over the passes where its phase is
+//!   defined; positive in the driving direction;
 //! - `first_lift_off_vehicle`, `min_contact_fraction` (the smallest fraction of a lap a wheel
 //!   was on the road), `transient_passages` (count).
 
