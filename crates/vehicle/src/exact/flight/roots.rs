@@ -57,6 +57,13 @@ pub(super) fn sign_changes(
     level: usize,
     tol: f64,
 ) -> Roots {
+    // Where the function and every derivative up to `level` have the same sign at both ends,
+    // no derivative changes sign inside (the assumption) and so neither does the function:
+    // the split below would find nothing (the common case: most pieces have no event).
+    let (ja, jb) = (eval(a), eval(b));
+    if (0..=level.min(2)).all(|l| (ja[l] >= 0.0) == (jb[l] >= 0.0)) {
+        return Roots::new();
+    }
     // Breakpoints between which every derivative below the current level keeps its sign.
     let mut points = [0.0; MAX_ROOTS];
     let mut n = 2;

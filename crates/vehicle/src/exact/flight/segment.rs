@@ -62,10 +62,23 @@ impl ExactFlightQuarterCar {
     }
 
     /// `(x, w, ẇ, ẅ)` at `t` slipping in mode `k` from `ξ` at `t0`.
-    fn slip_at(&self, k: usize, xi: [f64; 2], (e0, e1): (f64, f64), t0: f64, t: f64) -> [f64; 4] {
+    fn slip_at(&self, k: usize, xi: [f64; 2], e: (f64, f64), t0: f64, t: f64) -> [f64; 4] {
+        let c = &self.car;
+        self.slip_from(k, &transition(c.slip[k].a, c.b, t - t0), xi, e, t)
+    }
+
+    /// [`Self::slip_at`] at `t` from the transition matrix `phi` over `t − t0`.
+    fn slip_from(
+        &self,
+        k: usize,
+        phi: &Mat2,
+        xi: [f64; 2],
+        (e0, e1): (f64, f64),
+        t: f64,
+    ) -> [f64; 4] {
         let c = &self.car;
         let a = c.slip[k].a;
-        let p = mat_vec(&transition(a, c.b, t - t0), xi);
+        let p = mat_vec(phi, xi);
         let wd = -c.b * p[0] - a * p[1];
         [p[0] + e0 + e1 * t, p[1] + e1, wd, -c.b * p[1] - a * wd]
     }
@@ -171,7 +184,22 @@ impl ExactFlightQuarterCar {
         let md = self.car.slip[k];
         let (e0, e1) = self.particular(k, hr);
         let xi = [rel.x - e0 - e1 * t, rel.w - e1];
-        let at = |tau: f64| self.slip_at(k, xi, (e0, e1), t, tau);
+        // The root searches evaluate the closed form at the segment's ends again and again:
+        // both are computed once (the same values: the closed form is a pure function).
+        let phi_tb = transition(md.a, self.car.b, tb - t);
+        let (at_t, at_tb) = (
+            self.slip_at(k, xi, (e0, e1), t, t),
+            self.slip_from(k, &phi_tb, xi, (e0, e1), tb),
+        );
+        let at = |tau: f64| {
+            if tau == t {
+                at_t
+            } else if tau == tb {
+                at_tb
+            } else {
+                self.slip_at(k, xi, (e0, e1), t, tau)
+            }
+        };
         let skip = if fresh { t + tol } else { t };
         let normal = |tau: f64| self.normal_jet(md.damping, md.friction, at(tau));
         let mut first: Option<(f64, Event)> = None;
@@ -199,7 +227,12 @@ impl ExactFlightQuarterCar {
         let st = at(end);
         rel.x = st[0];
         rel.w = st[1];
-        acc.jac = mat_mul(&transition(md.a, self.car.b, end - t), &acc.jac);
+        let phi = if end == tb {
+            phi_tb
+        } else {
+            transition(md.a, self.car.b, end - t)
+        };
+        acc.jac = mat_mul(&phi, &acc.jac);
         let p = [st[0] - e0 - e1 * end, st[1] - e1];
         let eps = f64::EPSILON;
         acc.noise_x2 += (eps * (p[0].abs() + e0.abs() + (e1 * end).abs())).powi(2);
