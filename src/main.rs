@@ -97,9 +97,7 @@ fn main() -> ExitCode {
             }
             // The end-of-run answer on stderr: the headline numbers before → after, why the
             // run stopped, the count of warnings, where the files are.
-            if let Some(lines) =
-                washboard::studies::multipass_results::console_lines(&report.summary)
-            {
+            if let Some(lines) = washboard::studies::console_lines(&report.summary) {
                 for line in lines {
                     eprintln!("{}: {line}", scenario.name);
                 }

@@ -19,6 +19,7 @@ mod plots;
 mod road_laws;
 mod road_profiles;
 mod road_scenarios;
+mod stability;
 mod stop_conditions;
 mod sweep;
 mod traffic;

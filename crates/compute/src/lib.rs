@@ -5,6 +5,7 @@
 
 pub use washboard_plan::linear;
 pub mod map;
+pub mod stability;
 pub mod steady;
 pub mod validation;
 

@@ -20,6 +20,7 @@ pub mod multipass_metrics;
 pub mod multipass_results;
 pub mod multipass_traffic;
 pub mod road_crg;
+pub mod stability;
 pub mod steady_state;
 
 /// What a study produces: the study-specific fields of `summary.json` and the other files.
@@ -57,6 +58,8 @@ pub enum StudyResult {
     HbValidation(hb_validation::ValidationGrid),
     /// `multipass`.
     Multipass(Box<MultipassResult>),
+    /// `stability`.
+    Stability(Box<washboard_compute::stability::StabilityResult>),
 }
 
 impl StudyResult {
@@ -68,7 +71,18 @@ impl StudyResult {
             StudyResult::SteadyState(r) => steady_state::outputs(r, &scenario.name),
             StudyResult::HbValidation(g) => hb_validation::outputs(g, &scenario.name),
             StudyResult::Multipass(r) => multipass::outputs(r, &scenario.name),
+            StudyResult::Stability(r) => stability::outputs(r, &scenario.name),
         }
+    }
+}
+
+/// A few lines for the end of a run (stderr) from its summary: the study's headline answer,
+/// why it stopped and the count of warnings; `None` for a study without a `results` block.
+pub fn console_lines(summary: &Value) -> Option<Vec<String>> {
+    match summary.get("study")?.as_str()? {
+        "multipass" => multipass_results::console_lines(summary),
+        "stability" => stability::console_lines(summary),
+        _ => None,
     }
 }
 
@@ -121,6 +135,9 @@ pub fn compute_keeping(plan: &Plan, how: &Compute) -> Result<StudyResult, Box<Fa
         StudyPlan::HbValidation { .. } => {
             StudyResult::HbValidation(hb_validation::compute_study(s, how.progress)?)
         }
+        StudyPlan::Stability(st) => StudyResult::Stability(Box::new(
+            washboard_compute::stability::compute(st, washboard_compute::Execution::Parallel),
+        )),
         StudyPlan::Multipass(m) => {
             let campaign = match (&how.checkpoint_dir, how.resume) {
                 (Some(dir), true) => Campaign::from_state(m, checkpoint::load(dir, m)?)?,

@@ -14,6 +14,9 @@
 //!   half knot interval that is long against the car's periods (very low speed or very long
 //!   waves); the field named is then `speed`. With a `deformation.decay`, vehicles ×
 //!   `passes_per_vehicle` (the decay factors summed one by one; limit 10⁹).
+//! - `stability`: speeds × wavelengths × classes, each one passage gain (well under a
+//!   microsecond; the grid keeps 8 bytes a point and ~40 in `stability.csv`): limit 2·10⁷,
+//!   seconds and 0.8 GB of CSV at most.
 
 use washboard_error::ScenarioError;
 
@@ -35,6 +38,9 @@ pub const DECAY_TERMS_MAX: u64 = 1_000_000_000;
 /// Largest number of road samples kept as snapshots (`study.snapshot_every`): 8 bytes each in
 /// memory and about 25 in `roads.csv`, so 2·10⁷ is 160 MB held and 0.5 GB written.
 pub const SNAPSHOT_SAMPLES_MAX: u64 = 20_000_000;
+
+/// Most speeds × wavelengths × classes of a `stability` study.
+pub const STABILITY_POINTS_MAX: u64 = 20_000_000;
 
 /// One cost proxy of a plan.
 #[derive(Debug, Clone, PartialEq)]

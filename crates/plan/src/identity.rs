@@ -239,6 +239,14 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             }
             study
         }
+        StudySpec::Stability(spec) => {
+            let range = |r: &washboard_scenario::stability::Range| json!({ "from": r.from, "to": r.to, "n": r.n });
+            let mut study = json!({ "type": "stability", "speed": range(&spec.speed) });
+            if let Some(band) = &spec.wavelengths {
+                study["wavelengths"] = range(band);
+            }
+            study
+        }
     };
     let mut out = json!({
         "vehicle": vehicle,

@@ -21,6 +21,7 @@ pub mod ring;
 pub mod road_laws;
 pub mod scaling;
 pub mod solver;
+pub mod stability;
 pub mod traffic;
 
 pub use cost::{Cost, CostItem};
@@ -70,6 +71,8 @@ pub enum StudyPlan {
     },
     /// `multipass`: see [`MultipassPlan`].
     Multipass(Box<MultipassPlan>),
+    /// `stability`: see [`stability::StabilityPlan`].
+    Stability(Box<stability::StabilityPlan>),
 }
 
 /// A resolved, checked scenario.
@@ -359,6 +362,23 @@ impl Plan {
                 );
                 ring_samples = Some(plan.ring.snapshot());
                 StudyPlan::Multipass(Box::new(plan))
+            }
+            StudySpec::Stability(spec) => {
+                let classes = s.traffic.as_ref().map_or(1, |t| t.classes.len());
+                let wavelengths = match spec.wavelengths {
+                    Some(band) => band.n,
+                    None => s.road.samples() / 2,
+                };
+                cost.push(
+                    "study.speed.n",
+                    "speeds × wavelengths × classes",
+                    spec.speed.n as u128 * wavelengths as u128 * classes as u128,
+                    cost::STABILITY_POINTS_MAX,
+                );
+                if !options.force {
+                    cost.check().map_err(Error::Invalid)?;
+                }
+                StudyPlan::Stability(Box::new(stability::StabilityPlan::new(s, spec)?))
             }
         };
         if !options.force {

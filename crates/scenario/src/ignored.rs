@@ -15,6 +15,7 @@
 //! | `map` | the parameter its axis group sets: `eta` → `speed`, `mu` → `vehicle.inertia`, `xi` → `vehicle.rear.suspension.stiffness`, `gamma` → `vehicle.rear.distance`, `beta_hat` → every `damping` | set at every grid point |
 //! | `steady_state`, `hb_validation` | `deformation`, `gravity`, `vehicle.contact_length`, `road.ring_wavelengths`, `road.samples_per_wavelength` | one steady state on the analytic (rigid, unsampled) harmonic road, with point contact |
 //! | `hb_validation` | `eta` → `speed`, `beta` → `vehicle.suspension.damping`, `zeta` → `vehicle.suspension.bilinear`, `r` → `vehicle.suspension.friction` | set at every grid point |
+//! | `stability` | `speed` (and each traffic class's `speed`), `solver`, `gravity`, `road.profile` (its shape: type, amplitude, phase, a file's columns and unit), `deformation.load`, `deformation.decay`, `deformation.hardening` | the linear growth of each mode of a flat road at every speed of `study.speed`: nothing is integrated, the static load and the road's initial shape hold no mode, and a fresh road has decay and hardening factor 1 |
 //! | `multipass` | — | every field is used |
 
 use crate::{
@@ -51,7 +52,10 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
         ProfileSpec::Harmonic { phase, .. } => phase,
         ProfileSpec::File { .. } | ProfileSpec::Iso8608 { .. } => 0.0,
     };
-    if !matches!(s.study, StudySpec::Multipass { .. }) {
+    if !matches!(
+        s.study,
+        StudySpec::Multipass { .. } | StudySpec::Stability(_)
+    ) {
         let why = "only `multipass` drives over the sampled ring: this study uses a harmonic road of the profile's wavelength";
         out.push(entry(
             "road.profile.type",
@@ -148,6 +152,7 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
             out.push(entry("road.ring_wavelengths", no_ring, false));
             out.push(entry("road.samples_per_wavelength", no_ring, false));
         }
+        StudySpec::Stability(_) => stability_entries(s, &mut out),
         StudySpec::Multipass { .. } => {}
     }
     match &s.study {
@@ -332,4 +337,66 @@ mod tests {
         v["gravity"] = json!(1.0);
         assert!(table(&from_value(v, "x").unwrap()).is_empty());
     }
+}
+
+/// The `stability` rows of the module's table.
+fn stability_entries(s: &Scenario, out: &mut Vec<Unused>) {
+    let why = "`stability` computes the linear growth of each mode of a flat road";
+    out.push(entry(
+        "speed",
+        &format!("{why} at every speed of `study.speed`"),
+        false,
+    ));
+    if let Some(t) = &s.traffic {
+        for i in 0..t.classes.len() {
+            out.push(entry(
+                &format!("traffic.classes[{i}].speed"),
+                &format!("{why}: every class drives at each speed of `study.speed`"),
+                false,
+            ));
+        }
+    }
+    out.push(entry(
+        "solver",
+        &format!("{why}: nothing is integrated"),
+        s.solver != SolverSpec::default(),
+    ));
+    out.push(entry(
+        "gravity",
+        &format!("{why}: the static load is uniform and holds no mode"),
+        s.gravity != 9.81,
+    ));
+    let shape = format!(
+        "{why}: a mode's growth does not depend on the road's initial shape (only the ring's length and spacing are used)"
+    );
+    match &s.road.profile {
+        ProfileSpec::Harmonic { phase, .. } => {
+            out.push(entry("road.profile.amplitude", &shape, false));
+            out.push(entry("road.profile.phase", &shape, *phase != 0.0));
+        }
+        ProfileSpec::File { unit, columns, .. } => {
+            out.push(entry("road.profile.columns", &shape, columns.is_some()));
+            out.push(entry(
+                "road.profile.unit",
+                &shape,
+                *unit != washboard_road::ColumnUnits::default(),
+            ));
+        }
+        ProfileSpec::Iso8608 { .. } => out.push(entry("road.profile", &shape, false)),
+    }
+    out.push(entry(
+        "deformation.load",
+        &format!("{why}: the total load adds a uniform settlement only"),
+        s.deposition.load != LoadBasis::Dynamic,
+    ));
+    out.push(entry(
+        "deformation.decay",
+        &format!("{why}: a fresh road has the decay factor 1"),
+        s.deposition.decay != 1.0,
+    ));
+    out.push(entry(
+        "deformation.hardening",
+        &format!("{why}: a fresh road has not settled yet, so its hardening factor is 1"),
+        s.deposition.laws.hardening.is_some(),
+    ));
 }

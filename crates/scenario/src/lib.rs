@@ -19,6 +19,7 @@ mod parse;
 pub mod path;
 mod road;
 pub mod road_laws;
+pub mod stability;
 pub mod stop;
 pub mod traffic;
 mod vehicle;
@@ -434,6 +435,9 @@ pub enum StudySpec {
         /// counts simulated passages, K·M are represented).
         passes_per_vehicle: usize,
     },
+    /// The linear per-pass growth of a flat road's modes against speed, and the critical speed
+    /// below which every mode decays.
+    Stability(stability::StabilitySpec),
 }
 
 impl StudySpec {
@@ -445,6 +449,7 @@ impl StudySpec {
             StudySpec::SteadyState { .. } => "steady_state",
             StudySpec::HbValidation { .. } => "hb_validation",
             StudySpec::Multipass { .. } => "multipass",
+            StudySpec::Stability(_) => "stability",
         }
     }
 }

@@ -322,6 +322,7 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
                 passes_per_vehicle: super::deposition::passes_per_vehicle(raw.passes_per_vehicle)?,
             })
         }
+        "stability" => Ok(StudySpec::Stability(super::stability::parse(rest)?)),
         other => Err(unknown_kind(
             path,
             "type",
@@ -332,6 +333,7 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
                 "steady_state",
                 "hb_validation",
                 "multipass",
+                "stability",
             ],
         )),
     }
@@ -340,11 +342,14 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
 /// Checks combinations of fields that are each valid alone.
 pub(super) fn combinations(s: &Scenario) -> Result<(), ScenarioError> {
     if s.traffic.is_some() {
-        if !matches!(s.study, StudySpec::Multipass { .. }) {
+        if !matches!(
+            s.study,
+            StudySpec::Multipass { .. } | StudySpec::Stability(_)
+        ) {
             return Err(ScenarioError::new(
                 "traffic",
                 format!(
-                    "`{}` takes one vehicle at one speed (top-level `vehicle` and `speed`); `traffic` is for `multipass`",
+                    "`{}` takes one vehicle at one speed (top-level `vehicle` and `speed`); `traffic` is for `multipass` and `stability`",
                     s.study.kind()
                 ),
             ));
