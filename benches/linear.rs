@@ -1,6 +1,8 @@
 //! Benchmarks of the linear studies: the fig4 map at 401 × 401 points, serial and with rayon
 //! (rows in parallel on the global pool), and the map's outputs (summary, CSV, SVG).
-//! Targets on the 2-core development machine: < 50 ms per map.
+//! Targets on the 2-core development machine: < 50 ms per map. And the `stability` study of
+//! `scenarios/gravel-road-stability.json` (a two-mass car with relaxation and transport) on
+//! 100 speeds × 1 024 ring modes, the critical speed's bisection included: target ≤ 50 ms.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
@@ -32,5 +34,31 @@ fn maps(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, maps);
+fn stability(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/gravel-road-stability.json");
+    // 2 048 samples on the 50 m ring: 1 024 modes.
+    let set = [
+        r#"study.speed={"from": 0.5, "to": 30, "n": 100}"#.to_string(),
+        "road.spacing=0.0244140625".to_string(),
+    ];
+    let scenario = washboard::runner::load(&path, &set).unwrap();
+    let plan = washboard::Plan::new(&scenario).unwrap();
+    let washboard::plan::StudyPlan::Stability(st) = &plan.study else {
+        panic!("a stability study")
+    };
+    assert_eq!(st.wavelengths.len(), 1024);
+    let mut group = c.benchmark_group("linear/stability_100x1024");
+    group.sample_size(20);
+    for (name, execution) in [
+        ("serial", Execution::Serial),
+        ("rayon", Execution::Parallel),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| washboard::compute::stability::compute(st, execution))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, maps, stability);
 criterion_main!(benches);

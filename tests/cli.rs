@@ -135,6 +135,7 @@ fn contract_files(study: &str) -> &'static [&'static str] {
             "validation_mhb.svg",
             "validation_mhb.png",
         ],
+        "stability" => &["stability.csv", "stability.svg", "stability.png"],
         other => panic!("unknown study type {other} in a shipped scenario"),
     }
 }
@@ -244,6 +245,18 @@ fn check_study_fields(file: &Path, raw: &Value, summary: &Value) {
             assert_eq!(numeric.map(Vec::len), Some(h + 1), "{}", file.display());
             assert!(summary["force_harmonics"].get("hb1").is_some());
             number(&summary["periodicity_residual"], "periodicity_residual");
+        }
+        "stability" => {
+            let n = study["speed"]["n"].as_u64().unwrap() as usize;
+            for key in ["speeds", "max_growth", "wavelength_at_max"] {
+                array_of(file, summary, key, n);
+            }
+            let onset = summary["results"]["onset"].as_str();
+            assert!(
+                matches!(onset, Some("in_scan" | "below_scan" | "no_growth")),
+                "{}: onset {onset:?}",
+                file.display()
+            );
         }
         _ => {}
     }

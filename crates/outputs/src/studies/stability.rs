@@ -183,7 +183,7 @@ fn chart(r: &StabilityResult, title: &str) -> Result<String, Error> {
         Critical::At {
             speed, wavelength, ..
         } => {
-            marker_text = format!(" v_c = {speed:.4} m/s, λ_c = {wavelength:.3} m");
+            marker_text = format!("v_c = {speed:.4} m/s, λ_c = {wavelength:.3} m");
             Some((speed, wavelength.log10(), marker_text.as_str()))
         }
         _ => None,

@@ -474,13 +474,21 @@ pub fn render(map: &HeatMap) -> Result<Rendered, PlotError> {
             chart
                 .draw_series(std::iter::once(Circle::new((mx, my), 4, BLACK)))
                 .map_err(plot_err)?;
+            // Black on a light box, like the contour labels: legible on any colour.
             let (px, py) = chart.backend_coord(&(mx, my));
+            let b = LabelBox::centred(f64::from(px), f64::from(py), text, 14.0 * SVG_FONT_SCALE);
+            let w = (b.x1 - b.x0).ceil() as i32;
+            root.draw(&Rectangle::new(
+                [(px + 6, b.y0 as i32), (px + 8 + w, b.y1.ceil() as i32)],
+                WHITE.mix(0.75).filled(),
+            ))
+            .map_err(plot_err)?;
             root.draw(&Text::new(
                 text.to_string(),
                 (px + 7, py),
                 ("sans-serif", 14)
                     .into_font()
-                    .color(&WHITE)
+                    .color(&BLACK)
                     .pos(Pos::new(HPos::Left, VPos::Center)),
             ))
             .map_err(plot_err)?;
