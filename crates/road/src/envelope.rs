@@ -161,6 +161,72 @@ impl RigidWheel {
         Ok(())
     }
 
+    /// The contact point's offset from its contact sample [m], per wheel position: the vertex
+    /// of the parabola through `f_m = u_{i+m} − sag_m` at the grid maximiser `m*` and its two
+    /// neighbours, `δ_i = Δx (f_{m*+1} − f_{m*−1}) / (2 (2 f_{m*} − f_{m*+1} − f_{m*−1}))`, within
+    /// `±Δx/2` (0 at the window's edge `|m*| = J` or a flat top). The contact point is
+    /// `x_{contact[i]} + δ_i`.
+    ///
+    /// **Small amplitude** (the linear theory): about a road whose slopes stay below
+    /// `Δx/(2R)`, `m* = 0` and `δ_i = R_Δ (u_{i+1} − u_{i−1})/(2Δx)` to first order, with
+    /// `R_Δ = Δx²/(2 sag_1)` ([`Self::effective_radius`]; `→ R` as Δx/R → 0): the disc touches
+    /// where the road's slope is its own, `s* ≈ R u'`.
+    ///
+    /// Errors: as [`Self::envelope_into`], and an envelope of another length.
+    pub fn contact_offsets_into(
+        &self,
+        samples: &[f64],
+        envelope: &WheelEnvelope,
+        out: &mut Vec<f64>,
+    ) -> Result<(), RoadError> {
+        let n = self.n_samples;
+        if samples.len() != n || envelope.contact.len() != n {
+            return Err(RoadError::LengthMismatch {
+                what: "contact offsets: samples or envelope vs ring",
+                expected: n,
+                got: samples.len().min(envelope.contact.len()),
+            });
+        }
+        let half = self.half_width() as isize;
+        let wrap = |k: isize| k.rem_euclid(n as isize) as usize;
+        out.clear();
+        for (i, &c) in envelope.contact.iter().enumerate() {
+            // the signed offset m* of the contact sample from position i, in −J..=J
+            let mut m = c as isize - i as isize;
+            if m > half {
+                m -= n as isize;
+            } else if m < -half {
+                m += n as isize;
+            }
+            if m.abs() >= half {
+                out.push(0.0);
+                continue;
+            }
+            let f = |k: isize| samples[wrap(i as isize + k)] - self.sag[(k + half) as usize];
+            let (left, top, right) = (f(m - 1), f(m), f(m + 1));
+            let curvature = 2.0 * top - left - right;
+            let delta = if curvature > 0.0 {
+                (self.spacing * (right - left) / (2.0 * curvature))
+                    .clamp(-0.5 * self.spacing, 0.5 * self.spacing)
+            } else {
+                0.0
+            };
+            out.push(delta);
+        }
+        Ok(())
+    }
+
+    /// `R_Δ = Δx²/(2 sag_1)` [m], `sag_1 = R − √(R² − Δx²)`: the radius the parabolic contact
+    /// offset of [`Self::contact_offsets_into`] acts with at small amplitude (R to
+    /// `O((Δx/R)²)`); R itself when the window holds only the contact sample (J = 0).
+    pub fn effective_radius(&self) -> f64 {
+        let half = self.half_width();
+        if half == 0 {
+            return self.radius;
+        }
+        self.spacing * self.spacing / (2.0 * self.sag[half + 1])
+    }
+
     /// `(y_c(x_i), contact)` for a window that crosses the ring's seam (`i < J` or
     /// `i + J ≥ n`); the same order and tie rule as [`window_max`].
     fn lowest_point_wrapped(&self, samples: &[f64], i: usize) -> (f64, usize) {

@@ -163,24 +163,53 @@ impl Relaxation {
         compression: &[f64],
     ) -> Result<(), RoadError> {
         transport.validate()?;
+        let coefficient = if transport.is_inactive() {
+            0.0
+        } else {
+            transport.flux_per_load()
+        };
+        self.apply_with_flux(samples, diffusivity, coefficient, compression)
+    }
+
+    /// Adds the increment `Δu = −∂q/∂x` of the flux `q_i = c·w_i` [m²] (`coefficient` c times
+    /// one value `w_i` per sample; the derivative spectral, as the transport's) and relaxes the
+    /// sum with diffusivity D [m²], in one FFT round trip. A uniform `w` moves nothing. Nothing is
+    /// written when neither acts. On error the samples are unchanged.
+    ///
+    /// Errors: D negative or not finite, a coefficient that is not finite, a length other than
+    /// n, a non-finite sample or value, or a non-finite result (overflow).
+    pub fn apply_with_flux(
+        &mut self,
+        samples: &mut [f64],
+        diffusivity: f64,
+        coefficient: f64,
+        values: &[f64],
+    ) -> Result<(), RoadError> {
         check_diffusivity(diffusivity)?;
+        if !coefficient.is_finite() {
+            return Err(RoadError::InvalidParameter {
+                name: "flux coefficient",
+                value: coefficient,
+                reason: "must be finite",
+            });
+        }
         let road = self.stats("relaxation samples", "sample", samples)?;
-        let load = self.stats("transport loads vs ring samples", "load", compression)?;
-        let moved = !transport.is_inactive() && load.deviation > 0.0;
+        let load = self.stats("transport loads vs ring samples", "load", values)?;
+        let moved = coefficient != 0.0 && load.deviation > 0.0;
         if !moved {
             if diffusivity == 0.0 {
                 return Ok(());
             }
             return self.round_trip(samples, road.mean, None, diffusivity);
         }
-        // the increment's scale |κ(C_rr − τ)|·max|N_{i+1} − N_i|/Δx ≈ max|Δu|
-        let increment = transport.flux_per_load().abs() * load.step / self.spacing;
+        // the increment's scale |c|·max|w_{i+1} − w_i|/Δx ≈ max|Δu|
+        let increment = coefficient.abs() * load.step / self.spacing;
         let sigma = balancing_scale(road.deviation.max(increment), load.deviation);
         let packed = Packed {
-            loads: compression,
+            loads: values,
             load_mean: load.mean,
             sigma,
-            gain: transport.flux_per_load() / sigma,
+            gain: coefficient / sigma,
         };
         self.round_trip(samples, road.mean, Some(packed), diffusivity)
     }

@@ -258,3 +258,70 @@ fn a_random_road_matches_the_definition_by_hand() {
         assert_eq!(env.contact[i], at, "i = {i}");
     }
 }
+
+/// The continuous contact offset `s*` of a sinusoid `A cos(kx)` sampled `per` times a
+/// wavelength, at position `x`: the root of f'(s) near the grid's maximiser (no bridging:
+/// `A k² R < 1`, f is concave near its single maximum).
+fn continuous_offset(a: f64, x: f64) -> f64 {
+    bisect(|s| lift_slope(a, x, s), -0.5 * R, 0.5 * R)
+}
+
+/// The largest |grid contact point − continuous contact point| [m] over the positions of a
+/// sinusoid of amplitude `a` sampled `per` times a wavelength.
+fn worst_contact_error(a: f64, per: usize) -> f64 {
+    let (n, dx) = (2 * per, LAMBDA / per as f64);
+    let wheel = RigidWheel::new(n, dx, R).unwrap();
+    let u: Vec<f64> = (0..n).map(|i| a * (k() * i as f64 * dx).cos()).collect();
+    let env = wheel.envelope(&u).unwrap();
+    let mut offsets = Vec::new();
+    wheel.contact_offsets_into(&u, &env, &mut offsets).unwrap();
+    (0..n)
+        .map(|i| {
+            let mut m = env.contact[i] as isize - i as isize;
+            if m > n as isize / 2 {
+                m -= n as isize;
+            } else if m < -(n as isize) / 2 {
+                m += n as isize;
+            }
+            let grid = m as f64 * dx + offsets[i];
+            (grid - continuous_offset(a, i as f64 * dx)).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_refined_contact_point_converges_at_second_order() {
+    // A k² R = 0.1 (no bridging). The parabola through the grid maximum and its neighbours has
+    // its vertex O(Δx²) from the continuous maximiser: halving Δx divides the worst error by
+    // about 4 (at least 3 asked), and at 256 samples per wavelength it is far below Δx/2, the
+    // grid's own error.
+    let a = 0.1 / (k() * k() * R);
+    let coarse = worst_contact_error(a, 256);
+    let fine = worst_contact_error(a, 512);
+    assert!(coarse <= 0.05 * DX, "coarse error {coarse} m vs Δx {DX} m");
+    assert!(fine <= coarse / 3.0, "fine {fine} vs coarse {coarse}");
+}
+
+#[test]
+fn at_small_amplitude_the_contact_offset_is_the_effective_radius_times_the_slope() {
+    // Slopes far below Δx/(2R): the contact stays on its sample and δ_i = R_Δ (u_{i+1} −
+    // u_{i−1})/(2Δx) up to terms of relative order A k/(Δx/R) ≈ 1e-5 here; R_Δ → R.
+    let a = 1e-8;
+    let wheel = RigidWheel::new(N, DX, R).unwrap();
+    let u = sinusoid(a);
+    let env = wheel.envelope(&u).unwrap();
+    let mut offsets = Vec::new();
+    wheel.contact_offsets_into(&u, &env, &mut offsets).unwrap();
+    let r_eff = wheel.effective_radius();
+    assert!((r_eff - R).abs() <= (DX / R).powi(2) * R);
+    for i in 0..N {
+        assert_eq!(env.contact[i], i);
+        let slope = (u[(i + 1) % N] - u[(i + N - 1) % N]) / (2.0 * DX);
+        let expected = r_eff * slope;
+        assert!(
+            (offsets[i] - expected).abs() <= 1e-4 * a * k() * R,
+            "{i}: {} vs {expected}",
+            offsets[i]
+        );
+    }
+}
