@@ -16,6 +16,7 @@ mod pass_metrics;
 mod pass_theory;
 mod paths;
 mod plots;
+mod rigid_wheel;
 mod road_laws;
 mod road_profiles;
 mod road_scenarios;

@@ -16,9 +16,15 @@ pub struct LawWork {
 }
 
 impl LawWork {
-    /// The buffers for `laws` on a ring of `n` samples at spacing `Δx` [m] (empty without laws).
-    pub fn new(laws: &RoadLaws, n: usize, spacing: f64) -> Result<Self, RoadError> {
-        let relaxation = if laws.is_spectral() {
+    /// The buffers for `laws` on a ring of `n` samples at spacing `Δx` [m] (empty without laws),
+    /// and for a rigid wheel's shifted deposit (`rigid_wheel`: a flux every pass).
+    pub fn new(
+        laws: &RoadLaws,
+        n: usize,
+        spacing: f64,
+        rigid_wheel: bool,
+    ) -> Result<Self, RoadError> {
+        let relaxation = if laws.is_spectral() || rigid_wheel {
             Some(Relaxation::new(n, spacing)?)
         } else {
             None
@@ -26,7 +32,7 @@ impl LawWork {
         let len = |needed: bool| if needed { n } else { 0 };
         Ok(Self {
             relaxation,
-            compression: vec![0.0; len(laws.transport.is_some())],
+            compression: vec![0.0; len(laws.transport.is_some() || rigid_wheel)],
             increments: vec![0.0; len(laws.hardening.is_some())],
         })
     }
@@ -84,7 +90,9 @@ fn hardened(
 }
 
 /// One step: the vertical law (hardened where the plan hardens), then transport and relaxation
-/// in one round trip, then the slope limit. `passes` is the step's represented passes M.
+/// in one round trip, then the slope limit. `passes` is the step's represented passes M;
+/// `envelope_flux` a rigid wheel's shifted-deposit flux [m²] per sample (see
+/// [`crate::contact`]), added to the transport's.
 #[allow(clippy::too_many_arguments)]
 pub fn deposit(
     deposition: &Deposition,
@@ -94,6 +102,7 @@ pub fn deposit(
     loads: &[f64],
     step: usize,
     settled: Option<&mut HardeningState>,
+    envelope_flux: Option<&[f64]>,
     work: &mut LawWork,
 ) -> Result<Deposited, RoadError> {
     let deposited = match settled {
@@ -110,7 +119,16 @@ pub fn deposit(
     };
     if let Some(relaxation) = &mut work.relaxation {
         let diffusivity = laws.step_diffusivity(passes);
-        if laws.transport.is_some() {
+        if let Some(flux) = envelope_flux {
+            // q = κ(C_rr − τ)·N_c + the shifted deposit's flux, in one round trip.
+            let kappa = laws
+                .transport
+                .map_or(0.0, |_| laws.step_transport(passes).flux_per_load());
+            for ((q, &load), &f) in work.compression.iter_mut().zip(loads).zip(flux) {
+                *q = kappa * (deposition.static_load - load).max(0.0) + f;
+            }
+            relaxation.apply_with_flux(ring.samples_mut(), diffusivity, 1.0, &work.compression)?;
+        } else if laws.transport.is_some() {
             // N_c = Σ S_w − load, compression positive, 0 where a wheel flies (clamped).
             for (n, &load) in work.compression.iter_mut().zip(loads) {
                 *n = (deposition.static_load - load).max(0.0);

@@ -21,6 +21,7 @@
 //!    with the decay and the pass scaling of the vehicle's pass number;
 //! 4. the new road is analysed (harmonic j of the base wavenumber is FFT bin `j·n_w`).
 
+pub mod contact;
 pub mod deposition;
 pub mod fleet;
 pub mod laws;
@@ -181,8 +182,10 @@ fn not_periodic_diagnosis(
 /// storage of the state's per-pass rows reserved for every remaining vehicle: after the first
 /// passage a pass allocates nothing on the exact path (`tests/campaign_alloc.rs`).
 struct Work {
-    /// The road as the wheel sees it (through the patch).
+    /// The road as the wheel sees it (through the patch, or the rigid wheel's envelope).
     seen: Vec<f64>,
+    /// The rigid wheel's envelope, contacts and relocated loads (empty for the patch).
+    rigid: contact::RigidWheelWork,
     /// The contact patch's FFT buffers.
     patch: PatchWork,
     /// The wheel's spline of `seen`, refitted in place each passage (`None` before the first).
@@ -278,7 +281,17 @@ impl<'p> Campaign<'p> {
                 speed_passage: None,
                 rows,
                 bands,
-                laws: laws::LawWork::new(&plan.laws, plan.ring.len(), plan.ring.spacing())?,
+                laws: laws::LawWork::new(
+                    &plan.laws,
+                    plan.ring.len(),
+                    plan.ring.spacing(),
+                    plan.rigid_wheel.is_some(),
+                )?,
+                rigid: contact::RigidWheelWork::new(if plan.rigid_wheel.is_some() {
+                    plan.ring.len()
+                } else {
+                    0
+                }),
             },
             state,
             initial_metrics,
@@ -308,7 +321,10 @@ impl<'p> Campaign<'p> {
         let work = &mut self.work;
         let (passage, patch, class) = plan.vehicle_for(vehicle, &mut work.speed_passage)?;
         let seen = &mut work.seen;
-        seen.copy_from_slice(self.state.ring.samples());
+        match &plan.rigid_wheel {
+            Some(wheel) => work.rigid.see(wheel, self.state.ring.samples(), seen)?,
+            None => seen.copy_from_slice(self.state.ring.samples()),
+        }
         patch.apply_with(seen, &mut work.patch)?;
         let spline = match &mut work.spline {
             Some(spline) => {
@@ -335,14 +351,23 @@ impl<'p> Campaign<'p> {
         // Loads or road increments overflow when the road has blown up over the passes (a growth
         // factor above 1 compounded far past any physical validity) or when the vehicle's forces
         // are out of range from the start: say which, with the cure, not only the sample.
+        let deposition = plan.deposition_for(class);
+        let (loads, envelope_flux) = match plan.rigid_wheel {
+            Some(_) => {
+                let (moved, flux) = work.rigid.relocate(&deposition, &lap.loads, vehicle)?;
+                (moved, Some(flux))
+            }
+            None => (lap.loads.as_slice(), None),
+        };
         let deposited = laws::deposit(
-            &plan.deposition_for(class),
+            &deposition,
             &plan.laws,
             plan.passes_per_vehicle,
             &mut self.state.ring,
-            &lap.loads,
+            loads,
             vehicle,
             self.state.settled.as_mut(),
+            envelope_flux,
             &mut work.laws,
         )
         .map_err(|e| {

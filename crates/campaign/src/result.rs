@@ -253,6 +253,7 @@ fn law_predictions(
         let theory = washboard_plan::pass_theory::PassTheory {
             diffusivity: plan.laws.step_diffusivity(m),
             transport: plan.laws.step_transport(m).flux_per_load(),
+            envelope: plan.envelope * m as f64,
             ..washboard_plan::pass_theory::PassTheory::single(
                 &lin,
                 plan.speed,

@@ -47,6 +47,7 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             car,
             contact_length,
             wheel: w,
+            rigid_wheel,
             ..
         } => {
             let mut v = json!({
@@ -55,6 +56,11 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             });
             if let Some(w) = w {
                 v["wheel"] = wheel(w);
+            }
+            // Left out for the patch (the default), so earlier digests stay as they were.
+            if let Some(radius) = rigid_wheel {
+                v["contact_model"] = json!("rigid_wheel");
+                v["wheel"]["radius"] = json!(radius);
             }
             v
         }

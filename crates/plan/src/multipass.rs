@@ -9,7 +9,7 @@ use crate::solver::{integrator_options, steady_settings};
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, PassageMode, Vehicle};
-use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, Ring};
+use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, RigidWheel, Ring};
 use washboard_scenario::stop::StopSpec;
 use washboard_scenario::{
     DeformationSpec, PassageChoice, Scenario, SolverMethod, SolverSpec, StudySpec, VehicleSpec,
@@ -86,6 +86,12 @@ pub struct MultipassPlan {
     pub fleet: Option<FleetPlan>,
     /// Relaxation, transport and hardening (none by default; [`crate::road_laws`]).
     pub laws: RoadLaws,
+    /// The rigid wheel (`vehicle.contact_model: "rigid_wheel"`): the wheel follows the road's
+    /// envelope and each load lands at its contact point (`None`: the patch).
+    pub rigid_wheel: Option<RigidWheel>,
+    /// The rigid wheel's shifted deposit per pass `E = p·ΣS·R_Δ` [m²] under the total load (0
+    /// otherwise; [`crate::pass_theory::PassTheory::envelope_change`]).
+    pub envelope: f64,
 }
 
 /// The passage configuration of a scenario.
@@ -181,16 +187,88 @@ pub fn vehicle_warnings(vehicle: &VehicleSpec) -> Vec<String> {
     out
 }
 
-fn short_wave(s: &Scenario, linear: &LinearVehicle, laws: &RoadLaws) -> Result<ShortWave, String> {
-    let theory = PassTheory::single(
-        linear,
-        s.speed,
-        s.vehicle.contact_length(),
-        s.deformation.p(),
-        s.road.spacing(),
-    )
-    .with_laws(laws);
+fn short_wave(
+    s: &Scenario,
+    linear: &LinearVehicle,
+    laws: &RoadLaws,
+    envelope: f64,
+) -> Result<ShortWave, String> {
+    let theory = PassTheory {
+        envelope,
+        ..PassTheory::single(
+            linear,
+            s.speed,
+            s.vehicle.contact_length(),
+            s.deformation.p(),
+            s.road.spacing(),
+        )
+        .with_laws(laws)
+    };
     ShortWave::of(&theory, s)
+}
+
+/// The rigid wheel of `s` on its ring of `n` samples, if `vehicle.contact_model` asks for one,
+/// and its shifted deposit per pass `E = p·ΣS·R_Δ` [m²] under the total load with `static_load`
+/// ΣS [N] (0 under the dynamic load, whose shifted deposit is of second order), for steps of
+/// `passes` represented passes.
+///
+/// # Errors
+/// A rigid wheel in mixed traffic or under the power law (not in this release), a wheel longer
+/// than the ring (naming `vehicle.wheel.radius`), a shifted deposit too large for the ring's
+/// short waves (naming `deformation.p`).
+pub fn rigid_wheel_of(
+    s: &Scenario,
+    static_load: f64,
+    passes: usize,
+) -> Result<(Option<RigidWheel>, f64), Error> {
+    let rigid = |v: &VehicleSpec| v.rigid_wheel().is_some();
+    if let Some(t) = &s.traffic
+        && let Some(i) = t.classes.iter().position(|c| rigid(&c.vehicle))
+    {
+        return Err(invalid(
+            &format!("traffic.classes[{i}].vehicle.contact_model"),
+            "a rigid wheel in mixed traffic is not in this release: use the patch, or one vehicle",
+        ));
+    }
+    let Some(radius) = s.vehicle.rigid_wheel() else {
+        return Ok((None, 0.0));
+    };
+    let DeformationSpec::Linear { p } = s.deformation else {
+        return Err(invalid(
+            "vehicle.contact_model",
+            "the rigid wheel's shifted deposit is the linear law's (Δu = −p·N); use the patch with the power law",
+        ));
+    };
+    let wheel = RigidWheel::new(s.road.samples(), s.road.spacing(), radius)
+        .map_err(|e| invalid("vehicle.wheel.radius", e.to_string()))?;
+    let envelope = match s.deposition.load {
+        LoadBasis::Total => p * static_load * wheel.effective_radius(),
+        LoadBasis::Dynamic => 0.0,
+    };
+    check_envelope_step(s, envelope * passes as f64)?;
+    Ok((Some(wheel), envelope))
+}
+
+/// The shifted deposit acts like one explicit diffusion step of `E_step = M·p·ΣS·R_Δ` [m²] per
+/// step (per mode `1 − E_step k sin(kΔx)/Δx`): it overshoots, and the shortest waves grow
+/// without bound, where `E_step · max_k k sin(kΔx)/Δx > 2` over the ring's modes. Refused
+/// there, naming `deformation.p` (a real road settles far less per pass than that).
+fn check_envelope_step(s: &Scenario, step: f64) -> Result<(), Error> {
+    let dx = s.road.spacing();
+    let worst = washboard_spectrum::wavenumbers(s.road.samples(), dx)
+        .iter()
+        .map(|k| k * (k * dx).sin() / dx)
+        .fold(0.0, f64::max);
+    if step * worst > 2.0 {
+        return Err(invalid(
+            "deformation.p",
+            format!(
+                "with the rigid wheel the static load lands at the contact point, a diffusion of p·ΣS·R_Δ·M = {step:.3e} m² per step: above 2/{worst:.4e} = {:.3e} m² it overshoots and the ring's short waves grow without bound; lower p (or study.passes_per_vehicle), or use a coarser ring",
+                2.0 / worst
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl ShortWave {
@@ -333,10 +411,13 @@ impl MultipassPlan {
             ));
         }
         let laws = RoadLaws::new(&s.deposition.laws, s.deposition.load)?;
+        let (rigid_wheel, envelope) =
+            rigid_wheel_of(s, deposition.static_load, passes_per_vehicle)?;
         let linear = linear_part(&s.vehicle);
         let scaling = (passes_per_vehicle > 1).then(|| {
-            let theory = linear.as_ref().map_err(Clone::clone).map(|l| {
-                PassTheory::single(
+            let theory = linear.as_ref().map_err(Clone::clone).map(|l| PassTheory {
+                envelope,
+                ..PassTheory::single(
                     l,
                     s.speed,
                     s.vehicle.contact_length(),
@@ -350,7 +431,7 @@ impl MultipassPlan {
         let short_wave = linear
             .as_ref()
             .map_err(Clone::clone)
-            .and_then(|l| short_wave(s, l, &laws));
+            .and_then(|l| short_wave(s, l, &laws, envelope));
         Self {
             vehicles,
             harmonics,
@@ -378,6 +459,8 @@ impl MultipassPlan {
             road_warnings,
             fleet: None,
             laws,
+            rigid_wheel,
+            envelope,
         }
         .with_traffic(s, vehicles)
     }

@@ -97,6 +97,9 @@ pub struct PassTheory<'a> {
     pub diffusivity: f64,
     /// The transport's `κ(C_rr − τ)` [m²/N] per pass (0: none).
     pub transport: f64,
+    /// The rigid wheel's shifted deposit `E = p·ΣS·R_Δ` [m²] per pass (0: the patch, or the
+    /// dynamic load; see [`PassTheory::envelope_change`]).
+    pub envelope: f64,
 }
 
 /// The largest of a per-mode quantity over the ring's resolved wavenumbers (bins 1..=N/2) and
@@ -137,6 +140,7 @@ impl<'a> PassTheory<'a> {
             spacing,
             diffusivity: 0.0,
             transport: 0.0,
+            envelope: 0.0,
         }
     }
 
@@ -180,7 +184,7 @@ impl<'a> PassTheory<'a> {
         let seen = seen_factor(wavenumber, c.contact_length);
         let window = load_factor(wavenumber, c.contact_length, self.spacing);
         // (p·f)·l: for a patch (f = l) the rounding of the earlier p·f² exactly.
-        let vertical = gain * (self.p * seen * window);
+        let vertical = gain * (self.p * seen * window) + self.envelope_change(wavenumber);
         if self.transport == 0.0 {
             return Ok(vertical);
         }
@@ -188,6 +192,21 @@ impl<'a> PassTheory<'a> {
         let load = gain * (seen * window);
         let moved = washboard_road::transport_factor(wavenumber, self.spacing) * self.transport;
         Ok(vertical - moved * load)
+    }
+
+    /// The rigid wheel's shifted deposit on a mode of wavenumber `k` [rad/m]: the static load
+    /// ΣS lands at the contact point `x + δ`, `δ = R_Δ (u_{i+1} − u_{i−1})/(2Δx)` about a flat
+    /// road (the disc touches where the road's slope is its own), which to first order is the
+    /// point deposit plus the flux `q = −p ΣS δ` (a shifted delta's Taylor term), whose
+    /// increment `Δu = −∂q/∂x` is taken spectrally like the transport's: per mode
+    /// `t(k)·(−E)·i sin(kΔx)/Δx = −E k sin(kΔx)/Δx` with `E = p ΣS R_Δ` — a diffusion of
+    /// E per pass for `kΔx ≪ 1`. 0 without a rigid wheel.
+    pub fn envelope_change(&self, wavenumber: f64) -> Complex64 {
+        if self.envelope == 0.0 {
+            return Complex64::new(0.0, 0.0);
+        }
+        let slope = Complex64::new(0.0, (wavenumber * self.spacing).sin() / self.spacing);
+        washboard_road::transport_factor(wavenumber, self.spacing) * (-self.envelope) * slope
     }
 
     /// The complex per-pass factor `g_c(k) = e^(−D k²)(1 + z_c(k) + z_T,c(k))` [-] of class

@@ -53,6 +53,9 @@ pub struct StabilityPlan {
     pub spacing: f64,
     /// The road laws (relaxation and transport enter the theory).
     pub laws: RoadLaws,
+    /// The rigid wheel's shifted deposit per pass `E = p·m g·R_Δ` [m²] under the total load
+    /// (0: the patch, or the dynamic load).
+    pub envelope: f64,
     /// What the study's assumptions drop from this scenario (printed and in the summary).
     pub warnings: Vec<String>,
 }
@@ -110,7 +113,9 @@ impl StabilityPlan {
                 format!("a ring of {samples} samples resolves no mode"),
             ));
         }
+        let (_, envelope) = crate::multipass::rigid_wheel_of(s, s.vehicle.mass() * s.gravity, 1)?;
         Ok(Self {
+            envelope,
             speeds: spec.speed.linear(),
             wavelengths,
             ring_modes,
@@ -141,6 +146,7 @@ impl StabilityPlan {
             spacing: self.spacing,
             diffusivity: 0.0,
             transport: 0.0,
+            envelope: self.envelope,
         }
         .with_laws(&self.laws)
     }

@@ -324,6 +324,7 @@ impl FleetPlan {
             spacing,
             diffusivity: 0.0,
             transport: 0.0,
+            envelope: 0.0,
         })
     }
 }

@@ -384,11 +384,14 @@ fn stability_entries(s: &Scenario, out: &mut Vec<Unused>) {
         }
         ProfileSpec::Iso8608 { .. } => out.push(entry("road.profile", &shape, false)),
     }
-    out.push(entry(
-        "deformation.load",
-        &format!("{why}: the total load adds a uniform settlement only"),
-        s.deposition.load != LoadBasis::Dynamic,
-    ));
+    if s.vehicle.rigid_wheel().is_none() {
+        // (a rigid wheel's shifted deposit of the static load is a mode's: the load is used)
+        out.push(entry(
+            "deformation.load",
+            &format!("{why}: the total load adds a uniform settlement only"),
+            s.deposition.load != LoadBasis::Dynamic,
+        ));
+    }
     out.push(entry(
         "deformation.decay",
         &format!("{why}: a fresh road has the decay factor 1"),

@@ -73,6 +73,9 @@ pub enum VehicleSpec {
         wheel: Option<Wheel>,
         /// How the wheel meets the road (`vehicle.contact`, default unilateral).
         contact: ContactLaw,
+        /// The rigid wheel's radius R [m] where `vehicle.contact_model` is `"rigid_wheel"`
+        /// (the wheel follows the road's envelope, point contact); `None`: the patch.
+        rigid_wheel: Option<f64>,
     },
     /// The pitch-plane half car of the paper's §2.
     HalfCar {
@@ -102,6 +105,14 @@ impl VehicleSpec {
             VehicleSpec::QuarterCar { contact, .. } | VehicleSpec::HalfCar { contact, .. } => {
                 *contact
             }
+        }
+    }
+
+    /// The rigid wheel's radius R [m] (`vehicle.contact_model: "rigid_wheel"`), if any.
+    pub fn rigid_wheel(&self) -> Option<f64> {
+        match self {
+            VehicleSpec::QuarterCar { rigid_wheel, .. } => *rigid_wheel,
+            VehicleSpec::HalfCar { .. } => None,
         }
     }
 

@@ -33,6 +33,8 @@ struct RawQuarterCar {
     wheel: Option<RawWheel>,
     #[serde(default)]
     contact: Option<String>,
+    #[serde(default)]
+    contact_model: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -55,6 +57,32 @@ struct RawHalfCar {
     contact_length: f64,
     #[serde(default)]
     contact: Option<String>,
+    #[serde(default)]
+    contact_model: Option<String>,
+}
+
+/// The rigid wheel of this release is the quarter car's: a half car keeps the patch.
+fn half_car_contact_model(raw: &RawHalfCar) -> Result<(), ScenarioError> {
+    if let Some(model) = raw.contact_model.as_deref().filter(|m| *m != "patch") {
+        return Err(ScenarioError::new(
+            "vehicle.contact_model",
+            format!(
+                "a half car has the patch contact only (\"{model}\" is the quarter car's in this release)"
+            ),
+        ));
+    }
+    for (axle, path) in [
+        (&raw.front, "vehicle.front.wheel.radius"),
+        (&raw.rear, "vehicle.rear.wheel.radius"),
+    ] {
+        if axle.wheel.as_ref().is_some_and(|w| w.radius.is_some()) {
+            return Err(ScenarioError::new(
+                path,
+                "a half car has the patch contact only: the rigid wheel (and its radius) is the quarter car's in this release",
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn suspension(raw: RawSuspension, path: &str) -> Result<Suspension, ScenarioError> {
@@ -89,7 +117,14 @@ pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
             let raw: RawQuarterCar = parse_at(rest, "vehicle")?;
             positive("vehicle.mass", raw.mass)?;
             non_negative("vehicle.contact_length", raw.contact_length)?;
+            let rigid_wheel = super::wheel::contact_model(
+                raw.contact_model,
+                raw.wheel.as_ref().and_then(|w| w.radius),
+                raw.contact_length,
+                raw.wheel.is_some(),
+            )?;
             Ok(VehicleSpec::QuarterCar {
+                rigid_wheel,
                 car: QuarterCar {
                     mass: raw.mass,
                     suspension: suspension(raw.suspension, "vehicle.suspension")?,
@@ -101,6 +136,7 @@ pub(super) fn vehicle(value: Value) -> Result<VehicleSpec, ScenarioError> {
         }
         "half_car" => {
             let raw: RawHalfCar = parse_at(rest, "vehicle")?;
+            half_car_contact_model(&raw)?;
             positive("vehicle.mass", raw.mass)?;
             non_negative("vehicle.inertia", raw.inertia)?;
             non_negative("vehicle.contact_length", raw.contact_length)?;

@@ -21,6 +21,8 @@ pub(super) struct RawTyre {
 pub(super) struct RawWheel {
     mass: f64,
     tyre: RawTyre,
+    /// The rigid wheel's radius R [m] (`contact_model: "rigid_wheel"` only).
+    pub(super) radius: Option<f64>,
 }
 
 /// A wheel at `path` (`vehicle.wheel`, `vehicle.front.wheel`): mass and tyre stiffness > 0,
@@ -37,6 +39,55 @@ pub(super) fn wheel(raw: RawWheel, path: &str) -> Result<Wheel, ScenarioError> {
             damping: raw.tyre.damping,
         },
     })
+}
+
+/// `vehicle.contact_model` with the wheel's `radius`: `"patch"` (default: the uniform patch of
+/// `contact_length`) or `"rigid_wheel"` (a disc of radius R rolling on the road's envelope,
+/// point contact: `contact_length` 0). Returns R for a rigid wheel. A radius without
+/// `rigid_wheel`, a rigid wheel without one, or with a patch, is an error naming the field.
+pub(super) fn contact_model(
+    raw: Option<String>,
+    radius: Option<f64>,
+    contact_length: f64,
+    has_wheel: bool,
+) -> Result<Option<f64>, ScenarioError> {
+    match raw.as_deref() {
+        None | Some("patch") => match radius {
+            Some(_) => Err(ScenarioError::new(
+                "vehicle.wheel.radius",
+                "only used with \"contact_model\": \"rigid_wheel\" (the default patch model has no radius)",
+            )),
+            None => Ok(None),
+        },
+        Some("rigid_wheel") => {
+            if !has_wheel {
+                return Err(ScenarioError::new(
+                    "vehicle.contact_model",
+                    "\"rigid_wheel\" needs a wheel: add vehicle.wheel with its radius",
+                ));
+            }
+            let Some(r) = radius else {
+                return Err(ScenarioError::new(
+                    "vehicle.wheel.radius",
+                    "missing: \"contact_model\": \"rigid_wheel\" needs the wheel's radius [m]",
+                ));
+            };
+            positive("vehicle.wheel.radius", r)?;
+            if contact_length != 0.0 {
+                return Err(ScenarioError::new(
+                    "vehicle.contact_length",
+                    format!(
+                        "a rigid wheel touches the road at a point: must be 0 with \"contact_model\": \"rigid_wheel\", got {contact_length}"
+                    ),
+                ));
+            }
+            Ok(Some(r))
+        }
+        Some(other) => Err(ScenarioError::new(
+            "vehicle.contact_model",
+            format!("must be \"patch\" or \"rigid_wheel\", got \"{other}\""),
+        )),
+    }
 }
 
 /// `vehicle.contact`: "unilateral" (default) or "bilateral".
