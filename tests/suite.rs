@@ -3,6 +3,7 @@
 //! every crate's list complete.
 
 mod campaign;
+mod class_traction;
 mod cli;
 mod cli_bad_input;
 mod deposition;

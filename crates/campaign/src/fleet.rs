@@ -93,7 +93,9 @@ fn linear(
     }
     // With relaxation and transport: each pass's factor of the pass theory (slope limit
     // assumed inactive).
-    let theory = fleet.theory(p, plan.ring.spacing())?.with_laws(&plan.laws);
+    let theory = fleet
+        .theory(p, plan.ring.spacing())?
+        .with_diffusivity(plan.laws.diffusivity);
     // Per class and harmonic the factor 1 + z at a fixed speed (computed once).
     let mut fixed: Vec<Option<Vec<Complex64>>> = Vec::with_capacity(fleet.classes.len());
     let factor = |class: usize, speed: f64, j: usize| -> Result<Complex64, String> {

@@ -16,15 +16,19 @@ pub struct LawWork {
 }
 
 impl LawWork {
-    /// The buffers for `laws` on a ring of `n` samples at spacing `Δx` [m] (empty without laws),
-    /// and for a rigid wheel's shifted deposit (`rigid_wheel`: a flux every pass).
+    /// The buffers of the road laws on a ring of `n` samples at spacing `Δx` [m] (empty without
+    /// laws): the spectral engine where some pass relaxes or transports (`spectral`) or drives
+    /// a rigid wheel (a flux every pass), the compression loads with `transport` or a rigid
+    /// wheel, the increments with `hardening`.
     pub fn new(
-        laws: &RoadLaws,
+        spectral: bool,
+        transport: bool,
+        hardening: bool,
         n: usize,
         spacing: f64,
         rigid_wheel: bool,
     ) -> Result<Self, RoadError> {
-        let relaxation = if laws.is_spectral() || rigid_wheel {
+        let relaxation = if spectral || rigid_wheel {
             Some(Relaxation::new(n, spacing)?)
         } else {
             None
@@ -32,8 +36,8 @@ impl LawWork {
         let len = |needed: bool| if needed { n } else { 0 };
         Ok(Self {
             relaxation,
-            compression: vec![0.0; len(laws.transport.is_some() || rigid_wheel)],
-            increments: vec![0.0; len(laws.hardening.is_some())],
+            compression: vec![0.0; len(transport || rigid_wheel)],
+            increments: vec![0.0; len(hardening)],
         })
     }
 }

@@ -282,12 +282,14 @@ impl<'p> Campaign<'p> {
                 rows,
                 bands,
                 laws: laws::LawWork::new(
-                    &plan.laws,
+                    plan.any_spectral_laws(),
+                    plan.laws.transport.is_some(),
+                    plan.laws.hardening.is_some(),
                     plan.ring.len(),
                     plan.ring.spacing(),
-                    plan.rigid_wheel.is_some(),
+                    plan.any_rigid_wheel(),
                 )?,
-                rigid: contact::RigidWheelWork::new(if plan.rigid_wheel.is_some() {
+                rigid: contact::RigidWheelWork::new(if plan.any_rigid_wheel() {
                     plan.ring.len()
                 } else {
                     0
@@ -321,7 +323,8 @@ impl<'p> Campaign<'p> {
         let work = &mut self.work;
         let (passage, patch, class) = plan.vehicle_for(vehicle, &mut work.speed_passage)?;
         let seen = &mut work.seen;
-        match &plan.rigid_wheel {
+        let rigid_wheel = plan.rigid_wheel_for(class);
+        match rigid_wheel {
             Some(wheel) => work.rigid.see(wheel, self.state.ring.samples(), seen)?,
             None => seen.copy_from_slice(self.state.ring.samples()),
         }
@@ -352,7 +355,7 @@ impl<'p> Campaign<'p> {
         // factor above 1 compounded far past any physical validity) or when the vehicle's forces
         // are out of range from the start: say which, with the cure, not only the sample.
         let deposition = plan.deposition_for(class);
-        let (loads, envelope_flux) = match plan.rigid_wheel {
+        let (loads, envelope_flux) = match rigid_wheel {
             Some(_) => {
                 let (moved, flux) = work.rigid.relocate(&deposition, &lap.loads, vehicle)?;
                 (moved, Some(flux))
@@ -361,7 +364,7 @@ impl<'p> Campaign<'p> {
         };
         let deposited = laws::deposit(
             &deposition,
-            &plan.laws,
+            plan.laws_for(class),
             plan.passes_per_vehicle,
             &mut self.state.ring,
             loads,

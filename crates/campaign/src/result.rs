@@ -250,18 +250,16 @@ fn law_predictions(
     }
     let m = plan.passes_per_vehicle;
     let result = plan.linear.clone().and_then(|lin| {
-        let theory = washboard_plan::pass_theory::PassTheory {
-            diffusivity: plan.laws.step_diffusivity(m),
-            transport: plan.laws.step_transport(m).flux_per_load(),
-            envelope: plan.envelope * m as f64,
-            ..washboard_plan::pass_theory::PassTheory::single(
-                &lin,
-                plan.speed,
-                plan.vehicle.contact_length(),
-                p * m as f64,
-                plan.ring.spacing(),
-            )
-        };
+        let mut theory = washboard_plan::pass_theory::PassTheory::single(
+            &lin,
+            plan.speed,
+            plan.vehicle.contact_length(),
+            p * m as f64,
+            plan.ring.spacing(),
+        )
+        .with_diffusivity(plan.laws.step_diffusivity(m))
+        .with_envelope(plan.envelope * m as f64);
+        theory.classes[0].transport = plan.laws.step_transport(m).flux_per_load();
         let base = initial[0].amplitude;
         let omega_w = plan.ring.wavenumber();
         let mut amps = vec![Vec::with_capacity(initial.len()); vehicles + 1];

@@ -296,8 +296,13 @@ fn traffic(s: &Scenario, t: &washboard_scenario::traffic::TrafficSpec) -> Value 
                     json!({ "distribution": "normal", "mean": mean, "std": std, "min": min, "max": max })
                 }
             };
-            json!({ "name": c.name, "share": c.share, "speed": speed,
-                    "vehicle": canonical(&one, None)["vehicle"].clone() })
+            let mut class = json!({ "name": c.name, "share": c.share, "speed": speed,
+                    "vehicle": canonical(&one, None)["vehicle"].clone() });
+            // Left out while absent, so earlier digests stay as they were.
+            if let Some(tau) = c.traction {
+                class["traction"] = json!(tau);
+            }
+            class
         })
         .collect();
     json!({ "seed": t.seed, "order": t.order.name(), "classes": classes })

@@ -193,17 +193,15 @@ fn short_wave(
     laws: &RoadLaws,
     envelope: f64,
 ) -> Result<ShortWave, String> {
-    let theory = PassTheory {
-        envelope,
-        ..PassTheory::single(
-            linear,
-            s.speed,
-            s.vehicle.contact_length(),
-            s.deformation.p(),
-            s.road.spacing(),
-        )
-        .with_laws(laws)
-    };
+    let theory = PassTheory::single(
+        linear,
+        s.speed,
+        s.vehicle.contact_length(),
+        s.deformation.p(),
+        s.road.spacing(),
+    )
+    .with_laws(laws)
+    .with_envelope(envelope);
     ShortWave::of(&theory, s)
 }
 
@@ -213,7 +211,7 @@ fn short_wave(
 /// `passes` represented passes.
 ///
 /// # Errors
-/// A rigid wheel in mixed traffic or under the power law (not in this release), a wheel longer
+/// A rigid wheel under the power law (not in this release), a wheel longer
 /// than the ring (naming `vehicle.wheel.radius`), a shifted deposit too large for the ring's
 /// short waves (naming `deformation.p`).
 pub fn rigid_wheel_of(
@@ -221,15 +219,6 @@ pub fn rigid_wheel_of(
     static_load: f64,
     passes: usize,
 ) -> Result<(Option<RigidWheel>, f64), Error> {
-    let rigid = |v: &VehicleSpec| v.rigid_wheel().is_some();
-    if let Some(t) = &s.traffic
-        && let Some(i) = t.classes.iter().position(|c| rigid(&c.vehicle))
-    {
-        return Err(invalid(
-            &format!("traffic.classes[{i}].vehicle.contact_model"),
-            "a rigid wheel in mixed traffic is not in this release: use the patch, or one vehicle",
-        ));
-    }
     let Some(radius) = s.vehicle.rigid_wheel() else {
         return Ok((None, 0.0));
     };
@@ -415,9 +404,8 @@ impl MultipassPlan {
             rigid_wheel_of(s, deposition.static_load, passes_per_vehicle)?;
         let linear = linear_part(&s.vehicle);
         let scaling = (passes_per_vehicle > 1).then(|| {
-            let theory = linear.as_ref().map_err(Clone::clone).map(|l| PassTheory {
-                envelope,
-                ..PassTheory::single(
+            let theory = linear.as_ref().map_err(Clone::clone).map(|l| {
+                PassTheory::single(
                     l,
                     s.speed,
                     s.vehicle.contact_length(),
@@ -425,6 +413,7 @@ impl MultipassPlan {
                     s.road.spacing(),
                 )
                 .with_laws(&laws)
+                .with_envelope(envelope)
             });
             super::scaling::estimate(s, theory.as_ref(), vehicles, passes_per_vehicle)
         });
@@ -475,7 +464,7 @@ impl MultipassPlan {
         let laws = self.laws;
         let theory = fleet
             .theory(s.deformation.p(), s.road.spacing())
-            .map(|t| t.with_laws(&laws));
+            .map(|t| t.with_diffusivity(laws.diffusivity));
         if !fleet.is_one_vehicle() {
             self.short_wave = theory
                 .as_ref()
@@ -538,6 +527,37 @@ impl MultipassPlan {
                 ..self.deposition
             },
             None => self.deposition,
+        }
+    }
+
+    /// The road laws of a pass of class `class` (its own traction, if it has one).
+    pub fn laws_for(&self, class: usize) -> &RoadLaws {
+        self.fleet
+            .as_ref()
+            .map_or(&self.laws, |f| &f.classes[class].laws)
+    }
+
+    /// The rigid wheel of class `class`, if it has one.
+    pub fn rigid_wheel_for(&self, class: usize) -> Option<&RigidWheel> {
+        match &self.fleet {
+            Some(f) => f.classes[class].rigid_wheel.as_ref(),
+            None => self.rigid_wheel.as_ref(),
+        }
+    }
+
+    /// True when some pass drives a rigid wheel.
+    pub fn any_rigid_wheel(&self) -> bool {
+        match &self.fleet {
+            Some(f) => f.classes.iter().any(|c| c.rigid_wheel.is_some()),
+            None => self.rigid_wheel.is_some(),
+        }
+    }
+
+    /// True when some pass's road laws are spectral (relaxation or an active transport).
+    pub fn any_spectral_laws(&self) -> bool {
+        match &self.fleet {
+            Some(f) => f.classes.iter().any(|c| c.laws.is_spectral()),
+            None => self.laws.is_spectral(),
         }
     }
 

@@ -82,6 +82,11 @@ pub struct TheoryClass<'a> {
     pub speed: f64,
     /// Its contact length a [m] (0: point contact).
     pub contact_length: f64,
+    /// Its transport's `κ(C_rr − τ)` [m²/N] per pass (0: none; τ may be the class's own).
+    pub transport: f64,
+    /// Its rigid wheel's shifted deposit `E = p·ΣS·R_Δ` [m²] per pass (0: the patch, or the
+    /// dynamic load; see [`PassTheory::envelope_change`]).
+    pub envelope: f64,
 }
 
 /// The linear theory of one pass of a fleet over a ring of spacing Δx (see the module docs).
@@ -95,11 +100,6 @@ pub struct PassTheory<'a> {
     pub spacing: f64,
     /// The relaxation's diffusivity per pass D [m²] (0: none).
     pub diffusivity: f64,
-    /// The transport's `κ(C_rr − τ)` [m²/N] per pass (0: none).
-    pub transport: f64,
-    /// The rigid wheel's shifted deposit `E = p·ΣS·R_Δ` [m²] per pass (0: the patch, or the
-    /// dynamic load; see [`PassTheory::envelope_change`]).
-    pub envelope: f64,
 }
 
 /// The largest of a per-mode quantity over the ring's resolved wavenumbers (bins 1..=N/2) and
@@ -135,23 +135,40 @@ impl<'a> PassTheory<'a> {
                 linear,
                 speed,
                 contact_length,
+                transport: 0.0,
+                envelope: 0.0,
             }],
             p,
             spacing,
             diffusivity: 0.0,
-            transport: 0.0,
-            envelope: 0.0,
         }
     }
 
-    /// The theory with the road laws `laws` of one pass (relaxation and transport; hardening
-    /// enters through p, see the module docs).
-    pub fn with_laws(self, laws: &crate::road_laws::RoadLaws) -> Self {
+    /// The theory with the road laws `laws` of one pass: their relaxation, and their transport
+    /// for every class (hardening enters through p, see the module docs). A fleet whose
+    /// classes carry their own transport takes [`PassTheory::with_diffusivity`] instead.
+    pub fn with_laws(mut self, laws: &crate::road_laws::RoadLaws) -> Self {
+        let transport = laws.transport.map_or(0.0, |t| t.flux_per_load());
+        for c in &mut self.classes {
+            c.transport = transport;
+        }
+        self.with_diffusivity(laws.diffusivity)
+    }
+
+    /// The theory with the relaxation's diffusivity per pass D [m²].
+    pub fn with_diffusivity(self, diffusivity: f64) -> Self {
         Self {
-            diffusivity: laws.diffusivity,
-            transport: laws.transport.map_or(0.0, |t| t.flux_per_load()),
+            diffusivity,
             ..self
         }
+    }
+
+    /// The theory with the rigid wheel's shifted deposit `E` [m²] per pass for every class.
+    pub fn with_envelope(mut self, envelope: f64) -> Self {
+        for c in &mut self.classes {
+            c.envelope = envelope;
+        }
+        self
     }
 
     /// `z_c(k) + z_T,c(k)` [-] of class `class` at wavenumber `k` [rad/m]: the mode's change
@@ -184,29 +201,30 @@ impl<'a> PassTheory<'a> {
         let seen = seen_factor(wavenumber, c.contact_length);
         let window = load_factor(wavenumber, c.contact_length, self.spacing);
         // (p·f)·l: for a patch (f = l) the rounding of the earlier p·f² exactly.
-        let vertical = gain * (self.p * seen * window) + self.envelope_change(wavenumber);
-        if self.transport == 0.0 {
+        let vertical = gain * (self.p * seen * window) + self.envelope_change(class, wavenumber);
+        if c.transport == 0.0 {
             return Ok(vertical);
         }
         // The transport reads N_c = Σ S_w − load (compression positive): N̂_c = −G·T·û.
         let load = gain * (seen * window);
-        let moved = washboard_road::transport_factor(wavenumber, self.spacing) * self.transport;
+        let moved = washboard_road::transport_factor(wavenumber, self.spacing) * c.transport;
         Ok(vertical - moved * load)
     }
 
-    /// The rigid wheel's shifted deposit on a mode of wavenumber `k` [rad/m]: the static load
+    /// Class `class`'s rigid-wheel shifted deposit on a mode of wavenumber `k` [rad/m]: the static load
     /// ΣS lands at the contact point `x + δ`, `δ = R_Δ (u_{i+1} − u_{i−1})/(2Δx)` about a flat
     /// road (the disc touches where the road's slope is its own), which to first order is the
     /// point deposit plus the flux `q = −p ΣS δ` (a shifted delta's Taylor term), whose
     /// increment `Δu = −∂q/∂x` is taken spectrally like the transport's: per mode
     /// `t(k)·(−E)·i sin(kΔx)/Δx = −E k sin(kΔx)/Δx` with `E = p ΣS R_Δ` — a diffusion of
     /// E per pass for `kΔx ≪ 1`. 0 without a rigid wheel.
-    pub fn envelope_change(&self, wavenumber: f64) -> Complex64 {
-        if self.envelope == 0.0 {
+    pub fn envelope_change(&self, class: usize, wavenumber: f64) -> Complex64 {
+        let envelope = self.classes[class].envelope;
+        if envelope == 0.0 {
             return Complex64::new(0.0, 0.0);
         }
         let slope = Complex64::new(0.0, (wavenumber * self.spacing).sin() / self.spacing);
-        washboard_road::transport_factor(wavenumber, self.spacing) * (-self.envelope) * slope
+        washboard_road::transport_factor(wavenumber, self.spacing) * (-envelope) * slope
     }
 
     /// The complex per-pass factor `g_c(k) = e^(−D k²)(1 + z_c(k) + z_T,c(k))` [-] of class

@@ -18,8 +18,8 @@ use crate::pass_theory::{PassTheory, TheoryClass};
 use crate::road_laws::RoadLaws;
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::LinearVehicle;
+use washboard_scenario::Scenario;
 use washboard_scenario::stability::StabilitySpec;
-use washboard_scenario::{Scenario, VehicleSpec};
 
 /// One vehicle class of the study (the scenario's vehicle alone without traffic).
 #[derive(Debug, Clone)]
@@ -32,6 +32,11 @@ pub struct StabilityClass {
     pub linear: LinearVehicle,
     /// Its contact length a [m] (0: point contact).
     pub contact_length: f64,
+    /// Its transport's `κ(C_rr − τ)` [m²/N] per pass (its own traction, if it has one).
+    pub transport: f64,
+    /// Its rigid wheel's shifted deposit per pass `E = p·m g·R_Δ` [m²] under the total load
+    /// (0: the patch, or the dynamic load).
+    pub envelope: f64,
 }
 
 /// Everything a `stability` study runs on.
@@ -51,11 +56,8 @@ pub struct StabilityPlan {
     pub p: f64,
     /// The ring's sample spacing Δx [m] (the cell of point contact's load window).
     pub spacing: f64,
-    /// The road laws (relaxation and transport enter the theory).
+    /// The road laws (the relaxation enters the theory; the transport per class).
     pub laws: RoadLaws,
-    /// The rigid wheel's shifted deposit per pass `E = p·m g·R_Δ` [m²] under the total load
-    /// (0: the patch, or the dynamic load).
-    pub envelope: f64,
     /// What the study's assumptions drop from this scenario (printed and in the summary).
     pub warnings: Vec<String>,
 }
@@ -75,20 +77,16 @@ impl StabilityPlan {
         let laws = RoadLaws::new(&s.deposition.laws, s.deposition.load)?;
         let mut warnings = Vec::new();
         let classes = match &s.traffic {
-            None => vec![class(
-                String::new(),
-                1.0,
-                &s.vehicle,
-                "vehicle",
-                &mut warnings,
-            )?],
+            None => vec![class(s, String::new(), 1.0, "vehicle", &mut warnings)?],
             Some(t) => t
                 .classes
                 .iter()
                 .enumerate()
                 .map(|(i, c)| {
+                    let one =
+                        washboard_scenario::traffic::class_scenario(s, i, c.speed.reference());
                     let path = format!("traffic.classes[{i}].vehicle");
-                    class(c.name.clone(), c.share, &c.vehicle, &path, &mut warnings)
+                    class(&one, c.name.clone(), c.share, &path, &mut warnings)
                 })
                 .collect::<Result<_, _>>()?,
         };
@@ -113,9 +111,7 @@ impl StabilityPlan {
                 format!("a ring of {samples} samples resolves no mode"),
             ));
         }
-        let (_, envelope) = crate::multipass::rigid_wheel_of(s, s.vehicle.mass() * s.gravity, 1)?;
         Ok(Self {
-            envelope,
             speeds: spec.speed.linear(),
             wavelengths,
             ring_modes,
@@ -140,25 +136,29 @@ impl StabilityPlan {
                     linear: &c.linear,
                     speed,
                     contact_length: c.contact_length,
+                    transport: c.transport,
+                    envelope: c.envelope,
                 })
                 .collect(),
             p: self.p,
             spacing: self.spacing,
             diffusivity: 0.0,
-            transport: 0.0,
-            envelope: self.envelope,
         }
-        .with_laws(&self.laws)
+        .with_diffusivity(self.laws.diffusivity)
     }
 }
 
+/// One class of the study from its one-vehicle scenario `one` (its vehicle, its traction).
 fn class(
+    one: &Scenario,
     name: String,
     share: f64,
-    vehicle: &VehicleSpec,
     path: &str,
     warnings: &mut Vec<String>,
 ) -> Result<StabilityClass, Error> {
+    let vehicle = &one.vehicle;
+    let laws = RoadLaws::new(&one.deposition.laws, one.deposition.load)?;
+    let (_, envelope) = crate::multipass::rigid_wheel_of(one, vehicle.mass() * one.gravity, 1)?;
     let linear = linear_part(vehicle).map_err(|e| invalid(path, e))?;
     if !vehicle.is_linear() {
         warnings.push(format!(
@@ -170,5 +170,7 @@ fn class(
         share,
         linear,
         contact_length: vehicle.contact_length(),
+        transport: laws.transport.map_or(0.0, |t| t.flux_per_load()),
+        envelope,
     })
 }

@@ -29,12 +29,13 @@
 //! return to 0 and the pattern repeats with period D.
 
 use crate::pass_theory::{PassTheory, TheoryClass};
+use crate::road_laws::RoadLaws;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_passage::{DriverChoice, Passage, PassageConfig, Vehicle};
-use washboard_road::ContactPatch;
+use washboard_road::{ContactPatch, RigidWheel};
 use washboard_scenario::traffic::{
     SpeedSpec, TrafficOrder, TrafficSpec, class_scenario, under_class,
 };
@@ -81,6 +82,12 @@ pub struct ClassPlan {
     /// Most pieces per half knot interval of the exact path over its speeds (1 on the general
     /// integrator).
     pub pieces: usize,
+    /// Its road laws (its own `traction` in the transport, if it has one).
+    pub laws: RoadLaws,
+    /// Its rigid wheel, if it has one.
+    pub rigid_wheel: Option<RigidWheel>,
+    /// Its rigid wheel's shifted deposit per pass `E` [m²] (0: none).
+    pub envelope: f64,
     model: Vehicle,
     choice: DriverChoice,
 }
@@ -242,6 +249,12 @@ impl FleetPlan {
         let total: f64 = traffic.classes.iter().map(|c| c.share).sum();
         let mut classes = Vec::with_capacity(traffic.classes.len());
         for (i, class) in traffic.classes.iter().enumerate() {
+            if class.traction.is_some() && s.deposition.laws.transport.is_none() {
+                return Err(Error::Invalid(ScenarioError::new(
+                    format!("traffic.classes[{i}].traction"),
+                    "a class's traction acts through deformation.transport: add it (coefficient, rolling_resistance), or drop the traction",
+                )));
+            }
             let one = class_scenario(s, i, class.speed.reference());
             let plan = super::MultipassPlan::new(&one).map_err(|e| moved(e, i))?;
             let model = super::multipass::passage_vehicle(&one).map_err(|e| moved(e, i))?;
@@ -272,6 +285,9 @@ impl FleetPlan {
                 passage: plan.passage,
                 linear: plan.linear,
                 pieces,
+                laws: plan.laws,
+                rigid_wheel: plan.rigid_wheel,
+                envelope: plan.envelope,
                 model,
                 choice,
             });
@@ -292,8 +308,9 @@ impl FleetPlan {
 
 impl FleetPlan {
     /// The fleet's linear theory of a pass ([`crate::pass_theory`]) under the factor `p` [m/N]
-    /// on a ring of spacing `Δx` [m]: each class with its share, linear part, reference speed
-    /// and contact length. Its growth is the share-weighted geometric mean of the classes'
+    /// on a ring of spacing `Δx` [m]: each class with its share, linear part, reference speed,
+    /// contact length, transport (its own traction) and rigid wheel; the relaxation is added by
+    /// the caller ([`PassTheory::with_diffusivity`]). Its growth is the share-weighted geometric mean of the classes'
     /// factors, `exp Σ_c s_c ln|g_c(k)|` — the long-run growth per pass of a sequence with these
     /// shares (exact for fixed speeds: the factors of a linear vehicle multiply, whatever their
     /// order; a speed distribution enters by its reference speed only).
@@ -315,6 +332,8 @@ impl FleetPlan {
                     linear,
                     speed: c.speed.reference(),
                     contact_length: c.vehicle.contact_length(),
+                    transport: c.laws.transport.map_or(0.0, |t| t.flux_per_load()),
+                    envelope: c.envelope,
                 })
             })
             .collect::<Result<_, String>>()?;
@@ -323,8 +342,6 @@ impl FleetPlan {
             p,
             spacing,
             diffusivity: 0.0,
-            transport: 0.0,
-            envelope: 0.0,
         })
     }
 }

@@ -74,6 +74,9 @@ pub struct VehicleClass {
     pub vehicle: VehicleSpec,
     /// Its speed.
     pub speed: SpeedSpec,
+    /// Its own traction coefficient τ [-] for `deformation.transport` (`None`: the transport's
+    /// `traction`): a driven class (τ > 0) beside towed ones.
+    pub traction: Option<f64>,
 }
 
 /// The speed of a class [m/s].
@@ -150,6 +153,7 @@ struct RawClass {
     share: f64,
     vehicle: Value,
     speed: Value,
+    traction: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -320,11 +324,20 @@ pub fn parse_traffic(value: Value) -> Result<TrafficSpec, ScenarioError> {
             ));
         }
         positive(&join(&path, "share"), c.share)?;
+        if let Some(t) = c.traction
+            && !t.is_finite()
+        {
+            return Err(ScenarioError::new(
+                join(&path, "traction"),
+                format!("must be finite, got {t}"),
+            ));
+        }
         classes.push(VehicleClass {
             name: c.name,
             share: c.share,
             vehicle: class_vehicle(c.vehicle, &join(&path, "vehicle"))?,
             speed: speed(c.speed, &join(&path, "speed"))?,
+            traction: c.traction,
         });
     }
     let sum: f64 = classes.iter().map(|c| c.share).sum();
@@ -341,13 +354,19 @@ pub fn parse_traffic(value: Value) -> Result<TrafficSpec, ScenarioError> {
     })
 }
 
-/// The scenario of one class alone: its vehicle and `speed` (the given speed, e.g. one end of
-/// its range) at the top level, no traffic. Every check of one vehicle runs on it, its errors
+/// The scenario of one class alone: its vehicle, `speed` (the given speed, e.g. one end of
+/// its range) and its own `traction` at the top level, no traffic. Every check of one vehicle runs on it, its errors
 /// moved under the class with [`under_class`].
 pub fn class_scenario(s: &super::Scenario, class: usize, speed: f64) -> super::Scenario {
     let mut one = s.clone();
     if let Some(t) = &s.traffic {
         one.vehicle = t.classes[class].vehicle;
+        if let (Some(tau), Some(transport)) = (
+            t.classes[class].traction,
+            one.deposition.laws.transport.as_mut(),
+        ) {
+            transport.traction = tau;
+        }
     }
     one.speed = speed;
     one.traffic = None;
