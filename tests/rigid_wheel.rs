@@ -178,3 +178,22 @@ fn bad_rigid_wheels_name_their_field() {
     power["deformation"] = json!({ "law": "power", "p": 1e-8, "exponent": 1.5 });
     assert_eq!(refused(power), "vehicle.contact_model");
 }
+
+#[test]
+fn a_one_class_fleet_with_a_rigid_wheel_is_the_single_vehicle_bit_for_bit() {
+    // The class's wheel, envelope and shifted deposit are planned per class: a fleet of one
+    // class at one speed must drive exactly the single vehicle's passes.
+    let single = scenario(0.003, 64, 2e-8, 6);
+    let mut fleet = single.clone();
+    let vehicle = fleet.as_object_mut().unwrap().remove("vehicle").unwrap();
+    fleet.as_object_mut().unwrap().remove("speed");
+    fleet["traffic"] = json!({ "classes": [
+        { "name": "car", "share": 1.0, "speed": 10.0, "vehicle": vehicle } ] });
+    let (a, _) = base_cascade(single, "single");
+    let (b, _) = base_cascade(fleet, "fleet");
+    assert_eq!(a.len(), b.len());
+    for ((a, pa), (b, pb)) in a.iter().zip(&b) {
+        assert_eq!(a.to_bits(), b.to_bits());
+        assert_eq!(pa.to_bits(), pb.to_bits());
+    }
+}

@@ -8,6 +8,7 @@ mod cli;
 mod cli_bad_input;
 mod deposition;
 mod deposition_io;
+mod hardening_theory;
 mod headline;
 mod layers;
 mod multipass;
