@@ -4,7 +4,9 @@
 //! (`washboard::run`: plan, campaign, predictions; no files); fig7 at 1 000 vehicles and, glued,
 //! at 10 000 vehicles in memory and with checkpoints (a checkpoint costs the same at every
 //! passage, so the time per vehicle must not grow); and 10 vehicles of fig7 on the general adaptive integrator for the
-//! ratio between the two paths.
+//! ratio between the two paths. `multipass_road_laws`: fig7 in memory under the total load,
+//! without and with relaxation, transport and hardening together (target: ≤ 10 % more; fig7's
+//! exact laps are the cheapest passes there are, so this is the laws' worst case).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
@@ -76,6 +78,23 @@ fn study(c: &mut Criterion) {
     }
     long.finish();
     let _ = std::fs::remove_dir_all(&out);
+
+    let mut laws = c.benchmark_group("multipass_road_laws");
+    laws.sample_size(10);
+    let total = ["deformation.load=\"total\""];
+    let with_laws = [
+        "deformation.load=\"total\"",
+        r#"deformation.relaxation={"diffusivity": 1e-6}"#,
+        r#"deformation.transport={"coefficient": 1e-9, "rolling_resistance": 0.05}"#,
+        r#"deformation.hardening={"settlement_scale": 1.0, "exponent": 1.0}"#,
+    ];
+    for (label, sets) in [("total_load", &total[..]), ("total_load_with_laws", &with_laws[..])] {
+        let s = load("fig7-bilinear", sets);
+        laws.bench_function(format!("fig7-bilinear/100_vehicles_{label}"), |b| {
+            b.iter(|| washboard::run(&s).unwrap())
+        });
+    }
+    laws.finish();
 }
 
 criterion_group!(benches, study);
