@@ -6,11 +6,12 @@ use crate::config::PassageConfig;
 use crate::error::PassageError;
 pub use crate::exact::ExactDriver;
 use crate::exact_wheeled::ExactWheeledDriver;
-use crate::general::{GeneralLap, Run, general_lap};
-use crate::lap::{Lap, WheelContact, load_statistics, window_means};
+use crate::general::{GeneralLap, general_lap};
+use crate::lap::{Lap, LapRequest, LapRun, WheelContact, load_statistics};
 use crate::transient::{axle_entry, entry_height};
+use crate::unilateral::LumpedUnilateralDriver;
 use crate::warm::WarmStart;
-use crate::wheeled::{LumpedUnilateralDriver, WheeledHalfDriver, WheeledQuarterDriver};
+use crate::wheeled::{WheeledHalfDriver, WheeledQuarterDriver};
 use crate::work::PassageWork;
 use nalgebra::{Vector2, Vector4};
 use washboard_integrator::{Method, Start};
@@ -18,21 +19,36 @@ use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::hybrid::{HalfCarModel, QuarterCarModel, WheelMode};
 use washboard_vehicle::{HalfCar, QuarterCar};
 
-/// Anything that can drive a steady lap over a periodic road.
+/// Anything that can drive a steady lap over a periodic road. A driver writes one lap method,
+/// [`Self::lap_into`]; the periodic and transient laps, in place or allocated, are its defaults.
 pub trait SteadyLapDriver {
-    /// Drives the vehicle over `road` (the ring as the wheel sees it, a periodic spline with the
-    /// configured spacing and samples) from `warm` (or from rest on the road when `None`) until
-    /// the lap start repeats, then records one lap: the loads per sample and the statistics.
+    /// The lap `request.run` asks for into `lap` (every field overwritten), with
+    /// `request.work` as reusable storage: [`LapRun::Periodic`] drives the vehicle over `road` (the ring as the wheel sees
+    /// it, a periodic spline with the configured spacing and samples) from the warm start (or
+    /// from rest on the road when `None`) until the lap start repeats, then records one lap (the
+    /// loads per sample and the statistics); [`LapRun::Transient`] is the transient passage
+    /// (see [`crate::transient`]): from the vehicle's entry state, `approach_laps` laps, then
+    /// one lap recorded the same way (`laps` = `approach_laps + 1`, `residual` the recorded
+    /// lap's own; no warm start, `work` scratch only). A driver without a transient passage
+    /// answers that run with an error. The road's sample count is checked by the callers
+    /// ([`Self::steady_lap_into`], [`Self::transient_lap_into`]). On a driver that reuses `work` and `lap` (the exact
+    /// path) no allocation once both have held one lap of this road.
+    fn lap_into(&self, request: LapRequest<'_>, lap: &mut Lap) -> Result<(), PassageError>;
+
+    /// The periodic lap ([`Self::steady_lap_into`]) in a new lap and workspace.
     fn steady_lap(
         &self,
         config: &PassageConfig,
         road: &PeriodicCubicSpline,
         warm: Option<&WarmStart>,
-    ) -> Result<Lap, PassageError>;
+    ) -> Result<Lap, PassageError> {
+        let mut lap = Lap::empty();
+        self.steady_lap_into(config, road, warm, &mut PassageWork::new(), &mut lap)?;
+        Ok(lap)
+    }
 
-    /// [`Self::steady_lap`] into `lap`, with `work` as reusable storage: the same lap, and on a
-    /// driver that overrides it (the exact path) no allocation once `work` and `lap` have held
-    /// one lap of this road. The default calls [`Self::steady_lap`] (allocating as it does).
+    /// The periodic lap from `warm` into `lap` ([`Self::lap_into`] with [`LapRun::Periodic`],
+    /// after checking that `road` has the configured samples).
     fn steady_lap_into(
         &self,
         config: &PassageConfig,
@@ -41,16 +57,13 @@ pub trait SteadyLapDriver {
         work: &mut PassageWork,
         lap: &mut Lap,
     ) -> Result<(), PassageError> {
-        let _ = work;
-        *lap = self.steady_lap(config, road, warm)?;
-        Ok(())
+        check_road(config, road)?;
+        let run = LapRun::Periodic(warm);
+        self.lap_into(LapRequest::new(config, road, run, work), lap)
     }
 
-    /// The transient passage into `lap` (see [`crate::transient`]): from the vehicle's entry
-    /// state on `road`, `approach_laps` laps, then one lap recorded as [`Self::steady_lap_into`]
-    /// records the periodic one (`laps` = `approach_laps + 1`, `residual` the recorded lap's
-    /// own). Takes no warm start; `work` is scratch only. The default (a driver without one)
-    /// is an error.
+    /// The transient passage after `approach_laps` laps into `lap` ([`Self::lap_into`] with
+    /// [`LapRun::Transient`], after checking that `road` has the configured samples).
     fn transient_lap_into(
         &self,
         config: &PassageConfig,
@@ -59,12 +72,9 @@ pub trait SteadyLapDriver {
         work: &mut PassageWork,
         lap: &mut Lap,
     ) -> Result<(), PassageError> {
-        let _ = (config, road, approach_laps, work, lap);
-        Err(PassageError::InvalidConfig {
-            name: "passage",
-            value: f64::NAN,
-            requirement: "this driver has no transient passage",
-        })
+        check_road(config, road)?;
+        let run = LapRun::Transient { approach_laps };
+        self.lap_into(LapRequest::new(config, road, run, work), lap)
     }
 
     /// The static load of each wheel [N] under gravity `g` [m/s²] (front first).
@@ -150,19 +160,14 @@ impl QuarterCarDriver {
     }
 }
 
-impl QuarterCarDriver {
+impl SteadyLapDriver for QuarterCarDriver {
     /// The lap `run` asks for (periodic from a warm start or rest, or transient from the entry).
-    fn lap(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        run: Run<'_>,
-    ) -> Result<Lap, PassageError> {
-        check_road(config, road)?;
+    fn lap_into(&self, request: LapRequest<'_>, out: &mut Lap) -> Result<(), PassageError> {
+        let (config, road, run) = (request.config, request.road, request.run);
         let model = QuarterCarModel::new(self.car, road, config.speed)?;
         let start = match run {
-            Run::Transient { .. } => Start::new(0.0, Vector2::new(entry_height(road), 0.0)),
-            Run::Periodic(Some(w @ WarmStart::General { state, modes, .. })) => {
+            LapRun::Transient { .. } => Start::new(0.0, Vector2::new(entry_height(road), 0.0)),
+            LapRun::Periodic(Some(w @ WarmStart::General { state, modes, .. })) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -171,28 +176,19 @@ impl QuarterCarDriver {
                     step: None,
                 }
             }
-            Run::Periodic(Some(w)) => {
+            LapRun::Periodic(Some(w)) => {
                 return Err(PassageError::WarmStart(self.accepts(w).unwrap_err()));
             }
-            Run::Periodic(None) => Start::new(0.0, model.at_road(0.0)),
+            LapRun::Periodic(None) => Start::new(0.0, model.at_road(0.0)),
         };
         let w = config.half_width();
         let lap: GeneralLap<WheelMode, 2> =
             general_lap(&model, start, config, &[(-w, 0.0), (w, 0.0)], run)?;
-        let ydot = |k: usize| -> Vec<f64> { lap.samples[k].iter().map(|y| y[1]).collect() };
         let lap_change = lap.solution.y[1] - lap.start.y[1];
-        let loads = window_means(
-            &lap.times[0],
-            &ydot(0),
-            &lap.times[1],
-            &ydot(1),
-            lap_change,
-            2.0 * w / config.speed,
-            -self.car.mass,
-        );
+        let loads = lap.window_means(0, config, |y| y[1], lap_change, -self.car.mass);
         let static_load = self.car.mass * config.gravity;
         let (dlc, min_contact) = load_statistics(&[(&loads, static_load)]);
-        Ok(Lap {
+        *out = Lap {
             contact: vec![WheelContact::ALWAYS],
             stats: lap.stats(dlc, min_contact),
             loads,
@@ -201,29 +197,7 @@ impl QuarterCarDriver {
                 vec![lap.solution.mode],
                 Vec::new(),
             ),
-        })
-    }
-}
-
-impl SteadyLapDriver for QuarterCarDriver {
-    fn steady_lap(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
-    ) -> Result<Lap, PassageError> {
-        self.lap(config, road, Run::Periodic(warm))
-    }
-
-    fn transient_lap_into(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        approach_laps: usize,
-        _work: &mut PassageWork,
-        lap: &mut Lap,
-    ) -> Result<(), PassageError> {
-        *lap = self.lap(config, road, Run::Transient { approach_laps })?;
+        };
         Ok(())
     }
 
@@ -268,24 +242,19 @@ impl HalfCarDriver {
     }
 }
 
-impl HalfCarDriver {
+impl SteadyLapDriver for HalfCarDriver {
     /// The lap `run` asks for (periodic from a warm start or rest, or transient from the entry).
-    fn lap(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        run: Run<'_>,
-    ) -> Result<Lap, PassageError> {
-        check_road(config, road)?;
+    fn lap_into(&self, request: LapRequest<'_>, out: &mut Lap) -> Result<(), PassageError> {
+        let (config, road, run) = (request.config, request.road, request.run);
         let car = &self.car;
         let model = HalfCarModel::new(*car, road, config.speed)?;
         let (sf, sr) = (car.front.distance, car.rear.distance);
         let start = match run {
-            Run::Transient { .. } => {
+            LapRun::Transient { .. } => {
                 let [z, theta, _, _] = axle_entry(road, sf, sr);
                 Start::new(0.0, Vector4::new(z, 0.0, theta, 0.0))
             }
-            Run::Periodic(Some(w @ WarmStart::General { state, modes, .. })) => {
+            LapRun::Periodic(Some(w @ WarmStart::General { state, modes, .. })) => {
                 self.accepts(w).map_err(PassageError::WarmStart)?;
                 Start {
                     t: 0.0,
@@ -294,47 +263,30 @@ impl HalfCarDriver {
                     step: None,
                 }
             }
-            Run::Periodic(Some(w)) => {
+            LapRun::Periodic(Some(w)) => {
                 return Err(PassageError::WarmStart(self.accepts(w).unwrap_err()));
             }
-            Run::Periodic(None) => Start::new(0.0, Vector4::zeros()),
+            LapRun::Periodic(None) => Start::new(0.0, Vector4::zeros()),
         };
         let w = config.half_width();
         let windows = [(-w, sf), (w, sf), (-w, -sr), (w, -sr)];
         let lap: GeneralLap<[WheelMode; 2], 4> = general_lap(&model, start, config, &windows, run)?;
-        let dt = 2.0 * w / config.speed;
         let wheelbase = sf + sr;
         let (m, j) = (car.mass, car.inertia);
         // The half-car force split: F_f = −(m s_r z̈ + J θ̈)/L and F_r = −(m s_f z̈ − J θ̈)/L, so
         // the window means come from Δż and Δθ̇.
-        let momentum = |k: usize, a: f64, b: f64| -> Vec<f64> {
-            lap.samples[k].iter().map(|y| a * y[1] + b * y[3]).collect()
+        let means = |k: usize, a: f64, b: f64| {
+            let change =
+                a * (lap.solution.y[1] - lap.start.y[1]) + b * (lap.solution.y[3] - lap.start.y[3]);
+            let q = |y: &Vector4<f64>| a * y[1] + b * y[3];
+            lap.window_means(k, config, q, change, -1.0 / wheelbase)
         };
-        let change = |a: f64, b: f64| {
-            a * (lap.solution.y[1] - lap.start.y[1]) + b * (lap.solution.y[3] - lap.start.y[3])
-        };
-        let front = window_means(
-            &lap.times[0],
-            &momentum(0, m * sr, j),
-            &lap.times[1],
-            &momentum(1, m * sr, j),
-            change(m * sr, j),
-            dt,
-            -1.0 / wheelbase,
-        );
-        let rear = window_means(
-            &lap.times[2],
-            &momentum(2, m * sf, -j),
-            &lap.times[3],
-            &momentum(3, m * sf, -j),
-            change(m * sf, -j),
-            dt,
-            -1.0 / wheelbase,
-        );
+        let front = means(0, m * sr, j);
+        let rear = means(2, m * sf, -j);
         let [s_f, s_r] = self.split(config.gravity);
         let (dlc, min_contact) = load_statistics(&[(&front, s_f), (&rear, s_r)]);
         let loads = front.iter().zip(&rear).map(|(a, b)| a + b).collect();
-        Ok(Lap {
+        *out = Lap {
             contact: vec![WheelContact::ALWAYS; 2],
             stats: lap.stats(dlc, min_contact),
             loads,
@@ -343,29 +295,7 @@ impl HalfCarDriver {
                 lap.solution.mode.to_vec(),
                 Vec::new(),
             ),
-        })
-    }
-}
-
-impl SteadyLapDriver for HalfCarDriver {
-    fn steady_lap(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
-    ) -> Result<Lap, PassageError> {
-        self.lap(config, road, Run::Periodic(warm))
-    }
-
-    fn transient_lap_into(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        approach_laps: usize,
-        _work: &mut PassageWork,
-        lap: &mut Lap,
-    ) -> Result<(), PassageError> {
-        *lap = self.lap(config, road, Run::Transient { approach_laps })?;
+        };
         Ok(())
     }
 
@@ -418,36 +348,8 @@ impl Driver {
 }
 
 impl SteadyLapDriver for Driver {
-    fn steady_lap(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
-    ) -> Result<Lap, PassageError> {
-        self.inner().steady_lap(config, road, warm)
-    }
-
-    fn steady_lap_into(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
-        work: &mut PassageWork,
-        lap: &mut Lap,
-    ) -> Result<(), PassageError> {
-        self.inner().steady_lap_into(config, road, warm, work, lap)
-    }
-
-    fn transient_lap_into(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        approach_laps: usize,
-        work: &mut PassageWork,
-        lap: &mut Lap,
-    ) -> Result<(), PassageError> {
-        self.inner()
-            .transient_lap_into(config, road, approach_laps, work, lap)
+    fn lap_into(&self, request: LapRequest<'_>, lap: &mut Lap) -> Result<(), PassageError> {
+        self.inner().lap_into(request, lap)
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {

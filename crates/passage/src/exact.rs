@@ -4,16 +4,15 @@
 //! state), both recorded by one function.
 
 use crate::config::{LoadWindow, PassageConfig};
-use crate::driver::{SteadyLapDriver, check_road};
+use crate::driver::SteadyLapDriver;
 use crate::error::PassageError;
 use crate::lap::{
-    Lap, LapStats, WheelContact, load_statistics, window_edges, window_means_into,
-    window_times_into,
+    Lap, LapRequest, LapRun, LapStats, WheelContact, load_statistics, probed_window_means_into,
+    window_edges,
 };
 use crate::transient::entry_height;
 use crate::warm::{WarmStart, steady_from_extrapolated};
 use crate::work::PassageWork;
-use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::QuarterCar;
 use washboard_vehicle::exact::{self, ExactQuarterCar, RoadView, TracePoint};
 
@@ -65,27 +64,16 @@ impl ExactDriver {
         config: &PassageConfig,
         recorded: &exact::Lap,
         trace: &[TracePoint],
-        (ydot, t_in, t_out): (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>),
+        buffers: (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>),
         counts: Recorded,
         lap: &mut Lap,
     ) {
-        let (n, dx, w) = (config.samples, config.spacing, config.half_width());
+        let dx = config.spacing;
         let change = recorded.end_state.ydot - recorded.start_state.ydot;
         if matches!(config.window, LoadWindow::Patch { .. }) {
-            ydot.clear();
-            ydot.extend(trace.iter().map(|p| p.ydot));
-            window_times_into(t_in, n, dx, config.speed, -w, 0.0);
-            window_times_into(t_out, n, dx, config.speed, w, 0.0);
-            window_means_into(
-                &mut lap.loads,
-                t_in,
-                &ydot[..n],
-                t_out,
-                &ydot[n..],
-                change,
-                2.0 * w / config.speed,
-                -self.car.mass,
-            );
+            let probed = trace.iter().map(|p| p.ydot);
+            let weights = (change, -self.car.mass);
+            probed_window_means_into(&mut lap.loads, config, probed, weights, buffers);
         } else {
             lap.loads.clear();
             lap.loads.extend_from_slice(&recorded.loads);
@@ -120,31 +108,15 @@ pub(crate) fn relative(d: f64, s: f64) -> f64 {
     }
 }
 
-impl SteadyLapDriver for ExactDriver {
-    fn exact_subintervals(&self) -> Option<usize> {
-        Some(self.propagator.subintervals())
-    }
-
-    fn steady_lap(
+impl ExactDriver {
+    /// The periodic lap of `request` from `warm` into `lap` (see [`SteadyLapDriver::lap_into`]).
+    fn periodic_into(
         &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
+        request: LapRequest<'_>,
         warm: Option<&WarmStart>,
-    ) -> Result<Lap, PassageError> {
-        let mut lap = Lap::empty();
-        self.steady_lap_into(config, road, warm, &mut PassageWork::new(), &mut lap)?;
-        Ok(lap)
-    }
-
-    fn steady_lap_into(
-        &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
-        warm: Option<&WarmStart>,
-        work: &mut PassageWork,
         lap: &mut Lap,
     ) -> Result<(), PassageError> {
-        check_road(config, road)?;
+        let (config, road, work) = (request.config, request.road, request.work);
         // A warm start with a recorded drift at this speed starts extrapolated (see
         // `WarmStart::exact_start`): on a road that changes steadily between vehicles the first
         // lap then lands near enough to the periodic state for one Newton step to meet the
@@ -210,15 +182,14 @@ impl SteadyLapDriver for ExactDriver {
         Ok(())
     }
 
-    fn transient_lap_into(
+    /// The transient passage of `request` after `approach_laps` laps into `lap`.
+    fn transient_into(
         &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
+        request: LapRequest<'_>,
         approach_laps: usize,
-        work: &mut PassageWork,
         lap: &mut Lap,
     ) -> Result<(), PassageError> {
-        check_road(config, road)?;
+        let (config, road, work) = (request.config, request.road, request.work);
         let view = RoadView::from_spline(road);
         let mut start = exact::State::at_rest(entry_height(road));
         for _ in 0..approach_laps {
@@ -246,6 +217,19 @@ impl SteadyLapDriver for ExactDriver {
         let end = recorded.end_state;
         lap.warm = WarmStart::exact(end.y, end.ydot, end.mode);
         Ok(())
+    }
+}
+
+impl SteadyLapDriver for ExactDriver {
+    fn exact_subintervals(&self) -> Option<usize> {
+        Some(self.propagator.subintervals())
+    }
+
+    fn lap_into(&self, request: LapRequest<'_>, lap: &mut Lap) -> Result<(), PassageError> {
+        match request.run {
+            LapRun::Periodic(warm) => self.periodic_into(request, warm, lap),
+            LapRun::Transient { approach_laps } => self.transient_into(request, approach_laps, lap),
+        }
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {

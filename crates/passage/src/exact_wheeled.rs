@@ -9,16 +9,15 @@
 //! hand the periodic state to each other and checkpoints need no new format.
 
 use crate::config::{LoadWindow, PassageConfig};
-use crate::driver::{SteadyLapDriver, check_general, check_road};
+use crate::driver::{SteadyLapDriver, check_general};
 use crate::error::PassageError;
 use crate::exact::relative;
 use crate::lap::{
-    Lap, LapStats, WheelContact, load_statistics, window_edges, window_means, window_times,
+    Lap, LapRequest, LapRun, LapStats, WheelContact, load_statistics, probed_window_means_into,
+    window_edges,
 };
 use crate::transient::entry_height;
 use crate::warm::{WarmStart, steady_from_extrapolated};
-use crate::work::PassageWork;
-use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::WheeledQuarterCar;
 use washboard_vehicle::exact::RoadView;
 use washboard_vehicle::exact2::{
@@ -59,7 +58,8 @@ impl ExactWheeledDriver {
 
 impl ExactWheeledDriver {
     /// The loads, contact and statistics of `recorded` (its `cell_loads`, or with a patch the
-    /// window means of the momentum probed into `trace` at [`window_edges`]), with
+    /// window means of the momentum probed into `trace` at [`window_edges`], with `scratch`
+    /// for [`probed_window_means_into`]), with
     /// `(laps, residual, transient)`: on a transient lap the cell of sample 0 (which wraps
     /// through the lap end) also gets the lap's change `−(p(T) − p(0)) / (Δx/v)`, the mean
     /// force over the two parts of its window within the lap as
@@ -72,24 +72,17 @@ impl ExactWheeledDriver {
         recorded: &WheeledLap,
         trace: &[WheeledTracePoint],
         (laps, residual, transient): (usize, f64, bool),
+        scratch: (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>),
     ) -> (Vec<f64>, Vec<WheelContact>, LapStats) {
-        let (n, dx, w) = (config.samples, config.spacing, config.half_width());
+        let dx = config.spacing;
         let (ms, mu) = (self.car.body.mass, self.car.wheel.mass);
         let (a, b) = (recorded.start_state, recorded.end_state);
         let change = ms * (b.vs - a.vs) + mu * (b.vu - a.vu);
         let loads = if matches!(config.window, LoadWindow::Patch { .. }) {
-            let p: Vec<f64> = trace.iter().map(|t| t.momentum).collect();
-            let t_in = window_times(n, dx, config.speed, -w, 0.0);
-            let t_out = window_times(n, dx, config.speed, w, 0.0);
-            window_means(
-                &t_in,
-                &p[..n],
-                &t_out,
-                &p[n..],
-                change,
-                2.0 * w / config.speed,
-                -1.0,
-            )
+            let mut means = Vec::new();
+            let probed = trace.iter().map(|t| t.momentum);
+            probed_window_means_into(&mut means, config, probed, (change, -1.0), scratch);
+            means
         } else {
             if transient {
                 cell_loads[0] += -change / (dx / config.speed);
@@ -124,18 +117,15 @@ fn residual(lap: &WheeledLap) -> f64 {
     relative(dy, lap.scale_y).max(relative(dv, lap.scale_v))
 }
 
-impl SteadyLapDriver for ExactWheeledDriver {
-    fn exact_subintervals(&self) -> Option<usize> {
-        Some(self.propagator.subintervals())
-    }
-
-    fn steady_lap(
+impl ExactWheeledDriver {
+    /// The periodic lap of `request` from `warm` into `lap` (see [`SteadyLapDriver::lap_into`]).
+    fn periodic_into(
         &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
+        request: LapRequest<'_>,
         warm: Option<&WarmStart>,
-    ) -> Result<Lap, PassageError> {
-        check_road(config, road)?;
+        lap: &mut Lap,
+    ) -> Result<(), PassageError> {
+        let (config, road, work) = (request.config, request.road, request.work);
         // `unextrapolated`: the warm start's periodic state itself, where the start was
         // extrapolated from it.
         let (start, unextrapolated) = match warm {
@@ -162,8 +152,7 @@ impl SteadyLapDriver for ExactWheeledDriver {
             }
             Some(w) => return Err(PassageError::WarmStart(self.accepts(w).unwrap_err())),
         };
-        let mut positions = Vec::new();
-        let positions = window_edges(config, &mut positions);
+        let positions = window_edges(config, &mut work.positions);
         let (mut steady, trace) = steady_from_extrapolated(start, unextrapolated, |start| {
             self.propagator.steady_trace_lap(
                 RoadView::from_spline(road),
@@ -175,9 +164,11 @@ impl SteadyLapDriver for ExactWheeledDriver {
         })?;
         let counts = (steady.laps, steady.residual, false);
         let cell_loads = std::mem::take(&mut steady.lap.loads);
-        let (loads, contact, stats) = self.record(config, cell_loads, &steady.lap, &trace, counts);
+        let scratch = (&mut work.ydot, &mut work.t_in, &mut work.t_out);
+        let (loads, contact, stats) =
+            self.record(config, cell_loads, &steady.lap, &trace, counts, scratch);
         let end = steady.lap.end_state;
-        Ok(Lap {
+        *lap = Lap {
             contact,
             stats,
             loads,
@@ -188,18 +179,18 @@ impl SteadyLapDriver for ExactWheeledDriver {
                 vec![end.mode],
                 vec![end.flight],
             ),
-        })
+        };
+        Ok(())
     }
 
-    fn transient_lap_into(
+    /// The transient passage of `request` after `approach_laps` laps into `lap`.
+    fn transient_into(
         &self,
-        config: &PassageConfig,
-        road: &PeriodicCubicSpline,
+        request: LapRequest<'_>,
         approach_laps: usize,
-        _work: &mut PassageWork,
         lap: &mut Lap,
     ) -> Result<(), PassageError> {
-        check_road(config, road)?;
+        let (config, road, work) = (request.config, request.road, request.work);
         let view = RoadView::from_spline(road);
         let u0 = entry_height(road);
         let mut start = WheeledState {
@@ -210,8 +201,7 @@ impl SteadyLapDriver for ExactWheeledDriver {
         for _ in 0..approach_laps {
             start = self.propagator.drive_lap(view, start)?.end_state;
         }
-        let mut positions = Vec::new();
-        let positions = window_edges(config, &mut positions);
+        let positions = window_edges(config, &mut work.positions);
         // The propagator probes a lap only within its steady search: one lap of it, with a
         // tolerance every residual meets, is the lap from `start` (driven twice there, once
         // unprobed: the one lap more than the cell window costs).
@@ -225,7 +215,9 @@ impl SteadyLapDriver for ExactWheeledDriver {
         };
         let counts = (approach_laps.saturating_add(1), residual(&recorded), true);
         let cell_loads = std::mem::take(&mut recorded.loads);
-        let (loads, contact, stats) = self.record(config, cell_loads, &recorded, &trace, counts);
+        let scratch = (&mut work.ydot, &mut work.t_in, &mut work.t_out);
+        let (loads, contact, stats) =
+            self.record(config, cell_loads, &recorded, &trace, counts, scratch);
         let end = recorded.end_state;
         *lap = Lap {
             contact,
@@ -234,6 +226,19 @@ impl SteadyLapDriver for ExactWheeledDriver {
             warm: WarmStart::general(end.vector().to_vec(), vec![end.mode], vec![end.flight]),
         };
         Ok(())
+    }
+}
+
+impl SteadyLapDriver for ExactWheeledDriver {
+    fn exact_subintervals(&self) -> Option<usize> {
+        Some(self.propagator.subintervals())
+    }
+
+    fn lap_into(&self, request: LapRequest<'_>, lap: &mut Lap) -> Result<(), PassageError> {
+        match request.run {
+            LapRun::Periodic(warm) => self.periodic_into(request, warm, lap),
+            LapRun::Transient { approach_laps } => self.transient_into(request, approach_laps, lap),
+        }
     }
 
     fn static_loads(&self, gravity: f64) -> Vec<f64> {

@@ -4,36 +4,12 @@
 
 use crate::config::PassageConfig;
 use crate::error::PassageError;
-use crate::lap::{LapStats, window_times};
-use crate::warm::WarmStart;
+use crate::lap::{LapRun, LapStats, window_means, window_times};
 use nalgebra::SVector;
 use washboard_integrator::{
     PiecewiseSmooth, Samples, Solution, Start, integrate, integrate_sampled,
 };
 use washboard_vehicle::hybrid::periodic_steady_state;
-
-/// Which lap a driver records: the periodic one (from a warm start, or from the driver's rest
-/// state) or the one after the approach laps of a transient passage (from the entry state).
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Run<'w> {
-    /// The periodic lap from this warm start (`None`: the driver's rest state).
-    Periodic(Option<&'w WarmStart>),
-    /// The lap after `approach_laps` laps from the entry state (see [`crate::transient`]).
-    Transient {
-        /// Laps driven before the recorded one.
-        approach_laps: usize,
-    },
-}
-
-impl<'w> Run<'w> {
-    /// The warm start of a periodic run (`None` for a transient one, which takes none).
-    pub fn warm(&self) -> Option<&'w WarmStart> {
-        match *self {
-            Run::Periodic(warm) => warm,
-            Run::Transient { .. } => None,
-        }
-    }
-}
 
 /// One recorded lap of the general integrator.
 pub(crate) struct GeneralLap<M, const N: usize> {
@@ -68,6 +44,29 @@ impl<M, const N: usize> GeneralLap<M, N> {
 }
 
 impl<M, const N: usize> GeneralLap<M, N> {
+    /// Window-mean forces [N] of the window lists `k` (start) and `k + 1` (stop) from the
+    /// momentum-like `q(y)` (`scale · Δq / Δt`, see [`window_means`]; `change` is the lap's
+    /// change of `q`, the window duration `2 w / v` of `config`).
+    pub fn window_means(
+        &self,
+        k: usize,
+        config: &PassageConfig,
+        q: impl Fn(&SVector<f64, N>) -> f64,
+        change: f64,
+        scale: f64,
+    ) -> Vec<f64> {
+        let at = |k: usize| -> Vec<f64> { self.samples[k].iter().map(&q).collect() };
+        window_means(
+            &self.times[k],
+            &at(k),
+            &self.times[k + 1],
+            &at(k + 1),
+            change,
+            2.0 * config.half_width() / config.speed,
+            scale,
+        )
+    }
+
     /// The state for the next vehicle's warm start: the periodic start, or a transient lap's
     /// end (the state the next lap would start from).
     pub fn next_state(&self) -> &SVector<f64, N> {
@@ -88,7 +87,7 @@ pub(crate) fn general_lap<S, const N: usize>(
     start: Start<S::Mode, N>,
     config: &PassageConfig,
     windows: &[(f64, f64)],
-    run: Run<'_>,
+    run: LapRun<'_>,
 ) -> Result<GeneralLap<S::Mode, N>, PassageError>
 where
     S: PiecewiseSmooth<N>,
@@ -98,12 +97,12 @@ where
     let period = n as f64 * spacing / config.speed;
     // The periodic search's own residual, or none (a transient lap's is measured below).
     let (start, laps, steady_residual) = match run {
-        Run::Periodic(_) => {
+        LapRun::Periodic(_) => {
             let steady =
                 periodic_steady_state(model, start, period, &config.options, &config.steady)?;
             (steady.start, steady.periods, Some(steady.residual))
         }
-        Run::Transient { approach_laps } => (
+        LapRun::Transient { approach_laps } => (
             approach(model, start, period, config, approach_laps)?,
             approach_laps.saturating_add(1),
             None,

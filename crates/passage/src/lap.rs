@@ -15,6 +15,61 @@
 
 use crate::warm::WarmStart;
 
+/// Which lap a driver records: the periodic one (from a warm start, or from the driver's rest
+/// state) or the one after the approach laps of a transient passage (from the entry state).
+#[derive(Debug, Clone, Copy)]
+pub enum LapRun<'w> {
+    /// The periodic lap from this warm start (`None`: the driver's rest state).
+    Periodic(Option<&'w WarmStart>),
+    /// The lap after `approach_laps` laps from the entry state (see [`crate::transient`]).
+    Transient {
+        /// Laps driven before the recorded one.
+        approach_laps: usize,
+    },
+}
+
+impl<'w> LapRun<'w> {
+    /// The warm start of a periodic run (`None` for a transient one, which takes none).
+    pub fn warm(&self) -> Option<&'w WarmStart> {
+        match *self {
+            LapRun::Periodic(warm) => warm,
+            LapRun::Transient { .. } => None,
+        }
+    }
+}
+
+/// What a driver is asked to drive ([`crate::SteadyLapDriver::lap_into`]): the configuration,
+/// the road (a periodic spline with the configured samples and spacing), which lap, and the
+/// storage it may reuse.
+#[derive(Debug)]
+pub struct LapRequest<'a> {
+    /// The passage configuration.
+    pub config: &'a crate::config::PassageConfig,
+    /// The ring as the wheel sees it.
+    pub road: &'a washboard_road::PeriodicCubicSpline,
+    /// The periodic lap from a warm start, or the transient passage.
+    pub run: LapRun<'a>,
+    /// Reusable storage (scratch only for a transient passage).
+    pub work: &'a mut crate::work::PassageWork,
+}
+
+impl<'a> LapRequest<'a> {
+    /// The request of `run` over `road` under `config`, reusing `work`.
+    pub fn new(
+        config: &'a crate::config::PassageConfig,
+        road: &'a washboard_road::PeriodicCubicSpline,
+        run: LapRun<'a>,
+        work: &'a mut crate::work::PassageWork,
+    ) -> Self {
+        Self {
+            config,
+            road,
+            run,
+            work,
+        }
+    }
+}
+
 /// Counters and load statistics of one steady lap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LapStats {
@@ -105,6 +160,34 @@ pub(crate) fn window_edges<'p>(
         );
     }
     positions
+}
+
+/// Window-mean forces [N] into `means` from a momentum-like quantity probed at the
+/// [`window_edges`] of `config` (`probed`: the N values where the windows start, then the N
+/// where they stop), `change` its change over the lap and `scale` as in [`window_means`];
+/// `scratch` holds the probed values and the two window-time lists (storage reused).
+pub(crate) fn probed_window_means_into(
+    means: &mut Vec<f64>,
+    config: &crate::config::PassageConfig,
+    probed: impl Iterator<Item = f64>,
+    (change, scale): (f64, f64),
+    (q, t_in, t_out): (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>),
+) {
+    let (n, dx, w) = (config.samples, config.spacing, config.half_width());
+    q.clear();
+    q.extend(probed);
+    window_times_into(t_in, n, dx, config.speed, -w, 0.0);
+    window_times_into(t_out, n, dx, config.speed, w, 0.0);
+    window_means_into(
+        means,
+        t_in,
+        &q[..n],
+        t_out,
+        &q[n..],
+        change,
+        2.0 * w / config.speed,
+        scale,
+    );
 }
 
 /// Times within a lap of duration `N Δx / v` when a wheel at `v t + offset` is at the positions
