@@ -14,7 +14,9 @@
 //! Displacements are measured from static equilibrium (gravity only enters the static load).
 
 mod error;
+mod lap_iteration;
 mod mode;
+mod newton;
 mod params;
 
 pub use error::VehicleError;

@@ -5,6 +5,7 @@ use super::linalg::{Mat2, hermite_min, mat_mul, mat_vec, transition};
 use super::{
     Acc, ExactError, ExactQuarterCar, HalfRoad, M, MAX_EVENTS_PER_HALF_STEP, Rel, SlipMode,
 };
+use crate::newton::safeguarded_newton;
 
 impl ExactQuarterCar {
     /// Propagates `rel` over `[0, tau_end]` of one half step in the sub-intervals of
@@ -445,36 +446,9 @@ impl ExactQuarterCar {
         eval: G,
     ) -> f64 {
         let tol = 1e-13 * (hr.t0 + self.half);
-        let (mut lo, mut hi) = (lo0, hi0);
-        let mut t = 0.5 * (lo + hi);
-        // Newton is accepted while it stays in the bracket and its steps at least halve;
-        // otherwise bisect.
-        let mut last_step = hi - lo;
-        for _ in 0..200 {
-            let p = mat_vec(&transition(md.a, self.b, t - lo0), xi_lo);
-            let (g, gd) = eval(p);
-            if g > 0.0 {
-                lo = t;
-            } else {
-                hi = t;
-            }
-            if hi - lo <= tol {
-                break;
-            }
-            let tn = t - g / gd;
-            let step = (tn - t).abs();
-            if tn.is_finite() && tn >= lo && tn <= hi && step <= 0.5 * last_step {
-                if step <= 0.25 * tol {
-                    return tn;
-                }
-                last_step = step;
-                t = tn;
-            } else {
-                last_step = hi - lo;
-                t = 0.5 * (lo + hi);
-            }
-        }
-        0.5 * (lo + hi)
+        safeguarded_newton(lo0, hi0, tol, |t| {
+            eval(mat_vec(&transition(md.a, self.b, t - lo0), xi_lo))
+        })
     }
 }
 

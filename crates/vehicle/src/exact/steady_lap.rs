@@ -2,7 +2,7 @@
 //! accepting a residual stalled at its round-off floor (see [`crate::steady`]).
 
 use super::{ExactError, ExactQuarterCar, Lap, Mode, RoadView, State, SteadyLap, TracePoint};
-use crate::steady::{Convergence, ResidualHistory};
+use crate::lap_iteration::{LapIteration, newton_2x2};
 
 /// The residual after which the next lap (from a Newton step) is expected to be the last, and
 /// so is probed. Newton's error here goes like `K r²` with `K` about 1e-4 on the bilinear
@@ -58,30 +58,14 @@ impl ExactQuarterCar {
         trace: &mut Vec<TracePoint>,
         out: &mut SteadyLap,
     ) -> Result<(), ExactError> {
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(ExactError::InvalidParameter {
-                name: "tolerance",
-                value: tol,
-                requirement: "positive and finite",
-            });
-        }
-        if max_laps == 0 {
-            return Err(ExactError::InvalidParameter {
-                name: "max_laps",
-                value: 0.0,
-                requirement: "at least 1",
-            });
-        }
+        let mut iteration = LapIteration::new(tol, max_laps)?;
         let accel = Self::road_acceleration_range(road, self.speed);
         let mut z = start;
         let mut prev_residual = f64::INFINITY;
         let mut prev_end: Option<State> = None;
-        let mut residual = f64::INFINITY;
         let mut newton_ok = true;
         // Whether `z` is a Newton estimate (else the previous lap's end or the given start).
         let mut from_newton = false;
-        let mut history = ResidualHistory::new();
-        let (mut floor, mut events) = (0.0_f64, 0usize);
         for laps in 1..=max_laps {
             // Probing costs about a lap's propagation again: probe only a lap that is likely the
             // last (Newton converges quadratically, so after a residual below
@@ -103,24 +87,10 @@ impl ExactQuarterCar {
             } else {
                 self.drive_into::<false>(road, z, trace, probe_list, lap)?;
             }
-            residual = Self::residual(lap);
-            history.push(residual);
-            floor = lap.round_off_floor;
-            if full {
-                events = lap.stats.events;
-            }
+            let residual = Self::residual(lap);
             // Met the tolerance, or stalled at the round-off floor (accepted, flagged).
-            let convergence = if residual <= tol {
-                Some(Convergence::Converged)
-            } else if history.stalled_at_floor(floor) {
-                Some(Convergence::Stalled {
-                    residual,
-                    floor,
-                    tolerance: tol,
-                })
-            } else {
-                None
-            };
+            let events = full.then_some(lap.stats.events);
+            let convergence = iteration.judge(residual, lap.round_off_floor, events);
             if let Some(convergence) = convergence {
                 if let (Some(p), None) = (probes, probe_now) {
                     Self::blank_trace_into(trace, p.len());
@@ -157,14 +127,7 @@ impl ExactQuarterCar {
             from_newton = newton.is_some();
             z = newton.unwrap_or(lap.end_state);
         }
-        Err(ExactError::NotPeriodic {
-            laps: max_laps,
-            residual,
-            tolerance: tol,
-            diagnosis: history.diagnose(tol, floor),
-            history: history.recent(),
-            events,
-        })
+        Err(iteration.not_periodic())
     }
 
     /// The least and the largest road acceleration `ü` [m/s²] under the wheel over a lap of
@@ -228,23 +191,11 @@ impl ExactQuarterCar {
         }
     }
 
-    /// The Newton estimate `z + (I − J)⁻¹ (P(z) − z)` of the lap map's fixed point.
+    /// The Newton estimate `z + (I − J)⁻¹ (P(z) − z)` of the lap map's fixed point
+    /// ([`newton_2x2`]), with a slip mode of the sign of its `w` (stick kept).
     pub(super) fn newton_start(&self, road: RoadView<'_>, lap: &Lap) -> Option<State> {
-        let j = lap.jacobian;
-        let (a, bb, c, d) = (1.0 - j[0][0], -j[0][1], -j[1][0], 1.0 - j[1][1]);
-        let det = a * d - bb * c;
-        let r0 = lap.end_state.y - lap.start_state.y;
-        let r1 = lap.end_state.ydot - lap.start_state.ydot;
-        if !(det.is_finite() && det.abs() > 1e-14 * (a.abs() + bb.abs()) * (c.abs() + d.abs())) {
-            return None;
-        }
-        let dy = (d * r0 - bb * r1) / det;
-        let dv = (-c * r0 + a * r1) / det;
-        let y = lap.start_state.y + dy;
-        let ydot = lap.start_state.ydot + dv;
-        if !(y.is_finite() && ydot.is_finite()) {
-            return None;
-        }
+        let (a, b) = (lap.start_state, lap.end_state);
+        let (y, ydot) = newton_2x2(lap.jacobian, (a.y, a.ydot), (b.y, b.ydot))?;
         let c0 = road.coefficients()[0];
         let w = ydot - self.speed * c0[1];
         let mode = if lap.end_state.mode == Mode::Stick {

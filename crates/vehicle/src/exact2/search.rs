@@ -3,6 +3,7 @@
 
 use super::build::{Taylor, poly, shift};
 use super::{ExactWheeledQuarterCar, ModeData, PieceRoad, RATE_SAMPLES, TAYLOR_TERMS};
+use crate::newton::safeguarded_newton;
 use nalgebra::Vector4;
 
 /// The Taylor series of the motion about the current piece point, with the road monomials
@@ -249,32 +250,8 @@ const DIP_MARGIN: f64 = 1e-2;
 /// Root in `(lo, hi]` of `sign·p(s)` (monomials `p`), where `sign·p(lo) ≥ 0` is taken as
 /// positive and `sign·p(hi) < 0`: safeguarded Newton with bisection, to `tol`.
 pub(crate) fn root(p: &[f64], lo0: f64, hi0: f64, sign: f64, tol: f64) -> f64 {
-    let (mut lo, mut hi) = (lo0, hi0);
-    let mut t = 0.5 * (lo + hi);
-    let mut last_step = hi - lo;
-    for _ in 0..200 {
+    safeguarded_newton(lo0, hi0, tol, |t| {
         let (v, d) = poly(p, t);
-        let (g, gd) = (sign * v, sign * d);
-        if g > 0.0 {
-            lo = t;
-        } else {
-            hi = t;
-        }
-        if hi - lo <= tol {
-            break;
-        }
-        let tn = t - g / gd;
-        let step = (tn - t).abs();
-        if tn.is_finite() && tn >= lo && tn <= hi && step <= 0.5 * last_step {
-            if step <= 0.25 * tol {
-                return tn;
-            }
-            last_step = step;
-            t = tn;
-        } else {
-            last_step = hi - lo;
-            t = 0.5 * (lo + hi);
-        }
-    }
-    0.5 * (lo + hi)
+        (sign * v, sign * d)
+    })
 }

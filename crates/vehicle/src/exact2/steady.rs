@@ -8,7 +8,7 @@ use super::{
     WheeledTracePoint,
 };
 use crate::ContactMode;
-use crate::steady::{Convergence, ResidualHistory};
+use crate::lap_iteration::LapIteration;
 use nalgebra::{Matrix4, Vector4};
 
 /// Newton steps that increased the residual after which the plain lap iteration takes over.
@@ -53,31 +53,15 @@ impl ExactWheeledQuarterCar {
         max_laps: usize,
         probes: Option<&[Probe]>,
     ) -> Result<(WheeledSteadyLap, Vec<WheeledTracePoint>), ExactError> {
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(ExactError::InvalidParameter {
-                name: "tolerance",
-                value: tol,
-                requirement: "positive and finite",
-            });
-        }
-        if max_laps == 0 {
-            return Err(ExactError::InvalidParameter {
-                name: "max_laps",
-                value: 0.0,
-                requirement: "at least 1",
-            });
-        }
+        let mut iteration = LapIteration::new(tol, max_laps)?;
         let mut z = start;
         let mut prev_residual = f64::INFINITY;
         let mut prev_end: Option<WheeledState> = None;
-        let mut residual = f64::INFINITY;
         // Newton steps that made things worse; after each a plain lap, then Newton again (the
         // mode sequence of a lap with flights can change between laps, so one bad step says
         // little about the next), up to MAX_NEWTON_FAILURES.
         let mut failures = 0usize;
         let mut newton_next = true;
-        let mut history = ResidualHistory::new();
-        let (mut floor, mut events) = (0.0_f64, 0usize);
         for laps in 1..=max_laps {
             // Probe (and keep the loads, counters and event log of) only a lap that is likely
             // the last: after a residual below 1e-4 (Newton converges quadratically), or after
@@ -94,23 +78,9 @@ impl ExactWheeledQuarterCar {
             } else {
                 self.drive::<false>(road, z, &mut found, list)?
             };
-            residual = Self::residual(&lap);
-            history.push(residual);
-            floor = lap.round_off_floor;
-            if full {
-                events = lap.stats.events;
-            }
-            let convergence = if residual <= tol {
-                Some(Convergence::Converged)
-            } else if history.stalled_at_floor(floor) {
-                Some(Convergence::Stalled {
-                    residual,
-                    floor,
-                    tolerance: tol,
-                })
-            } else {
-                None
-            };
+            let residual = Self::residual(&lap);
+            let events = full.then_some(lap.stats.events);
+            let convergence = iteration.judge(residual, lap.round_off_floor, events);
             if let Some(convergence) = convergence {
                 let (lap, found) = if full {
                     (lap, found)
@@ -150,14 +120,7 @@ impl ExactWheeledQuarterCar {
             }
             .unwrap_or(lap.end_state);
         }
-        Err(ExactError::NotPeriodic {
-            laps: max_laps,
-            residual,
-            tolerance: tol,
-            diagnosis: history.diagnose(tol, floor),
-            history: history.recent(),
-            events,
-        })
+        Err(iteration.not_periodic())
     }
 
     /// Relative residual `max(|Δy|/Y, |Δv|/V)` between a lap's end and start (modes not

@@ -4,7 +4,7 @@
 
 use super::super::{ExactError, ExactQuarterCar, Mode, RoadView};
 use super::{ExactFlightQuarterCar, FlightLap, FlightState, SteadyFlightLap};
-use crate::steady::{Convergence, ResidualHistory};
+use crate::lap_iteration::{LapIteration, newton_2x2};
 
 impl ExactFlightQuarterCar {
     /// Drives laps from `start` until the lap-start state repeats to the relative tolerance
@@ -23,42 +23,14 @@ impl ExactFlightQuarterCar {
         max_laps: usize,
         positions: &[f64],
     ) -> Result<SteadyFlightLap, ExactError> {
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(ExactError::InvalidParameter {
-                name: "tolerance",
-                value: tol,
-                requirement: "positive and finite",
-            });
-        }
-        if max_laps == 0 {
-            return Err(ExactError::InvalidParameter {
-                name: "max_laps",
-                value: 0.0,
-                requirement: "at least 1",
-            });
-        }
+        let mut iteration = LapIteration::new(tol, max_laps)?;
         let mut z = start;
         let (mut prev_residual, mut prev_end) = (f64::INFINITY, None);
         let (mut newton_ok, mut from_newton) = (true, false);
-        let mut history = ResidualHistory::new();
-        let (mut residual, mut floor, mut events) = (f64::INFINITY, 0.0, 0);
         for laps in 1..=max_laps {
             let lap = self.drive_lap(road, z, positions)?;
-            residual = Self::residual(&lap);
-            history.push(residual);
-            floor = lap.round_off_floor;
-            events = lap.events;
-            let convergence = if residual <= tol {
-                Some(Convergence::Converged)
-            } else if history.stalled_at_floor(floor) {
-                Some(Convergence::Stalled {
-                    residual,
-                    floor,
-                    tolerance: tol,
-                })
-            } else {
-                None
-            };
+            let residual = Self::residual(&lap);
+            let convergence = iteration.judge(residual, lap.round_off_floor, Some(lap.events));
             if let Some(convergence) = convergence {
                 return Ok(SteadyFlightLap {
                     lap,
@@ -85,14 +57,7 @@ impl ExactFlightQuarterCar {
             from_newton = newton.is_some();
             z = newton.unwrap_or(lap.end_state);
         }
-        Err(ExactError::NotPeriodic {
-            laps: max_laps,
-            residual,
-            tolerance: tol,
-            diagnosis: history.diagnose(tol, floor),
-            history: history.recent(),
-            events,
-        })
+        Err(iteration.not_periodic())
     }
 
     /// Relative residual between a lap's end and start (the glued exact path's norm).
@@ -103,23 +68,12 @@ impl ExactFlightQuarterCar {
             .max(ExactQuarterCar::relative(dv, lap.scale_ydot))
     }
 
-    /// The Newton estimate `z + (I − J)⁻¹ (P(z) − z)` of the lap map's fixed point, with the
-    /// end's contact and a slip mode of the sign of its `w` (stick kept); `None` where `I − J`
+    /// The Newton estimate `z + (I − J)⁻¹ (P(z) − z)` of the lap map's fixed point
+    /// ([`newton_2x2`]), with the end's contact and a slip mode of the sign of its `w` (stick kept); `None` where `I − J`
     /// is singular or the estimate is not finite.
     fn newton_start(road: RoadView<'_>, speed: f64, lap: &FlightLap) -> Option<FlightState> {
-        let j = lap.jacobian;
-        let (a, b, c, d) = (1.0 - j[0][0], -j[0][1], -j[1][0], 1.0 - j[1][1]);
-        let det = a * d - b * c;
-        if !(det.is_finite() && det.abs() > 1e-14 * (a.abs() + b.abs()) * (c.abs() + d.abs())) {
-            return None;
-        }
-        let r0 = lap.end_state.y - lap.start_state.y;
-        let r1 = lap.end_state.ydot - lap.start_state.ydot;
-        let y = lap.start_state.y + (d * r0 - b * r1) / det;
-        let ydot = lap.start_state.ydot + (-c * r0 + a * r1) / det;
-        if !(y.is_finite() && ydot.is_finite()) {
-            return None;
-        }
+        let (a, b) = (lap.start_state, lap.end_state);
+        let (y, ydot) = newton_2x2(lap.jacobian, (a.y, a.ydot), (b.y, b.ydot))?;
         let w = ydot - speed * road.coefficients()[0][1];
         let end = lap.end_state;
         let mode = if end.mode == Mode::Stick || end.flight {
