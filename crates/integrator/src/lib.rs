@@ -31,6 +31,7 @@
 //!   Ordinary Differential Equations I*, 2nd ed., §II.4–II.6 (DOPRI5, DOP853, dense output).
 //! - Dowell & Jarratt, BIT 11 (1971): the Illinois method.
 
+mod detect;
 mod dop853_tableau;
 mod error;
 mod method;

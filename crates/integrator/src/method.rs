@@ -161,6 +161,40 @@ fn scale(atol: f64, rtol: f64, a: f64, b: f64) -> f64 {
     atol + rtol * a.abs().max(b.abs())
 }
 
+/// Evaluates stage `s` of a tableau with row `a` (`a_sj`, j < s) and node `c` (`c_s`):
+/// `k_s = f(t + c h, y + h Σ_j a_sj k_j)` (zero coefficients skipped) into `st.k[s]`, and
+/// returns the stage's argument.
+#[inline(always)]
+fn stage<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>>(
+    f: &mut F,
+    st: &mut Stages<N>,
+    (t, y, h): (f64, &SVector<f64, N>, f64),
+    s: usize,
+    a: &[f64],
+    c: f64,
+) -> SVector<f64, N> {
+    let mut ys = *y;
+    for j in 0..s {
+        if a[j] != 0.0 {
+            ys += st.k[j] * (h * a[j]);
+        }
+    }
+    st.k[s] = f(t + c * h, &ys);
+    ys
+}
+
+/// `Σ_j w_j k_j` over the stages `k` (zero weights skipped).
+#[inline(always)]
+fn weighted<const N: usize>(k: &[SVector<f64, N>; 16], w: &[f64]) -> SVector<f64, N> {
+    let mut acc = SVector::zeros();
+    for j in 0..w.len() {
+        if w[j] != 0.0 {
+            acc += k[j] * w[j];
+        }
+    }
+    acc
+}
+
 /// One DOPRI5 attempt from `(t, y)` with `k[0] = f(t, y)`; leaves `k[6] = f(t + h, y_new)`.
 pub(crate) fn attempt_dopri5<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>>(
     f: &mut F,
@@ -172,13 +206,7 @@ pub(crate) fn attempt_dopri5<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> 
     atol: f64,
 ) -> Attempt<N> {
     for s in 1..7 {
-        let mut ys = *y;
-        for j in 0..s {
-            if A5[s][j] != 0.0 {
-                ys += st.k[j] * (h * A5[s][j]);
-            }
-        }
-        st.k[s] = f(t + C5[s] * h, &ys);
+        let ys = stage(f, st, (t, y, h), s, &A5[s], C5[s]);
         if s == 5 {
             st.y_probe = ys;
         }
@@ -218,13 +246,7 @@ pub(crate) fn dense_dopri5<const N: usize>(
     r[1] = ydiff;
     r[2] = bspl;
     r[3] = ydiff - st.k[6] * h - bspl;
-    let mut r4 = SVector::zeros();
-    for j in 0..7 {
-        if D5[j] != 0.0 {
-            r4 += st.k[j] * D5[j];
-        }
-    }
-    r[4] = r4 * h;
+    r[4] = weighted(&st.k, &D5) * h;
     DenseStep { t0: t, h, r, n: 5 }
 }
 
@@ -240,23 +262,12 @@ pub(crate) fn attempt_dop853<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> 
     atol: f64,
 ) -> Attempt<N> {
     for s in 1..12 {
-        let mut ys = *y;
-        for j in 0..s {
-            if t8::A[s][j] != 0.0 {
-                ys += st.k[j] * (h * t8::A[s][j]);
-            }
-        }
-        st.k[s] = f(t + t8::C[s] * h, &ys);
+        let ys = stage(f, st, (t, y, h), s, &t8::A[s], t8::C[s]);
         if s == 11 {
             st.y_probe = ys;
         }
     }
-    let mut bsum = SVector::<f64, N>::zeros();
-    for j in 0..12 {
-        if t8::B[j] != 0.0 {
-            bsum += st.k[j] * t8::B[j];
-        }
-    }
+    let bsum = weighted(&st.k, &t8::B);
     let y_new = y + bsum * h;
     let (mut err5, mut err3) = (0.0, 0.0);
     for i in 0..N {
@@ -293,13 +304,7 @@ pub(crate) fn dense_dop853<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SV
     h: f64,
 ) -> DenseStep<N> {
     for s in 13..16 {
-        let mut ys = *y;
-        for j in 0..s {
-            if t8::A[s][j] != 0.0 {
-                ys += st.k[j] * (h * t8::A[s][j]);
-            }
-        }
-        st.k[s] = f(t + t8::C[s] * h, &ys);
+        stage(f, st, (t, y, h), s, &t8::A[s], t8::C[s]);
     }
     let ydiff = y_new - y;
     let bspl = st.k[0] * h - ydiff;
@@ -309,13 +314,7 @@ pub(crate) fn dense_dop853<const N: usize, F: FnMut(f64, &SVector<f64, N>) -> SV
     r[2] = bspl;
     r[3] = ydiff - st.k[12] * h - bspl;
     for (i, d) in t8::D.iter().enumerate() {
-        let mut acc = SVector::zeros();
-        for j in 0..16 {
-            if d[j] != 0.0 {
-                acc += st.k[j] * d[j];
-            }
-        }
-        r[4 + i] = acc * h;
+        r[4 + i] = weighted(&st.k, d) * h;
     }
     DenseStep { t0: t, h, r, n: 8 }
 }

@@ -1,28 +1,14 @@
 //! The event-aware driver: adaptive steps, event location on the dense output, restarts, output.
 
+use crate::detect::{StepView, Switching, ZenoGuard};
 use crate::error::IntegratorError;
 use crate::method::{
-    DenseStep, Method, Stages, attempt_dop853, attempt_dopri5, dense_dop853, dense_dopri5,
+    Attempt, DenseStep, Method, Stages, attempt_dop853, attempt_dopri5, dense_dop853, dense_dopri5,
 };
 use crate::options::{Options, STIFF_CHECKS};
 use crate::output::{EventRecord, Observer, Segment, Solution, Start, Stats};
-use crate::roots::illinois;
 use crate::system::PiecewiseSmooth;
 use nalgebra::SVector;
-use std::collections::VecDeque;
-
-/// A located crossing of one switching function within a step.
-#[derive(Debug, Clone, Copy)]
-struct Crossing {
-    /// Final root bracket [s]: the function has its pre-crossing sign at `left` (or is zero)
-    /// and its post-crossing sign (or zero) at `right`.
-    left: f64,
-    right: f64,
-    /// The pre-crossing value the bracket started from.
-    before: f64,
-    /// Index of the switching function.
-    index: usize,
-}
 
 /// Step-size controller of Hairer's DOPRI5/DOP853 (PI control with `β`).
 struct Controller {
@@ -148,6 +134,28 @@ where
     S: PiecewiseSmooth<N> + ?Sized,
     O: Observer<S::Mode, N>,
 {
+    let span = checked_span(&start, t_end, opts)?;
+    let step = start.step;
+    let mut run = Run::new(sys, start, t_end, span, opts);
+    if span == 0.0 {
+        let dense = DenseStep::constant(run.t, run.y);
+        run.segment(observer, run.t, &dense);
+        return Ok(run.finish());
+    }
+    run.first_step(step);
+    while run.t < t_end {
+        run.step(observer)?;
+    }
+    Ok(run.finish())
+}
+
+/// The span `t_end − t_start` [s] of a valid call (checked options, finite times in order, a
+/// finite start state).
+fn checked_span<M, const N: usize>(
+    start: &Start<M, N>,
+    t_end: f64,
+    opts: &Options,
+) -> Result<f64, IntegratorError> {
     opts.validate()?;
     let t0 = start.t;
     if !(t0.is_finite() && t_end.is_finite()) || t_end < t0 {
@@ -159,350 +167,361 @@ where
     if !finite(&start.y) {
         return Err(IntegratorError::NonFiniteState { t: t0 });
     }
-    let span = t_end - t0;
-    let h_max = opts
-        .max_step
-        .unwrap_or(span)
-        .min(span)
-        .max(f64::MIN_POSITIVE);
-    let zeno_window = opts
-        .zeno_window
-        .unwrap_or(1e-6 * span.max(f64::MIN_POSITIVE));
-    let ng = sys.num_switching();
+    Ok(t_end - t0)
+}
 
-    let mut stats = Stats::default();
-    let mut events = Vec::new();
-    let mut recent: VecDeque<f64> = VecDeque::with_capacity(opts.zeno_events);
-    let mut t = t0;
-    let mut y = start.y;
-    let mut mode = start.mode.unwrap_or_else(|| sys.initial_mode(t0, &y));
-    let mut st = Stages::<N>::new();
-    let mut g_prev = vec![0.0; ng];
-    let mut g_a = vec![0.0; ng];
-    let mut g_b = vec![0.0; ng];
-    sys.switching(&mode, t, &y, &mut g_prev);
-    let mut controller = Controller::new(opts.method);
-    let mut crossings: Vec<Crossing> = Vec::with_capacity(ng);
-    let mut simultaneous: Vec<usize> = Vec::with_capacity(ng);
-    let (mut stiff_count, mut calm_count) = (0usize, 0usize);
+/// How the next step ends: at the end of the integration, at a breakpoint of the vector field,
+/// or where the step size takes it.
+#[derive(Debug, Clone, Copy)]
+struct StepPlan {
+    /// The step ends at `t_end`.
+    last: bool,
+    /// The breakpoint [s] the step ends at.
+    breakpoint: Option<f64>,
+    /// The step size proposed before it was cut to the end or a breakpoint [s].
+    h_proposed: f64,
+}
 
-    if span == 0.0 {
-        let dense = DenseStep::constant(t, y);
-        observer.segment(&Segment {
-            t_start: t,
-            t_end: t,
-            mode: &mode,
-            dense: &dense,
-        });
-        return Ok(Solution {
-            t,
-            y,
+/// One integration between its steps: the system, the settings, the current time, state, mode
+/// and step size, the stages, the counters and the event bookkeeping.
+struct Run<'a, S: PiecewiseSmooth<N> + ?Sized, const N: usize> {
+    sys: &'a S,
+    opts: &'a Options,
+    t_end: f64,
+    h_max: f64,
+    t: f64,
+    y: SVector<f64, N>,
+    mode: S::Mode,
+    h: f64,
+    st: Stages<N>,
+    controller: Controller,
+    stats: Stats,
+    events: Vec<EventRecord<S::Mode>>,
+    switching: Switching,
+    zeno: ZenoGuard,
+    attempts: usize,
+    /// Consecutive stiffness checks that fired, and calm ones since.
+    stiff_count: usize,
+    calm_count: usize,
+}
+
+impl<'a, S: PiecewiseSmooth<N> + ?Sized, const N: usize> Run<'a, S, N> {
+    /// The run from `start` to `t_end` over `span = t_end − t_start` [s]: its mode (the start's
+    /// or the system's choice) and the switching functions at the start.
+    fn new(sys: &'a S, start: Start<S::Mode, N>, t_end: f64, span: f64, opts: &'a Options) -> Self {
+        let h_max = opts
+            .max_step
+            .unwrap_or(span)
+            .min(span)
+            .max(f64::MIN_POSITIVE);
+        let zeno_window = opts
+            .zeno_window
+            .unwrap_or(1e-6 * span.max(f64::MIN_POSITIVE));
+        let mode = start
+            .mode
+            .unwrap_or_else(|| sys.initial_mode(start.t, &start.y));
+        let mut switching = Switching::new(sys.num_switching());
+        sys.switching(&mode, start.t, &start.y, &mut switching.g_prev);
+        Self {
+            sys,
+            opts,
+            t_end,
+            h_max,
+            t: start.t,
+            y: start.y,
             mode,
-            next_step: 0.0,
-            stats,
-            events,
-        });
+            h: 0.0,
+            st: Stages::new(),
+            controller: Controller::new(opts.method),
+            stats: Stats::default(),
+            events: Vec::new(),
+            switching,
+            zeno: ZenoGuard::new(opts.zeno_events, zeno_window),
+            attempts: 0,
+            stiff_count: 0,
+            calm_count: 0,
+        }
     }
 
-    st.k[0] = sys.rhs(&mode, t, &y);
-    stats.rhs_evals += 1;
-    let mut h = match (opts.fixed_step, start.step) {
-        (Some(h), _) => h,
-        (None, Some(h)) if h > 0.0 && h.is_finite() => h.min(h_max),
-        _ => {
-            stats.rhs_evals += 1;
-            let m = mode;
-            initial_step(
-                &mut |t, y| sys.rhs(&m, t, y),
-                t,
-                &y,
-                &st.k[0],
-                opts.method.order(),
-                opts,
-                h_max,
-            )
-        }
-    };
-    let mut attempts = 0usize;
+    /// The first right-hand side and step size: the fixed step, the start's `step` [s] where
+    /// given (at most the largest step), else Hairer's initial guess.
+    fn first_step(&mut self, step: Option<f64>) {
+        let (sys, opts, mode) = (self.sys, self.opts, self.mode);
+        self.st.k[0] = sys.rhs(&mode, self.t, &self.y);
+        self.stats.rhs_evals += 1;
+        self.h = match (opts.fixed_step, step) {
+            (Some(h), _) => h,
+            (None, Some(h)) if h > 0.0 && h.is_finite() => h.min(self.h_max),
+            _ => {
+                self.stats.rhs_evals += 1;
+                initial_step(
+                    &mut |t, y| sys.rhs(&mode, t, y),
+                    self.t,
+                    &self.y,
+                    &self.st.k[0],
+                    opts.method.order(),
+                    opts,
+                    self.h_max,
+                )
+            }
+        };
+    }
 
-    while t < t_end {
-        attempts += 1;
-        if attempts > opts.max_steps {
+    /// One attempted step: accepted (with its events handled) or rejected (with a smaller
+    /// step size).
+    fn step<O: Observer<S::Mode, N>>(&mut self, observer: &mut O) -> Result<(), IntegratorError> {
+        self.attempts += 1;
+        if self.attempts > self.opts.max_steps {
             return Err(IntegratorError::TooManySteps {
-                t,
-                max_steps: opts.max_steps,
+                t: self.t,
+                max_steps: self.opts.max_steps,
             });
         }
-        let mut last = false;
-        // A breakpoint of the vector field ahead: end the step exactly there.
-        let mut breakpoint = None;
-        let h_proposed = h;
-        if let Some(b) = sys.next_breakpoint(t)
-            && b > t
-            && b < t_end
-            && t + 1.01 * h >= b
-        {
-            h = b - t;
-            breakpoint = Some(b);
-        }
-        if t + 1.01 * h >= t_end {
-            h = t_end - t;
-            last = true;
-            breakpoint = None;
-        }
-        if h <= 10.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE) && !last {
-            return Err(IntegratorError::StepSizeUnderflow { t, h });
-        }
-        let m = mode;
-        let mut f = |tt: f64, yy: &SVector<f64, N>| sys.rhs(&m, tt, yy);
-        let att = match opts.method {
-            Method::Dopri5 => attempt_dopri5(&mut f, &mut st, t, &y, h, opts.rtol, opts.atol),
-            Method::Dop853 => attempt_dop853(&mut f, &mut st, t, &y, h, opts.rtol, opts.atol),
+        let plan = self.plan()?;
+        let att = self.attempt();
+        let Some(h_new) = self.accept(&att)? else {
+            return Ok(());
         };
-        stats.rhs_evals += att.evals;
-        let (accepted, h_new) = if opts.fixed_step.is_some() {
-            (finite(&att.y_new), opts.fixed_step.unwrap_or(h))
-        } else {
-            controller.control(att.err, h)
-        };
-        if !accepted {
-            if opts.fixed_step.is_some() {
-                return Err(IntegratorError::NonFiniteState { t: t + h });
-            }
-            stats.rejected += 1;
-            h = h_new;
-            continue;
-        }
-        if !finite(&att.y_new) {
-            return Err(IntegratorError::NonFiniteState { t: t + h });
-        }
-        let t_new = match (last, breakpoint) {
-            (true, _) => t_end,
+        let t_new = match (plan.last, plan.breakpoint) {
+            (true, _) => self.t_end,
             (false, Some(b)) => b,
-            (false, None) => t + h,
+            (false, None) => self.t + self.h,
         };
-        let dense = match opts.method {
-            Method::Dopri5 => dense_dopri5(&st, t, &y, h),
-            Method::Dop853 => {
-                st.k[12] = f(t + h, &att.y_new);
-                stats.rhs_evals += 4;
-                dense_dop853(&mut f, &mut st, t, &y, &att.y_new, h)
-            }
+        let (dense, fsal) = self.dense(&att);
+        self.stats.steps += 1;
+        self.check_stiffness(&att.y_new, t_new)?;
+        let view = StepView {
+            t: self.t,
+            h: self.h,
+            t_new,
+            y_new: att.y_new,
+            dense: &dense,
         };
-        let fsal = match opts.method {
-            Method::Dopri5 => st.k[6],
-            Method::Dop853 => st.k[12],
-        };
-        stats.steps += 1;
-
-        // Hairer's stiffness test (every `n` accepted steps, then every step while it fires).
-        if let Some(every) = opts.stiffness_check
-            && opts.fixed_step.is_none()
-            && (stats.steps % every == 0 || stiff_count > 0)
-            && let Some(hl) = st.h_lambda(opts.method, &att.y_new, h)
+        match self
+            .switching
+            .detect(self.sys, &self.mode, &view, self.opts)?
         {
-            if hl > opts.method.stability_limit() {
-                calm_count = 0;
-                stiff_count += 1;
-                if stiff_count == STIFF_CHECKS {
-                    return Err(IntegratorError::Stiff {
-                        t: t_new,
-                        h,
-                        h_lambda: hl,
-                        checks: STIFF_CHECKS,
-                    });
-                }
-            } else {
-                calm_count += 1;
-                if calm_count == 6 {
-                    stiff_count = 0;
-                }
-            }
-        }
-
-        // Event detection on [t, t_new] at interior points and the end. Every switching
-        // function that crosses in the first check interval with a crossing is located; the
-        // earliest root is the event, and every function whose root bracket overlaps its bracket
-        // (or that has already reached its post-crossing side there) crossed at the same
-        // instant: all of them are resolved together, so none is lost at the restart.
-        crossings.clear();
-        if ng > 0 {
-            let nchk = opts.interior_checks + 1;
-            g_a.copy_from_slice(&g_prev);
-            let mut ta = t;
-            for j in 1..=nchk {
-                let tb = if j == nchk {
-                    t_new
-                } else {
-                    t + h * (j as f64) / (nchk as f64)
-                };
-                let yb = if j == nchk { att.y_new } else { dense.eval(tb) };
-                sys.switching(&mode, tb, &yb, &mut g_b);
-                for i in 0..ng {
-                    if !g_b[i].is_finite() {
-                        return Err(IntegratorError::NonFiniteState { t: tb });
-                    }
-                    if sys.direction(&mode, i).crossed(g_a[i], g_b[i]) {
-                        let mut gi = |tt: f64| {
-                            let mut buf = [0.0; 16];
-                            let yy = dense.eval(tt);
-                            if ng <= 16 {
-                                sys.switching(&mode, tt, &yy, &mut buf[..ng]);
-                                buf[i]
-                            } else {
-                                let mut v = vec![0.0; ng];
-                                sys.switching(&mode, tt, &yy, &mut v);
-                                v[i]
-                            }
-                        };
-                        let dir = sys.direction(&mode, i);
-                        let (mut a, mut ga) = (ta, g_a[i]);
-                        let mut genuine = true;
-                        if ga == 0.0 {
-                            genuine = false;
-                            // exact zero at the start (typically right after a restart on this
-                            // surface): look for the pre-crossing sign closer and closer to ta, so
-                            // a later crossing in the same interval is not mistaken for ta itself
-                            for k in 1..=60 {
-                                let s = ta + (tb - ta) * 0.5f64.powi(k);
-                                let gs = gi(s);
-                                if gs != 0.0 && dir.crossed(gs, g_b[i]) && !dir.crossed(0.0, gs) {
-                                    a = s;
-                                    ga = gs;
-                                    genuine = true;
-                                    break;
-                                }
-                            }
-                        }
-                        if !genuine {
-                            // it only leaves zero towards the post-crossing side: the crossing at
-                            // ta was the one just handled
-                            continue;
-                        }
-                        let (left, right) =
-                            illinois(&mut gi, a, tb, ga, g_b[i], opts.event_time_tol);
-                        crossings.push(Crossing {
-                            left,
-                            right,
-                            before: ga,
-                            index: i,
-                        });
-                    }
-                }
-                if !crossings.is_empty() {
-                    break;
-                }
-                g_a.copy_from_slice(&g_b);
-                ta = tb;
-            }
-        }
-        // The earliest root (the first index among equal ones, as before).
-        let found = crossings
-            .iter()
-            .fold(None, |best: Option<&Crossing>, c| match best {
-                Some(b) if b.right <= c.right => Some(b),
-                _ => Some(c),
-            })
-            .map(|c| (c.right, c.index));
-
-        match found {
             None => {
-                observer.segment(&Segment {
-                    t_start: t,
-                    t_end: t_new,
-                    mode: &mode,
-                    dense: &dense,
-                });
-                t = t_new;
-                y = att.y_new;
-                st.k[0] = fsal;
-                g_prev.copy_from_slice(&g_b);
-                // a step shortened to reach a breakpoint keeps the controller's earlier proposal
-                h = if breakpoint.is_some() {
-                    h_new.max(h_proposed)
-                } else {
-                    h_new
-                }
-                .min(h_max);
+                self.segment(observer, t_new, &dense);
+                self.advance(t_new, att.y_new, fsal, &plan, h_new);
+                Ok(())
             }
             Some((te, first)) => {
                 let ye = dense.eval(te);
-                observer.segment(&Segment {
-                    t_start: t,
-                    t_end: te,
-                    mode: &mode,
-                    dense: &dense,
-                });
-                // Which functions crossed with the first one: overlapping brackets, or already
-                // on the post-crossing side (or at zero) at te.
-                simultaneous.clear();
-                if crossings.len() > 1 {
-                    sys.switching(&mode, te, &ye, &mut g_b);
-                    for c in &crossings {
-                        if c.index == first
-                            || c.left <= te
-                            || sys
-                                .direction(&mode, c.index)
-                                .crossed(c.before, g_b[c.index])
-                        {
-                            simultaneous.push(c.index);
-                        }
-                    }
-                    simultaneous.sort_unstable();
-                } else {
-                    simultaneous.push(first);
-                }
-                let tr = if simultaneous.len() == 1 {
-                    sys.event(&mode, first, te, &ye)
-                } else {
-                    sys.events(&mode, &simultaneous, te, &ye)
-                };
-                for &index in &simultaneous {
-                    stats.events += 1;
-                    events.push(EventRecord {
-                        t: te,
-                        index,
-                        from: mode,
-                        to: tr.mode,
-                    });
-                    if recent.len() == opts.zeno_events {
-                        recent.pop_front();
-                    }
-                    recent.push_back(te);
-                }
-                if recent.len() == opts.zeno_events
-                    && te - recent.front().copied().unwrap_or(te) <= zeno_window
-                {
-                    return Err(IntegratorError::Zeno {
-                        t: te,
-                        events: opts.zeno_events,
-                        window: zeno_window,
-                    });
-                }
-                mode = tr.mode;
-                y = tr.state.unwrap_or(ye);
-                if !finite(&y) {
-                    return Err(IntegratorError::NonFiniteState { t: te });
-                }
-                t = te;
-                st.k[0] = sys.rhs(&mode, t, &y);
-                stats.rhs_evals += 1;
-                sys.switching(&mode, t, &y, &mut g_prev);
-                // restart with the step the controller proposed (not longer than the cut step)
-                h = if opts.fixed_step.is_some() {
-                    h
-                } else {
-                    h_new.min(h_max)
-                };
+                self.segment(observer, te, &dense);
+                self.restart_at_event(te, ye, first, h_new)
             }
         }
     }
-    Ok(Solution {
-        t,
-        y,
-        mode,
-        next_step: h,
-        stats,
-        events,
-    })
+
+    /// Cuts the step size to end the step at a breakpoint of the vector field ahead or at the
+    /// end; errors where it underflows.
+    fn plan(&mut self) -> Result<StepPlan, IntegratorError> {
+        let (t, t_end) = (self.t, self.t_end);
+        let mut plan = StepPlan {
+            last: false,
+            breakpoint: None,
+            h_proposed: self.h,
+        };
+        if let Some(b) = self.sys.next_breakpoint(t)
+            && b > t
+            && b < t_end
+            && t + 1.01 * self.h >= b
+        {
+            self.h = b - t;
+            plan.breakpoint = Some(b);
+        }
+        if t + 1.01 * self.h >= t_end {
+            self.h = t_end - t;
+            plan.last = true;
+            plan.breakpoint = None;
+        }
+        if self.h <= 10.0 * f64::EPSILON * t.abs().max(f64::MIN_POSITIVE) && !plan.last {
+            return Err(IntegratorError::StepSizeUnderflow { t, h: self.h });
+        }
+        Ok(plan)
+    }
+
+    /// The attempt of the method from the current state with the current step size.
+    fn attempt(&mut self) -> Attempt<N> {
+        let (sys, mode, opts) = (self.sys, self.mode, self.opts);
+        let mut f = |tt: f64, yy: &SVector<f64, N>| sys.rhs(&mode, tt, yy);
+        let (t, h) = (self.t, self.h);
+        let att = match opts.method {
+            Method::Dopri5 => {
+                attempt_dopri5(&mut f, &mut self.st, t, &self.y, h, opts.rtol, opts.atol)
+            }
+            Method::Dop853 => {
+                attempt_dop853(&mut f, &mut self.st, t, &self.y, h, opts.rtol, opts.atol)
+            }
+        };
+        self.stats.rhs_evals += att.evals;
+        att
+    }
+
+    /// The controller's verdict on `att`: `Some(proposed step size [s])` where it is accepted;
+    /// `None` where it is rejected (the step size reduced). Errors on a state that is not
+    /// finite.
+    fn accept(&mut self, att: &Attempt<N>) -> Result<Option<f64>, IntegratorError> {
+        let fixed = self.opts.fixed_step;
+        let (accepted, h_new) = match fixed {
+            Some(h) => (finite(&att.y_new), h),
+            None => self.controller.control(att.err, self.h),
+        };
+        if !accepted {
+            if fixed.is_some() {
+                return Err(IntegratorError::NonFiniteState { t: self.t + self.h });
+            }
+            self.stats.rejected += 1;
+            self.h = h_new;
+            return Ok(None);
+        }
+        if !finite(&att.y_new) {
+            return Err(IntegratorError::NonFiniteState { t: self.t + self.h });
+        }
+        Ok(Some(h_new))
+    }
+
+    /// The dense output of the accepted step `att` and `f(t + h, y_new)` (the next step's first
+    /// stage).
+    fn dense(&mut self, att: &Attempt<N>) -> (DenseStep<N>, SVector<f64, N>) {
+        let (sys, mode) = (self.sys, self.mode);
+        let mut f = |tt: f64, yy: &SVector<f64, N>| sys.rhs(&mode, tt, yy);
+        let (t, h) = (self.t, self.h);
+        match self.opts.method {
+            Method::Dopri5 => (dense_dopri5(&self.st, t, &self.y, h), self.st.k[6]),
+            Method::Dop853 => {
+                self.st.k[12] = f(t + h, &att.y_new);
+                self.stats.rhs_evals += 4;
+                let dense = dense_dop853(&mut f, &mut self.st, t, &self.y, &att.y_new, h);
+                (dense, self.st.k[12])
+            }
+        }
+    }
+
+    /// Hairer's stiffness test (every `n` accepted steps, then every step while it fires):
+    /// errors after [`STIFF_CHECKS`] consecutive checks above the method's stability limit.
+    fn check_stiffness(
+        &mut self,
+        y_new: &SVector<f64, N>,
+        t_new: f64,
+    ) -> Result<(), IntegratorError> {
+        let opts = self.opts;
+        let Some(every) = opts.stiffness_check else {
+            return Ok(());
+        };
+        if opts.fixed_step.is_some() || !(self.stats.steps % every == 0 || self.stiff_count > 0) {
+            return Ok(());
+        }
+        let Some(hl) = self.st.h_lambda(opts.method, y_new, self.h) else {
+            return Ok(());
+        };
+        if hl > opts.method.stability_limit() {
+            self.calm_count = 0;
+            self.stiff_count += 1;
+            if self.stiff_count == STIFF_CHECKS {
+                return Err(IntegratorError::Stiff {
+                    t: t_new,
+                    h: self.h,
+                    h_lambda: hl,
+                    checks: STIFF_CHECKS,
+                });
+            }
+        } else {
+            self.calm_count += 1;
+            if self.calm_count == 6 {
+                self.stiff_count = 0;
+            }
+        }
+        Ok(())
+    }
+
+    /// Hands the smooth piece from the current time to `t_end` [s] of `dense` to `observer`.
+    fn segment<O: Observer<S::Mode, N>>(&self, observer: &mut O, t_end: f64, dense: &DenseStep<N>) {
+        observer.segment(&Segment {
+            t_start: self.t,
+            t_end,
+            mode: &self.mode,
+            dense,
+        });
+    }
+
+    /// Moves to the end `t_new` [s] of a step without an event, with its state, next first
+    /// stage and the next step size (a step shortened to reach a breakpoint keeps the
+    /// controller's earlier proposal).
+    fn advance(
+        &mut self,
+        t_new: f64,
+        y_new: SVector<f64, N>,
+        fsal: SVector<f64, N>,
+        plan: &StepPlan,
+        h_new: f64,
+    ) {
+        self.t = t_new;
+        self.y = y_new;
+        self.st.k[0] = fsal;
+        self.switching.advance();
+        self.h = if plan.breakpoint.is_some() {
+            h_new.max(plan.h_proposed)
+        } else {
+            h_new
+        }
+        .min(self.h_max);
+    }
+
+    /// Restarts at the event at `te` [s] (state `ye`, earliest function `first`): the system
+    /// chooses the new mode (and state) for every function that crossed there, the events are
+    /// recorded (Zeno guard), and the integration goes on with the step the controller
+    /// proposed (not longer than the cut step).
+    fn restart_at_event(
+        &mut self,
+        te: f64,
+        ye: SVector<f64, N>,
+        first: usize,
+        h_new: f64,
+    ) -> Result<(), IntegratorError> {
+        let (sys, mode) = (self.sys, self.mode);
+        let simultaneous = self.switching.simultaneous(sys, &mode, te, &ye, first);
+        let tr = if simultaneous.len() == 1 {
+            sys.event(&mode, first, te, &ye)
+        } else {
+            sys.events(&mode, simultaneous, te, &ye)
+        };
+        for &index in simultaneous {
+            self.stats.events += 1;
+            self.events.push(EventRecord {
+                t: te,
+                index,
+                from: mode,
+                to: tr.mode,
+            });
+            self.zeno.record(te);
+        }
+        self.zeno.check(te)?;
+        self.mode = tr.mode;
+        self.y = tr.state.unwrap_or(ye);
+        if !finite(&self.y) {
+            return Err(IntegratorError::NonFiniteState { t: te });
+        }
+        self.t = te;
+        self.st.k[0] = sys.rhs(&self.mode, self.t, &self.y);
+        self.stats.rhs_evals += 1;
+        sys.switching(&self.mode, self.t, &self.y, &mut self.switching.g_prev);
+        if self.opts.fixed_step.is_none() {
+            self.h = h_new.min(self.h_max);
+        }
+        Ok(())
+    }
+
+    /// The solution at the current time.
+    fn finish(self) -> Solution<S::Mode, N> {
+        Solution {
+            t: self.t,
+            y: self.y,
+            mode: self.mode,
+            next_step: self.h,
+            stats: self.stats,
+            events: self.events,
+        }
+    }
 }
