@@ -28,6 +28,7 @@ use washboard::harmonic::linear::{LinearHalfCar, LinearQuarterCar, LinearVehicle
 use washboard::scenario::{MapGroup, Scenario, StudySpec};
 use washboard::studies::map::{Execution, MapGrid, compute};
 use washboard::vehicle::{Axle, HalfCar, QuarterCar, Suspension};
+use washboard_test_models::rk4_step;
 
 fn car(inertia: f64, df: f64, dr: f64, sr: f64, cr: f64) -> HalfCar {
     HalfCar {
@@ -95,12 +96,10 @@ impl TimeDomain {
         )
     }
 
+    /// One RK4 step ([`rk4_step`]) from `s` at `t` by `h` [s].
     fn rk4(&self, t: f64, s: &Vector4<f64>, h: f64) -> Vector4<f64> {
-        let k1 = self.rhs(t, s);
-        let k2 = self.rhs(t + 0.5 * h, &(s + k1 * (0.5 * h)));
-        let k3 = self.rhs(t + 0.5 * h, &(s + k2 * (0.5 * h)));
-        let k4 = self.rhs(t + h, &(s + k3 * h));
-        s + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+        let f = |t: f64, y: &[f64; 4]| self.rhs(t, &Vector4::from(*y)).into();
+        Vector4::from(rk4_step(f, t, &(*s).into(), h))
     }
 
     fn period(&self) -> f64 {

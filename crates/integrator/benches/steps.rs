@@ -5,37 +5,17 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{SVector, Vector2};
 use ode_solvers::{Dopri5, System};
 use std::hint::black_box;
-use washboard_integrator::{
-    Direction, Method, Options, PiecewiseSmooth, Start, Transition, integrate,
-};
+use washboard_integrator::{Method, Options, Start, integrate};
+use washboard_test_models::ForcedOscillator;
 
-struct Forced;
-impl PiecewiseSmooth<2> for Forced {
-    type Mode = ();
-    fn num_switching(&self) -> usize {
-        0
-    }
-    fn rhs(&self, _: &(), t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
-        Vector2::new(y[1], -y[0] + (2.0 * t).cos())
-    }
-    fn switching(&self, _: &(), _: f64, _: &SVector<f64, 2>, _: &mut [f64]) {}
-    fn direction(&self, _: &(), _: usize) -> Direction {
-        Direction::Inactive
-    }
-    fn event(&self, m: &(), _: usize, _: f64, _: &SVector<f64, 2>) -> Transition<(), 2> {
-        Transition {
-            mode: *m,
-            state: None,
-        }
-    }
-    fn initial_mode(&self, _: f64, _: &SVector<f64, 2>) {}
-}
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::Forced;
 
 struct Reference;
 impl System<f64, SVector<f64, 2>> for Reference {
     fn system(&self, t: f64, y: &SVector<f64, 2>, dy: &mut SVector<f64, 2>) {
-        dy[0] = y[1];
-        dy[1] = -y[0] + (2.0 * t).cos();
+        *dy = SVector::from(ForcedOscillator::rhs(t, &(*y).into()));
     }
 }
 

@@ -3,6 +3,7 @@
 //! multi-harmonic-balance tests, returned as the harmonics of `x` over the last period with the
 //! periodicity residual (the reference checks itself; see each function for its error).
 
+use crate::rk4::rk4_step;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -40,15 +41,9 @@ impl QuarterCarOde {
 
     /// One classical RK4 step of length `h` from `(t, x, v)`, the friction law `s(x')` given.
     fn step(&self, s: &dyn Fn(f64) -> f64, t: f64, (x, v): (f64, f64), h: f64) -> (f64, f64) {
-        let f = |t: f64, x: f64, v: f64| (v, self.acceleration(t, x, v, s(v)));
-        let k1 = f(t, x, v);
-        let k2 = f(t + h / 2.0, x + h / 2.0 * k1.0, v + h / 2.0 * k1.1);
-        let k3 = f(t + h / 2.0, x + h / 2.0 * k2.0, v + h / 2.0 * k2.1);
-        let k4 = f(t + h, x + h * k3.0, v + h * k3.1);
-        (
-            x + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
-            v + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),
-        )
+        let f = |t: f64, z: &[f64; 2]| [z[1], self.acceleration(t, z[0], z[1], s(z[1]))];
+        let [x, v] = rk4_step(f, t, &[x, v], h);
+        (x, v)
     }
 
     /// The steady state with a smooth friction law `s(x')` (or none: `r = 0`; no sticking), from

@@ -5,6 +5,7 @@
 use super::exact2_wheeled::{car, harmonic_spline};
 use std::f64::consts::TAU;
 use washboard_road::PeriodicCubicSpline;
+use washboard_test_models::rk4_step;
 use washboard_vehicle::exact2::{
     EventKind, ExactWheeledQuarterCar, RoadView, WheeledLap, WheeledState,
 };
@@ -78,13 +79,9 @@ impl Reference<'_> {
         [z[1], a_s, z[3], a_u, ft]
     }
 
+    /// One RK4 step ([`rk4_step`]) in mode `m` from `z` at `t` by `h` [s].
     fn rk4(&self, z: &Z, t: f64, h: f64, m: RefMode) -> Z {
-        let add = |a: &Z, b: &Z, k: f64| -> Z { std::array::from_fn(|i| a[i] + k * b[i]) };
-        let k1 = self.rhs(z, t, m);
-        let k2 = self.rhs(&add(z, &k1, 0.5 * h), t + 0.5 * h, m);
-        let k3 = self.rhs(&add(z, &k2, 0.5 * h), t + 0.5 * h, m);
-        let k4 = self.rhs(&add(z, &k3, h), t + h, m);
-        std::array::from_fn(|i| z[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+        rk4_step(|t, z| self.rhs(z, t, m), t, z, h)
     }
 
     /// The switching functions of mode `m` (all ≥ 0 inside it).

@@ -3,18 +3,17 @@
 
 use nalgebra::{SVector, Vector2};
 use washboard_integrator::{Direction, PiecewiseSmooth, Transition};
+use washboard_test_models::ForcedOscillator;
 
-/// Forced undamped oscillator ẍ + x = cos 2t (smooth, non-autonomous). From x(0) = ẋ(0) = 0 the
-/// exact solution is x = (cos t − cos 2t)/3 (homogeneous part fixed by the initial conditions,
-/// particular part cos 2t/(1 − 4)).
+/// The forced undamped oscillator ẍ + x = cos 2t of [`ForcedOscillator`] (smooth,
+/// non-autonomous; exact solution from rest `x = (cos t − cos 2t)/3`) as a system of the
+/// integrator.
 pub struct Forced;
 
 impl Forced {
+    /// The exact state `(x, ẋ)` at time `t` [s] from rest at t = 0.
     pub fn exact(t: f64) -> Vector2<f64> {
-        Vector2::new(
-            (t.cos() - (2.0 * t).cos()) / 3.0,
-            (-t.sin() + 2.0 * (2.0 * t).sin()) / 3.0,
-        )
+        Vector2::from(ForcedOscillator::exact(t))
     }
 }
 
@@ -24,7 +23,7 @@ impl PiecewiseSmooth<2> for Forced {
         0
     }
     fn rhs(&self, _: &(), t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
-        Vector2::new(y[1], -y[0] + (2.0 * t).cos())
+        Vector2::from(ForcedOscillator::rhs(t, &(*y).into()))
     }
     fn switching(&self, _: &(), _: f64, _: &SVector<f64, 2>, _: &mut [f64]) {}
     fn direction(&self, _: &(), _: usize) -> Direction {
