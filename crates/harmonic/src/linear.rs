@@ -96,6 +96,43 @@ pub(crate) fn linear_element(
     ))
 }
 
+/// Checks that the angular frequency `omega` [rad/s] of a response is finite.
+pub(crate) fn check_omega(omega: f64) -> Result<(), HarmonicError> {
+    if omega.is_finite() {
+        Ok(())
+    } else {
+        Err(HarmonicError::InvalidParameter {
+            name: "omega",
+            value: omega,
+            reason: "must be finite",
+        })
+    }
+}
+
+/// `h` (a response [N/m] at `omega` [rad/s] whose entries are `entries`) where every entry is
+/// finite; [`HarmonicError::Resonance`] otherwise (an undamped system driven at a natural
+/// frequency).
+pub(crate) fn finite_response<T>(
+    h: T,
+    entries: &[Complex64],
+    omega: f64,
+) -> Result<T, HarmonicError> {
+    if entries.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+        Ok(h)
+    } else {
+        Err(HarmonicError::Resonance { omega })
+    }
+}
+
+/// The one-passage gain of a two-axle car from its 2×2 response `h` [N/m] (front first) on a
+/// road of wavenumber Ω_w [rad/m] with the axles `wheelbase` L [m] apart:
+/// `G = H_ff + H_rr + H_fr e^{−iΩ_w L} + H_rf e^{+iΩ_w L}` [N/m].
+pub(crate) fn two_axle_gain(h: &ResponseMatrix, wavenumber: f64, wheelbase: f64) -> Complex64 {
+    let (s, c) = (wavenumber * wheelbase).sin_cos();
+    let back = Complex64::new(c, -s); // e^{−iΩ_w L}
+    h[(0, 0)] + h[(1, 1)] + h[(0, 1)] * back + h[(1, 0)] * back.conj()
+}
+
 /// Checks speed v [m/s] (≥ 0, the vehicle drives towards +x) and wavenumber k [rad/m] (≥ 0).
 pub(crate) fn check_operating(speed: f64, wavenumber: f64) -> Result<(), HarmonicError> {
     check("speed", speed, false)?;
@@ -164,13 +201,7 @@ impl LinearHalfCar {
     /// [`HarmonicError::Resonance`] where the undamped system is driven exactly at a natural
     /// frequency.
     pub fn response(&self, omega: f64) -> Result<ResponseMatrix, HarmonicError> {
-        if !omega.is_finite() {
-            return Err(HarmonicError::InvalidParameter {
-                name: "omega",
-                value: omega,
-                reason: "must be finite",
-            });
-        }
+        check_omega(omega)?;
         let w2 = omega * omega;
         let (sf, sr) = (self.s_f, self.s_r);
         let kf = Complex64::new(self.c_f, omega * self.d_f);
@@ -203,11 +234,7 @@ impl LinearHalfCar {
         let h_fr = (r12 * sr + r22) * scale;
         let h_rr = (r12 * sf - r22) * scale;
         let h = ResponseMatrix::new(h_ff, h_fr, h_fr, h_rr);
-        if h.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
-            Ok(h)
-        } else {
-            Err(HarmonicError::Resonance { omega })
-        }
+        finite_response(h, h.as_slice(), omega)
     }
 
     /// The one-passage gain `G = H_ff + H_rr + H_fr e^{−iΩ_w L} + H_rf e^{+iΩ_w L}` [N/m] for a road
@@ -216,9 +243,7 @@ impl LinearHalfCar {
     pub fn passage_gain(&self, speed: f64, wavenumber: f64) -> Result<Complex64, HarmonicError> {
         check_operating(speed, wavenumber)?;
         let h = self.response(speed * wavenumber)?;
-        let (s, c) = (wavenumber * self.wheelbase()).sin_cos();
-        let back = Complex64::new(c, -s); // e^{−iΩ_w L}
-        Ok(h[(0, 0)] + h[(1, 1)] + h[(0, 1)] * back + h[(1, 0)] * back.conj())
+        Ok(two_axle_gain(&h, wavenumber, self.wheelbase()))
     }
 }
 
@@ -248,13 +273,7 @@ impl LinearQuarterCar {
     /// The frequency response `H = F / u = mΩ² (c + iΩd) / (c − mΩ² + iΩd)` [N/m] at angular
     /// frequency `omega` Ω [rad/s]; [`HarmonicError::Resonance`] at an undamped resonance.
     pub fn response(&self, omega: f64) -> Result<Complex64, HarmonicError> {
-        if !omega.is_finite() {
-            return Err(HarmonicError::InvalidParameter {
-                name: "omega",
-                value: omega,
-                reason: "must be finite",
-            });
-        }
+        check_omega(omega)?;
         let mw2 = self.mass * omega * omega;
         let k = Complex64::new(self.stiffness, omega * self.damping);
         let den = k - mw2;
@@ -262,11 +281,7 @@ impl LinearQuarterCar {
             return Err(HarmonicError::Resonance { omega });
         }
         let h = k * mw2 / den;
-        if h.re.is_finite() && h.im.is_finite() {
-            Ok(h)
-        } else {
-            Err(HarmonicError::Resonance { omega })
-        }
+        finite_response(h, &[h], omega)
     }
 
     /// The one-passage gain `G = H(v Ω_w)` [N/m] (one wheel: the road point is loaded once).

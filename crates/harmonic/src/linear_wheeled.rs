@@ -21,7 +21,10 @@
 //! H_rf e^{iΩ_w L}` as for the lumped half car.
 
 use crate::HarmonicError;
-use crate::linear::{ResponseMatrix, check, check_operating, linear_element};
+use crate::linear::{
+    ResponseMatrix, check, check_omega, check_operating, finite_response, linear_element,
+    two_axle_gain,
+};
 use nalgebra::{Matrix4, Vector4};
 use num_complex::Complex64;
 use washboard_vehicle::{Wheel, WheeledHalfCar, WheeledQuarterCar};
@@ -32,18 +35,6 @@ fn wheel(w: &Wheel) -> Result<(f64, f64, f64), HarmonicError> {
         check("tyre stiffness", w.tyre.stiffness, true)?,
         check("tyre damping", w.tyre.damping, false)?,
     ))
-}
-
-fn omega_ok(omega: f64) -> Result<(), HarmonicError> {
-    if omega.is_finite() {
-        Ok(())
-    } else {
-        Err(HarmonicError::InvalidParameter {
-            name: "omega",
-            value: omega,
-            reason: "must be finite",
-        })
-    }
 }
 
 /// A validated linear two-mass quarter car (SI units).
@@ -85,7 +76,7 @@ impl LinearWheeledQuarterCar {
     /// The tyre-force response `H_t = F_t / u` [N/m] at angular frequency Ω [rad/s] (module
     /// docs); [`HarmonicError::Resonance`] where a denominator vanishes.
     pub fn response(&self, omega: f64) -> Result<Complex64, HarmonicError> {
-        omega_ok(omega)?;
+        check_omega(omega)?;
         let w2 = omega * omega;
         let k = Complex64::new(self.stiffness, omega * self.damping);
         let kt = Complex64::new(self.tyre_stiffness, omega * self.tyre_damping);
@@ -98,11 +89,7 @@ impl LinearWheeledQuarterCar {
         let load = hs + self.wheel_mass * w2;
         let den = kt - load;
         let h = kt * load / den;
-        if h.re.is_finite() && h.im.is_finite() {
-            Ok(h)
-        } else {
-            Err(HarmonicError::Resonance { omega })
-        }
+        finite_response(h, &[h], omega)
     }
 
     /// The one-passage gain `G = H_t(v Ω_w)` [N/m].
@@ -148,7 +135,7 @@ impl LinearWheeledHalfCar {
 
     /// The 2×2 tyre-force response `H_ij = F_ti / u_j` [N/m] at Ω [rad/s] (module docs).
     pub fn response(&self, omega: f64) -> Result<ResponseMatrix, HarmonicError> {
-        omega_ok(omega)?;
+        check_omega(omega)?;
         let b = &self.car.body;
         let w2 = omega * omega;
         let c = |re: f64, im: f64| Complex64::new(re, im);
@@ -182,19 +169,13 @@ impl LinearWheeledHalfCar {
                 h[(i, j)] = kt[i] * (q[2 + i] - u);
             }
         }
-        if h.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
-            Ok(h)
-        } else {
-            Err(HarmonicError::Resonance { omega })
-        }
+        finite_response(h, h.as_slice(), omega)
     }
 
     /// The one-passage gain `G = H_ff + H_rr + H_fr e^{−iΩ_w L} + H_rf e^{+iΩ_w L}` [N/m].
     pub fn passage_gain(&self, speed: f64, wavenumber: f64) -> Result<Complex64, HarmonicError> {
         check_operating(speed, wavenumber)?;
         let h = self.response(speed * wavenumber)?;
-        let (s, c) = (wavenumber * self.wheelbase()).sin_cos();
-        let back = Complex64::new(c, -s);
-        Ok(h[(0, 0)] + h[(1, 1)] + h[(0, 1)] * back + h[(1, 0)] * back.conj())
+        Ok(two_axle_gain(&h, wavenumber, self.wheelbase()))
     }
 }
