@@ -123,13 +123,7 @@ impl ExactQuarterCar {
         probes: &[(usize, f64, usize)],
         lap: &mut Lap,
     ) -> Result<(), ExactError> {
-        let rel_tol = 1e-12;
-        if ((road.spacing() - self.spacing) / self.spacing).abs() > rel_tol {
-            return Err(ExactError::SpacingMismatch {
-                expected: self.spacing,
-                road: road.spacing(),
-            });
-        }
+        self.check_spacing(road)?;
         let coeffs = road.coefficients();
         let n = coeffs.len();
         let v = self.speed;
@@ -144,25 +138,14 @@ impl ExactQuarterCar {
             mode: rel.mode.public(),
         };
         let (f, fd) = self.force(&rel, v2 * c0[2], v3 * c0[3], 0.0);
-        let mut acc = Acc {
-            stats: LapStats::default(),
-            f2: 0.0,
-            fmin: f,
-            f,
-            fd,
-            jac: IDENTITY,
-            noise_x2: 0.0,
-            noise_w2: 0.0,
-        };
+        let mut acc = Acc::start(f, fd, f);
         // ẏ at the midpoints (only for the loads of a `FULL` lap) and its maximum modulus.
         let mids = &mut lap.loads;
         mids.clear();
         if FULL {
             mids.resize(n, 0.0);
         }
-        let mut max_v_mid = 0.0_f64;
-        let mut max_x_mid = 0.0_f64;
-        let mut max_u = 0.0_f64;
+        let mut scales = Scales::default();
         let (mut u_end, mut ud_end) = (c0[0], v * c0[1]);
         let mut probe_idx = 0usize;
         // Probes at the same offset into their half step share one transition matrix per slip
@@ -178,18 +161,12 @@ impl ExactQuarterCar {
                     rel.w += ud_end - v * c[1];
                 }
             }
-            max_u = max_u.max(c[0].abs());
+            scales.u = scales.u.max(c[0].abs());
             let t_knot = i as f64 * 2.0 * h;
             let x_knot = i as f64 * dx;
             for half in 0..2 {
                 let s0 = 0.5 * dx * half as f64;
-                let hr = HalfRoad {
-                    p2: v2 * (c[2] + 3.0 * c[3] * s0),
-                    p3: v3 * c[3],
-                    ud0: v * (c[1] + s0 * (2.0 * c[2] + 3.0 * c[3] * s0)),
-                    t0: t_knot + h * half as f64,
-                    x0: x_knot + s0,
-                };
+                let hr = self.half_road(c, s0, t_knot + h * half as f64, x_knot + s0);
                 let hs = 2 * i + half;
                 let start_rel = rel;
                 let events = if self.clean_slip_half::<true, FULL>(&mut rel, &hr, &mut acc) {
@@ -207,53 +184,8 @@ impl ExactQuarterCar {
                     while probe_idx < probes.len() && probes[probe_idx].0 == hs {
                         let (_, tau, k) = probes[probe_idx];
                         let hint = hints.get(tau, |k| transition(self.slip[k].a, self.b, tau));
-                        let r = match (clean, start_rel.mode, hint) {
-                            (true, M::Slip(m), Some(phi)) => {
-                                self.slip_closed_form(&start_rel, m, &hr, &phi[m], tau)
-                            }
-                            (true, M::Stick, _) => Rel {
-                                w: 0.0,
-                                ..start_rel
-                            },
-                            _ => {
-                                let mut r = start_rel;
-                                let mut scratch = Acc {
-                                    stats: LapStats::default(),
-                                    f2: 0.0,
-                                    fmin: 0.0,
-                                    f: 0.0,
-                                    fd: 0.0,
-                                    jac: IDENTITY,
-                                    noise_x2: 0.0,
-                                    noise_w2: 0.0,
-                                };
-                                let (f, fd) = self.force(&r, hr.p2, hr.p3, 0.0);
-                                scratch.f = f;
-                                scratch.fd = fd;
-                                self.advance_half::<false, false>(
-                                    &mut r,
-                                    &hr,
-                                    tau,
-                                    &mut scratch,
-                                    hint,
-                                )?;
-                                r
-                            }
-                        };
-                        let u = c[0]
-                            + (s0 + v * tau)
-                                * (c[1] + (s0 + v * tau) * (c[2] + (s0 + v * tau) * c[3]));
-                        let sl = s0 + v * tau;
-                        let ud = v * (c[1] + sl * (2.0 * c[2] + 3.0 * c[3] * sl));
-                        let (force, _) = self.force(&r, hr.p2, hr.p3, tau);
-                        trace[k] = TracePoint {
-                            x: hr.x0 + v * tau,
-                            t: hr.t0 + tau,
-                            y: u + r.x,
-                            ydot: ud + if r.mode == M::Stick { 0.0 } else { r.w },
-                            force,
-                            mode: r.mode.public(),
-                        };
+                        let at = ProbeAt { c, s0, tau };
+                        trace[k] = self.probe(&start_rel, &hr, at, clean, hint)?;
                         probe_idx += 1;
                     }
                 }
@@ -263,8 +195,8 @@ impl ExactQuarterCar {
                     if FULL {
                         mids[i] = v_mid;
                     }
-                    max_v_mid = max_v_mid.max(v_mid.abs());
-                    max_x_mid = max_x_mid.max(rel.x.abs());
+                    scales.v_mid = scales.v_mid.max(v_mid.abs());
+                    scales.x_mid = scales.x_mid.max(rel.x.abs());
                 }
             }
             u_end = c[0] + dx * (c[1] + dx * (c[2] + dx * c[3]));
@@ -278,14 +210,7 @@ impl ExactQuarterCar {
         let cell_time = dx / v;
         let duration = n as f64 * cell_time;
         if FULL {
-            // F̄_i = −m (ẏ_{i+½} − ẏ_{i−½}) / (Δx/v), in place (backwards, so ẏ_{i−½} is still
-            // there); the cell of sample 0 takes the last midpoint as its left boundary.
-            let k = -self.mass / cell_time;
-            let last = mids[n - 1];
-            for i in (1..n).rev() {
-                mids[i] = k * (mids[i] - mids[i - 1]);
-            }
-            mids[0] = k * (mids[0] - last);
+            cell_means_in_place(mids, -self.mass / cell_time);
         }
         let (force_mean, force_std, force_min) = if FULL && self.force_statistics {
             let force_mean = -self.mass * (end_state.ydot - start_state.ydot) / duration;
@@ -306,11 +231,126 @@ impl ExactQuarterCar {
             force_min,
             duration,
             jacobian: acc.jac,
-            scale_y: max_x_mid + max_u,
-            scale_ydot: max_v_mid,
-            round_off_floor: Self::relative(acc.noise_x2.sqrt(), max_x_mid + max_u)
-                .max(Self::relative(acc.noise_w2.sqrt(), max_v_mid)),
+            scale_y: scales.x_mid + scales.u,
+            scale_ydot: scales.v_mid,
+            round_off_floor: Self::relative(acc.noise_x2.sqrt(), scales.x_mid + scales.u)
+                .max(Self::relative(acc.noise_w2.sqrt(), scales.v_mid)),
         };
         Ok(())
     }
+
+    /// Errors where `road`'s knot spacing is not this propagator's (to 1e-12 relative).
+    fn check_spacing(&self, road: RoadView<'_>) -> Result<(), ExactError> {
+        let rel_tol = 1e-12;
+        if ((road.spacing() - self.spacing) / self.spacing).abs() > rel_tol {
+            return Err(ExactError::SpacingMismatch {
+                expected: self.spacing,
+                road: road.spacing(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The half step of knot interval `c` (the road's cubic coefficients in the interval's
+    /// local coordinate [m]) that starts `s0` [m] into it, at lap time `t0` [s] and position
+    /// `x0` [m].
+    #[inline(always)]
+    fn half_road(&self, c: &[f64; 4], s0: f64, t0: f64, x0: f64) -> HalfRoad {
+        let v = self.speed;
+        let (v2, v3) = (v * v, v * v * v);
+        HalfRoad {
+            p2: v2 * (c[2] + 3.0 * c[3] * s0),
+            p3: v3 * c[3],
+            ud0: v * (c[1] + s0 * (2.0 * c[2] + 3.0 * c[3] * s0)),
+            t0,
+            x0,
+        }
+    }
+
+    /// The motion at a probe `at` of the half step `hr` started from `start`: the closed form
+    /// of the start's mode where the half step has no switch (`clean`, with the transition
+    /// matrices `hint` of the probe's offset), else the half step driven again up to the probe.
+    #[inline(always)]
+    fn probe(
+        &self,
+        start: &Rel,
+        hr: &HalfRoad,
+        at: ProbeAt<'_>,
+        clean: bool,
+        hint: Option<&[Mat2; 2]>,
+    ) -> Result<TracePoint, ExactError> {
+        let ProbeAt { c, s0, tau } = at;
+        let v = self.speed;
+        let r = match (clean, start.mode, hint) {
+            (true, M::Slip(m), Some(phi)) => self.slip_closed_form(start, m, hr, &phi[m], tau),
+            (true, M::Stick, _) => Rel { w: 0.0, ..*start },
+            _ => {
+                let mut r = *start;
+                let (f, fd) = self.force(&r, hr.p2, hr.p3, 0.0);
+                let mut scratch = Acc::start(f, fd, 0.0);
+                self.advance_half::<false, false>(&mut r, hr, tau, &mut scratch, hint)?;
+                r
+            }
+        };
+        let u = c[0] + (s0 + v * tau) * (c[1] + (s0 + v * tau) * (c[2] + (s0 + v * tau) * c[3]));
+        let sl = s0 + v * tau;
+        let ud = v * (c[1] + sl * (2.0 * c[2] + 3.0 * c[3] * sl));
+        let (force, _) = self.force(&r, hr.p2, hr.p3, tau);
+        Ok(TracePoint {
+            x: hr.x0 + v * tau,
+            t: hr.t0 + tau,
+            y: u + r.x,
+            ydot: ud + if r.mode == M::Stick { 0.0 } else { r.w },
+            force,
+            mode: r.mode.public(),
+        })
+    }
+}
+
+/// Where a probe lies: in knot interval `c` (see [`ExactQuarterCar::half_road`]), its half
+/// step starting `s0` [m] into it, `tau` [s] into that half step.
+#[derive(Debug, Clone, Copy)]
+struct ProbeAt<'c> {
+    c: &'c [f64; 4],
+    s0: f64,
+    tau: f64,
+}
+
+/// The largest moduli over a lap [m, m/s]: of `x` and of `ẏ` at the cells' midpoints, and of
+/// the road's knot heights `u` (the lap's scales).
+#[derive(Debug, Clone, Copy, Default)]
+struct Scales {
+    x_mid: f64,
+    v_mid: f64,
+    u: f64,
+}
+
+impl Acc {
+    /// The accumulators at a lap's (or a probe's) start: force `f` [N] and rate `fd` [N/s],
+    /// the running minimum `fmin` [N], no counters, the identity Jacobian, no noise.
+    #[inline(always)]
+    fn start(f: f64, fd: f64, fmin: f64) -> Self {
+        Acc {
+            stats: LapStats::default(),
+            f2: 0.0,
+            fmin,
+            f,
+            fd,
+            jac: IDENTITY,
+            noise_x2: 0.0,
+            noise_w2: 0.0,
+        }
+    }
+}
+
+/// The cells' mean forces [N] in place from `ẏ` at the cells' midpoints `mids` [m/s]:
+/// `F̄_i = k (ẏ_{i+½} − ẏ_{i−½})` with `k = −m / (Δx/v)` (backwards, so ẏ_{i−½} is still there);
+/// the cell of sample 0 takes the last midpoint as its left boundary.
+fn cell_means_in_place(mids: &mut [f64], k: f64) {
+    let n = mids.len();
+    let last = mids[n - 1];
+    for i in (1..n).rev() {
+        mids[i] = k * (mids[i] - mids[i - 1]);
+    }
+    mids[0] = k * (mids[0] - last);
 }
