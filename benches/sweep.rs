@@ -67,7 +67,9 @@ fn benches(c: &mut Criterion) {
     let scenarios: Vec<_> = trivial
         .cases
         .iter()
-        .map(|c| sweep::backend::load(c.tree.clone(), &trivial.sweep.origin).unwrap())
+        .map(|c| {
+            sweep::backend::load(c.tree.clone(), &trivial.sweep.origin, trivial.sweep.load).unwrap()
+        })
         .collect();
     let alone = root.join("alone");
     group.bench_function("16_amplification_cases_alone", |b| {

@@ -34,6 +34,9 @@ enum Command {
         /// Run even where the cost estimate exceeds its documented limit.
         #[arg(long)]
         force: bool,
+        /// Accept profile files outside the scenario file's folder (refused by default).
+        #[arg(long)]
+        allow_outside_paths: bool,
     },
     /// Run every case of a sweep file into DIR/cases/<id>/ and tabulate them in DIR/sweep.csv.
     Sweep {
@@ -49,6 +52,9 @@ enum Command {
         /// SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT when set].
         #[arg(long, value_name = "I/N")]
         shard: Option<String>,
+        /// Accept profile files outside the base scenario's folder (refused by default).
+        #[arg(long)]
+        allow_outside_paths: bool,
     },
     /// Build DIR/sweep.csv and DIR/sweep.svg from the case folders of a (sharded) sweep.
     Merge {
@@ -65,6 +71,9 @@ enum Command {
         /// Accept a cost estimate above its documented limit, as for `run`.
         #[arg(long)]
         force: bool,
+        /// Accept profile files outside the scenario file's folder (refused by default).
+        #[arg(long)]
+        allow_outside_paths: bool,
     },
 }
 
@@ -84,7 +93,8 @@ fn main() -> ExitCode {
             set,
             resume,
             force,
-        } => runner::load(&file, &set).and_then(|scenario| {
+            allow_outside_paths,
+        } => runner::load_with(&file, &set, load(allow_outside_paths)).and_then(|scenario| {
             let options = RunOptions {
                 out,
                 resume,
@@ -111,7 +121,14 @@ fn main() -> ExitCode {
             out,
             jobs,
             shard,
-        } => sweep(&file, out, jobs, shard.as_deref()),
+            allow_outside_paths,
+        } => sweep(
+            &file,
+            out,
+            jobs,
+            shard.as_deref(),
+            load(allow_outside_paths),
+        ),
         Command::Merge { dir } => sweep::merge(&dir).and_then(|(table, total)| {
             for warning in &table.warnings {
                 eprintln!("warning: {warning}");
@@ -123,7 +140,12 @@ fn main() -> ExitCode {
             }
             Ok(())
         }),
-        Command::Check { file, set, force } => runner::load(&file, &set).and_then(|scenario| {
+        Command::Check {
+            file,
+            set,
+            force,
+            allow_outside_paths,
+        } => runner::load_with(&file, &set, load(allow_outside_paths)).and_then(|scenario| {
             // The plan: whatever `run` would reject is rejected here, with the same message.
             let plan = runner::plan(&scenario, force).map_err(|e| e.in_file(&file))?;
             let groups = plan.groups.to_json();
@@ -148,18 +170,28 @@ fn main() -> ExitCode {
     }
 }
 
+/// Which files a scenario may name, from `--allow-outside-paths`.
+fn load(allow_outside_paths: bool) -> runner::LoadOptions {
+    runner::LoadOptions {
+        allow_outside_paths,
+    }
+}
+
 /// `washboard sweep`: validate every case (exit 2, nothing written), run, report.
 fn sweep(
     file: &std::path::Path,
     out: Option<PathBuf>,
     jobs: Option<u16>,
     shard: Option<&str>,
+    options: runner::LoadOptions,
 ) -> Result<(), washboard::Error> {
     let shard = match shard {
         Some(text) => Some(Shard::parse(text)?),
         None => Shard::from_slurm(|name| std::env::var(name).ok())?,
     };
-    let plan = sweep::plan(sweep::spec::load(file)?, out.as_deref())?;
+    let mut spec = sweep::spec::load(file)?;
+    spec.load = options;
+    let plan = sweep::plan(spec, out.as_deref())?;
     let options = SweepOptions {
         jobs: jobs.map(usize::from),
         shard,

@@ -461,7 +461,10 @@ fn a_profile_that_is_not_a_regular_file_is_rejected_naming_the_field() {
         v["road"]["profile"] = json!({ "type": "file", "path": path, "wavelength": 4.0 });
         let file = tmp.scenario("file-road.json", &v);
         assert_rejected(&file, &[], "road.profile.path");
-        let out = washboard(tmp.path(), &["check", &file.display().to_string()]);
+        // Outside the scenario's folder: refused as such; allowed, refused for what it is.
+        let file = file.display().to_string();
+        let out = washboard(tmp.path(), &["check", &file, "--allow-outside-paths"]);
+        assert_eq!(out.status.code(), Some(2));
         assert!(text(&out.stderr).contains(kind), "{}", text(&out.stderr));
     }
 }

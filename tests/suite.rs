@@ -12,6 +12,7 @@ mod hardening_theory;
 mod headline;
 mod layers;
 mod multipass;
+mod outside_paths;
 mod paper_section2;
 mod paper_section3;
 mod pass_metrics;

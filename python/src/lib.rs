@@ -42,17 +42,26 @@ fn to_py(py: Python<'_>, e: Error) -> PyErr {
 const INLINE: &str = "scenario";
 
 /// Reads a scenario: `source` is a file path when `is_file`, else JSON text (relative profile
-/// paths then resolve against the working folder). `overrides` are `PATH=VALUE` as for `--set`.
-fn load(source: &str, is_file: bool, overrides: &[String]) -> Result<Scenario, Error> {
+/// paths then resolve against the working folder). `overrides` are `PATH=VALUE` as for `--set`;
+/// `allow_outside` accepts profile paths outside the scenario's folder (`--allow-outside-paths`).
+fn load(
+    source: &str,
+    is_file: bool,
+    overrides: &[String],
+    allow_outside: bool,
+) -> Result<Scenario, Error> {
+    let options = washboard::runner::LoadOptions {
+        allow_outside_paths: allow_outside,
+    };
     if is_file {
-        return washboard::runner::load(Path::new(source), overrides);
+        return washboard::runner::load_with(Path::new(source), overrides, options);
     }
     // Parsed as strictly as a scenario file: duplicate keys are errors naming their path.
     let tree: Value = washboard::json::parse(source).map_err(|e| Error::Scenario {
         file: PathBuf::from(INLINE),
         source: washboard::ScenarioError::new(e.path, format!("not valid JSON: {}", e.message)),
     })?;
-    washboard::runner::load_value(tree, Path::new(INLINE), overrides)
+    washboard::runner::load_value_with(tree, Path::new(INLINE), overrides, options)
 }
 
 /// The final road: sample positions x [m] and elevations u [m].
@@ -108,7 +117,7 @@ fn temporary_folder() -> PathBuf {
 /// Runs a scenario (GIL released). Returns `(summary JSON text, road x or None, road u or None,
 /// output folder or None)`; without `out` the files go to a temporary folder that is removed.
 #[pyfunction]
-#[pyo3(signature = (source, is_file, overrides, out=None))]
+#[pyo3(signature = (source, is_file, overrides, out=None, allow_outside_paths=false))]
 #[allow(clippy::type_complexity)]
 fn run<'py>(
     py: Python<'py>,
@@ -116,6 +125,7 @@ fn run<'py>(
     is_file: bool,
     overrides: Vec<String>,
     out: Option<PathBuf>,
+    allow_outside_paths: bool,
 ) -> PyResult<(
     String,
     Option<Bound<'py, PyArray1<f64>>>,
@@ -123,7 +133,7 @@ fn run<'py>(
     Option<PathBuf>,
 )> {
     let result = py.detach(|| {
-        let scenario = load(source, is_file, &overrides)?;
+        let scenario = load(source, is_file, &overrides, allow_outside_paths)?;
         let folder = out.clone().unwrap_or_else(temporary_folder);
         let result = run_study(&scenario, &folder);
         if out.is_none() {
@@ -146,8 +156,16 @@ fn run<'py>(
 
 /// Validates a scenario; returns JSON text `{"study", "name", "groups"}`.
 #[pyfunction]
-fn check(py: Python<'_>, source: &str, is_file: bool, overrides: Vec<String>) -> PyResult<String> {
-    let scenario = load(source, is_file, &overrides).map_err(|e| to_py(py, e))?;
+#[pyo3(signature = (source, is_file, overrides, allow_outside_paths=false))]
+fn check(
+    py: Python<'_>,
+    source: &str,
+    is_file: bool,
+    overrides: Vec<String>,
+    allow_outside_paths: bool,
+) -> PyResult<String> {
+    let scenario =
+        load(source, is_file, &overrides, allow_outside_paths).map_err(|e| to_py(py, e))?;
     let info = serde_json::json!({
         "study": scenario.study.kind(),
         "name": scenario.name,
@@ -157,8 +175,15 @@ fn check(py: Python<'_>, source: &str, is_file: bool, overrides: Vec<String>) ->
 }
 
 /// Reads a sweep: a file path when `is_file`, else JSON text (a relative `base` path resolves
-/// against the working folder).
-fn load_sweep(source: &str, is_file: bool) -> Result<sweep::Sweep, Error> {
+/// against the working folder); `allow_outside` as for [`load`].
+fn load_sweep(source: &str, is_file: bool, allow_outside: bool) -> Result<sweep::Sweep, Error> {
+    let mut sweep = load_sweep_file(source, is_file)?;
+    sweep.load.allow_outside_paths = allow_outside;
+    Ok(sweep)
+}
+
+/// The sweep `source` holds, with the default [`sweep::LoadOptions`].
+fn load_sweep_file(source: &str, is_file: bool) -> Result<sweep::Sweep, Error> {
     if is_file {
         return sweep::spec::load(Path::new(source));
     }
@@ -177,7 +202,7 @@ fn shard_of(shard: Option<&str>) -> Result<Option<Shard>, Error> {
 /// Runs a sweep on threads (GIL released), as `washboard sweep` does. Returns JSON text
 /// `{"dir", "table", "total", "selected", "skipped", "failed"}`.
 #[pyfunction]
-#[pyo3(signature = (source, is_file, out=None, jobs=None, shard=None))]
+#[pyo3(signature = (source, is_file, out=None, jobs=None, shard=None, allow_outside_paths=false))]
 fn sweep_run(
     py: Python<'_>,
     source: &str,
@@ -185,10 +210,14 @@ fn sweep_run(
     out: Option<PathBuf>,
     jobs: Option<usize>,
     shard: Option<&str>,
+    allow_outside_paths: bool,
 ) -> PyResult<String> {
     py.detach(|| {
         let shard = shard_of(shard)?;
-        let plan = sweep::plan(load_sweep(source, is_file)?, out.as_deref())?;
+        let plan = sweep::plan(
+            load_sweep(source, is_file, allow_outside_paths)?,
+            out.as_deref(),
+        )?;
         let options = SweepOptions {
             jobs,
             shard,
@@ -213,17 +242,21 @@ fn sweep_run(
 /// `{"dir" (absolute), "origin", "total", "cases": [{"index", "id", "overrides", "tree"}]}` for the
 /// cases of `shard` (all without one).
 #[pyfunction]
-#[pyo3(signature = (source, is_file, out=None, shard=None))]
+#[pyo3(signature = (source, is_file, out=None, shard=None, allow_outside_paths=false))]
 fn sweep_plan(
     py: Python<'_>,
     source: &str,
     is_file: bool,
     out: Option<PathBuf>,
     shard: Option<&str>,
+    allow_outside_paths: bool,
 ) -> PyResult<String> {
     py.detach(|| {
         let shard = shard_of(shard)?;
-        let mut plan = sweep::plan(load_sweep(source, is_file)?, out.as_deref())?;
+        let mut plan = sweep::plan(
+            load_sweep(source, is_file, allow_outside_paths)?,
+            out.as_deref(),
+        )?;
         plan.dir = std::path::absolute(&plan.dir).map_err(|e| Error::io(&plan.dir, e))?;
         let origin = std::path::absolute(&plan.sweep.origin)
             .map_err(|e| Error::io(&plan.sweep.origin, e))?;
@@ -247,14 +280,16 @@ fn sweep_plan(
 }
 
 /// Runs one case of a planned sweep (a Dask task; GIL released). `case` is one entry of
-/// [`sweep_plan`]'s `cases` as JSON text. Returns `(status, exit_code, error)`, status `ok`,
-/// `skipped` or `failed`.
+/// [`sweep_plan`]'s `cases` as JSON text; `allow_outside_paths` as the plan was made. Returns
+/// `(status, exit_code, error)`, status `ok`, `skipped` or `failed`.
 #[pyfunction]
+#[pyo3(signature = (dir, origin, case, allow_outside_paths=false))]
 fn sweep_case(
     py: Python<'_>,
     dir: PathBuf,
     origin: PathBuf,
     case: &str,
+    allow_outside_paths: bool,
 ) -> PyResult<(String, Option<i32>, Option<String>)> {
     let bad = |m: String| RunError::new_err(format!("sweep case: {m}"));
     let v: Value = serde_json::from_str(case).map_err(|e| bad(e.to_string()))?;
@@ -272,7 +307,12 @@ fn sweep_case(
             v["id"], case.id
         )));
     }
-    let outcome = py.detach(|| sweep::run_case(&dir, &case, &origin));
+    let outcome = py.detach(|| {
+        let options = sweep::LoadOptions {
+            allow_outside_paths,
+        };
+        sweep::run_case(&dir, &case, &origin, options)
+    });
     Ok(match outcome {
         Outcome::Ok => ("ok".into(), None, None),
         Outcome::Skipped => ("skipped".into(), None, None),

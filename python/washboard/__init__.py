@@ -121,6 +121,7 @@ def run(
     out: Optional[Union[str, "os.PathLike[str]"]] = None,
     *,
     overrides: Optional[Mapping[str, Any]] = None,
+    allow_outside_paths: bool = False,
 ) -> Result:
     """Runs a scenario, like `washboard run FILE [--out OUT] [--set PATH=VALUE ...]`.
 
@@ -130,6 +131,8 @@ def run(
         out: the output folder for summary.json and the study's files; None runs into a
             temporary folder that is removed afterwards.
         overrides: `{field path: value}`, e.g. `{"speed": 20.0}` [SI units], as `--set`.
+        allow_outside_paths: accept a profile file outside the scenario's folder (the working
+            folder for a dict), as `--allow-outside-paths`; refused by default.
 
     Returns:
         The Result (summary dict and NumPy arrays).
@@ -140,12 +143,20 @@ def run(
     """
     text, is_file = _source(scenario)
     out_path = None if out is None else os.fspath(out)
-    summary, road_x, road_u, out_dir = _native.run(text, is_file, _assignments(overrides), out_path)
+    summary, road_x, road_u, out_dir = _native.run(
+        text, is_file, _assignments(overrides), out_path, allow_outside_paths
+    )
     return Result(json.loads(summary), road_x, road_u, out_dir)
 
 
-def check(scenario: Source, *, overrides: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
-    """Validates a scenario without running it, like `washboard check`.
+def check(
+    scenario: Source,
+    *,
+    overrides: Optional[Mapping[str, Any]] = None,
+    allow_outside_paths: bool = False,
+) -> Dict[str, Any]:
+    """Validates a scenario without running it, like `washboard check` (`allow_outside_paths`
+    as for `run`).
 
     Returns:
         `{"study": type, "name": output name, "groups": the dimensionless groups}`.
@@ -154,7 +165,7 @@ def check(scenario: Source, *, overrides: Optional[Mapping[str, Any]] = None) ->
         ScenarioError: a bad scenario, naming the field path.
     """
     text, is_file = _source(scenario)
-    return json.loads(_native.check(text, is_file, _assignments(overrides)))
+    return json.loads(_native.check(text, is_file, _assignments(overrides), allow_outside_paths))
 
 
 class SweepResult:
@@ -191,11 +202,13 @@ class SweepResult:
         )
 
 
-def _run_case(directory: str, origin: str, case: str) -> "tuple[str, Optional[int], Optional[str]]":
+def _run_case(
+    directory: str, origin: str, case: str, allow_outside_paths: bool = False
+) -> "tuple[str, Optional[int], Optional[str]]":
     """One Dask task: run one case of a planned sweep into `directory/cases/<id>/`."""
     from . import _native as native  # imported on the worker
 
-    return native.sweep_case(directory, origin, case)
+    return native.sweep_case(directory, origin, case, allow_outside_paths)
 
 
 def sweep(
@@ -205,6 +218,7 @@ def sweep(
     jobs: Optional[int] = None,
     shard: Optional[str] = None,
     client: Any = None,
+    allow_outside_paths: bool = False,
 ) -> SweepResult:
     """Runs a sweep, like `washboard sweep FILE [--out OUT] [--jobs N] [--shard I/N]`.
 
@@ -218,6 +232,8 @@ def sweep(
         client: a `dask.distributed.Client`: one task per case (keys `washboard-<case id>-...`),
             run by the cluster's workers, which must see `out` (a shared file system) and have
             this package installed. None runs on threads here.
+        allow_outside_paths: accept profile files outside the base scenario's folder, as
+            `--allow-outside-paths`; refused by default.
 
     Raises:
         ScenarioError: a bad sweep or case, naming the sweep field (`axes[0].n`); nothing is
@@ -227,11 +243,11 @@ def sweep(
     text, is_file = _source(sweep)
     out_path = None if out is None else os.fspath(out)
     if client is None:
-        info = json.loads(_native.sweep_run(text, is_file, out_path, jobs, shard))
+        info = json.loads(_native.sweep_run(text, is_file, out_path, jobs, shard, allow_outside_paths))
         for warning in info.get("warnings", []):
             warnings.warn(warning, stacklevel=2)
         return SweepResult(info)
-    plan = json.loads(_native.sweep_plan(text, is_file, out_path, shard))
+    plan = json.loads(_native.sweep_plan(text, is_file, out_path, shard, allow_outside_paths))
     directory, origin = plan["dir"], plan["origin"]
     cases = plan["cases"]
     token = uuid.uuid4().hex[:8]
@@ -240,6 +256,7 @@ def sweep(
         [directory] * len(cases),
         [origin] * len(cases),
         [json.dumps(c) for c in cases],
+        [allow_outside_paths] * len(cases),
         key=[f"washboard-{c['id']}-{token}" for c in cases],
         pure=False,
     )

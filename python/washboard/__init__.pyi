@@ -62,10 +62,16 @@ def run(
     out: Optional[PathLike] = None,
     *,
     overrides: Optional[Mapping[str, Any]] = None,
+    allow_outside_paths: bool = False,
 ) -> Result:
     """Runs a scenario like `washboard run`; raises ScenarioError or RunError."""
 
-def check(scenario: Source, *, overrides: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+def check(
+    scenario: Source,
+    *,
+    overrides: Optional[Mapping[str, Any]] = None,
+    allow_outside_paths: bool = False,
+) -> Dict[str, Any]:
     """Validates a scenario like `washboard check`: {"study", "name", "groups"}."""
 
 def sweep(
@@ -75,6 +81,7 @@ def sweep(
     jobs: Optional[int] = None,
     shard: Optional[str] = None,
     client: Any = None,
+    allow_outside_paths: bool = False,
 ) -> SweepResult:
     """Runs a sweep like `washboard sweep`, on threads or (client) one Dask task per case."""
 

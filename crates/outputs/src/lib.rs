@@ -7,5 +7,6 @@
 
 pub mod checkpoint;
 pub mod output;
+pub mod paths;
 pub mod runner;
 pub mod studies;

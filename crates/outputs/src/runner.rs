@@ -9,9 +9,26 @@ use washboard_error::{Error, ScenarioError};
 use washboard_plan::{Plan, PlanOptions, StudyPlan};
 use washboard_scenario::{self as scenario, ProfileSpec, Scenario};
 
+/// How a scenario is loaded: which files it may name.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Accept profile paths outside the scenario file's folder (`--allow-outside-paths`);
+    /// refused by default (see [`crate::paths`]).
+    pub allow_outside_paths: bool,
+}
+
 /// Reads, overrides and validates a scenario file. Relative profile paths are resolved against
-/// the scenario file's folder.
+/// the scenario file's folder; paths outside it are refused ([`load_with`] can allow them).
 pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, Error> {
+    load_with(path, overrides, LoadOptions::default())
+}
+
+/// [`load`] with explicit [`LoadOptions`].
+pub fn load_with(
+    path: &Path,
+    overrides: &[String],
+    options: LoadOptions,
+) -> Result<Scenario, Error> {
     let bad = |source: ScenarioError| Error::Scenario {
         file: path.to_path_buf(),
         source,
@@ -30,13 +47,24 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Scenario, Error> {
             format!("not valid JSON: {}", e.message),
         ))
     })?;
-    load_value(tree, path, overrides)
+    load_value_with(tree, path, overrides, options)
 }
 
 /// Overrides and validates a scenario given as a JSON tree. `origin` is the file it came from
 /// (or stands for): errors name it, its stem is the default `name`, and its folder resolves
-/// relative profile paths.
-pub fn load_value(mut tree: Value, origin: &Path, overrides: &[String]) -> Result<Scenario, Error> {
+/// relative profile paths; a profile outside that folder is refused ([`load_value_with`] can
+/// allow it).
+pub fn load_value(tree: Value, origin: &Path, overrides: &[String]) -> Result<Scenario, Error> {
+    load_value_with(tree, origin, overrides, LoadOptions::default())
+}
+
+/// [`load_value`] with explicit [`LoadOptions`].
+pub fn load_value_with(
+    mut tree: Value,
+    origin: &Path,
+    overrides: &[String],
+    options: LoadOptions,
+) -> Result<Scenario, Error> {
     let path = origin;
     let bad = |source: ScenarioError| Error::Scenario {
         file: path.to_path_buf(),
@@ -55,6 +83,13 @@ pub fn load_value(mut tree: Value, origin: &Path, overrides: &[String]) -> Resul
         && let Some(folder) = path.parent()
     {
         *profile = folder.join(&*profile);
+    }
+    if let ProfileSpec::File { path: profile, .. } = &scenario.road.profile
+        && !options.allow_outside_paths
+        && let Some(message) =
+            crate::paths::outside(profile, path.parent().unwrap_or(Path::new("")))
+    {
+        return Err(bad(ScenarioError::new("road.profile.path", message)));
     }
     if let ProfileSpec::File { path: profile, .. } = &scenario.road.profile {
         // Checked here so that `check` rejects it too; read (and checked again) by the study.

@@ -50,6 +50,16 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
             };
             // Regular files only (a FIFO would block the read forever), of bounded size.
             let text = washboard_road::io::read_text(path).map_err(|e| bad(e.to_string()))?;
+            // What the file holds is echoed as a short excerpt only (a scenario from someone
+            // else may name any readable file).
+            let road_error = |e: washboard_road::RoadError| match e {
+                washboard_road::RoadError::Parse {
+                    path,
+                    line,
+                    message,
+                } => bad(format!("{}:{line}: {}", path.display(), excerpt(&message))),
+                e => bad(e.to_string()),
+            };
             let profile = washboard_road::import::parse_measured_columns(
                 &text,
                 path,
@@ -57,11 +67,11 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
                 *unit,
             )
             .map_err(|e| match e {
-                ImportError::Road(e) => bad(e.to_string()),
+                ImportError::Road(e) => road_error(e),
                 // A pick the file does not have is the scenario's field that is wrong.
                 ImportError::Column(e) => Error::Invalid(ScenarioError::new(
                     format!("road.profile.columns.{}", e.axis.name()),
-                    format!("{} in {}", e.message, e.source.display()),
+                    format!("{} in {}", excerpt(&e.message), e.source.display()),
                 )),
             })?;
             let (ring, seam) = Ring::from_measured(
@@ -87,4 +97,80 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
         .map_err(|e| Error::Invalid(ScenarioError::new("road.profile", e.to_string()))),
     };
     Ok((ring?, Vec::new()))
+}
+
+/// Characters of one quoted field (or a header name) of a profile file that an error echoes.
+pub const EXCERPT_CHARS: usize = 80;
+
+/// Characters of a whole message about a profile file's text (a longer one ends in `…`).
+pub const MESSAGE_CHARS: usize = 160;
+
+/// `message` with each quoted run cut to [`EXCERPT_CHARS`] characters and the whole to
+/// [`MESSAGE_CHARS`], each cut marked `…`: what an error may echo of a file's text.
+pub fn excerpt(message: &str) -> String {
+    let mut out = Bounded::default();
+    let (mut quoted, mut escaped, mut run) = (false, false, 0usize);
+    for ch in message.chars() {
+        if !quoted {
+            quoted = ch == '"';
+            run = 0;
+            out.push(ch);
+        } else if !escaped && ch == '"' {
+            quoted = false;
+            out.push(ch);
+        } else {
+            escaped = !escaped && ch == '\\';
+            if run < EXCERPT_CHARS {
+                out.push(ch);
+            } else if run == EXCERPT_CHARS {
+                out.push('…');
+            }
+            run += 1;
+        }
+    }
+    out.text
+}
+
+/// A string that takes at most [`MESSAGE_CHARS`] characters, then one `…`.
+#[derive(Default)]
+struct Bounded {
+    text: String,
+    chars: usize,
+}
+
+impl Bounded {
+    fn push(&mut self, ch: char) {
+        if self.chars < MESSAGE_CHARS {
+            self.text.push(ch);
+        } else if self.chars == MESSAGE_CHARS {
+            self.text.push('…');
+        }
+        self.chars += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_long_quoted_field_is_cut_to_the_excerpt() {
+        let field = "A".repeat(300);
+        let message = format!("f.csv:3: u = \"{field}\" is not a number: invalid float literal");
+        let cut = excerpt(&message);
+        assert_eq!(cut.matches('A').count(), EXCERPT_CHARS, "{cut}");
+        assert!(
+            cut.ends_with("…\" is not a number: invalid float literal"),
+            "{cut}"
+        );
+    }
+
+    #[test]
+    fn short_messages_pass_unchanged_and_long_ones_end_in_an_ellipsis() {
+        let m = r#"f.csv:2: x = "a\"b" is not a number"#;
+        assert_eq!(excerpt(m), m);
+        let cut = excerpt(&"word ".repeat(100));
+        assert_eq!(cut.chars().count(), MESSAGE_CHARS + 1);
+        assert!(cut.ends_with('…'));
+    }
 }

@@ -4,14 +4,14 @@
 use serde_json::Value;
 use std::path::Path;
 use washboard_error::Error;
-use washboard_outputs::runner::{self, RunOptions};
+use washboard_outputs::runner::{self, LoadOptions, RunOptions};
 use washboard_scenario::Scenario;
 
 /// Validates a case's scenario tree (overrides already applied). `origin` is the base scenario's
 /// file: its stem is the default name and its folder resolves relative profile paths, exactly as
-/// `washboard run origin --set ...` would.
-pub fn load(tree: Value, origin: &Path) -> Result<Scenario, Error> {
-    runner::load_value(tree, origin, &[])
+/// `washboard run origin --set ...` would; `options` says which files it may name.
+pub fn load(tree: Value, origin: &Path, options: LoadOptions) -> Result<Scenario, Error> {
+    runner::load_value_with(tree, origin, &[], options)
 }
 
 /// Runs a validated case and writes its files (`summary.json` last) into `out`; `resume`

@@ -29,6 +29,7 @@ use std::path::{Path, PathBuf};
 use table::{CaseRecord, Status};
 use washboard_error::Error;
 use washboard_outputs::output::write_atomic;
+pub use washboard_outputs::runner::LoadOptions;
 use washboard_scenario::Scenario;
 
 /// How to run a sweep.
@@ -103,7 +104,7 @@ pub fn plan(sweep: Sweep, out: Option<&Path>) -> Result<Plan, Error> {
 }
 
 fn validate(sweep: &Sweep, case: &Case) -> Result<Scenario, Error> {
-    backend::load(case.tree.clone(), &sweep.origin).map_err(|e| match e {
+    backend::load(case.tree.clone(), &sweep.origin, sweep.load).map_err(|e| match e {
         Error::Scenario { source, .. } => cases::attribute_error(sweep, case, &source),
         other => other,
     })
@@ -159,8 +160,9 @@ pub fn prepare(plan: &Plan) -> Result<(), Error> {
 
 /// Runs one case into `dir/cases/<id>/` unless it already finished for the same scenario. A
 /// failure (or a panic) is recorded in `case.json` and returned, never propagated: the other
-/// cases go on. `origin` is the base scenario's file (see [`backend::load`]).
-pub fn run_case(dir: &Path, case: &Case, origin: &Path) -> Outcome {
+/// cases go on. `origin` is the base scenario's file and `options` which files the case may
+/// name (see [`backend::load`]).
+pub fn run_case(dir: &Path, case: &Case, origin: &Path, options: LoadOptions) -> Outcome {
     let folder = table::case_dir(dir, &case.id);
     let previous = table::read_record(dir, &case.id).filter(|r| r.scenario == case.tree);
     let resume = match previous.as_ref().map(|r| r.status) {
@@ -183,7 +185,7 @@ pub fn run_case(dir: &Path, case: &Case, origin: &Path) -> Outcome {
         }
         std::fs::create_dir_all(&folder).map_err(|e| Error::io(&folder, e))?;
         table::write_record(dir, &record)?;
-        let scenario = backend::load(case.tree.clone(), origin)?;
+        let scenario = backend::load(case.tree.clone(), origin, options)?;
         match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             backend::run(&scenario, &folder, resume)
         })) {
@@ -241,7 +243,8 @@ pub fn run(plan: &Plan, options: &SweepOptions) -> Result<SweepReport, Error> {
                     .par_iter()
                     .with_max_len(1)
                     .map(|case| {
-                        let outcome = run_case(&plan.dir, case, &plan.sweep.origin);
+                        let outcome =
+                            run_case(&plan.dir, case, &plan.sweep.origin, plan.sweep.load);
                         tracker.finished(!matches!(outcome, Outcome::Failed(..)));
                         outcome
                     })

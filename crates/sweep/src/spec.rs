@@ -59,6 +59,9 @@ pub struct Sweep {
     pub combine: Combine,
     /// Summary paths tabulated in `sweep.csv`, as written.
     pub columns: Vec<String>,
+    /// Which files the cases' scenarios may name (profile paths outside the base scenario's
+    /// folder are refused unless allowed); not part of the sweep file.
+    pub load: washboard_outputs::runner::LoadOptions,
 }
 
 fn bad(file: &Path, path: impl Into<String>, message: impl Into<String>) -> Error {
@@ -231,6 +234,7 @@ pub fn from_value(tree: Value, file: &Path, folder: &Path) -> Result<Sweep, Erro
         axes,
         combine,
         columns,
+        load: Default::default(),
     })
 }
 

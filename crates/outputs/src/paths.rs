@@ -1,0 +1,81 @@
+//! Where the files a scenario names may lie, and how much of their text an error may echo.
+//!
+//! A scenario may come from someone else (a shared sweep service): a profile path is therefore
+//! refused unless it lies inside the scenario file's folder (or a folder below it), after `..`
+//! and symbolic links are resolved, unless the user allows paths outside it explicitly
+//! (`--allow-outside-paths`).
+
+use std::path::{Component, Path, PathBuf};
+
+/// Why a path a scenario names is refused: the message for its field.
+pub fn outside(profile: &Path, folder: &Path) -> Option<String> {
+    let folder_shown = if folder.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        folder
+    };
+    let refuse = || {
+        Some(format!(
+            "{} lies outside the scenario's folder {}: give a path inside it, or allow paths outside it explicitly (`--allow-outside-paths`)",
+            profile.display(),
+            folder_shown.display()
+        ))
+    };
+    // Lexically first, so that nothing outside is touched (not even to see whether it exists).
+    let (Some(file), Some(base)) = (absolute_lexical(profile), absolute_lexical(folder_shown))
+    else {
+        return refuse();
+    };
+    if !file.starts_with(&base) {
+        return refuse();
+    }
+    // Then with links resolved: a link inside the folder may point anywhere. A file that does
+    // not exist is left to the read's own error.
+    match (
+        std::fs::canonicalize(profile),
+        std::fs::canonicalize(folder_shown),
+    ) {
+        (Ok(file), Ok(base)) if !file.starts_with(&base) => refuse(),
+        _ => None,
+    }
+}
+
+/// `path` made absolute against the working folder with `.` and `..` removed as text.
+fn absolute_lexical(path: &Path) -> Option<PathBuf> {
+    let absolute = std::path::absolute(path).ok()?;
+    let mut out = PathBuf::new();
+    for part in absolute.components() {
+        match part {
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::CurDir => {}
+            other => out.push(other),
+        }
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_below_the_folder_pass_and_others_are_refused() {
+        let dir = std::env::temp_dir().join(format!("wb-paths-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        assert_eq!(outside(&dir.join("sub/p.csv"), &dir), None);
+        assert_eq!(outside(&dir.join("p.csv"), &dir), None);
+        let up = outside(&dir.join("sub/../../p.csv"), &dir).expect("refused");
+        assert!(up.contains("outside the scenario's folder"), "{up}");
+        assert!(outside(Path::new("/etc/passwd"), &dir).is_some());
+        #[cfg(unix)]
+        {
+            let link = dir.join("sub/link.csv");
+            let _ = std::fs::remove_file(&link);
+            std::os::unix::fs::symlink("/etc/hostname", &link).unwrap();
+            assert!(outside(&link, &dir).is_some(), "a link leading out");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
