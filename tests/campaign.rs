@@ -188,6 +188,11 @@ fn resumes_an_exact_warm_start_without_speed_and_drift() {
     );
     exact.remove("speed");
     exact.remove("drift");
+    // As written then: format 5, without the digests of later formats.
+    let map = state.as_object_mut().unwrap();
+    map.insert("format".into(), json!(5));
+    map.remove("rows_digest");
+    map.remove("digest");
     std::fs::write(&state_path, state.to_string()).unwrap();
     run_in(&dir, &fig7(6), true).unwrap();
     let summary: Value =

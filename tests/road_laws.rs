@@ -257,9 +257,14 @@ fn a_format_4_checkpoint_resumes_while_hardening_is_off() {
     let dir = out_dir("v4-part");
     run_in(&v(3), &dir, false);
     let path = dir.join("checkpoint.json");
-    let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.contains("\"format\":5"), "{text}");
-    std::fs::write(&path, text.replace("\"format\":5", "\"format\":4")).unwrap();
+    let mut state: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(state["format"], json!(6));
+    // As format 4 wrote it: no `settled` (none without hardening) and no digests.
+    let map = state.as_object_mut().unwrap();
+    map.insert("format".into(), json!(4));
+    map.remove("rows_digest");
+    map.remove("digest");
+    std::fs::write(&path, state.to_string()).unwrap();
     let resumed = run_in(&v(6), &dir, true);
     assert_eq!(full.summary["amplitudes"], resumed.summary["amplitudes"]);
     // (Under a hardening run a format-4 state is refused: crates/outputs/src/checkpoint.rs.)

@@ -19,6 +19,7 @@ mod pass_metrics;
 mod pass_theory;
 mod paths;
 mod plots;
+mod resume_digests;
 mod rigid_wheel;
 mod road_laws;
 mod road_profiles;

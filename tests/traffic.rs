@@ -145,6 +145,20 @@ fn a_one_class_fleet_equals_the_single_vehicle_run_bit_for_bit() {
                 without_vehicle_columns(b),
                 "passes.csv beside speed and class"
             ),
+            // Line 0 names the run identity (different); every row is the same.
+            "checkpoint_rows.jsonl" => {
+                let rows = |t: &[u8]| -> Vec<Value> {
+                    let text = String::from_utf8(t.to_vec()).unwrap();
+                    let mut rows: Vec<Value> = text
+                        .lines()
+                        .map(|l| serde_json::from_str(l).unwrap())
+                        .collect();
+                    assert!(rows[0]["identity"].is_string(), "line 0 holds the identity");
+                    rows[0].as_object_mut().unwrap().remove("identity");
+                    rows
+                };
+                assert_eq!(rows(a), rows(b), "checkpoint_rows.jsonl");
+            }
             "summary.json" => {}
             _ => assert!(a == b, "{name} differs"),
         }
