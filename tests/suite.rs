@@ -2,6 +2,7 @@
 //! Each file below is a module of its own; `every_test_file_is_a_module_of_its_suite` keeps
 //! every crate's list complete.
 
+mod bounds;
 mod campaign;
 mod class_traction;
 mod cli;

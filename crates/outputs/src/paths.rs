@@ -3,9 +3,52 @@
 //! A scenario may come from someone else (a shared sweep service): a profile path is therefore
 //! refused unless it lies inside the scenario file's folder (or a folder below it), after `..`
 //! and symbolic links are resolved, unless the user allows paths outside it explicitly
-//! (`--allow-outside-paths`).
+//! (`--allow-outside-paths`). Scenario and sweep files are read only when they are regular
+//! files, at most [`MAX_INPUT_BYTES`] of them ([`read_input`]): a FIFO or `/dev/zero` is refused,
+//! not read forever.
 
 use std::path::{Component, Path, PathBuf};
+
+/// The most bytes a scenario or sweep file may hold: 64 MiB.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// The text of the scenario or sweep file `path`: a regular file (not a FIFO, device or
+/// folder, which are refused before they are opened, and again on what was opened) of at most
+/// [`MAX_INPUT_BYTES`]. The error says why, without the path.
+pub fn read_input(path: &Path) -> Result<String, String> {
+    let regular = |meta: &std::fs::Metadata| {
+        if !meta.is_file() {
+            let kind = if meta.is_dir() {
+                "a folder"
+            } else {
+                "not a regular file (a FIFO, a device or a socket)"
+            };
+            return Err(format!("is {kind}"));
+        }
+        if meta.len() > MAX_INPUT_BYTES {
+            return Err(format!(
+                "holds {} bytes, more than the {MAX_INPUT_BYTES} allowed",
+                meta.len()
+            ));
+        }
+        Ok(())
+    };
+    regular(&std::fs::metadata(path).map_err(|e| e.to_string())?)?;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    regular(&file.metadata().map_err(|e| e.to_string())?)?;
+    let mut text = String::new();
+    std::io::Read::read_to_string(
+        &mut std::io::Read::take(file, MAX_INPUT_BYTES + 1),
+        &mut text,
+    )
+    .map_err(|e| e.to_string())?;
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        return Err(format!(
+            "holds more than the {MAX_INPUT_BYTES} bytes allowed"
+        ));
+    }
+    Ok(text)
+}
 
 /// Why a path a scenario names is refused: the message for its field.
 pub fn outside(profile: &Path, folder: &Path) -> Option<String> {

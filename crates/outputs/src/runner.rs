@@ -33,7 +33,7 @@ pub fn load_with(
         file: path.to_path_buf(),
         source,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = crate::paths::read_input(path).map_err(|e| {
         bad(ScenarioError::new(
             "",
             format!("cannot read the scenario file: {e}"),

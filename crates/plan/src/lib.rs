@@ -19,6 +19,7 @@ pub mod pass_theory;
 mod pass_theory_tests;
 pub mod ring;
 pub mod road_laws;
+pub mod scales;
 pub mod scaling;
 pub mod solver;
 pub mod stability;

@@ -357,6 +357,7 @@ impl MultipassPlan {
             .map_err(|e| invalid("deformation", e.to_string()))?;
         let mut road_warnings = road_warnings;
         road_warnings.extend(vehicle_warnings(&s.vehicle));
+        crate::scales::check(s, s.speed)?;
         let vehicle = passage_vehicle(s)?;
         let choice = driver_choice(s);
         let passage = Passage::new(&vehicle, passage_config(s), choice)

@@ -262,6 +262,7 @@ impl FleetPlan {
             let mut pieces = plan.passage.exact_subintervals().unwrap_or(1);
             if !class.speed.is_fixed() {
                 for (v, end) in [(class.speed.min(), "min"), (class.speed.max(), "max")] {
+                    crate::scales::check(&one, v).map_err(|e| moved(e, i))?;
                     let config = PassageConfig {
                         speed: v,
                         ..*plan.passage.config()

@@ -63,6 +63,10 @@ impl TrafficOrder {
     }
 }
 
+/// The most classes a traffic may hold: 256 (`check` plans each class as a vehicle of its own,
+/// a second or so per 256 classes).
+pub const MAX_CLASSES: usize = 256;
+
 /// One vehicle class of the traffic.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleClass {
@@ -298,6 +302,15 @@ pub fn parse_traffic(value: Value) -> Result<TrafficSpec, ScenarioError> {
         return Err(ScenarioError::new(
             "traffic.classes",
             "must hold at least one class",
+        ));
+    }
+    if raw.classes.len() > MAX_CLASSES {
+        return Err(ScenarioError::new(
+            "traffic.classes",
+            format!(
+                "holds {} classes, at most {MAX_CLASSES} are allowed (each is planned as a vehicle of its own)",
+                raw.classes.len()
+            ),
         ));
     }
     let mut classes: Vec<VehicleClass> = Vec::with_capacity(raw.classes.len());

@@ -8,8 +8,11 @@ use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
 use washboard_error::{Error, ScenarioError};
 
-/// The most cases one sweep may expand to (a product of a few long axes explodes quickly).
-pub const MAX_CASES: usize = 1_000_000;
+/// The most cases one sweep may expand to (a product of a few long axes explodes quickly):
+/// 10⁵. Each case holds its scenario tree while the sweep is validated (some 6 kB for fig7, so
+/// 0.6 GB at the limit); a product above it is refused from the axes' lengths, before any case
+/// is built.
+pub const MAX_CASES: usize = 100_000;
 
 /// How the axes combine into cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -73,7 +76,7 @@ fn bad(file: &Path, path: impl Into<String>, message: impl Into<String>) -> Erro
 
 /// Reads and parses a sweep file. Nothing is written.
 pub fn load(file: &Path) -> Result<Sweep, Error> {
-    let text = std::fs::read_to_string(file)
+    let text = washboard_outputs::paths::read_input(file)
         .map_err(|e| bad(file, "", format!("cannot read the sweep file: {e}")))?;
     // Strict, as a scenario file is read: a key given twice is an error naming its path.
     let tree: Value = washboard_scenario::json::parse(&text)
@@ -91,7 +94,7 @@ pub fn from_value(tree: Value, file: &Path, folder: &Path) -> Result<Sweep, Erro
     let (base, origin) = match map.remove("base") {
         Some(Value::String(p)) => {
             let path = folder.join(&p);
-            let text = std::fs::read_to_string(&path).map_err(|e| {
+            let text = washboard_outputs::paths::read_input(&path).map_err(|e| {
                 bad(
                     file,
                     "base",
@@ -316,15 +319,18 @@ fn axis(file: &Path, at: &str, value: Value) -> Result<SweepAxis, Error> {
         }
         (None, true) => range(file, at, &map)?,
     };
-    let canonical: Vec<String> = values.iter().map(super::cases::canonical_json).collect();
-    for (j, c) in canonical.iter().enumerate() {
-        if let Some(k) = canonical[..j].iter().position(|d| d == c) {
+    // One look-up per value (a long axis must not cost its length squared).
+    let mut first = std::collections::HashMap::with_capacity(values.len());
+    for (j, value) in values.iter().enumerate() {
+        let c = super::cases::canonical_json(value);
+        if let Some(k) = first.get(&c) {
             return Err(bad(
                 file,
                 format!("{at}.values[{j}]"),
                 format!("repeats values[{k}] ({c}): the case would run twice"),
             ));
         }
+        first.insert(c, j);
     }
     Ok(SweepAxis {
         path,
