@@ -88,15 +88,57 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
         }
         ProfileSpec::Iso8608 {
             road, wavelength, ..
-        } => Ring::from_iso8608(
+        } => iso8608_modes(
             road,
-            *wavelength,
-            s.road.ring_wavelengths,
-            s.road.samples_per_wavelength,
+            s.road.ring_wavelengths * s.road.samples_per_wavelength,
+            s.road.spacing(),
         )
-        .map_err(|e| Error::Invalid(ScenarioError::new("road.profile", e.to_string()))),
+        .and_then(|()| {
+            Ring::from_iso8608(
+                road,
+                *wavelength,
+                s.road.ring_wavelengths,
+                s.road.samples_per_wavelength,
+            )
+            .map_err(|e| Error::Invalid(ScenarioError::new("road.profile", e.to_string())))
+        }),
     };
     Ok((ring?, Vec::new()))
+}
+
+/// An ISO 8608 road on a ring of `samples` × `spacing` [m] gives some ring mode
+/// (m = 1 … N/2 − 1) a non-zero amplitude: else the band holds none (`road.profile.wavelengths`)
+/// or the PSD is so small that every amplitude underflows to 0 (`road.profile.psd`).
+fn iso8608_modes(
+    road: &washboard_road::Iso8608Road,
+    samples: usize,
+    spacing: f64,
+) -> Result<(), Error> {
+    let length = samples as f64 * spacing;
+    let modes = 1..samples / 2;
+    if modes.clone().any(|m| road.mode_amplitude(m, length) > 0.0) {
+        return Ok(());
+    }
+    if modes.clone().any(|m| road.in_band(m as f64 / length)) {
+        return Err(Error::Invalid(ScenarioError::new(
+            "road.profile.psd",
+            format!(
+                "G_d(n0) = {:e} m³ is so small that every ring mode's amplitude √(2 G_d(n)/L) underflows to 0: give a larger psd",
+                road.gd_n0
+            ),
+        )));
+    }
+    let band = road
+        .wavelengths
+        .map_or(String::new(), |(lo, hi)| format!(" [{lo}, {hi}] m"));
+    Err(Error::Invalid(ScenarioError::new(
+        "road.profile.wavelengths",
+        format!(
+            "the band{band} holds no ring mode: the ring of {length} m has the wavelengths L/m = {} … {} m (m = 1 … N/2 − 1)",
+            length,
+            length / (samples / 2).saturating_sub(1).max(1) as f64
+        ),
+    )))
 }
 
 /// Characters of one quoted field (or a header name) of a profile file that an error echoes.

@@ -262,21 +262,35 @@ impl Shard {
             .map(|t| number("SLURM_ARRAY_TASK_STEP", &t))
             .transpose()?
             .unwrap_or(1);
-        if step < 1 || (id - min) % step != 0 {
+        if count < 1 {
+            return Err(bad(
+                Path::new("SLURM_ARRAY_TASK_COUNT"),
+                "",
+                format!("must be ≥ 1 (the number of tasks in the array), got {count}"),
+            ));
+        }
+        let offset = id.checked_sub(min).ok_or_else(|| {
+            bad(
+                Path::new("SLURM_ARRAY_TASK_MIN"),
+                "",
+                format!("ID − MIN overflows (ID {id}, MIN {min})"),
+            )
+        })?;
+        if step < 1 || offset % step != 0 {
             return Err(bad(
                 Path::new("SLURM_ARRAY_TASK_STEP"),
                 "",
                 format!("task {id} is not on the array's grid (min {min}, step {step})"),
             ));
         }
-        let index = (id - min) / step;
-        if count < 1 || index < 0 || index >= count {
+        let index = offset / step;
+        if index < 0 || index >= count {
             return Err(bad(
                 Path::new("SLURM_ARRAY_TASK_ID"),
                 "",
                 format!(
                     "task {id} gives shard {index} of {count}: needs 0 ≤ ID − MIN < COUNT (use --array=0-{})",
-                    count.max(1) - 1
+                    count - 1
                 ),
             ));
         }
@@ -393,5 +407,39 @@ mod tests {
             ]))
             .is_err()
         );
+    }
+
+    /// Each bad variable is the one the error names: a COUNT of 0 is the count's fault, not
+    /// the task id's; ID − MIN past the integers is refused, not a panic.
+    #[test]
+    fn a_bad_slurm_variable_is_the_one_named() {
+        let named = |vars: &[(&str, &str)]| {
+            let var = |k: &str| {
+                vars.iter()
+                    .find(|(n, _)| *n == k)
+                    .map(|(_, v)| v.to_string())
+            };
+            match Shard::from_slurm(var).unwrap_err() {
+                Error::Scenario { file, .. } => file.display().to_string(),
+                other => panic!("{other}"),
+            }
+        };
+        let count_zero = [
+            ("SLURM_ARRAY_TASK_ID", "0"),
+            ("SLURM_ARRAY_TASK_COUNT", "0"),
+        ];
+        assert_eq!(named(&count_zero), "SLURM_ARRAY_TASK_COUNT");
+        let min = i64::MIN.to_string();
+        let overflow = [
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ("SLURM_ARRAY_TASK_MIN", min.as_str()),
+        ];
+        assert_eq!(named(&overflow), "SLURM_ARRAY_TASK_MIN");
+        let past = [
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ];
+        assert_eq!(named(&past), "SLURM_ARRAY_TASK_ID");
     }
 }
