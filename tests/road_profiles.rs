@@ -305,3 +305,24 @@ fn both_ring_pairs_exit_2_naming_the_field() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_psd_whose_every_mode_underflows_names_the_psd() {
+    // On a 10 m ring G_d(n0)·(n/n0)^(−2)·2/L ≤ 5e-324·2/10 rounds to 0 for every mode m ≥ 1:
+    // the road would be flat, and the error once said "wavelengths = NaN".
+    let s = from_value(
+        scenario(
+            json!({ "profile": { "type": "iso8608", "psd": 5e-324, "seed": 1 },
+                         "length": 10.0, "spacing": 0.05 }),
+        ),
+        "x",
+    )
+    .unwrap();
+    let e = initial_ring(&s).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    match &e {
+        washboard::Error::Invalid(source) => assert_eq!(source.path, "road.profile.psd", "{e}"),
+        other => panic!("{other}"),
+    }
+    assert!(!e.to_string().contains("NaN"), "{e}");
+}
