@@ -103,13 +103,21 @@ pub struct ParseError {
 }
 
 /// Parses JSON text strictly (duplicate keys rejected, trailing characters rejected), naming
-/// the path of the field where it fails.
+/// the path of the field where it fails: the field being read, or for a syntax error the
+/// nearest field before the error's position (never `?`).
 pub fn parse(text: &str) -> Result<Value, ParseError> {
     let mut de = serde_json::Deserializer::from_str(text);
     let StrictValue(value) = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
+        let path = if path == "." {
+            String::new()
+        } else if path.contains('?') {
+            nearest_path(text, e.inner().line(), e.inner().column())
+        } else {
+            path
+        };
         ParseError {
-            path: if path == "." { String::new() } else { path },
+            path,
             message: e.inner().to_string(),
         }
     })?;
@@ -118,6 +126,77 @@ pub fn parse(text: &str) -> Result<Value, ParseError> {
         message: e.to_string(),
     })?;
     Ok(value)
+}
+
+/// One open object or array while scanning JSON text: the object's last key (and whether a
+/// key comes next), or the array's current index.
+enum Frame {
+    Object { key: Option<String>, want_key: bool },
+    Array { index: usize },
+}
+
+/// The path of the field nearest before `line`:`column` (1-based, as serde_json reports them)
+/// of `text`: the keys and indices of the objects and arrays open there, ending in the last key
+/// read (`vehicle.mass` for `{"vehicle": {"mass": 1 "x": 2}}`). Empty at the top.
+fn nearest_path(text: &str, line: usize, column: usize) -> String {
+    let start = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum::<usize>();
+    let end = (start + column).min(text.len());
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut chars = text.as_bytes()[..end].iter();
+    while let Some(&b) = chars.next() {
+        match b {
+            b'"' => {
+                let mut word = Vec::new();
+                while let Some(&c) = chars.next() {
+                    match c {
+                        // An escaped character stands for itself (`\\"` is `"`).
+                        b'\\' => word.extend(chars.next()),
+                        b'"' => break,
+                        c => word.push(c),
+                    }
+                }
+                if let Some(Frame::Object {
+                    key,
+                    want_key: true,
+                }) = stack.last_mut()
+                {
+                    *key = Some(String::from_utf8_lossy(&word).into_owned());
+                }
+            }
+            b'{' => stack.push(Frame::Object {
+                key: None,
+                want_key: true,
+            }),
+            b'[' => stack.push(Frame::Array { index: 0 }),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            b',' => match stack.last_mut() {
+                Some(Frame::Object { want_key, .. }) => *want_key = true,
+                Some(Frame::Array { index }) => *index += 1,
+                None => {}
+            },
+            b':' => {
+                if let Some(Frame::Object { want_key, .. }) = stack.last_mut() {
+                    *want_key = false;
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut segments = Vec::new();
+    for frame in &stack {
+        match frame {
+            Frame::Object { key: Some(k), .. } => segments.push(crate::path::Segment::Key(k)),
+            Frame::Object { key: None, .. } => {}
+            Frame::Array { index } => segments.push(crate::path::Segment::Index(*index)),
+        }
+    }
+    crate::path::render(&segments)
 }
 
 /// The scenario fields whose value is a list (paths without element indices); everywhere else
@@ -177,6 +256,36 @@ mod tests {
         assert!(parse("{} x").is_err());
         let e = parse(r#"{"speed": 1e999}"#).unwrap_err();
         assert_eq!(e.path, "speed");
+    }
+
+    #[test]
+    fn syntax_errors_name_the_nearest_field_never_a_question_mark() {
+        for (text, path, line) in [
+            ("{\"name\": \"x\",\n \"speed\": 3,, }", "speed", "line 2"),
+            (
+                r#"{"name": "x", "vehicle": {"mass": 1 "x": 2}}"#,
+                "vehicle.mass",
+                "line 1",
+            ),
+            (
+                r#"{"traffic": {"classes": [{"share": 1}, {"name": "a" "b"}]}}"#,
+                "traffic.classes[1].name",
+                "line 1",
+            ),
+            (
+                "{\"a\": {\"b\\\"c\": 1}, \"d\": [1,\n\n  ,]}",
+                "d[1]",
+                "line 3",
+            ),
+            ("{\"b\\\"c\": 1,, }", "b\"c", "line 1"),
+        ] {
+            let e = parse(text).unwrap_err();
+            assert_eq!(e.path, path, "{text}: {e:?}");
+            assert!(
+                !e.path.contains('?') && e.message.contains(line),
+                "{text}: {e:?}"
+            );
+        }
     }
 
     #[test]
