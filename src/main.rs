@@ -222,5 +222,9 @@ fn sweep(
             selected: report.selected,
         });
     }
+    // A requested column a finished case lacks: named, as `merge` does.
+    if let Some((file, source)) = report.table.and_then(|t| t.unreadable) {
+        return Err(washboard::Error::Scenario { file, source });
+    }
     Ok(())
 }

@@ -28,6 +28,7 @@ mod road_scenarios;
 mod stability;
 mod stop_conditions;
 mod sweep;
+mod sweep_merge;
 mod traffic;
 mod traffic_files;
 mod transient_passages;

@@ -277,6 +277,10 @@ pub struct Table {
     pub missing: usize,
     /// Requested columns found in no finished case's summary (a typo, or another study's field).
     pub warnings: Vec<String>,
+    /// The first cell of a finished case whose summary lacks the requested column (left blank
+    /// in the table): [`merge`] refuses such a table, naming the file and the column.
+    /// (The case's `summary.json`, the column and why.)
+    pub unreadable: Option<(PathBuf, washboard_error::ScenarioError)>,
 }
 
 /// Writes `sweep.csv` (and `sweep.svg` with `sweep.png` when there are columns) from the case
@@ -300,10 +304,23 @@ pub fn finish(dir: &Path, sweep: &Sweep, cases: &[Case]) -> Result<Table, Error>
             format!("columns[{i}]: `{c}` is in no finished case's summary (empty column)")
         })
         .collect();
+    let unreadable = finished.iter().find_map(|r| {
+        let i = r.columns.iter().position(Option::is_none)?;
+        let file = table::case_dir(dir, &r.case.id).join("summary.json");
+        let source = washboard_error::ScenarioError::new(
+            format!("columns[{i}]"),
+            format!(
+                "`{}` is not in this finished case's summary (its cell in sweep.csv is blank)",
+                sweep.columns[i]
+            ),
+        );
+        Some((file, source))
+    });
     Ok(Table {
         path,
         missing: rows.iter().filter(|r| r.status == "missing").count(),
         warnings,
+        unreadable,
     })
 }
 
@@ -316,9 +333,14 @@ pub fn load_expanded(dir: &Path) -> Result<(Sweep, Vec<Case>), Error> {
 }
 
 /// `washboard merge DIR`: builds `sweep.csv` and `sweep.svg` from the case folders, whichever
-/// machines wrote them. Returns the table and the number of cases.
+/// machines wrote them. Returns the table and the number of cases; a requested column that a
+/// finished case's summary lacks is an error naming that `summary.json` and `columns[i]` (exit
+/// 2; the table is written, its cell blank).
 pub fn merge(dir: &Path) -> Result<(Table, usize), Error> {
     let (sweep, cases) = load_expanded(dir)?;
-    let table = finish(dir, &sweep, &cases)?;
-    Ok((table, cases.len()))
+    let mut table = finish(dir, &sweep, &cases)?;
+    match table.unreadable.take() {
+        Some((file, source)) => Err(Error::Scenario { file, source }),
+        None => Ok((table, cases.len())),
+    }
 }
