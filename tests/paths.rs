@@ -217,9 +217,11 @@ fn a_zip_sweep_over_the_truck_share() {
         ("0.8", "0.2", "2"),
         ("0.7", "0.3", "3"),
     ]) {
-        // The id hashes the canonical JSON of the overrides, keys sorted, the paths as written.
+        // The id hashes the base's identity (the hash of its canonical JSON), then the
+        // canonical JSON of the overrides, keys sorted, the paths as written.
+        let base = fnv1a(&washboard::sweep::cases::canonical_json(&sweep["base"]));
         let id = fnv1a(&format!(
-            r#"{{"traffic.classes[0].share":{car},"traffic.classes[1].share":{truck}}}"#
+            r#"{base}{{"traffic.classes[0].share":{car},"traffic.classes[1].share":{truck}}}"#
         ));
         assert_eq!(row[0], id, "{table}");
         assert!(out.join("cases").join(&id).join("summary.json").is_file());

@@ -261,6 +261,7 @@ fn sweep_plan(
         let origin = std::path::absolute(&plan.sweep.origin)
             .map_err(|e| Error::io(&plan.sweep.origin, e))?;
         sweep::prepare(&plan)?;
+        let base_id = sweep::cases::base_id(&plan.sweep.base);
         let cases: Vec<Value> = plan
             .cases
             .iter()
@@ -268,6 +269,7 @@ fn sweep_plan(
             .map(|c| {
                 serde_json::json!({
                     "index": c.index, "id": c.id, "overrides": c.overrides, "tree": c.tree,
+                    "base_id": base_id,
                 })
             })
             .collect();
@@ -297,7 +299,7 @@ fn sweep_case(
         serde_json::from_value(v["overrides"].clone()).map_err(|e| bad(e.to_string()))?;
     let case = Case {
         index: v["index"].as_u64().unwrap_or(0) as usize,
-        id: sweep::cases::case_id(&overrides),
+        id: sweep::cases::case_id(v["base_id"].as_str().unwrap_or_default(), &overrides),
         overrides,
         tree: v["tree"].clone(),
     };

@@ -140,7 +140,7 @@ pub fn check(s: &Scenario, speed: f64) -> Result<(), Error> {
     for rate in rates(&s.vehicle) {
         let value = rate.value();
         let steps = value * sample_time;
-        if value > 0.0 && !(steps <= MAX_RATE_TIMES_SAMPLE) {
+        if value > 0.0 && (steps.is_nan() || steps > MAX_RATE_TIMES_SAMPLE) {
             let field = rate.culprit().to_string();
             let what = if rate.damping { "d/(2m)" } else { "√(k/m)" };
             return Err(Error::Invalid(ScenarioError::new(

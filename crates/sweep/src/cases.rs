@@ -79,17 +79,31 @@ fn write_canonical(value: &Value, out: &mut String) {
     }
 }
 
-/// The stable id of a case: the 64-bit FNV-1a hash of the canonical JSON of its overrides as
-/// one object `{path: value}` (so the order of the axes does not matter), as 16 hex digits.
-pub fn case_id(overrides: &[(String, Value)]) -> String {
-    let object: serde_json::Map<String, Value> = overrides.iter().cloned().collect();
-    let text = canonical_json(&Value::Object(object));
+/// 64-bit FNV-1a of `text` as 16 hex digits.
+fn fnv1a(text: &str) -> String {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     for byte in text.bytes() {
         hash ^= u64::from(byte);
         hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
     }
     format!("{hash:016x}")
+}
+
+/// The identity of a sweep's base scenario in its case ids: the 64-bit FNV-1a hash of its
+/// canonical JSON, as 16 hex digits.
+pub fn base_id(base: &Value) -> String {
+    fnv1a(&canonical_json(base))
+}
+
+/// The stable id of a case: the 64-bit FNV-1a hash of its base's [`base_id`] followed by the
+/// canonical JSON of its overrides as one object `{path: value}` (so the order of the axes does
+/// not matter, and the same overrides of another base scenario get another id), as 16 hex digits.
+pub fn case_id(base_id: &str, overrides: &[(String, Value)]) -> String {
+    let object: serde_json::Map<String, Value> = overrides.iter().cloned().collect();
+    fnv1a(&format!(
+        "{base_id}{}",
+        canonical_json(&Value::Object(object))
+    ))
 }
 
 /// The `--set` spelling of one override.
@@ -122,6 +136,7 @@ pub fn expand(sweep: &Sweep) -> Result<Vec<Case>, Error> {
             picks
         }
     };
+    let base = base_id(&sweep.base);
     let mut cases = Vec::with_capacity(picks.len());
     let mut seen = std::collections::HashMap::new();
     for (index, pick) in picks.into_iter().enumerate() {
@@ -138,7 +153,7 @@ pub fn expand(sweep: &Sweep) -> Result<Vec<Case>, Error> {
             })?;
             overrides.push((axis.path.clone(), value));
         }
-        let id = case_id(&overrides);
+        let id = case_id(&base, &overrides);
         if let Some(other) = seen.insert(id.clone(), index) {
             return Err(bad(
                 &sweep.file,
@@ -335,7 +350,7 @@ mod tests {
     }
 
     #[test]
-    fn case_ids_depend_on_the_overrides_only() {
+    fn case_ids_depend_on_the_base_and_the_overrides_only() {
         let o1 = vec![
             ("speed".to_string(), json!(0.8)),
             ("gravity".to_string(), json!(9)),
@@ -344,20 +359,29 @@ mod tests {
             ("gravity".to_string(), json!(9.0)),
             ("speed".to_string(), json!(0.8)),
         ];
-        assert_eq!(case_id(&o1), case_id(&o2));
-        assert_eq!(case_id(&o1).len(), 16);
+        let base = base_id(&json!({ "speed": 1.0 }));
+        assert_eq!(case_id(&base, &o1), case_id(&base, &o2));
+        assert_eq!(case_id(&base, &o1).len(), 16);
+        // The same overrides of another base scenario are another case.
+        let other = base_id(&json!({ "speed": 2.0 }));
+        assert_ne!(case_id(&base, &o1), case_id(&other, &o1));
         let o3 = vec![
             ("speed".to_string(), json!(0.8000000000000002)),
             ("gravity".to_string(), json!(9)),
         ];
-        assert_ne!(case_id(&o1), case_id(&o3));
-        // FNV-1a 64 of the empty object `{}`, computed by hand from the published offset basis
-        // and prime: ((basis ^ '{') * prime ^ '}') * prime.
-        let mut h: u64 = 0xcbf29ce484222325;
-        for b in [b'{', b'}'] {
-            h = (h ^ u64::from(b)).wrapping_mul(0x100000001b3);
-        }
-        assert_eq!(case_id(&[]), format!("{h:016x}"));
+        assert_ne!(case_id(&base, &o1), case_id(&base, &o3));
+        // FNV-1a 64 by hand from the published offset basis and prime, over the bytes: the base
+        // `{}` gives the hash of "{}", the case of no overrides the hash of that hex and "{}".
+        let fnv = |bytes: &[u8]| {
+            let mut h: u64 = 0xcbf29ce484222325;
+            for &b in bytes {
+                h = (h ^ u64::from(b)).wrapping_mul(0x100000001b3);
+            }
+            format!("{h:016x}")
+        };
+        let empty = fnv(b"{}");
+        assert_eq!(base_id(&json!({})), empty);
+        assert_eq!(case_id(&empty, &[]), fnv(format!("{empty}{{}}").as_bytes()));
     }
 
     #[test]
