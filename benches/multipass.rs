@@ -88,7 +88,10 @@ fn study(c: &mut Criterion) {
         r#"deformation.transport={"coefficient": 1e-9, "rolling_resistance": 0.05}"#,
         r#"deformation.hardening={"settlement_scale": 1.0, "exponent": 1.0}"#,
     ];
-    for (label, sets) in [("total_load", &total[..]), ("total_load_with_laws", &with_laws[..])] {
+    for (label, sets) in [
+        ("total_load", &total[..]),
+        ("total_load_with_laws", &with_laws[..]),
+    ] {
         let s = load("fig7-bilinear", sets);
         laws.bench_function(format!("fig7-bilinear/100_vehicles_{label}"), |b| {
             b.iter(|| washboard::run(&s).unwrap())

@@ -23,6 +23,7 @@ pub mod scales;
 pub mod scaling;
 pub mod solver;
 pub mod stability;
+mod study_plans;
 pub mod traffic;
 
 pub use cost::{Cost, CostItem};
@@ -31,7 +32,7 @@ pub use multipass::{MultipassPlan, ShortWave};
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_road::HarmonicRoad;
-use washboard_scenario::groups::{Groups, OperatingPoint, set_group};
+use washboard_scenario::groups::Groups;
 use washboard_scenario::{DeformationSpec, ProfileSpec, Scenario, StudySpec, VehicleSpec};
 
 /// How a plan is built.
@@ -239,148 +240,33 @@ impl Plan {
         let mut cost = Cost::default();
         let mut ring_samples = None;
         let study = match &s.study {
-            StudySpec::Amplification => {
-                let linear = linear_vehicle(&s.vehicle)?;
-                // The one passage must have a finite response: an undamped car excited exactly
-                // at a natural frequency has none (bad input for this study, not a failed run).
-                linear
-                    .passage_gain(s.speed, s.road.wavenumber())
-                    .map_err(|e| invalid("speed", e.to_string()))?;
-                StudyPlan::Amplification {
-                    linear,
-                    p: linear_p(s)?,
-                }
-            }
-            StudySpec::Map { x, y, .. } => {
-                let p = linear_p(s)?;
-                let base = OperatingPoint::of(s);
-                linear_vehicle(&base.vehicle)?;
-                if x.group == y.group {
-                    return Err(invalid(
-                        "study.y.group",
-                        "the two axes must vary different groups",
-                    ));
-                }
-                for (axis, path) in [(x, "study.x"), (y, "study.y")] {
-                    for v in axis.values() {
-                        set_group(&mut base.clone(), axis.group, v)
-                            .map_err(|e| invalid(path, e.message))?;
-                    }
-                }
-                cost.push(
-                    "study.x.n",
-                    "map grid points (x.n · y.n)",
-                    x.n as u128 * y.n as u128,
-                    cost::MAP_POINTS_MAX,
-                );
-                StudyPlan::Map { p }
-            }
-            StudySpec::SteadyState { .. } => {
-                let (car, road) = harmonic_quarter_car(s)?;
-                StudyPlan::SteadyState { car, road }
-            }
+            StudySpec::Amplification => study_plans::amplification(s)?,
+            StudySpec::Map { x, y, .. } => study_plans::map(s, x, y, &mut cost)?,
+            StudySpec::SteadyState { .. } => study_plans::steady_state(s)?,
             StudySpec::HbValidation {
                 x,
                 y,
                 harmonics,
                 mhb_harmonics,
-            } => {
-                let (car, road) = harmonic_quarter_car(s)?;
-                if x.group == y.group {
-                    return Err(invalid(
-                        "study.y.group",
-                        "the two axes must vary different groups",
-                    ));
-                }
-                for (axis, path) in [(x, "study.x"), (y, "study.y")] {
-                    for v in axis.values() {
-                        washboard_scenario::groups::set_quarter_group(
-                            &mut car.clone(),
-                            &mut s.speed.clone(),
-                            &road,
-                            axis.group,
-                            v,
-                        )
-                        .map_err(|e| invalid(path, e.message))?;
-                    }
-                }
-                cost.push(
-                    "study.x.n",
-                    "grid points × harmonics (x.n · y.n · (harmonics + mhb_harmonics))",
-                    x.n as u128 * y.n as u128 * (harmonics + mhb_harmonics) as u128,
-                    cost::VALIDATION_WORK_MAX,
-                );
-                StudyPlan::HbValidation { car, road }
-            }
+            } => study_plans::hb_validation(s, x, y, *harmonics, *mhb_harmonics, &mut cost)?,
             StudySpec::Multipass {
                 vehicles,
                 snapshot_every,
                 passes_per_vehicle,
                 ..
             } => {
-                let samples = s.road.samples() as u128;
-                cost.push(
-                    "road.samples_per_wavelength",
-                    "ring samples",
-                    samples,
-                    cost::RING_SAMPLES_MAX,
-                );
-                if let Some(every) = snapshot_every {
-                    cost.push(
-                        "study.snapshot_every",
-                        "road snapshots × ring samples (held in memory)",
-                        samples * (*vehicles / every + 1) as u128,
-                        cost::SNAPSHOT_SAMPLES_MAX,
-                    );
-                }
-                if s.deposition.decay != 1.0 {
-                    cost.push(
-                        "study.passes_per_vehicle",
-                        "represented passes whose decay factors are summed (vehicles × passes_per_vehicle)",
-                        *vehicles as u128 * *passes_per_vehicle as u128,
-                        cost::DECAY_TERMS_MAX,
-                    );
-                }
-                if !options.force {
-                    cost.check().map_err(Error::Invalid)?;
-                }
-                let plan = MultipassPlan::new(s)?;
-                // The exact path splits each half knot interval where it is long against the
-                // car's periods (very low speed, very long waves): each piece is a sub-step.
-                let pieces = match &plan.fleet {
-                    Some(fleet) => fleet.pieces(),
-                    None => plan.passage.exact_subintervals().unwrap_or(1),
-                } as u128;
-                cost.push(
-                    if pieces > 1 {
-                        "speed"
-                    } else {
-                        "study.vehicles"
-                    },
-                    "ring samples × sub-steps per sample × vehicles",
-                    samples * pieces * *vehicles as u128,
-                    cost::PASS_WORK_MAX,
-                );
-                ring_samples = Some(plan.ring.snapshot());
-                StudyPlan::Multipass(Box::new(plan))
+                let (plan, ring) = study_plans::multipass(
+                    s,
+                    *vehicles,
+                    *snapshot_every,
+                    *passes_per_vehicle,
+                    options,
+                    &mut cost,
+                )?;
+                ring_samples = Some(ring);
+                plan
             }
-            StudySpec::Stability(spec) => {
-                let classes = s.traffic.as_ref().map_or(1, |t| t.classes.len());
-                let wavelengths = match spec.wavelengths {
-                    Some(band) => band.n,
-                    None => s.road.samples() / 2,
-                };
-                cost.push(
-                    "study.speed.n",
-                    "speeds × wavelengths × classes",
-                    spec.speed.n as u128 * wavelengths as u128 * classes as u128,
-                    cost::STABILITY_POINTS_MAX,
-                );
-                if !options.force {
-                    cost.check().map_err(Error::Invalid)?;
-                }
-                StudyPlan::Stability(Box::new(stability::StabilityPlan::new(s, spec)?))
-            }
+            StudySpec::Stability(spec) => study_plans::stability(s, spec, options, &mut cost)?,
         };
         if !options.force {
             cost.check().map_err(Error::Invalid)?;
