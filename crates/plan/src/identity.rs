@@ -42,6 +42,34 @@ fn quarter_group(g: QuarterGroup) -> &'static str {
 /// The scenario's meaning as canonical JSON (see the module docs); `ring` is the resolved
 /// initial road for a file profile (its samples' digest stands for the file).
 pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
+    let (vehicle, profile, deformation, solver, study) = (
+        vehicle_value(s),
+        profile_value(s, ring),
+        deformation_value(s),
+        solver_value(s),
+        study_value(s),
+    );
+    let mut out = json!({
+        "vehicle": vehicle,
+        "road": { "profile": profile, "ring_wavelengths": s.road.ring_wavelengths,
+                  "samples_per_wavelength": s.road.samples_per_wavelength },
+        "speed": s.speed,
+        "deformation": deformation,
+        "gravity": s.gravity,
+        "solver": solver,
+        "study": study,
+    });
+    if let (Some(t), Value::Object(map)) = (&s.traffic, &mut out) {
+        // The classes replace the top-level vehicle and speed (which hold the first class).
+        map.remove("vehicle");
+        map.remove("speed");
+        map.insert("traffic".into(), traffic(s, t));
+    }
+    out
+}
+
+/// The vehicle's canonical form (bilateral contact named, the unilateral default left out).
+fn vehicle_value(s: &Scenario) -> Value {
     let mut vehicle = match &s.vehicle {
         VehicleSpec::QuarterCar {
             car,
@@ -89,6 +117,11 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
     if s.vehicle.contact() == ContactLaw::Bilateral {
         vehicle["contact"] = json!("bilateral");
     }
+    vehicle
+}
+
+/// The road profile's canonical form (a file's by the digest of its resolved `ring` samples).
+fn profile_value(s: &Scenario, ring: Option<&[f64]>) -> Value {
     let profile = match &s.road.profile {
         ProfileSpec::Harmonic {
             wavelength,
@@ -140,6 +173,11 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
                     "wavelengths": road.wavelengths.map(|(a, b)| [a, b]), "amplitudes": amplitudes })
         }
     };
+    profile
+}
+
+/// The deformation law, its load basis, decay and road laws (each only where it differs from the earliest default).
+fn deformation_value(s: &Scenario) -> Value {
     let mut deformation = match s.deformation {
         DeformationSpec::Linear { p } => json!({ "law": "linear", "p": p }),
         DeformationSpec::Power { p, exponent } => {
@@ -175,6 +213,11 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
         deformation["hardening"] = json!({ "settlement_scale": h.settlement_scale,
             "exponent": h.exponent });
     }
+    deformation
+}
+
+/// The solver settings (the passage kind and approach laps only where not the default).
+fn solver_value(s: &Scenario) -> Value {
     let method = match s.solver.method {
         SolverMethod::Auto => "auto",
         SolverMethod::Exact => "exact",
@@ -196,6 +239,11 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
     if s.solver.approach_laps != DEFAULT_APPROACH_LAPS {
         solver["approach_laps"] = json!(s.solver.approach_laps);
     }
+    solver
+}
+
+/// The study and its inputs (fields added later only where set).
+fn study_value(s: &Scenario) -> Value {
     let study = match &s.study {
         StudySpec::Amplification => json!({ "type": "amplification" }),
         StudySpec::Map { quantity, x, y } => {
@@ -254,23 +302,7 @@ pub fn canonical(s: &Scenario, ring: Option<&[f64]>) -> Value {
             study
         }
     };
-    let mut out = json!({
-        "vehicle": vehicle,
-        "road": { "profile": profile, "ring_wavelengths": s.road.ring_wavelengths,
-                  "samples_per_wavelength": s.road.samples_per_wavelength },
-        "speed": s.speed,
-        "deformation": deformation,
-        "gravity": s.gravity,
-        "solver": solver,
-        "study": study,
-    });
-    if let (Some(t), Value::Object(map)) = (&s.traffic, &mut out) {
-        // The classes replace the top-level vehicle and speed (which hold the first class).
-        map.remove("vehicle");
-        map.remove("speed");
-        map.insert("traffic".into(), traffic(s, t));
-    }
-    out
+    study
 }
 
 /// The canonical traffic: each class's vehicle written as the top-level one would be.
