@@ -251,8 +251,12 @@ impl<'p> Campaign<'p> {
         state.tracker.reserve(remaining);
         let analyser = Analyser::new(plan.ring.len(), plan.ring_wavelengths)?;
         let initial = plan.ring.samples();
-        let mut metrics =
-            MetricsWork::new(initial, plan.ring.spacing(), &plan.passage.static_loads())?;
+        let mut metrics = MetricsWork::new(
+            initial,
+            plan.ring.spacing(),
+            plan.ring.length(),
+            &plan.passage.static_loads(),
+        )?;
         let initial_metrics = metrics.road(initial)?;
         let band_centres = metrics.band_centres(initial)?;
         let rows = (0..remaining)

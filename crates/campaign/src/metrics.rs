@@ -78,12 +78,18 @@ fn mean(samples: &[f64]) -> f64 {
 }
 
 impl MetricsWork {
-    /// Plans the metrics of a ring of `initial.len()` samples at `spacing` [m], settlement
-    /// measured from `initial`, with the vehicle's static wheel loads `static_loads` [N].
-    pub fn new(initial: &[f64], spacing: f64, static_loads: &[f64]) -> Result<Self, Error> {
+    /// Plans the metrics of a ring of `initial.len()` samples at `spacing` [m] over the ring
+    /// length `length` [m] (the wavelengths are fractions of it), settlement measured from
+    /// `initial`, with the vehicle's static wheel loads `static_loads` [N].
+    pub fn new(
+        initial: &[f64],
+        spacing: f64,
+        length: f64,
+        static_loads: &[f64],
+    ) -> Result<Self, Error> {
         Ok(Self {
             iri: Iri::new(initial.len(), spacing)?,
-            bands: BandAnalyser::new(initial.len(), spacing, BandWidth::ThirdOctave)?,
+            bands: BandAnalyser::with_length(initial.len(), length, BandWidth::ThirdOctave)?,
             initial_mean: mean(initial),
             static_total: static_loads.iter().sum(),
         })

@@ -378,11 +378,21 @@ pub struct Axis<G> {
 }
 
 impl<G> Axis<G> {
-    /// The `n` evenly spaced values from `from` to `to`.
+    /// The `n` evenly spaced values `from + step·i` from `from` to `to`, each rounded to 15
+    /// significant digits: the value a user writes (0.9, not `8·0.1 + 0.1` =
+    /// 0.9000000000000001), never further than 5·10⁻¹⁶ relative from the computed grid point.
     pub fn values(&self) -> Vec<f64> {
         let step = (self.to - self.from) / (self.n - 1) as f64;
-        (0..self.n).map(|i| self.from + step * i as f64).collect()
+        (0..self.n)
+            .map(|i| decimal(self.from + step * i as f64))
+            .collect()
     }
+}
+
+/// `x` rounded to 15 significant digits (the nearest double of its short decimal form, where it
+/// has one); non-finite values as they are.
+fn decimal(x: f64) -> f64 {
+    format!("{x:.14e}").parse().unwrap_or(x)
 }
 
 /// What a map shows.
@@ -599,6 +609,36 @@ fn plural(list: &str, n: usize) -> &str {
 
 #[cfg(test)]
 mod tests {
+    use super::Axis;
+
+    #[test]
+    fn axis_values_are_the_decimals_a_user_writes() {
+        // 0.0 … 0.9 in 10 steps and 0.3 … 2.5 in 12: every value is the nearest double of
+        // its decimal i/10 and 0.3 + 0.2·i, parsed from the text (the accumulation
+        // `from + step·i` gives 0.9000000000000001 and 0.7000000000000001).
+        let a = Axis {
+            group: (),
+            from: 0.0,
+            to: 0.9,
+            n: 10,
+        };
+        for (i, v) in a.values().into_iter().enumerate() {
+            assert_eq!(v, format!("0.{i}").parse::<f64>().unwrap(), "value {i}");
+        }
+        let b = Axis {
+            group: (),
+            from: 0.3,
+            to: 2.5,
+            n: 12,
+        };
+        for (i, v) in b.values().into_iter().enumerate() {
+            let expected: f64 = format!("{}.{}", (3 + 2 * i) / 10, (3 + 2 * i) % 10)
+                .parse()
+                .unwrap();
+            assert_eq!(v, expected, "value {i}");
+        }
+    }
+
     use super::*;
     use serde_json::json;
 

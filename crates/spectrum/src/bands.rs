@@ -104,8 +104,23 @@ impl BandAnalyser {
     ///
     /// Errors: fewer than 2 samples, or a spacing that is not positive and finite.
     pub fn new(n_samples: usize, spacing: f64, width: BandWidth) -> Result<Self, SpectrumError> {
-        if !(spacing.is_finite() && spacing > 0.0) {
-            return Err(SpectrumError::InvalidSpacing { spacing });
+        Self::with_length(n_samples, n_samples as f64 * spacing, width)
+    }
+
+    /// Plans the band analysis of `n_samples` samples over a ring of length `length` [m] (the
+    /// spacing is `length / n_samples`): the dominant wavelength is then `length / m` exactly as
+    /// a user computes it from the ring length (not from `N·Δx`, which rounds).
+    ///
+    /// Errors: fewer than 2 samples, or a length that is not positive and finite.
+    pub fn with_length(
+        n_samples: usize,
+        length: f64,
+        width: BandWidth,
+    ) -> Result<Self, SpectrumError> {
+        if !(length.is_finite() && length > 0.0) {
+            return Err(SpectrumError::InvalidSpacing {
+                spacing: length / n_samples as f64,
+            });
         }
         if n_samples < 2 {
             return Err(SpectrumError::LengthMismatch {
@@ -115,7 +130,6 @@ impl BandAnalyser {
             });
         }
         let analyser = Analyser::new(n_samples, 1)?;
-        let length = n_samples as f64 * spacing;
         let b = width.per_octave() as f64;
         let top = n_samples / 2;
         let index = |m: usize| -> i64 { (b * (m as f64 / length).log2() + 0.5).floor() as i64 };

@@ -175,3 +175,23 @@ fn bad_input_is_an_error() {
         Err(SpectrumError::NonFinite { index: 7, .. })
     ));
 }
+
+#[test]
+fn the_dominant_wavelength_is_the_ring_length_over_the_bin_as_a_user_computes_it() {
+    // L = 3.6 m in 48 samples: N·(L/N) = 3.5999999999999996 m, so a wavelength derived from the
+    // spacing prints as float noise; from the length it is L/m exactly (L/1 = 3.6).
+    let (n, length) = (48, 3.6);
+    assert_ne!(
+        n as f64 * (length / n as f64),
+        length,
+        "the case must show the noise"
+    );
+    let mut bands = BandAnalyser::with_length(n, length, BandWidth::ThirdOctave).unwrap();
+    for m in 1..n / 2 {
+        let u: Vec<f64> = (0..n)
+            .map(|i| (TAU * (m * i) as f64 / n as f64).cos())
+            .collect();
+        let got = bands.analyse(&u).unwrap().dominant_wavelength;
+        assert_eq!(got, length / m as f64, "bin {m}");
+    }
+}
