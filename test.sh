@@ -4,6 +4,10 @@
 # `pip install ./python` and tested with pytest against the release CLI.
 set -euo pipefail
 cd "$(dirname "$0")"
+# The report test (tests/report_browser.rs) loads report.html in headless Chromium.
+if [ ! -x /usr/bin/chromium ]; then
+    apt-get install -y chromium
+fi
 cargo test --workspace
 
 venv=target/py-venv

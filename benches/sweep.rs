@@ -96,7 +96,7 @@ fn benches(c: &mut Criterion) {
                 { "path": "speed", "from": 0.5, "to": 2.0, "n": 16 },
                 { "path": "study.vehicles", "values": [10] }
             ],
-            "columns": ["amplitudes[-1][0]"],
+            "columns": ["harmonics.final.amplitudes[0]"],
         }),
         &root.join("nonlinear"),
     );

@@ -12,7 +12,7 @@ pub use washboard_campaign as campaign;
 pub use washboard_campaign::progress;
 pub use washboard_compute as compute;
 pub use washboard_error as error;
-pub use washboard_outputs::{output, runner, studies};
+pub use washboard_outputs::{output, report, runner, studies, summary_json};
 pub use washboard_plan as plan;
 pub use washboard_plot as plot;
 pub use washboard_scenario as scenario;

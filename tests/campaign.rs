@@ -195,13 +195,11 @@ fn resumes_an_exact_warm_start_without_speed_and_drift() {
     map.remove("digest");
     std::fs::write(&state_path, state.to_string()).unwrap();
     run_in(&dir, &fig7(6), true).unwrap();
-    let summary: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    let passes = summary["passes"].as_array().unwrap();
-    assert_eq!(passes.len(), 6);
-    for p in passes {
-        let residual = p["residual"].as_f64().unwrap();
-        assert!(residual <= 1e-10, "{p}");
+    // passes.csv: row 0 the initial road (no lap), then one row per pass
+    let residuals = crate::csv_table::columns(&dir.join("passes.csv"))["residual"][1..].to_vec();
+    assert_eq!(residuals.len(), 6);
+    for (k, residual) in residuals.iter().enumerate() {
+        assert!(*residual <= 1e-10, "pass {}: {residual}", k + 1);
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -287,8 +285,15 @@ fn resume_validates_every_checkpoint_field() {
     let resumed = run_in(&dir, &fig7(6), true).unwrap();
     let full_dir = out_dir("resume-full");
     let full = run_in(&full_dir, &fig7(6), false).unwrap();
-    for key in ["amplitudes", "phases", "passes"] {
+    for key in ["harmonics", "first_pass", "results"] {
         assert_eq!(full.summary[key], resumed.summary[key], "{key}");
+    }
+    for file in ["cascade.csv", "passes.csv"] {
+        assert_eq!(
+            std::fs::read(full_dir.join(file)).unwrap(),
+            std::fs::read(dir.join(file)).unwrap(),
+            "{file}"
+        );
     }
     assert_eq!(
         std::fs::read(full_dir.join("checkpoint_rows.jsonl")).unwrap(),

@@ -185,9 +185,9 @@ fn array_of<'a>(file: &Path, summary: &'a Value, key: &str, len: usize) -> &'a V
 }
 
 /// The study-specific summary fields of docs/scenarios.md's table, with the shapes that follow from
-/// the (shrunk) input: map `x`, `y`, `values` (y rows of x columns); multipass `amplitudes` and
-/// `phases` (K+1 rows of H columns, row 0 the initial road with base amplitude 1), `per_pass`,
-/// `short_wave`; steady_state `hb1`/`numeric` `{a0, a1, eps}`, `force_harmonics.numeric`
+/// the (shrunk) input: map `x`, `y`, `values` (y rows of x columns); multipass `harmonics`
+/// (`initial` and `final` amplitudes and phases of H harmonics, the initial base amplitude 1),
+/// `results` (of K vehicles), `first_pass`, `short_wave`; steady_state `hb1`/`numeric` `{a0, a1, eps}`, `force_harmonics.numeric`
 /// (H+1 entries), `periodicity_residual`; amplification `V`, `delta_eps`.
 fn check_study_fields(file: &Path, raw: &Value, summary: &Value) {
     let shrunk = {
@@ -222,16 +222,23 @@ fn check_study_fields(file: &Path, raw: &Value, summary: &Value) {
         }
         "multipass" => {
             let (k, h) = (count("vehicles", 100), count("harmonics", 10));
-            for key in ["amplitudes", "phases"] {
-                for row in array_of(file, summary, key, k + 1) {
-                    assert_eq!(row.as_array().map(Vec::len), Some(h), "{}", file.display());
+            let harmonics = &summary["harmonics"];
+            for end in ["initial", "final"] {
+                for key in ["amplitudes", "phases"] {
+                    array_of(file, &harmonics[end], key, h);
                 }
             }
-            // Normalised by the initial base amplitude: row 0, harmonic 1 is 1 (to rounding
-            // of the FFT of a sampled cosine, ~1e-15).
-            let a0 = summary["amplitudes"][0][0].as_f64().unwrap();
+            // Normalised by the initial base amplitude: harmonic 1 of the initial road is 1 (to
+            // rounding of the FFT of a sampled cosine, ~1e-15).
+            let a0 = harmonics["initial"]["amplitudes"][0].as_f64().unwrap();
             assert!((a0 - 1.0).abs() <= 1e-12, "{}: {a0}", file.display());
-            assert!(!summary["per_pass"].is_null(), "{}", file.display());
+            assert_eq!(
+                summary["results"]["vehicles"],
+                json!(k),
+                "{}",
+                file.display()
+            );
+            assert!(!summary["first_pass"].is_null(), "{}", file.display());
             assert!(!summary["short_wave"].is_null(), "{}", file.display());
         }
         "steady_state" => {
@@ -626,6 +633,7 @@ fn a_run_replaces_another_studys_outputs() {
             "force.png",
             "force.svg",
             "notes.txt",
+            "report.html",
             "summary.json"
         ]
     );

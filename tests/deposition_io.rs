@@ -245,11 +245,12 @@ fn a_scaled_decaying_run_resumes_to_the_identical_result_and_refuses_another_sca
     let full = run(&scenario(6, 3), &options(&full_dir, false)).unwrap();
     run(&scenario(2, 3), &options(&part_dir, false)).unwrap();
     let resumed = run(&scenario(6, 3), &options(&part_dir, true)).unwrap();
-    for key in ["amplitudes", "passes", "deposition"] {
-        assert_eq!(full.summary[key], resumed.summary[key], "{key}");
-    }
-    let read = |d: &TempDir| std::fs::read(d.0.join("out/road_final.csv")).unwrap();
-    assert_eq!(read(&full_dir), read(&part_dir));
+    crate::csv_table::assert_same_run(
+        &full.summary,
+        &resumed.summary,
+        &full_dir.0.join("out"),
+        &part_dir.0.join("out"),
+    );
     // the checkpoint of M = 3 is not that of M = 2
     assert!(run(&scenario(8, 2), &options(&part_dir, true)).is_err());
 }

@@ -2,7 +2,6 @@
 //! CSV files of the same run (`passes.csv`, `cascade.csv`), written here independently.
 
 use serde_json::{Value, json};
-use std::collections::HashMap;
 use std::path::PathBuf;
 use washboard::runner::{RunOptions, run};
 use washboard::scenario::from_value;
@@ -13,21 +12,7 @@ fn out_dir(tag: &str) -> PathBuf {
     dir
 }
 
-/// A CSV file as columns by header name (empty cells as NaN).
-fn columns(path: &std::path::Path) -> HashMap<String, Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
-    let mut out: HashMap<String, Vec<f64>> = header.iter().map(|h| (h.clone(), vec![])).collect();
-    for line in lines {
-        for (h, cell) in header.iter().zip(line.split(',')) {
-            out.get_mut(h)
-                .unwrap()
-                .push(cell.parse().unwrap_or(f64::NAN));
-        }
-    }
-    out
-}
+use crate::csv_table::columns;
 
 fn close(a: f64, b: f64, what: &str) {
     // the CSVs hold the shortest round-trip form of the same f64s: equal to the last bit, and
@@ -79,6 +64,7 @@ fn every_headline_number_equals_its_computation_from_the_csvs() {
     close(f(&r["iri_m_per_km"]["max"]), max, "max IRI");
     assert_eq!(r["iri_m_per_km"]["max_at"], json!(max_at));
     for (level, first) in r["iri_first_reached"].as_object().unwrap() {
+        // the levels' keys are their values in m/km (this run has no `stop`)
         let level: f64 = level.parse().unwrap();
         assert_eq!(
             *first,
@@ -167,6 +153,11 @@ fn a_stop_threshold_met_by_the_initial_road_is_warned_about() {
     )
     .unwrap();
     assert_eq!(report.summary["status"], "stopped");
+    // the threshold's first crossing: the initial road (its IRI is far above 1e-6 m/km)
+    assert_eq!(
+        report.summary["results"]["iri_first_reached"]["stop"],
+        json!(0)
+    );
     assert!(
         report
             .warnings
@@ -176,4 +167,61 @@ fn a_stop_threshold_met_by_the_initial_road_is_warned_about() {
         report.warnings
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `summary.json` opens with `study`, `name`, `description`, `status`, `results` (in this order,
+/// before every detail) and holds no per-vehicle array: its size does not grow with K.
+#[test]
+fn the_summary_opens_with_its_headline_and_stays_small_whatever_k() {
+    let path = format!(
+        "{}/scenarios/fig7-bilinear.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut sizes = Vec::new();
+    for vehicles in [4, 40] {
+        let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        v["study"]["vehicles"] = json!(vehicles);
+        v["study"]["harmonics"] = json!(3);
+        v["road"]["ring_wavelengths"] = json!(2);
+        let s = from_value(v, "small").unwrap();
+        let dir = out_dir(&format!("small-{vehicles}"));
+        run(
+            &s,
+            &RunOptions {
+                out: Some(dir.clone()),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        // the top-level keys are the lines indented by exactly two spaces
+        let top: Vec<&str> = text
+            .lines()
+            .filter(|l| l.starts_with("  \"") && !l.starts_with("   "))
+            .map(|l| l[3..].split('"').next().unwrap())
+            .collect();
+        assert_eq!(
+            top[..5],
+            ["study", "name", "description", "status", "results"],
+            "{top:?}"
+        );
+        // no array as long as the vehicles (the per-vehicle rows are in the CSVs)
+        fn longest(v: &Value) -> usize {
+            match v {
+                Value::Array(a) => a.iter().map(longest).max().unwrap_or(0).max(a.len()),
+                Value::Object(m) => m.values().map(longest).max().unwrap_or(0),
+                _ => 0,
+            }
+        }
+        let summary: Value = serde_json::from_str(&text).unwrap();
+        assert!(
+            longest(&summary) < vehicles.max(5),
+            "an array of {}",
+            longest(&summary)
+        );
+        sizes.push(text.len());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    // 10× the vehicles: the same fields, a few digits more at most
+    assert!(sizes[1] < sizes[0] + 200, "{sizes:?}");
 }

@@ -11,8 +11,10 @@
 //!   two independent solvers and must agree; a rigid road (p = 0) must not change; the result
 //!   must not depend on the resolution once the contact patch makes the problem well posed.
 
+use crate::csv_table::{columns, harmonics_row};
 use num_complex::Complex64;
 use serde_json::{Value, json};
+use std::collections::HashMap;
 use std::f64::consts::TAU;
 use std::path::PathBuf;
 use washboard::harmonic::linear::{LinearVehicle, contact_patch_factor};
@@ -30,8 +32,23 @@ fn out_dir(tag: &str) -> PathBuf {
     dir
 }
 
-/// Runs a scenario JSON into a fresh folder and returns its summary.
-fn run_json(tag: &str, scenario: Value) -> Value {
+/// A finished run: its summary and its per-vehicle tables `cascade.csv` and `passes.csv` (read
+/// before the folder is removed); indexing it reads the summary.
+struct Run {
+    summary: Value,
+    cascade: HashMap<String, Vec<f64>>,
+    passes: HashMap<String, Vec<f64>>,
+}
+
+impl std::ops::Index<&str> for Run {
+    type Output = Value;
+    fn index(&self, key: &str) -> &Value {
+        &self.summary[key]
+    }
+}
+
+/// Runs a scenario JSON into a fresh folder and returns its summary and tables.
+fn run_json(tag: &str, scenario: Value) -> Run {
     let s = from_value(scenario, tag).expect("valid scenario");
     let dir = out_dir(tag);
     let report = run(
@@ -42,8 +59,13 @@ fn run_json(tag: &str, scenario: Value) -> Value {
         },
     )
     .expect("run");
+    let out = Run {
+        summary: report.summary,
+        cascade: columns(&dir.join("cascade.csv")),
+        passes: columns(&dir.join("passes.csv")),
+    };
     let _ = std::fs::remove_dir_all(&dir);
-    report.summary
+    out
 }
 
 /// The scenario file with overrides applied to its JSON tree.
@@ -61,13 +83,10 @@ fn scenario_file(name: &str, overrides: &[(&str, Value)]) -> Value {
     v
 }
 
-fn row(summary: &Value, key: &str, k: usize) -> Vec<f64> {
-    summary[key][k]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
+/// Row `k` (0 = the initial road) of `cascade.csv`'s columns `prefix1 … prefixH`: `A` the
+/// amplitudes, `phi` the phases, `hb1_A` a prediction's amplitudes.
+fn row(run: &Run, prefix: &str, k: usize) -> Vec<f64> {
+    harmonics_row(&run.cascade, prefix, k)
 }
 
 fn wrap(phase: f64) -> f64 {
@@ -101,7 +120,7 @@ fn multipass_json(
 
 /// Checks the base harmonic against `(1 + p G f²)^k` from the frequency response.
 fn assert_follows_linear_theory(
-    summary: &Value,
+    summary: &Run,
     vehicle: &LinearVehicle,
     speed: f64,
     p: f64,
@@ -117,10 +136,10 @@ fn assert_follows_linear_theory(
         (v - 1.0).abs() > 1e-3,
         "{what}: the test needs a visible change per pass, V = {v}"
     );
-    let phase0 = row(summary, "phases", 0)[0];
-    let vehicles = summary["amplitudes"].as_array().unwrap().len() - 1;
+    let phase0 = row(summary, "phi", 0)[0];
+    let vehicles = summary.cascade["vehicle"].len() - 1;
     for k in 1..=vehicles {
-        let amp = row(summary, "amplitudes", k)[0];
+        let amp = row(summary, "A", k)[0];
         let expected = v.powi(k as i32);
         // 1e-6 relative: the bound. The remaining error is the spline's interpolation of
         // what the wheel sees, (Ω_w Δx)⁴/384 ≈ 1e-9 at 256 samples per wavelength, times p|G|.
@@ -128,7 +147,7 @@ fn assert_follows_linear_theory(
             (amp - expected).abs() <= 1e-6 * expected,
             "{what}: vehicle {k}: A = {amp}, V^k = {expected}"
         );
-        let moved = wrap(row(summary, "phases", k)[0] - phase0 - k as f64 * de);
+        let moved = wrap(row(summary, "phi", k)[0] - phase0 - k as f64 * de);
         assert!(
             moved.abs() <= 1e-6,
             "{what}: vehicle {k}: phase off k·Δε by {moved}"
@@ -174,7 +193,7 @@ fn linear_quarter_car_point_contact_carries_the_cell_mean_factor() {
     let cell = contact_patch_factor(k_w, WAVELENGTH / samples as f64);
     let factor = Complex64::new(1.0, 0.0) + lin.passage_gain(speed, k_w).unwrap() * (p * cell);
     for k in 1..=20 {
-        let amp = row(&summary, "amplitudes", k)[0];
+        let amp = row(&summary, "A", k)[0];
         let expected = factor.norm().powi(k as i32);
         assert!(
             (amp - expected).abs() <= 1e-6 * expected,
@@ -215,10 +234,10 @@ fn rigid_road_does_not_change() {
         0.5,
     );
     let summary = run_json("rigid", multipass_json(v, 0.8, 0.0, 5, 64, "auto"));
-    let first = row(&summary, "amplitudes", 0);
+    let first = row(&summary, "A", 0);
     for k in 1..=5 {
         assert_eq!(
-            row(&summary, "amplitudes", k),
+            row(&summary, "A", k),
             first,
             "p = 0 must leave the road exactly as it was"
         );
@@ -232,7 +251,11 @@ fn where_the_wheel_presses_harder_the_road_goes_down() {
     // a positive p amplifies without moving the pattern (V > 1, |Δε| small).
     let v = quarter_car_json(json!({ "stiffness": 1.0, "damping": 0.05 }), 0.0);
     let summary = run_json("sign", multipass_json(v, 0.3, 0.1, 1, 64, "exact"));
-    let per_pass = &summary["per_pass"][0];
+    let per_pass = &summary["first_pass"];
+    assert_eq!(
+        per_pass["V"].as_f64(),
+        Some(summary.passes["base_growth_v"][1])
+    );
     assert!(
         per_pass["V"].as_f64().unwrap() > 1.0,
         "troughs deepen: {per_pass}"
@@ -249,7 +272,7 @@ fn final_amplitudes(
     samples: usize,
     method: &str,
     extra: &[(&str, Value)],
-) -> (Vec<f64>, Value) {
+) -> (Vec<f64>, Run) {
     let mut overrides = vec![
         ("road.samples_per_wavelength", json!(samples)),
         (
@@ -262,7 +285,7 @@ fn final_amplitudes(
         &format!("{name}-{samples}-{method}"),
         scenario_file(name, &overrides),
     );
-    (row(&summary, "amplitudes", 100), summary)
+    (row(&summary, "A", 100), summary)
 }
 
 #[test]
@@ -284,9 +307,9 @@ fn coulomb_keeps_half_wave_symmetry_over_100_vehicles() {
         }
     }
     // HB1 predicts the same selection (and MHB too).
-    let hb1 = &summary["predictions"]["hb1"]["amplitudes"][100];
+    let hb1 = row(&summary, "hb1_A", 100);
     for j in (2..=10).step_by(2) {
-        assert!(hb1[j - 1].as_f64().unwrap() < 1e-12 * base);
+        assert!(hb1[j - 1] < 1e-12 * base);
     }
 }
 
@@ -300,12 +323,7 @@ fn bilinear_carves_every_harmonic_where_first_order_hb_predicts_even_ones_only()
             "harmonic {j} must be present (paper Fig. 7): {amp}"
         );
     }
-    let hb1: Vec<f64> = summary["predictions"]["hb1"]["amplitudes"][100]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let hb1 = row(&summary, "hb1_A", 100);
     for j in (3..=9).step_by(2) {
         assert!(
             hb1[j - 1] < 1e-12 * base,
@@ -318,12 +336,7 @@ fn bilinear_carves_every_harmonic_where_first_order_hb_predicts_even_ones_only()
     }
     // The multi-harmonic balance, applied pass by pass, does see them: within 5 % for j ≤ 5
     // (measured ~1 %: MHB with H = 10 truncates the force's kinks, docs/numerics.md).
-    let mhb: Vec<f64> = summary["predictions"]["mhb"]["amplitudes"][100]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let mhb = row(&summary, "mhb_A", 100);
     for j in 1..=5 {
         assert!(
             (mhb[j - 1] - a[j - 1]).abs() <= 0.05 * a[j - 1],
@@ -371,24 +384,15 @@ fn exact_propagation_and_adaptive_integrator_agree_over_100_vehicles() {
     }
 }
 
-/// A resumed run's summary (amplitudes, phases, per-pass rows, passes) and final road equal an
-/// uninterrupted run's, bit for bit.
+/// A resumed run's summary (harmonics, first pass, results), its per-vehicle tables and final
+/// road equal an uninterrupted run's, bit for bit.
 fn assert_resumed_identically(
     full: &washboard::runner::RunReport,
     resumed: &washboard::runner::RunReport,
     dir_full: &std::path::Path,
     dir: &std::path::Path,
 ) {
-    for key in ["amplitudes", "phases", "per_pass", "passes"] {
-        assert_eq!(
-            full.summary[key], resumed.summary[key],
-            "{key} must be bit-identical after --resume"
-        );
-    }
-    assert_eq!(
-        std::fs::read(dir_full.join("road_final.csv")).unwrap(),
-        std::fs::read(dir.join("road_final.csv")).unwrap()
-    );
+    crate::csv_table::assert_same_run(&full.summary, &resumed.summary, dir_full, dir);
 }
 
 /// The two-mass exact path's warm start carries its recorded drift and drift change through
@@ -498,8 +502,9 @@ fn lift_off_is_flagged_never_silent() {
             ],
         ),
     );
-    assert_eq!(summary["lift_off_vehicles"], json!([1, 2, 3]));
-    assert!(summary["passes"][0]["min_contact_force"].as_f64().unwrap() < 0.0);
+    assert_eq!(summary["lift_off_passes"], json!(3));
+    assert_eq!(summary["results"]["first_lift_off_vehicle"], json!(1));
+    assert!(summary.passes["wheel_min_contact_force_n"][1] < 0.0);
     assert!(
         summary["warnings"]
             .as_array()
@@ -518,12 +523,12 @@ fn lift_off_is_flagged_never_silent() {
             &[("gravity", json!(1.4)), ("study.vehicles", json!(3))],
         ),
     );
-    assert_eq!(summary["lift_off_vehicles"], json!([1, 2, 3]));
-    let first = &summary["passes"][0];
-    assert!(first["min_contact_force"].as_f64().unwrap() >= 0.0);
+    assert_eq!(summary["lift_off_passes"], json!(3));
+    let first = |column: &str| summary.passes[column][1];
+    assert!(first("wheel_min_contact_force_n") >= 0.0);
     // one flight per ripple: the ring holds 8 wavelengths
-    assert_eq!(first["flights"].as_u64().unwrap(), 8);
-    let fraction = first["contact_fraction"].as_f64().unwrap();
+    assert_eq!(first("flights"), 8.0);
+    let fraction = first("contact_fraction");
     assert!(fraction > 0.0 && fraction < 1.0, "{fraction}");
     assert!(
         summary["warnings"]
@@ -572,7 +577,7 @@ fn measured_profile_file_runs_like_the_same_road_given_analytically() {
     from_file["road"]["profile"] = json!({ "type": "file", "path": csv, "wavelength": WAVELENGTH });
     let a = run_json("file-a", analytic);
     let b = run_json("file-b", from_file);
-    let (ra, rb) = (row(&a, "amplitudes", 5), row(&b, "amplitudes", 5));
+    let (ra, rb) = (row(&a, "A", 5), row(&b, "A", 5));
     for (x, y) in ra.iter().zip(&rb) {
         assert!((x - y).abs() <= 1e-14 * ra[0], "{ra:?} vs {rb:?}");
     }

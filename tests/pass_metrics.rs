@@ -146,7 +146,7 @@ fn a_linear_car_grows_iri_and_rms_by_v_per_pass() {
     let f = contact_patch_factor(k_w, a);
     let v = (Complex64::new(1.0, 0.0) + lin.passage_gain(speed, k_w).unwrap() * (p * f * f)).norm();
     assert!((v - 1.0).abs() > 1e-3, "a visible change per pass: V = {v}");
-    let (summary, passes, spectrum) = run_tables("linear", scenario(p, vehicles, samples));
+    let (_, passes, spectrum) = run_tables("linear", scenario(p, vehicles, samples));
     let iri = passes.numbers("iri_m_per_km");
     let rms = passes.numbers("rms_m");
     let growth = passes.column("base_growth_v");
@@ -171,10 +171,9 @@ fn a_linear_car_grows_iri_and_rms_by_v_per_pass() {
     // Contact forces: one wheel, so the metrics' minimum is the lap's min_contact_force; the
     // lap stays in contact (A = 1 cm on a soft car), so the lift-off fraction is 0.
     let min = passes.column("min_contact_force_n");
+    let wheel = passes.column("wheel_min_contact_force_n");
     for k in 1..=vehicles {
-        let lap = summary["passes"][k - 1]["min_contact_force"]
-            .as_f64()
-            .unwrap();
+        let lap = wheel[k].unwrap();
         let m = min[k].unwrap();
         assert!(
             (m - lap).abs() <= 1e-12 * lap.abs(),

@@ -10,7 +10,8 @@ use washboard::runner::{RunOptions, run};
 use washboard::scenario::from_value;
 use washboard::vehicle::{QuarterCar, Suspension};
 
-fn run_json(tag: &str, scenario: serde_json::Value) -> serde_json::Value {
+/// Runs a scenario and returns its `cascade.csv` by column (read before the folder goes).
+fn run_json(tag: &str, scenario: serde_json::Value) -> std::collections::HashMap<String, Vec<f64>> {
     let s = from_value(scenario, tag).expect("valid scenario");
     let dir = std::env::temp_dir().join(format!("washboard-pt-{}-{tag}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -22,8 +23,13 @@ fn run_json(tag: &str, scenario: serde_json::Value) -> serde_json::Value {
         },
     )
     .expect("run");
+    let cascade = crate::csv_table::columns(&dir.join("cascade.csv"));
+    assert_eq!(
+        report.summary["harmonics"]["final"]["amplitudes"][0].as_f64(),
+        cascade["A1"].last().copied()
+    );
     let _ = std::fs::remove_dir_all(&dir);
-    report.summary
+    cascade
 }
 
 #[test]
@@ -57,8 +63,8 @@ fn a_coarse_point_contact_cascade_grows_by_the_predicted_factor_with_the_cell_fa
         (without - factor.norm()).abs() > 5e-5,
         "the cell factor must matter here"
     );
-    let amp = |k: usize| summary["amplitudes"][k][0].as_f64().unwrap();
-    let phase = |k: usize| summary["phases"][k][0].as_f64().unwrap();
+    let amp = |k: usize| summary["A1"][k];
+    let phase = |k: usize| summary["phi1"][k];
     let mut worst = 0.0_f64;
     for k in 1..=vehicles {
         let measured = amp(k) / amp(k - 1);
@@ -90,9 +96,7 @@ fn a_coarse_point_contact_cascade_grows_by_the_predicted_factor_with_the_cell_fa
         "without the cell factor: {uncorrected}"
     );
     // The campaign's linear prediction carries the same factor.
-    let predicted = summary["predictions"]["linear"]["amplitudes"][vehicles][0]
-        .as_f64()
-        .unwrap();
+    let predicted = summary["linear_A1"][vehicles];
     let expected = factor.norm().powi(vehicles as i32) * amp(0);
     assert!(
         (predicted - expected).abs() <= 1e-12 * expected,

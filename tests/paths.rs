@@ -61,11 +61,9 @@ fn set_reaches_a_class_share_and_the_run_drives_that_mix() {
     // passes is 7 and 3 exactly (the file's 0.9/0.1 would be 9 and 1).
     assert_eq!(classes[0]["passes"], json!(7));
     assert_eq!(classes[1]["passes"], json!(3));
-    let truck_passes = summary["passes"]
-        .as_array()
-        .unwrap()
+    let truck_passes = crate::csv_table::text_column(&out.join("passes.csv"), "class")
         .iter()
-        .filter(|p| p["class"] == "truck")
+        .filter(|c| *c == "truck")
         .count();
     assert_eq!(truck_passes, 3);
 }

@@ -30,11 +30,12 @@ fn run_in(v: &Value, dir: &Path, resume: bool) -> RunReport {
     .expect("run")
 }
 
-/// The summary of a run and the per-pass mean settlement [m] (`passes.csv`'s `settlement_m`,
-/// positive down) of vehicles 1..=K.
-fn summary_and_settlements(tag: &str, v: &Value) -> (Value, Vec<f64>) {
+/// A run's `cascade.csv` (by column) and the per-pass mean settlement [m] (`passes.csv`'s
+/// `settlement_m`, positive down) of vehicles 1..=K.
+fn summary_and_settlements(tag: &str, v: &Value) -> (Table, Vec<f64>) {
     let dir = out_dir(tag);
-    let report = run_in(v, &dir, false);
+    run_in(v, &dir, false);
+    let cascade = crate::csv_table::columns(&dir.join("cascade.csv"));
     let csv = std::fs::read_to_string(dir.join("passes.csv")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let mut lines = csv.lines();
@@ -46,10 +47,14 @@ fn summary_and_settlements(tag: &str, v: &Value) -> (Value, Vec<f64>) {
         .filter(|c| c[vehicle].parse::<usize>().unwrap() > 0)
         .map(|c| c[settlement].parse::<f64>().unwrap())
         .collect();
-    (report.summary, settled)
+    (cascade, settled)
 }
 
-fn summary(tag: &str, v: &Value) -> Value {
+/// A CSV table by column.
+type Table = std::collections::HashMap<String, Vec<f64>>;
+
+/// A run's `cascade.csv` by column.
+fn summary(tag: &str, v: &Value) -> Table {
     summary_and_settlements(tag, v).0
 }
 
@@ -68,8 +73,10 @@ fn scenario(deformation: Value, contact_length: f64, samples: usize, vehicles: u
     })
 }
 
-fn base(s: &Value, key: &str, k: usize) -> f64 {
-    s[key][k][0].as_f64().unwrap()
+/// The base harmonic's column `key` (`A`: amplitude, `phi`: phase, `linear_A`: the linear
+/// prediction) of `cascade.csv` after vehicle `k`.
+fn base(s: &Table, key: &str, k: usize) -> f64 {
+    s[&format!("{key}1")][k]
 }
 
 #[test]
@@ -87,7 +94,7 @@ fn on_a_rigid_road_relaxation_damps_the_mode_by_exactly_exp_minus_d_k2() {
     let s = summary("relax", &v);
     for n in 1..=10 {
         let expected = (-(n as f64) * d).exp();
-        let got = base(&s, "amplitudes", n);
+        let got = base(&s, "A", n);
         assert!(
             (got - expected).abs() <= 1e-12 * expected,
             "pass {n}: {got} vs {expected}"
@@ -108,10 +115,7 @@ fn transport_keeps_the_road_mean_every_pass() {
         8,
     );
     let (s, settled) = summary_and_settlements("transport-mean", &v);
-    assert!(
-        (base(&s, "amplitudes", 8) - 1.0).abs() > 1e-4,
-        "transport must act"
-    );
+    assert!((base(&s, "A", 8) - 1.0).abs() > 1e-4, "transport must act");
     assert_eq!(settled.len(), 8);
     for (k, m) in settled.iter().enumerate() {
         assert!(m.abs() <= 1e-13, "pass {}: mean moved by {m}", k + 1);
@@ -154,19 +158,17 @@ fn a_linear_car_follows_the_pass_theory_with_relaxation_and_transport() {
     );
     for k in 1..=20 {
         let expected = factor.norm().powi(k as i32);
-        let got = base(&s, "amplitudes", k);
+        let got = base(&s, "A", k);
         assert!(
             (got - expected).abs() <= 1e-6 * expected,
             "pass {k}: {got} vs {expected}"
         );
-        let turn = base(&s, "phases", k) - base(&s, "phases", 0) - k as f64 * factor.arg();
+        let turn = base(&s, "phi", k) - base(&s, "phi", 0) - k as f64 * factor.arg();
         let turn = (turn + std::f64::consts::PI).rem_euclid(TAU) - std::f64::consts::PI;
         assert!(turn.abs() <= 1e-6, "pass {k}: phase off by {turn}");
     }
     // The campaign's own linear prediction is the same theory.
-    let predicted = s["predictions"]["linear"]["amplitudes"][20][0]
-        .as_f64()
-        .unwrap();
+    let predicted = base(&s, "linear_A", 20);
     let expected = factor.norm().powi(20);
     assert!((predicted - expected).abs() <= 1e-12 * expected);
 }
@@ -229,13 +231,7 @@ fn a_run_with_every_road_law_resumes_to_the_identical_result() {
         "the checkpoint holds S_i"
     );
     let resumed = run_in(&v(10), &dir, true);
-    for key in ["amplitudes", "phases", "per_pass", "passes"] {
-        assert_eq!(full.summary[key], resumed.summary[key], "{key}");
-    }
-    assert_eq!(
-        std::fs::read(full_dir.join("road_final.csv")).unwrap(),
-        std::fs::read(dir.join("road_final.csv")).unwrap()
-    );
+    crate::csv_table::assert_same_run(&full.summary, &resumed.summary, &full_dir, &dir);
     let _ = std::fs::remove_dir_all(&full_dir);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -266,7 +262,11 @@ fn a_format_4_checkpoint_resumes_while_hardening_is_off() {
     map.remove("digest");
     std::fs::write(&path, state.to_string()).unwrap();
     let resumed = run_in(&v(6), &dir, true);
-    assert_eq!(full.summary["amplitudes"], resumed.summary["amplitudes"]);
+    assert_eq!(full.summary["harmonics"], resumed.summary["harmonics"]);
+    assert_eq!(
+        std::fs::read(full_dir.join("cascade.csv")).unwrap(),
+        std::fs::read(dir.join("cascade.csv")).unwrap()
+    );
     // (Under a hardening run a format-4 state is refused: crates/outputs/src/checkpoint.rs.)
     let _ = std::fs::remove_dir_all(&full_dir);
     let _ = std::fs::remove_dir_all(&dir);

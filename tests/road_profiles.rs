@@ -276,10 +276,14 @@ fn a_multipass_run_on_an_iso8608_road() {
         },
     )
     .unwrap();
-    let amplitudes = report.summary["amplitudes"].as_array().unwrap();
-    assert_eq!(amplitudes.len(), 3, "K + 1 rows");
+    let cascade = crate::csv_table::columns(&dir.join("cascade.csv"));
+    assert_eq!(cascade["A1"].len(), 3, "K + 1 rows");
     // row 0 is normalised by the initial base amplitude: 1 for harmonic 1
-    assert_eq!(amplitudes[0][0].as_f64().unwrap(), 1.0);
+    assert_eq!(cascade["A1"][0], 1.0);
+    assert_eq!(
+        report.summary["harmonics"]["initial"]["amplitudes"][0],
+        json!(1.0)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

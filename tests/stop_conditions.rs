@@ -86,7 +86,7 @@ fn the_run_stops_at_the_first_pass_with_v_to_the_k_above_the_ratio() {
     assert_eq!(stopped["planned_vehicles"], 20);
     let value = stopped["value"].as_f64().unwrap();
     assert!((value - v.powi(4)).abs() <= 1e-6 * value, "{value} vs V^4");
-    assert_eq!(summary["amplitudes"].as_array().unwrap().len(), 5);
+    assert_eq!(summary["results"]["vehicles"], json!(4));
     let passes = std::fs::read_to_string(dir.join("passes.csv")).unwrap();
     assert_eq!(
         passes.lines().count(),
@@ -101,7 +101,13 @@ fn the_run_stops_at_the_first_pass_with_v_to_the_k_above_the_ratio() {
     )
     .unwrap();
     assert!(summary.get("stopped").is_none());
-    assert_eq!(summary["amplitudes"].as_array().unwrap().len(), 7);
+    assert_eq!(summary["results"]["vehicles"], json!(6));
+    let cascade = std::fs::read_to_string(dir.join("cascade.csv")).unwrap();
+    assert_eq!(
+        cascade.lines().count(),
+        1 + 7,
+        "header, initial road, 6 vehicles"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -65,7 +65,7 @@ fn fig7_sweep() -> Value {
             { "path": "study.vehicles", "values": [3] },
             { "path": "road.ring_wavelengths", "values": [2] }
         ],
-        "columns": ["amplitudes[-1][0]", "amplitudes[-1][1]", "per_pass[0].V", "name"]
+        "columns": ["harmonics.final.amplitudes[0]", "harmonics.final.amplitudes[1]", "first_pass.V", "name"]
     })
 }
 
@@ -143,9 +143,9 @@ fn the_table_does_not_depend_on_jobs_and_equals_each_case_run_alone() {
             "vehicle.suspension.damping",
             "study.vehicles",
             "road.ring_wavelengths",
-            "amplitudes[-1][0]",
-            "amplitudes[-1][1]",
-            "per_pass[0].V",
+            "harmonics.final.amplitudes[0]",
+            "harmonics.final.amplitudes[1]",
+            "first_pass.V",
             "name",
             "status",
             "exit_code",
@@ -184,14 +184,18 @@ fn the_table_does_not_depend_on_jobs_and_equals_each_case_run_alone() {
                 "{f}"
             );
         }
-        // The tabulated cells are the alone run's summary values, exactly.
-        let a0 = s_alone["amplitudes"].as_array().unwrap().last().unwrap()[0]
-            .as_f64()
-            .unwrap();
-        assert_eq!(row[5].parse::<f64>().unwrap(), a0);
+        // The tabulated cells are the alone run's values, exactly: A1 of cascade.csv's last
+        // row, V of passes.csv's first vehicle.
+        let cascade = crate::csv_table::columns(&alone.join("cascade.csv"));
+        let passes = crate::csv_table::columns(&alone.join("passes.csv"));
         assert_eq!(
-            row[7].parse::<f64>().unwrap(),
-            s_alone["per_pass"][0]["V"].as_f64().unwrap()
+            row[5].parse::<f64>().unwrap(),
+            *cascade["A1"].last().unwrap()
+        );
+        assert_eq!(row[7].parse::<f64>().unwrap(), passes["base_growth_v"][1]);
+        assert_eq!(
+            s_alone["first_pass"]["V"].as_f64(),
+            Some(passes["base_growth_v"][1])
         );
         assert_eq!(row[8], "fig7-bilinear");
     }
@@ -350,7 +354,7 @@ fn a_failing_case_is_recorded_and_the_others_go_on() {
         { "path": "study.vehicles", "values": [2] },
         { "path": "solver.passage", "values": ["periodic"] }
     ]);
-    sweep["columns"] = json!(["amplitudes[-1][0]", "amplitude"]);
+    sweep["columns"] = json!(["harmonics.final.amplitudes[0]", "amplitude"]);
     let file = write_sweep(&dir, &sweep);
     let out = dir.join("out");
     let output = run(&[
@@ -538,13 +542,16 @@ fn the_shipped_sweep_validates_and_its_cases_run() {
     assert_eq!(merged.status.code(), Some(1), "12 cases missing");
     let rows = table(&out);
     assert_eq!(rows.len(), 15);
-    assert_eq!(rows[1..].iter().filter(|r| r[8] == "ok").count(), 2);
+    assert_eq!(rows[1..].iter().filter(|r| r[9] == "ok").count(), 2);
     // The linear damper (bilinear = 0) carves no second harmonic: round-off only.
     let linear = rows[1..]
         .iter()
-        .find(|r| r[8] == "ok" && r[2] == "0")
+        .find(|r| r[9] == "ok" && r[2] == "0")
         .unwrap();
     assert!(linear[5].parse::<f64>().unwrap() < 1e-12, "{linear:?}");
+    // the last column is the headline IRI after the last vehicle: a roughness, > 0
+    assert_eq!(rows[0][8], "results.iri_m_per_km.final");
+    assert!(linear[8].parse::<f64>().unwrap() > 0.0, "{linear:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -642,5 +649,88 @@ fn duplicate_keys_in_a_sweep_or_its_base_are_refused() {
         "{stderr}"
     );
     assert!(!out.exists(), "nothing written");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The paths of every leaf of a JSON object (`a.b.c`), in key order.
+fn leaf_paths(value: &Value, prefix: &str, out: &mut Vec<String>) {
+    match value {
+        Value::Object(map) => {
+            for (k, v) in map {
+                leaf_paths(v, &format!("{prefix}.{k}"), out);
+            }
+        }
+        _ => out.push(prefix.to_string()),
+    }
+}
+
+#[test]
+fn every_headline_result_is_a_sweep_column_equal_to_the_case_summary() {
+    // A stop threshold too, so that its first crossing (`iri_first_reached.stop`) is a column.
+    let dir = fresh("headline-columns");
+    let mut sweep = fig7_sweep();
+    sweep["axes"][0] = json!({ "path": "speed", "values": [0.8, 1.5] });
+    sweep["axes"][1] = json!({ "path": "study.stop.iri", "values": [1e3] });
+    // The columns: every leaf of a case's `results` block, found from one run of the base.
+    let probe = dir.join("probe");
+    ok(&run(&[
+        "run",
+        &scenario("fig7-bilinear.json"),
+        "--set",
+        "study.vehicles=3",
+        "--set",
+        "road.ring_wavelengths=2",
+        "--set",
+        "study.stop.iri=1000",
+        "--out",
+        probe.to_str().unwrap(),
+    ]));
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(probe.join("summary.json")).unwrap())
+            .unwrap();
+    let mut columns = Vec::new();
+    leaf_paths(&summary["results"], "results", &mut columns);
+    assert!(
+        columns.len() >= 20
+            && columns
+                .iter()
+                .any(|c| c == "results.iri_first_reached.stop"),
+        "{columns:?}"
+    );
+    sweep["columns"] = json!(columns);
+    let file = write_sweep(&dir, &sweep);
+    let out = dir.join("out");
+    ok(&run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let rows = table(&out);
+    let first_column = rows[0].iter().position(|h| *h == columns[0]).unwrap();
+    for row in &rows[1..] {
+        let case: Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("cases").join(&row[0]).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        for (i, path) in columns.iter().enumerate() {
+            let mut field = &case;
+            for key in path.split('.') {
+                field = &field[key];
+            }
+            let cell = &row[first_column + i];
+            match field {
+                Value::Null => assert_eq!(cell, "", "{path}"),
+                Value::Bool(b) => assert_eq!(cell, &b.to_string(), "{path}"),
+                Value::Number(n) => assert_eq!(
+                    cell.parse::<f64>().unwrap(),
+                    n.as_f64().unwrap(),
+                    "{path} of case {}",
+                    row[0]
+                ),
+                other => panic!("{path}: a headline field is a number, a bool or null: {other}"),
+            }
+        }
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -159,7 +159,8 @@ fn a_one_class_fleet_equals_the_single_vehicle_run_bit_for_bit() {
                 };
                 assert_eq!(rows(a), rows(b), "checkpoint_rows.jsonl");
             }
-            "summary.json" => {}
+            // The summary's page shows the scenario, which differs (traffic in place of vehicle).
+            "summary.json" | "report.html" => {}
             _ => assert!(a == b, "{name} differs"),
         }
     }
@@ -167,15 +168,6 @@ fn a_one_class_fleet_equals_the_single_vehicle_run_bit_for_bit() {
     for (key, value) in s1.as_object().unwrap() {
         match key.as_str() {
             "elapsed_s" => {}
-            "passes" => {
-                let mut stripped = s2["passes"].clone();
-                for entry in stripped.as_array_mut().unwrap() {
-                    let entry = entry.as_object_mut().unwrap();
-                    assert_eq!(entry.remove("class"), Some(json!("car")));
-                    assert_eq!(entry.remove("speed"), Some(json!(0.8)));
-                }
-                assert_eq!(value, &stripped, "summary passes");
-            }
             _ => assert_eq!(value, &s2[key], "summary {key}"),
         }
     }
@@ -197,24 +189,15 @@ fn the_run_is_the_same_on_one_and_two_threads_and_on_a_rerun() {
         let summary = pool.install(|| run_into(&scenario, &dir, false));
         let road = std::fs::read(dir.join("road_final.csv")).unwrap();
         let passes = std::fs::read(dir.join("passes.csv")).unwrap();
-        results.push((
-            summary["passes"].clone(),
-            summary["amplitudes"].clone(),
-            road,
-            passes,
-        ));
+        let cascade = std::fs::read(dir.join("cascade.csv")).unwrap();
+        let classes = crate::csv_table::text_column(&dir.join("passes.csv"), "class");
+        results.push((summary["results"].clone(), cascade, road, passes, classes));
         let _ = std::fs::remove_dir_all(&dir);
     }
     assert!(results[0] == results[1], "1 and 2 threads differ");
     assert!(results[0] == results[2], "a re-run differs");
     // Both classes drove (seed 11): the check is not vacuous.
-    let classes: Vec<&str> = results[0]
-        .0
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["class"].as_str().unwrap())
-        .collect();
+    let classes: Vec<&str> = results[0].4.iter().map(String::as_str).collect();
     assert!(
         classes.contains(&"car") && classes.contains(&"truck"),
         "{classes:?}"
@@ -244,10 +227,10 @@ fn resume_regenerates_the_sequence_and_continues_bit_for_bit() {
     let s_full = run_into(&scenario(14), &full, false);
     run_into(&scenario(6), &part, false);
     let s_resumed = run_into(&scenario(14), &part, true);
-    for key in ["amplitudes", "phases", "per_pass", "passes", "traffic"] {
+    for key in ["harmonics", "first_pass", "results", "traffic"] {
         assert_eq!(s_full[key], s_resumed[key], "{key} after --resume");
     }
-    for f in ["road_final.csv", "passes.csv", "road.crg"] {
+    for f in ["road_final.csv", "passes.csv", "cascade.csv", "road.crg"] {
         assert!(
             std::fs::read(full.join(f)).unwrap() == std::fs::read(part.join(f)).unwrap(),
             "{f} after --resume"
@@ -425,14 +408,17 @@ fn a_linear_fleet_follows_the_product_of_its_passes_factors() {
     let scenario = with_traffic(base(12, p), traffic);
     let dir = out_dir("linear");
     let summary = run_into(&scenario, &dir, false);
+    let cascade = crate::csv_table::columns(&dir.join("cascade.csv"));
+    let speeds = crate::csv_table::columns(&dir.join("passes.csv"))["speed"].clone();
+    // row 0 of passes.csv is the initial road (class `initial`)
+    let classes = crate::csv_table::text_column(&dir.join("passes.csv"), "class")[1..].to_vec();
     let _ = std::fs::remove_dir_all(&dir);
     let k_w = TAU / WAVELENGTH;
     let f = contact_patch_factor(k_w, 0.5);
     let mut product = Complex64::new(1.0, 0.0);
-    let passes = summary["passes"].as_array().unwrap();
     let mut heavy = 0;
-    for (k, pass) in passes.iter().enumerate() {
-        let (mass, damping) = match pass["class"].as_str().unwrap() {
+    for (k, class) in classes.iter().enumerate() {
+        let (mass, damping) = match class.as_str() {
             "light" => (1.0, 0.2),
             _ => {
                 heavy += 1;
@@ -445,10 +431,10 @@ fn a_linear_fleet_follows_the_product_of_its_passes_factors() {
         };
         let g = LinearVehicle::quarter(&car)
             .unwrap()
-            .passage_gain(pass["speed"].as_f64().unwrap(), k_w)
+            .passage_gain(speeds[k + 1], k_w)
             .unwrap();
         product *= Complex64::new(1.0, 0.0) + g * (p * f * f);
-        let amp = summary["amplitudes"][k + 1][0].as_f64().unwrap();
+        let amp = cascade["A1"][k + 1];
         // 1e-6 relative, as for one vehicle (tests/multipass.rs): the spline's interpolation
         // error of what the wheel sees, (Ω_w Δx)⁴/384 ≈ 2e-8 at 128 samples, times p|G|.
         assert!(
@@ -457,12 +443,11 @@ fn a_linear_fleet_follows_the_product_of_its_passes_factors() {
             k + 1,
             product.norm()
         );
-        let predicted = summary["predictions"]["linear"]["amplitudes"][k + 1][0]
-            .as_f64()
-            .unwrap();
+        let predicted = cascade["linear_A1"][k + 1];
         assert!((predicted - product.norm()).abs() <= 1e-12 * product.norm());
     }
-    assert!(heavy > 0 && heavy < passes.len(), "both classes drove");
+    assert!(heavy > 0 && heavy < classes.len(), "both classes drove");
+    assert_eq!(classes.len(), 12);
     assert!((product.norm() - 1.0).abs() > 1e-3, "a visible change");
     assert!(summary["predictions"]["hb1"]["error"].is_string());
 }
@@ -504,7 +489,8 @@ fn a_fleet_of_a_quarter_car_and_a_half_car_keeps_each_class_its_driver_and_stati
             );
         }
     }
-    let state = &summary["passes"];
-    assert_eq!(state.as_array().unwrap().len(), 6);
+    // the initial road and one row per pass
+    assert_eq!(passes.lines().skip(1).count(), 7);
+    assert_eq!(summary["results"]["vehicles"], json!(6));
     assert_eq!(summary["traffic"]["classes"][1]["passes"], json!(3));
 }

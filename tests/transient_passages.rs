@@ -86,6 +86,15 @@ fn auto_falls_back_to_transient_passages_where_no_periodic_lap_is_found() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Every harmonic amplitude of every road state of a run (`cascade.csv`'s `A` columns, row by
+/// row).
+fn amplitudes(dir: &std::path::Path) -> Vec<f64> {
+    let cascade = crate::csv_table::columns(&dir.join("cascade.csv"));
+    (0..cascade["vehicle"].len())
+        .flat_map(|k| crate::csv_table::harmonics_row(&cascade, "A", k))
+        .collect()
+}
+
 /// On fig7 the free motion decays at least by `q = exp(−d(1 − ζ)/(2m)·T)` per lap (the softer,
 /// compression side of the bilinear damper, d(1 − ζ) = 0.1 N s/m; lap T = L/v = 16π/0.8 s),
 /// q = exp(−0.05·62.83) = 0.043. After 12 approach laps the entry transient is down by
@@ -96,7 +105,8 @@ fn auto_falls_back_to_transient_passages_where_no_periodic_lap_is_found() {
 fn transient_passages_after_enough_approach_laps_are_the_periodic_ones() {
     let vehicles = 10;
     let dir = out_dir("periodic-ref");
-    let periodic = run_in(&dir, &fig7(json!({}), vehicles, true), false).unwrap();
+    run_in(&dir, &fig7(json!({}), vehicles, true), false).unwrap();
+    let a = amplitudes(&dir);
     let _ = std::fs::remove_dir_all(&dir);
     let dir = out_dir("transient-12");
     let transient = run_in(
@@ -113,17 +123,10 @@ fn transient_passages_after_enough_approach_laps_are_the_periodic_ones() {
         transient.summary["transient_passages"]["count"],
         json!(vehicles)
     );
+    let b = amplitudes(&dir);
     let _ = std::fs::remove_dir_all(&dir);
-    let rows = |s: &Value| -> Vec<f64> {
-        s["amplitudes"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .flat_map(|r| r.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()))
-            .collect()
-    };
-    let (a, b) = (rows(&periodic.summary), rows(&transient.summary));
     assert_eq!(a.len(), b.len());
+    assert_eq!(a.len(), (vehicles + 1) * 10, "every vehicle's 10 harmonics");
     let worst = a
         .iter()
         .zip(&b)
@@ -142,9 +145,7 @@ fn transient_runs_resume_to_the_identical_result() {
     let dir = out_dir("part");
     run_in(&dir, &scenario(3), false).unwrap();
     let resumed = run_in(&dir, &scenario(8), true).unwrap();
-    for key in ["amplitudes", "phases", "passes"] {
-        assert_eq!(full.summary[key], resumed.summary[key], "{key}");
-    }
+    crate::csv_table::assert_same_run(&full.summary, &resumed.summary, &dir_full, &dir);
     assert_eq!(
         std::fs::read(dir_full.join("road_final.csv")).unwrap(),
         std::fs::read(dir.join("road_final.csv")).unwrap()

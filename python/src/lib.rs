@@ -67,9 +67,18 @@ fn load(
 /// The final road: sample positions x [m] and elevations u [m].
 type RoadArrays = (Vec<f64>, Vec<f64>);
 
+/// The per-vehicle tables a multipass run writes (`cascade.csv`, `passes.csv`), as text, for
+/// the Python result's arrays (read before a temporary folder is removed).
+const TABLES: [&str; 2] = ["cascade.csv", "passes.csv"];
+
+/// What a run returns to Python: the summary, the final road, and the text of each of
+/// [`TABLES`] the study wrote.
+type RunOutput = (Value, Option<RoadArrays>, Vec<Option<String>>);
+
 /// The one call into the library's run API: runs the study, writes its files into `out`, and
-/// returns the summary and the final road when the study makes one (`road_final.csv`).
-fn run_study(scenario: &Scenario, out: &Path) -> Result<(Value, Option<RoadArrays>), Error> {
+/// returns the summary, the final road when the study makes one (`road_final.csv`) and the
+/// per-vehicle tables.
+fn run_study(scenario: &Scenario, out: &Path) -> Result<RunOutput, Error> {
     let options = washboard::runner::RunOptions {
         out: Some(out.to_path_buf()),
         ..Default::default()
@@ -100,7 +109,11 @@ fn run_study(scenario: &Scenario, out: &Path) -> Result<(Value, Option<RoadArray
     } else {
         None
     };
-    Ok((report.summary, road))
+    let tables = TABLES
+        .iter()
+        .map(|name| std::fs::read_to_string(report.out_dir.join(name)).ok())
+        .collect();
+    Ok((report.summary, road, tables))
 }
 
 /// A fresh temporary folder for a run without `out`.
@@ -115,7 +128,8 @@ fn temporary_folder() -> PathBuf {
 }
 
 /// Runs a scenario (GIL released). Returns `(summary JSON text, road x or None, road u or None,
-/// output folder or None)`; without `out` the files go to a temporary folder that is removed.
+/// output folder or None, [cascade.csv text or None, passes.csv text or None])`; without `out`
+/// the files go to a temporary folder that is removed.
 #[pyfunction]
 #[pyo3(signature = (source, is_file, overrides, out=None, allow_outside_paths=false))]
 #[allow(clippy::type_complexity)]
@@ -131,6 +145,7 @@ fn run<'py>(
     Option<Bound<'py, PyArray1<f64>>>,
     Option<Bound<'py, PyArray1<f64>>>,
     Option<PathBuf>,
+    Vec<Option<String>>,
 )> {
     let result = py.detach(|| {
         let scenario = load(source, is_file, &overrides, allow_outside_paths)?;
@@ -139,11 +154,11 @@ fn run<'py>(
         if out.is_none() {
             let _ = std::fs::remove_dir_all(&folder);
         }
-        let (summary, road) = result?;
+        let (summary, road, tables) = result?;
         let text = serde_json::to_string(&summary)?;
-        Ok::<_, Error>((text, road))
+        Ok::<_, Error>((text, road, tables))
     });
-    let (text, road) = result.map_err(|e| to_py(py, e))?;
+    let (text, road, tables) = result.map_err(|e| to_py(py, e))?;
     let (x, u) = match road {
         Some((x, u)) => (
             Some(PyArray1::from_vec(py, x)),
@@ -151,7 +166,7 @@ fn run<'py>(
         ),
         None => (None, None),
     };
-    Ok((text, x, u, out))
+    Ok((text, x, u, out, tables))
 }
 
 /// Validates a scenario; returns JSON text `{"study", "name", "groups"}`.

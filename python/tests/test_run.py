@@ -37,6 +37,18 @@ def csv_columns(path):
     return {h: rows[:, i] for i, h in enumerate(header)}
 
 
+def csv_numbers(path):
+    """A CSV table as {header: float64 array} of its numeric columns (empty cells NaN)."""
+    lines = [line.split(",") for line in path.read_text().splitlines()]
+    out = {}
+    for i, h in enumerate(lines[0]):
+        try:
+            out[h] = np.array([float(r[i]) if r[i] else np.nan for r in lines[1:]])
+        except ValueError:
+            pass
+    return out
+
+
 def bits_equal(a, b):
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     return a.shape == b.shape and a.tobytes() == b.tobytes()
@@ -65,10 +77,11 @@ def test_fig7_run_equals_the_cli_bit_for_bit(cli, root, tmp_path):
     road = csv_columns(tmp_path / "cli" / "road_final.csv")
     assert bits_equal(r.road_x, road["x"]) and bits_equal(r.road_u, road["u"])
     assert r.road_u.shape == (2 * 256,)
-    assert bits_equal(r.per_pass["V"], [p["V"] for p in cli_summary["per_pass"]])
-    assert bits_equal(
-        r.per_pass["min_contact_force"], [p["min_contact_force"] for p in cli_summary["passes"]]
-    )
+    # per pass: passes.csv from row 1 (row 0 is the initial road)
+    passes = csv_numbers(tmp_path / "cli" / "passes.csv")
+    assert bits_equal(r.per_pass["V"], passes["base_growth_v"][1:])
+    assert bits_equal(r.per_pass["delta_eps"], passes["base_phase_change_rad"][1:])
+    assert bits_equal(r.per_pass["min_contact_force"], passes["wheel_min_contact_force_n"][1:])
     assert r.per_pass["V"].shape == (5,)
 
     # A dict and no output folder: the same numbers, nothing left behind.

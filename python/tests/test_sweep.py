@@ -19,7 +19,12 @@ def small_sweep(root):
             {"path": "study.vehicles", "values": [3]},
             {"path": "road.ring_wavelengths", "values": [2]},
         ],
-        "columns": ["amplitudes[-1][0]", "amplitudes[-1][2]", "per_pass[-1].delta_eps"],
+        "columns": [
+            "harmonics.final.amplitudes[0]",
+            "harmonics.final.amplitudes[2]",
+            "first_pass.delta_eps",
+            "results.iri_m_per_km.final",
+        ],
     }
 
 

@@ -56,6 +56,35 @@ def _assignments(overrides: Optional[Mapping[str, Any]]) -> List[str]:
     return [f"{path}={json.dumps(value, allow_nan=False)}" for path, value in overrides.items()]
 
 
+# Result.per_pass key -> passes.csv column
+_PER_PASS = {
+    "V": "base_growth_v",
+    "delta_eps": "base_phase_change_rad",
+    "laps": "laps",
+    "residual": "residual",
+    "steps": "steps",
+    "events": "events",
+    "dynamic_load_coefficient": "dynamic_load_coefficient",
+    "min_contact_force": "wheel_min_contact_force_n",
+    "untracked_fraction": "untracked_fraction",
+}
+
+
+def _columns(text: str) -> Dict[str, np.ndarray]:
+    """A CSV table's numeric columns by header name (empty cells NaN; text columns left out).
+    Every number is written in its shortest round-trip form, so `float` gives the bits."""
+    rows = list(csv.reader(text.splitlines()))
+    out: Dict[str, np.ndarray] = {}
+    for i, name in enumerate(rows[0]):
+        try:
+            out[name] = np.array(
+                [float(r[i]) if r[i] != "" else np.nan for r in rows[1:]], dtype=np.float64
+            )
+        except ValueError:
+            continue
+    return out
+
+
 def _array(value: Any) -> Optional[np.ndarray]:
     return None if value is None else np.asarray(value, dtype=np.float64)
 
@@ -77,30 +106,32 @@ class Result:
         values: map: (ny, nx) map values (V [-], Δε [rad] or sgn(V − 1)); `x`, `y` its axes.
     """
 
-    def __init__(self, summary: Dict[str, Any], road_x: Any, road_u: Any, out_dir: Any) -> None:
+    def __init__(
+        self,
+        summary: Dict[str, Any],
+        road_x: Any,
+        road_u: Any,
+        out_dir: Any,
+        tables: Optional[List[Optional[str]]] = None,
+    ) -> None:
         self.summary: Dict[str, Any] = summary
         self.out_dir: Optional[str] = None if out_dir is None else os.fspath(out_dir)
         self.road_x: Optional[np.ndarray] = road_x
         self.road_u: Optional[np.ndarray] = road_u
-        self.amplitudes: Optional[np.ndarray] = _array(summary.get("amplitudes"))
-        self.phases: Optional[np.ndarray] = _array(summary.get("phases"))
+        cascade, passes = (list(tables) + [None, None])[:2] if tables else (None, None)
+        self.amplitudes: Optional[np.ndarray] = None
+        self.phases: Optional[np.ndarray] = None
+        if cascade is not None:
+            columns = _columns(cascade)
+            h = int(summary["harmonics"]["count"])
+            self.amplitudes = np.column_stack([columns[f"A{j}"] for j in range(1, h + 1)])
+            self.phases = np.column_stack([columns[f"phi{j}"] for j in range(1, h + 1)])
         self.per_pass: Dict[str, np.ndarray] = {}
-        if "per_pass" in summary:
-            rows = summary["per_pass"]
-            for key in ("V", "delta_eps"):
-                self.per_pass[key] = np.array([r[key] for r in rows], dtype=np.float64)
-        if "passes" in summary:
-            rows = summary["passes"]
-            for key in (
-                "laps",
-                "residual",
-                "steps",
-                "events",
-                "dynamic_load_coefficient",
-                "min_contact_force",
-                "untracked_fraction",
-            ):
-                self.per_pass[key] = np.array([r[key] for r in rows], dtype=np.float64)
+        if passes is not None:
+            columns = _columns(passes)
+            # row 0 of passes.csv is the initial road; the per-pass arrays start at vehicle 1
+            for key, column in _PER_PASS.items():
+                self.per_pass[key] = columns[column][1:]
         is_map = summary.get("study") == "map"
         self.values: Optional[np.ndarray] = _array(summary.get("values")) if is_map else None
         self.x: Optional[np.ndarray] = _array(summary.get("x")) if is_map else None
@@ -143,10 +174,10 @@ def run(
     """
     text, is_file = _source(scenario)
     out_path = None if out is None else os.fspath(out)
-    summary, road_x, road_u, out_dir = _native.run(
+    summary, road_x, road_u, out_dir, tables = _native.run(
         text, is_file, _assignments(overrides), out_path, allow_outside_paths
     )
-    return Result(json.loads(summary), road_x, road_u, out_dir)
+    return Result(json.loads(summary), road_x, road_u, out_dir, tables)
 
 
 def check(

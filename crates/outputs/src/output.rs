@@ -127,6 +127,7 @@ pub const STUDY_FILES: &[&str] = &[
     "stability.csv",
     "stability.svg",
     "stability.png",
+    crate::report::REPORT_FILE,
     crate::studies::road_crg::FINAL,
     crate::checkpoint::CHECKPOINT,
     crate::checkpoint::CHECKPOINT_ROWS,

@@ -1,6 +1,6 @@
 //! Loading a scenario file (with `--set` overrides) and running it into an output folder.
 
-use crate::output::OutputDir;
+use crate::output::{OutputDir, OutputFile};
 use crate::studies::{self, Compute, StudyResult};
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
@@ -124,7 +124,8 @@ pub struct RunReport {
     pub warnings: Vec<String>,
 }
 
-/// The summary's common fields followed by the study's own.
+/// The summary's common fields and the study's own (written in the documented order by
+/// [`crate::summary_json`]).
 fn summary(
     scenario: &Scenario,
     elapsed_s: f64,
@@ -142,6 +143,8 @@ fn summary(
         washboard_scenario::groups::dimensionless_groups(scenario),
     );
     map.insert("elapsed_s".into(), elapsed_s.into());
+    // A study that cannot stop early or fail part-way has completed when it has a summary.
+    map.insert("status".into(), "completed".into());
     map.extend(fields);
     map.insert(
         "warnings".into(),
@@ -220,8 +223,15 @@ fn write_into(
     let mut warnings = washboard_scenario::ignored::warnings(scenario);
     warnings.extend(output.warnings);
     let summary = summary(scenario, elapsed_s, output.summary, &warnings);
-    let text = serde_json::to_string_pretty(&summary)?;
-    folder.write_outputs(scenario.study.kind(), &output.files, text.as_bytes())?;
+    let text = crate::summary_json::to_text(&summary);
+    let mut files = output.files;
+    let page = crate::report::run_page(
+        &summary,
+        &files,
+        &washboard_plan::identity::canonical(scenario, None),
+    );
+    files.push(OutputFile::text(crate::report::REPORT_FILE, page));
+    folder.write_outputs(scenario.study.kind(), &files, text.as_bytes())?;
     Ok(RunReport {
         out_dir: folder.path().to_path_buf(),
         summary,

@@ -26,6 +26,25 @@ pub struct MetricsPlot {
 
 const COLOURS: [RGBColor; 3] = [BLACK, RGBColor(200, 40, 40), RGBColor(40, 90, 200)];
 
+/// A vertical tick label: plain decimals between 10⁻³ and 10⁵ (four significant digits, no
+/// trailing zeros), scientific notation outside.
+fn tick_label(v: f64) -> String {
+    let magnitude = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-3..1e5).contains(&magnitude) {
+        let decimals = (3 - magnitude.log10().floor() as i32).max(0) as usize;
+        let text = format!("{v:.decimals$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 impl MetricsPlot {
     /// Renders the panels as SVG text (900 px wide, 220 px a panel). Passes beyond 2000 are
     /// drawn every ⌈passes/2000⌉-th (the file stays small; the CSV holds every pass).
@@ -46,31 +65,36 @@ impl MetricsPlot {
                 .titled(&self.title, ("sans-serif", 20))
                 .map_err(plot_error)?;
             let areas = root.split_evenly((self.panels.len().max(1), 1));
-            let x1 = (passes.max(2) - 1) as f64;
+            // Pass numbers are whole: an integer axis gets integer ticks.
+            let x1 = (passes.max(2) - 1) as i64;
             for (panel, area) in self.panels.iter().zip(&areas) {
                 let (y0, y1) =
                     padded_range(panel.curves.iter().flat_map(|c| c.1.iter().copied()), 1e-12);
+                // The right margin leaves room for the last tick's label (centred on the end).
                 let mut chart = ChartBuilder::on(area)
                     .margin(8)
+                    .margin_right(40)
                     .x_label_area_size(35)
                     .y_label_area_size(80)
-                    .build_cartesian_2d(0.0..x1, y0..y1)
+                    .build_cartesian_2d(0..x1, y0..y1)
                     .map_err(plot_error)?;
                 chart
                     .configure_mesh()
                     .x_desc("pass")
                     .y_desc(&panel.label)
-                    .y_label_formatter(&|v| format!("{v:.3e}"))
+                    .x_labels(8)
+                    .x_label_formatter(&|k| k.to_string())
+                    .y_label_formatter(&|v| tick_label(*v))
                     .draw()
                     .map_err(plot_error)?;
                 for (i, (name, values)) in panel.curves.iter().enumerate() {
                     let style = ShapeStyle::from(COLOURS[i % COLOURS.len()]).stroke_width(2);
-                    let points: Vec<(f64, f64)> = values
+                    let points: Vec<(i64, f64)> = values
                         .iter()
                         .enumerate()
                         .step_by(stride)
                         .filter(|(_, v)| v.is_finite())
-                        .map(|(k, &v)| (k as f64, v))
+                        .map(|(k, &v)| (k as i64, v))
                         .collect();
                     chart
                         .draw_series(LineSeries::new(points, style))
@@ -96,6 +120,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn tick_labels_are_short_decimals_where_they_can_be() {
+        assert_eq!(tick_label(0.0), "0");
+        assert_eq!(tick_label(3500.0), "3500");
+        assert_eq!(tick_label(0.25), "0.25");
+        assert_eq!(tick_label(12.5), "12.5");
+        assert_eq!(tick_label(-0.004), "-0.004");
+        assert_eq!(tick_label(2.5e-6), "2.50e-6");
+    }
+
+    #[test]
     fn draws_every_panel_and_legend() {
         let plot = MetricsPlot {
             title: "t".into(),
@@ -115,6 +149,8 @@ mod tests {
         };
         let svg = plot.to_svg().unwrap();
         assert!(svg.starts_with("<svg"));
+        // 30 passes: whole pass numbers on the axis, never a fraction or an exponent
+        assert!(svg.contains(">25<") && !svg.contains(">2.5<") && !svg.contains("e1<"));
         for label in ["IRI [m/km]", "force [N]", "iri", "min", "max"] {
             assert!(svg.contains(label), "{label}");
         }

@@ -4,7 +4,7 @@
 //!
 //! Layout of a sweep folder: `sweep.json` (the sweep with its axes expanded: merge and Dask
 //! workers read it), `cases/<id>/case.json` (the case's overrides, scenario and status) beside
-//! the case's own outputs, `sweep.csv`, `sweep.svg`.
+//! the case's own outputs, `sweep.csv`, `sweep.svg`, `report.html`.
 //!
 //! A case whose `case.json` says `ok` for the same scenario tree is skipped, one that says
 //! `running` (interrupted) is resumed (multipass from its checkpoint), anything else is run
@@ -284,16 +284,26 @@ pub struct Table {
 }
 
 /// Writes `sweep.csv` (and `sweep.svg` with `sweep.png` when there are columns) from the case
-/// folders.
+/// folders, then `report.html` (the table and the plot on one self-contained page).
 pub fn finish(dir: &Path, sweep: &Sweep, cases: &[Case]) -> Result<Table, Error> {
     let rows = table::rows(dir, sweep, cases)?;
     let path = dir.join("sweep.csv");
-    write_atomic(&path, table::csv(sweep, &rows).as_bytes())?;
-    if let Some(svg) = plot::svg(sweep, &rows)? {
-        for file in washboard_outputs::output::svg_and_png("sweep", svg)? {
+    let csv = table::csv(sweep, &rows);
+    write_atomic(&path, csv.as_bytes())?;
+    let svg = plot::svg(sweep, &rows)?;
+    if let Some(svg) = &svg {
+        for file in washboard_outputs::output::svg_and_png("sweep", svg.clone())? {
             write_atomic(&dir.join(&file.name), &file.contents)?;
         }
     }
+    let name = dir
+        .file_name()
+        .map_or_else(|| "sweep".into(), |n| n.to_string_lossy().into_owned());
+    let page = washboard_outputs::report::sweep_page(&name, &csv, svg.as_deref());
+    write_atomic(
+        &dir.join(washboard_outputs::report::REPORT_FILE),
+        page.as_bytes(),
+    )?;
     let finished: Vec<&table::Row> = rows.iter().filter(|r| r.status == "ok").collect();
     let warnings = sweep
         .columns

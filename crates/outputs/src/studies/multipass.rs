@@ -3,8 +3,8 @@
 //! ([`washboard_campaign`]) on the plan ([`washboard_plan::MultipassPlan`]); this file writes its
 //! typed result ([`MultipassResult`]) as the summary fields and files.
 //!
-//! Files: `cascade.csv` (per vehicle: A_j, φ_j, each available prediction's A_j and its
-//! difference), `cascade.svg`, `road_final.csv` (x, u); the CLI adds the checkpoint
+//! Files: `cascade.csv` (per vehicle: A_j, φ_j, each available prediction's A_j, its
+//! difference and its φ_j), `cascade.svg`, `road_final.csv` (x, u); the CLI adds the checkpoint
 //! (`checkpoint.json`, `checkpoint_rows.jsonl`, see [`crate::checkpoint`]).
 
 use super::StudyOutput;
@@ -21,12 +21,6 @@ pub use washboard_campaign::PassRecord;
 pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
     let (vehicles, harmonics) = (r.vehicles, r.harmonics);
     let amplitudes = &r.amplitudes;
-    let per_pass: Vec<Value> = r
-        .per_pass
-        .iter()
-        .enumerate()
-        .map(|(k, c)| json!({ "vehicle": k + 1, "V": c.v, "delta_eps": c.delta_eps }))
-        .collect();
     let mut prediction_json = serde_json::Map::new();
     for p in &r.predictions {
         let value = match &p.result {
@@ -36,14 +30,16 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
                     .zip(&amplitudes[vehicles])
                     .map(|(a, b)| b - a)
                     .collect();
-                json!({ "amplitudes": amps, "phases": phs, "final_difference": diff })
+                json!({ "final_amplitudes": amps[vehicles], "final_phases": phs[vehicles],
+                    "final_difference": diff })
             }
             Err(reason) => json!({ "error": reason }),
         };
         prediction_json.insert(p.name.into(), value);
     }
 
-    // cascade.csv: numeric amplitudes and phases, then each prediction and its difference.
+    // cascade.csv: numeric amplitudes and phases, then each prediction, its difference and its
+    // phases.
     let mut header = vec!["vehicle".to_string()];
     header.extend((1..=harmonics).map(|j| format!("A{j}")));
     header.extend((1..=harmonics).map(|j| format!("phi{j}")));
@@ -51,6 +47,7 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
     for p in &available {
         header.extend((1..=harmonics).map(|j| format!("{}_A{j}", p.name)));
         header.extend((1..=harmonics).map(|j| format!("{}_diff_A{j}", p.name)));
+        header.extend((1..=harmonics).map(|j| format!("{}_phi{j}", p.name)));
     }
     let mut csv = Csv::new(header);
     for k in 0..=vehicles {
@@ -58,9 +55,10 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         row.extend(&amplitudes[k]);
         row.extend(&r.phases[k]);
         for p in &available {
-            if let Ok((amps, _)) = &p.result {
+            if let Ok((amps, phs)) = &p.result {
                 row.extend(&amps[k]);
                 row.extend(amps[k].iter().zip(&amplitudes[k]).map(|(a, b)| b - a));
+                row.extend(&phs[k]);
             }
         }
         csv.push(row);
@@ -81,9 +79,23 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
     let road_csv = washboard_road::io::format_csv(&washboard_road::io::Profile::from_ring(&r.road));
 
     let mut summary = serde_json::Map::new();
-    summary.insert("amplitudes".into(), json!(amplitudes));
-    summary.insert("phases".into(), json!(r.phases));
-    summary.insert("per_pass".into(), Value::Array(per_pass));
+    // Per-vehicle rows live in cascade.csv and passes.csv; the summary keeps the ends.
+    summary.insert(
+        "harmonics".into(),
+        json!({
+            "count": harmonics,
+            "initial": { "amplitudes": amplitudes[0], "phases": r.phases[0] },
+            "final": { "amplitudes": amplitudes[vehicles], "phases": r.phases[vehicles] },
+        }),
+    );
+    summary.insert(
+        "first_pass".into(),
+        json!(
+            r.per_pass
+                .first()
+                .map(|c| json!({ "V": c.v, "delta_eps": c.delta_eps }))
+        ),
+    );
     if let Some(s) = &r.short_wave {
         summary.insert(
             "short_wave".into(),
@@ -102,7 +114,6 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
             }),
         );
     }
-    summary.insert("passes".into(), json!(r.passes));
     if let Some(t) = &r.traffic {
         super::multipass_traffic::insert(&mut summary, t);
     }
@@ -119,11 +130,11 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
             }),
         );
     }
-    summary.insert("lift_off_vehicles".into(), json!(r.lift_off_vehicles));
+    summary.insert("lift_off_passes".into(), json!(r.lift_off_vehicles.len()));
     if !r.transient_vehicles.is_empty() {
         summary.insert(
             "transient_passages".into(),
-            json!({ "count": r.transient_vehicles.len(), "vehicles": r.transient_vehicles }),
+            json!({ "count": r.transient_vehicles.len() }),
         );
     }
     summary.insert("predictions".into(), Value::Object(prediction_json));

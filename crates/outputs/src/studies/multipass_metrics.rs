@@ -37,7 +37,10 @@ pub fn most_unstable_wavelength(r: &MultipassResult) -> Option<f64> {
 }
 
 /// `passes.csv`: row 0 the initial road (its load columns empty), row k the road after
-/// vehicle k and that vehicle's lap. `speed` and `class` are the vehicle's: with traffic the
+/// vehicle k and that vehicle's lap: the road's metrics, then the lap's measured growth `V` and
+/// phase change Δε [rad] of the base, its run-in laps, integration steps, events, residual,
+/// untracked energy fraction, the smallest wheel contact force [N] and the clamped loads. `speed`
+/// and `class` are the vehicle's: with traffic the
 /// pass's class name and drawn speed (the initial row's speed is then empty and its class
 /// `initial`); without, the one vehicle's speed and type on every row. With flights (see
 /// `MultipassResult::flight_columns`) three flight columns follow; with pass scaling (M > 1) a column
@@ -46,7 +49,7 @@ pub fn most_unstable_wavelength(r: &MultipassResult) -> Option<f64> {
 fn passes_csv(r: &MultipassResult, class: &str) -> String {
     let scaled = r.deposition.passes_per_vehicle > 1;
     let mut out = String::from(
-        "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v",
+        "vehicle,speed,class,iri_m_per_km,rms_m,settlement_m,dynamic_load_coefficient,min_contact_force_n,max_contact_force_n,lift_off_fraction,dominant_wavelength_m,base_growth_v,base_phase_change_rad,laps,steps,events,residual,untracked_fraction,wheel_min_contact_force_n,clamped_loads",
     );
     // the flight columns (unilateral contact with wheels or flights; see
     // `MultipassResult::flight_columns`): flights summed over the wheels, the smallest contact
@@ -80,9 +83,9 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
             None,
             None,
             Some(m0.dominant_wavelength),
-            None,
         ]
         .into_iter()
+        .chain([None; 9])
         .chain(no_flights.iter().copied())
         .chain(represented(0))
         .chain(transient.then_some(None))
@@ -108,6 +111,14 @@ fn passes_csv(r: &MultipassResult, class: &str) -> String {
                 Some(m.contact.lift_off_fraction),
                 Some(m.road.dominant_wavelength),
                 Some(v.v),
+                Some(v.delta_eps),
+                Some(p.laps as f64),
+                Some(p.steps as f64),
+                Some(p.events as f64),
+                Some(p.residual),
+                Some(p.untracked_fraction),
+                Some(p.min_contact_force),
+                Some(p.clamped_loads as f64),
             ]
             .into_iter()
             .chain(
@@ -255,11 +266,16 @@ pub fn files(r: &MultipassResult, name: &str, class: &str) -> Result<Vec<OutputF
                 curves: vec![("IRI".into(), series(&|m| m.iri))],
             },
             Panel {
-                label: "roughness [m]".into(),
-                curves: vec![
-                    ("RMS".into(), series(&|m| m.rms)),
-                    ("mean settlement".into(), series(&|m| m.settlement)),
-                ],
+                label: "RMS roughness [mm]".into(),
+                curves: vec![("RMS".into(), series(&|m| 1e3 * m.rms))],
+            },
+            // on its own axis: the mean settles by far more than the roughness grows
+            Panel {
+                label: "mean settlement [mm]".into(),
+                curves: vec![(
+                    "mean settlement (down)".into(),
+                    series(&|m| 1e3 * m.settlement),
+                )],
             },
             Panel {
                 label: "contact force [N]".into(),

@@ -8,8 +8,10 @@
 //! - `iri_m_per_km`: `initial` (the initial road), `final` (after the last vehicle), `max` and the
 //!   vehicle `max_at` where it was largest (0 = the initial road);
 //! - `iri_first_reached`: per reference level L [m/km] the first vehicle after which the IRI is
-//!   ≥ L (0 where the initial road already is; `null` where never). The levels are
-//!   [`IRI_LEVELS`], and the `study.stop.iri` threshold where one is given;
+//!   ≥ L (0 where the initial road already is; `null` where never), keyed by the level (`"4"`).
+//!   The levels are [`IRI_LEVELS`], and under the key `stop` the `study.stop.iri` threshold
+//!   where one is given (a key without a dot, so that `results.iri_first_reached.stop` is a
+//!   sweep column whatever the threshold);
 //! - `rms_mm` (`initial`, `final`), `mean_settlement_mm` (final; positive down);
 //! - `dominant_wavelength_m` (`initial`, `final`): the FFT bin carrying the most variance;
 //! - `most_unstable`: the linear theory's fastest-growing ring mode (`wavelength_m`,
@@ -43,17 +45,14 @@ pub fn results(r: &MultipassResult) -> Value {
             .fold((0, f64::NEG_INFINITY), |best, (k, v)| {
                 if v > best.1 { (k, v) } else { best }
             });
-    let mut levels: Vec<f64> = IRI_LEVELS.to_vec();
-    if let Some(stop) = r.stop_iri {
-        levels.push(stop);
-    }
-    let first_reached: serde_json::Map<String, Value> = levels
+    let first = |level: f64| json!(iri.iter().position(|&v| v >= level));
+    let mut first_reached: serde_json::Map<String, Value> = IRI_LEVELS
         .iter()
-        .map(|&level| {
-            let first = iri.iter().position(|&v| v >= level);
-            (level_key(level), json!(first))
-        })
+        .map(|&level| (level_key(level), first(level)))
         .collect();
+    if let Some(stop) = r.stop_iri {
+        first_reached.insert("stop".into(), first(stop));
+    }
     let last = r.metrics.last().map(|m| &m.road);
     let road = &r.road;
     let most_unstable = r.short_wave.as_ref().map(|s| {
@@ -98,7 +97,7 @@ pub fn results(r: &MultipassResult) -> Value {
     })
 }
 
-/// The key of an IRI level: its value in m/km, shortest form (`"4"`, `"2.5"`).
+/// The key of an IRI level of [`IRI_LEVELS`]: its value in m/km, shortest form (`"4"`).
 fn level_key(level: f64) -> String {
     format!("{level}")
 }

@@ -1,20 +1,11 @@
 //! The summary fields of a mixed-traffic campaign: `traffic` (seed, order, each class's share
-//! and passes driven) and, in every entry of `passes`, the vehicle's `class` and `speed` [m/s].
+//! and passes driven); each pass's `class` and `speed` [m/s] are columns of `passes.csv`.
 
 use serde_json::{Map, Value, json};
 use washboard_campaign::fleet::TrafficResult;
 
-/// Adds the traffic fields to a multipass summary that already holds `passes`.
+/// Adds the traffic fields to a multipass summary.
 pub fn insert(summary: &mut Map<String, Value>, t: &TrafficResult) {
-    if let Some(Value::Array(passes)) = summary.get_mut("passes") {
-        for (k, entry) in passes.iter_mut().enumerate() {
-            if let Value::Object(entry) = entry {
-                let draw = t.sequence[k];
-                entry.insert("class".into(), json!(t.classes[draw.class].name));
-                entry.insert("speed".into(), json!(draw.speed));
-            }
-        }
-    }
     if !t.one_vehicle {
         if let Some(Value::Object(short_wave)) = summary.get_mut("short_wave") {
             short_wave.insert(
