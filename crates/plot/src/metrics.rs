@@ -150,7 +150,16 @@ mod tests {
         let svg = plot.to_svg().unwrap();
         assert!(svg.starts_with("<svg"));
         // 30 passes: whole pass numbers on the axis, never a fraction or an exponent
-        assert!(svg.contains(">25<") && !svg.contains(">2.5<") && !svg.contains("e1<"));
+        let texts: Vec<&str> = svg
+            .split("<text")
+            .skip(1)
+            .map(|t| t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()].trim())
+            .collect();
+        assert!(texts.contains(&"25"), "{texts:?}");
+        assert!(
+            !texts.contains(&"2.5") && !texts.iter().any(|t| t.ends_with("e1")),
+            "{texts:?}"
+        );
         for label in ["IRI [m/km]", "force [N]", "iri", "min", "max"] {
             assert!(svg.contains(label), "{label}");
         }
