@@ -70,12 +70,13 @@ pub fn cell_text(value: &Value) -> String {
 }
 
 /// The leaves of `value` as `(path, value)` rows, paths dotted from `prefix` (list items as
-/// `[i]`), in key order.
+/// `[i]`), in the order `summary.json` writes them (the headline order of
+/// [`crate::summary_json::RESULTS_ORDER`], IRI levels by value).
 pub fn leaves<'a>(value: &'a Value, prefix: &str, out: &mut Vec<(String, &'a Value)>) {
     match value {
         Value::Object(map) => {
-            for (k, v) in map {
-                leaves(v, &format!("{prefix}.{k}"), out);
+            for k in crate::summary_json::ordered(map, crate::summary_json::RESULTS_ORDER) {
+                leaves(&map[k], &format!("{prefix}.{k}"), out);
             }
         }
         Value::Array(items) if items.iter().any(|v| v.is_object() || v.is_array()) => {
@@ -318,6 +319,8 @@ mod tests {
         assert!(page.contains("data-path=\"results.iri_m_per_km.final\">0.1<"));
         assert!(page.contains("data-path=\"results.iri_m_per_km.max_at\">3<"));
         assert!(page.contains("data-path=\"results.most_unstable\">—<"));
+        // the headline order, not the alphabet: IRI before the most unstable mode
+        assert!(page.find("iri_m_per_km.final").unwrap() < page.find("most_unstable").unwrap());
         assert!(page.contains("<h1>a&lt;b</h1>") && page.contains("w &amp; x"));
         assert_eq!(
             page.matches("<figure").count(),

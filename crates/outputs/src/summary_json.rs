@@ -45,10 +45,22 @@ pub fn to_text(summary: &Value) -> String {
     out
 }
 
-/// The keys of `map` with those of `lead` first (in `lead`'s order), the rest alphabetically.
-fn ordered<'a>(map: &'a serde_json::Map<String, Value>, lead: &[&str]) -> Vec<&'a String> {
+/// The keys of `map` with those of `lead` first (in `lead`'s order), then the numeric keys
+/// by value (the IRI levels `"2"`, `"4"`, … `"20"`), then the rest alphabetically.
+pub fn ordered<'a>(map: &'a serde_json::Map<String, Value>, lead: &[&str]) -> Vec<&'a String> {
     let mut keys: Vec<&String> = map.keys().collect();
-    keys.sort_by_key(|k| (lead.iter().position(|l| l == k).unwrap_or(lead.len()), *k));
+    keys.sort_by(|a, b| {
+        let rank = |k: &str| lead.iter().position(|l| *l == k).unwrap_or(lead.len());
+        let number = |k: &str| k.parse::<f64>().ok();
+        rank(a)
+            .cmp(&rank(b))
+            .then_with(|| match (number(a), number(b)) {
+                (Some(x), Some(y)) => x.total_cmp(&y),
+                (Some(_), None) => std::cmp::Ordering::Less,
+                (None, Some(_)) => std::cmp::Ordering::Greater,
+                (None, None) => a.cmp(b),
+            })
+    });
     keys
 }
 
@@ -112,6 +124,13 @@ mod tests {
         assert!(at("amplitudes") < at("zeta"));
         assert!(at("vehicles") < at("rms_mm"), "results in headline order");
         assert!(at("initial") < at("final"), "initial before final");
+        let levels =
+            to_text(&json!({ "results": { "l": { "12": 0, "2": 0, "stop": 0, "4": 0 } } }));
+        let at = |k: &str| levels.find(&format!("\"{k}\"")).unwrap();
+        assert!(
+            at("2") < at("4") && at("4") < at("12") && at("12") < at("stop"),
+            "{levels}"
+        );
     }
 
     #[test]
