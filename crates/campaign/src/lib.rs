@@ -254,7 +254,7 @@ impl<'p> Campaign<'p> {
         let mut metrics = MetricsWork::new(
             initial,
             plan.ring.spacing(),
-            plan.ring.length(),
+            (plan.ring.wavelength(), plan.ring.ring_wavelengths()),
             &plan.passage.static_loads(),
         )?;
         let initial_metrics = metrics.road(initial)?;

@@ -78,18 +78,25 @@ fn mean(samples: &[f64]) -> f64 {
 }
 
 impl MetricsWork {
-    /// Plans the metrics of a ring of `initial.len()` samples at `spacing` [m] over the ring
-    /// length `length` [m] (the wavelengths are fractions of it), settlement measured from
-    /// `initial`, with the vehicle's static wheel loads `static_loads` [N].
+    /// Plans the metrics of a ring of `initial.len()` samples at `spacing` [m] that holds
+    /// `periods` = (λ [m], n_w) whole base wavelengths (the wavelengths read are fractions of
+    /// it), settlement measured from `initial`, with the vehicle's static wheel loads
+    /// `static_loads` [N].
     pub fn new(
         initial: &[f64],
         spacing: f64,
-        length: f64,
+        periods: (f64, usize),
         static_loads: &[f64],
     ) -> Result<Self, Error> {
+        let (wavelength, ring_wavelengths) = periods;
         Ok(Self {
             iri: Iri::new(initial.len(), spacing)?,
-            bands: BandAnalyser::with_length(initial.len(), length, BandWidth::ThirdOctave)?,
+            bands: BandAnalyser::with_ring(
+                initial.len(),
+                wavelength,
+                ring_wavelengths,
+                BandWidth::ThirdOctave,
+            )?,
             initial_mean: mean(initial),
             static_total: static_loads.iter().sum(),
         })

@@ -93,6 +93,9 @@ pub struct BandAnalysis {
 pub struct BandAnalyser {
     analyser: Analyser,
     length: f64,
+    /// The ring as whole periods of a base wavelength `(λ [m], n_w)`, where known: the
+    /// dominant wavelength is then `λ·(n_w/m)` (λ itself for m = n_w, not `λ·n_w/m` rounded).
+    base: Option<(f64, usize)>,
     /// For every bin m = 1..=N/2, the index of its band in `result.bands`.
     band_of_bin: Vec<usize>,
     bin_psd: Vec<f64>,
@@ -163,10 +166,28 @@ impl BandAnalyser {
         Ok(Self {
             analyser,
             length,
+            base: None,
             band_of_bin,
             bin_psd: vec![0.0; top + 1],
             result,
         })
+    }
+
+    /// Plans the band analysis of `n_samples` samples over a ring of `ring_wavelengths` periods
+    /// of `wavelength` [m]: the dominant wavelength of mode m is `λ·(n_w/m)`, so the mode of
+    /// the base wavelength reads λ exactly (0.8 m, not 0.8·12/12 = 0.8000000000000002).
+    ///
+    /// Errors: as [`BandAnalyser::with_length`].
+    pub fn with_ring(
+        n_samples: usize,
+        wavelength: f64,
+        ring_wavelengths: usize,
+        width: BandWidth,
+    ) -> Result<Self, SpectrumError> {
+        let mut analyser =
+            Self::with_length(n_samples, wavelength * ring_wavelengths as f64, width)?;
+        analyser.base = Some((wavelength, ring_wavelengths));
+        Ok(analyser)
     }
 
     /// Ring length `L = N·Δx` [m].
@@ -214,7 +235,10 @@ impl BandAnalyser {
         }
         self.result.variance = variance;
         self.result.dominant_frequency = best as f64 / self.length;
-        self.result.dominant_wavelength = self.length / best as f64;
+        self.result.dominant_wavelength = match self.base {
+            Some((wavelength, periods)) => wavelength * (periods as f64 / best as f64),
+            None => self.length / best as f64,
+        };
         self.result.dominant_power = best_power.max(0.0);
         Ok(&self.result)
     }

@@ -195,3 +195,27 @@ fn the_dominant_wavelength_is_the_ring_length_over_the_bin_as_a_user_computes_it
         assert_eq!(got, length / m as f64, "bin {m}");
     }
 }
+
+#[test]
+fn on_a_ring_of_whole_base_wavelengths_the_base_mode_reads_the_base_wavelength() {
+    // 12 periods of 0.8 m in 576 samples: L = 0.8·12 = 9.600000000000001 m, and L/12 would be
+    // 0.8000000000000002; the mode of the base is 0.8 m, its second harmonic 0.4 m.
+    let (n, wavelength, periods) = (576, 0.8, 12);
+    assert_ne!(
+        wavelength * periods as f64 / periods as f64,
+        wavelength,
+        "the case shows the noise"
+    );
+    let mut bands =
+        BandAnalyser::with_ring(n, wavelength, periods, BandWidth::ThirdOctave).unwrap();
+    for (m, expected) in [(12, 0.8), (24, 0.4), (6, 1.6)] {
+        let u: Vec<f64> = (0..n)
+            .map(|i| (TAU * (m * i) as f64 / n as f64).cos())
+            .collect();
+        assert_eq!(
+            bands.analyse(&u).unwrap().dominant_wavelength,
+            expected,
+            "mode {m}"
+        );
+    }
+}
