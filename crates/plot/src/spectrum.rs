@@ -21,8 +21,14 @@ pub struct SpectrumPlot<'a> {
     pub most_unstable: Option<f64>,
 }
 
+/// Decades of PSD the colour scale spans below its largest value.
+pub const DECADES: f64 = 8.0;
+
+/// The colour of a band without an FFT bin (nothing to measure there).
+const EMPTY: RGBColor = RGBColor(215, 215, 215);
+
 impl SpectrumPlot<'_> {
-    /// Renders the map as SVG text (900 × 520 px). At most 400 pass columns are drawn (every
+    /// Renders the map as SVG text (960 × 520 px). At most 400 pass columns are drawn (every
     /// ⌈passes/400⌉-th pass; the CSV holds every pass).
     pub fn to_svg(&self) -> Result<String, PlotError> {
         let passes = self.psd.len();
@@ -37,8 +43,11 @@ impl SpectrumPlot<'_> {
         };
         let lo = logs().fold(f64::INFINITY, f64::min);
         let hi = logs().fold(f64::NEG_INFINITY, f64::max);
+        // The colour range spans the data's meaningful decades: at most DECADES below the
+        // largest band PSD (round-off of an empty harmonic would otherwise stretch it to 1e-35);
+        // anything below is drawn in the lowest colour.
         let (lo, hi) = if lo.is_finite() {
-            (lo, hi.max(lo + 1e-9))
+            (lo.max(hi - DECADES), hi.max(lo + 1e-9))
         } else {
             (0.0, 1.0)
         };
@@ -59,55 +68,80 @@ impl SpectrumPlot<'_> {
         };
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (900, 520)).into_drawing_area();
+            let root = SVGBackend::with_string(&mut svg, (960, 520)).into_drawing_area();
             root.fill(&WHITE).map_err(plot_error)?;
-            let (main, bar) = root.split_horizontally(800);
+            let (main, bar) = root.split_horizontally(820);
+            // Pass numbers are whole: an integer axis gets integer ticks; the right margin
+            // leaves room for the last tick's label.
             let mut chart = ChartBuilder::on(&main)
                 .caption(self.title, ("sans-serif", 18))
                 .margin(12)
+                .margin_right(30)
                 .x_label_area_size(40)
                 .y_label_area_size(70)
-                .build_cartesian_2d(0.0..passes.max(1) as f64, (wmin..wmax).log_scale())
+                .build_cartesian_2d(0..passes.max(1) as i64, (wmin..wmax).log_scale())
                 .map_err(plot_error)?;
             chart
                 .configure_mesh()
                 .x_desc("pass")
                 .y_desc("band centre wavelength [m]")
+                .x_labels(8)
+                .x_label_formatter(&|k| k.to_string())
                 .draw()
                 .map_err(plot_error)?;
-            let colour = |v: f64| ViridisRGB.get_color_normalized(v, lo, hi);
+            let colour = |v: f64| ViridisRGB.get_color_normalized(v.clamp(lo, hi), lo, hi);
             let mut cells = Vec::new();
+            let mut empty = false;
             for k in (0..passes).step_by(stride) {
                 for (b, psd) in self.psd[k].iter().enumerate().take(w.len()) {
-                    if let Some(v) = psd.filter(|v| *v > 0.0 && v.is_finite()) {
-                        cells.push(Rectangle::new(
-                            [
-                                (k as f64, edge(b, false)),
-                                ((k + stride) as f64, edge(b, true)),
-                            ],
-                            colour(v.log10()).filled(),
-                        ));
-                    }
+                    let fill = match psd.filter(|v| v.is_finite()) {
+                        Some(v) if v > 0.0 => colour(v.log10()),
+                        Some(_) => colour(lo),
+                        None => {
+                            empty = true;
+                            EMPTY
+                        }
+                    };
+                    cells.push(Rectangle::new(
+                        [
+                            (k as i64, edge(b, false)),
+                            ((k + stride) as i64, edge(b, true)),
+                        ],
+                        fill.filled(),
+                    ));
                 }
             }
             chart.draw_series(cells).map_err(plot_error)?;
-            let dominant: Vec<(f64, f64)> = self
+            if empty {
+                // An empty band (no FFT bin: the ring is too short or too coarse for it) is
+                // grey, and the legend says so: it is not missing data.
+                chart
+                    .draw_series(std::iter::empty::<Rectangle<(i64, f64)>>())
+                    .map_err(plot_error)?
+                    .label("empty band (no ring mode in it)")
+                    .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], EMPTY.filled()));
+            }
+            let dominant: Vec<(i64, f64)> = self
                 .dominant
                 .iter()
                 .enumerate()
                 .step_by(stride)
-                .map(|(k, &d)| (k as f64 + 0.5, d))
+                .map(|(k, &d)| (k as i64, d))
                 .collect();
+            // White on a black outline: visible on every colour of the scale.
+            chart
+                .draw_series(LineSeries::new(dominant.clone(), BLACK.stroke_width(5)))
+                .map_err(plot_error)?;
             chart
                 .draw_series(LineSeries::new(dominant, WHITE.stroke_width(2)))
                 .map_err(plot_error)?
                 .label("dominant wavelength")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], WHITE));
+                .legend(|(x, y)| Rectangle::new([(x, y - 2), (x + 20, y + 2)], BLACK.filled()));
             if let Some(l) = self.most_unstable.filter(|l| *l >= wmin && *l <= wmax) {
                 let style = RED.stroke_width(2);
                 chart
                     .draw_series(DashedLineSeries::new(
-                        vec![(0.0, l), (passes as f64, l)],
+                        vec![(0, l), (passes as i64, l)],
                         8,
                         5,
                         style,
@@ -126,7 +160,8 @@ impl SpectrumPlot<'_> {
             let mut scale = ChartBuilder::on(&bar)
                 .margin_top(40)
                 .margin_bottom(52)
-                .y_label_area_size(50)
+                .margin_right(50)
+                .y_label_area_size(60)
                 .build_cartesian_2d(0.0..1.0, lo..hi)
                 .map_err(plot_error)?;
             scale
@@ -134,6 +169,9 @@ impl SpectrumPlot<'_> {
                 .disable_x_mesh()
                 .disable_x_axis()
                 .y_desc("log10 PSD [m³]")
+                .y_label_style(("sans-serif", 14))
+                .axis_desc_style(("sans-serif", 14))
+                .y_label_formatter(&|v| format!("{v:.1}"))
                 .draw()
                 .map_err(plot_error)?;
             let steps = 64;
@@ -169,5 +207,38 @@ mod tests {
         assert!(svg.starts_with("<svg"));
         assert!(svg.contains("most unstable"));
         assert!(svg.contains("dominant wavelength"));
+        // the empty middle band is drawn grey and named in the legend
+        assert!(svg.contains("empty band"));
+        assert!(svg.contains("#D7D7D7"), "the empty band's grey");
+    }
+
+    #[test]
+    fn the_colour_scale_spans_at_most_eight_decades_below_the_largest_psd() {
+        // a band at 1e-35 (round-off) beside one at 1e-4: the bar runs from -12 to -4, so its
+        // lowest label is -12.0 or above, never near -35
+        let wavelengths = [4.0, 2.0];
+        let psd = vec![vec![Some(1e-4), Some(1e-35)]; 3];
+        let svg = SpectrumPlot {
+            title: "t",
+            wavelengths: &wavelengths,
+            psd: &psd,
+            dominant: &[4.0; 3],
+            most_unstable: None,
+        }
+        .to_svg()
+        .unwrap();
+        let labels: Vec<f64> = svg
+            .split("<text")
+            .skip(1)
+            .filter_map(|t| {
+                t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()]
+                    .trim()
+                    .parse()
+                    .ok()
+            })
+            .filter(|v: &f64| *v < 0.0)
+            .collect();
+        assert!(!labels.is_empty());
+        assert!(labels.iter().all(|v| *v >= -12.0 - 1e-9), "{labels:?}");
     }
 }
