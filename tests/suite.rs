@@ -30,6 +30,7 @@ mod road_scenarios;
 mod stability;
 mod stop_conditions;
 mod sweep;
+mod sweep_columns;
 mod sweep_merge;
 mod traffic;
 mod traffic_files;

@@ -23,28 +23,28 @@ fn exe() -> Command {
 }
 
 /// A fresh folder for one test (parallel tests never share one).
-fn fresh(name: &str) -> PathBuf {
+pub(crate) fn fresh(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("washboard-sweep-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
-fn scenario(name: &str) -> String {
+pub(crate) fn scenario(name: &str) -> String {
     format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn write_sweep(dir: &Path, sweep: &Value) -> PathBuf {
+pub(crate) fn write_sweep(dir: &Path, sweep: &Value) -> PathBuf {
     let file = dir.join("sweep.json");
     std::fs::write(&file, serde_json::to_string_pretty(sweep).unwrap()).unwrap();
     file
 }
 
-fn run(args: &[&str]) -> Output {
+pub(crate) fn run(args: &[&str]) -> Output {
     exe().args(args).output().unwrap()
 }
 
-fn ok(output: &Output) {
+pub(crate) fn ok(output: &Output) {
     assert!(
         output.status.success(),
         "exit {:?}\nstdout: {}\nstderr: {}",
@@ -56,7 +56,7 @@ fn ok(output: &Output) {
 
 /// A small nonlinear sweep: fig7's bilinear car over 3 speeds and 2 dampings, 3 vehicles on a
 /// 2-wavelength ring (6 cases, each a few ms).
-fn fig7_sweep() -> Value {
+pub(crate) fn fig7_sweep() -> Value {
     json!({
         "base": scenario("fig7-bilinear.json"),
         "axes": [
@@ -70,7 +70,7 @@ fn fig7_sweep() -> Value {
 }
 
 /// The CSV as rows of cells (no quoted commas in these tables).
-fn table(dir: &Path) -> Vec<Vec<String>> {
+pub(crate) fn table(dir: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(dir.join("sweep.csv"))
         .unwrap()
         .lines()
@@ -649,88 +649,5 @@ fn duplicate_keys_in_a_sweep_or_its_base_are_refused() {
         "{stderr}"
     );
     assert!(!out.exists(), "nothing written");
-    std::fs::remove_dir_all(&dir).unwrap();
-}
-
-/// The paths of every leaf of a JSON object (`a.b.c`), in key order.
-fn leaf_paths(value: &Value, prefix: &str, out: &mut Vec<String>) {
-    match value {
-        Value::Object(map) => {
-            for (k, v) in map {
-                leaf_paths(v, &format!("{prefix}.{k}"), out);
-            }
-        }
-        _ => out.push(prefix.to_string()),
-    }
-}
-
-#[test]
-fn every_headline_result_is_a_sweep_column_equal_to_the_case_summary() {
-    // A stop threshold too, so that its first crossing (`iri_first_reached.stop`) is a column.
-    let dir = fresh("headline-columns");
-    let mut sweep = fig7_sweep();
-    sweep["axes"][0] = json!({ "path": "speed", "values": [0.8, 1.5] });
-    sweep["axes"][1] = json!({ "path": "study.stop.iri", "values": [1e3] });
-    // The columns: every leaf of a case's `results` block, found from one run of the base.
-    let probe = dir.join("probe");
-    ok(&run(&[
-        "run",
-        &scenario("fig7-bilinear.json"),
-        "--set",
-        "study.vehicles=3",
-        "--set",
-        "road.ring_wavelengths=2",
-        "--set",
-        "study.stop.iri=1000",
-        "--out",
-        probe.to_str().unwrap(),
-    ]));
-    let summary: Value =
-        serde_json::from_str(&std::fs::read_to_string(probe.join("summary.json")).unwrap())
-            .unwrap();
-    let mut columns = Vec::new();
-    leaf_paths(&summary["results"], "results", &mut columns);
-    assert!(
-        columns.len() >= 20
-            && columns
-                .iter()
-                .any(|c| c == "results.iri_first_reached.stop"),
-        "{columns:?}"
-    );
-    sweep["columns"] = json!(columns);
-    let file = write_sweep(&dir, &sweep);
-    let out = dir.join("out");
-    ok(&run(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]));
-    let rows = table(&out);
-    let first_column = rows[0].iter().position(|h| *h == columns[0]).unwrap();
-    for row in &rows[1..] {
-        let case: Value = serde_json::from_str(
-            &std::fs::read_to_string(out.join("cases").join(&row[0]).join("summary.json")).unwrap(),
-        )
-        .unwrap();
-        for (i, path) in columns.iter().enumerate() {
-            let mut field = &case;
-            for key in path.split('.') {
-                field = &field[key];
-            }
-            let cell = &row[first_column + i];
-            match field {
-                Value::Null => assert_eq!(cell, "", "{path}"),
-                Value::Bool(b) => assert_eq!(cell, &b.to_string(), "{path}"),
-                Value::Number(n) => assert_eq!(
-                    cell.parse::<f64>().unwrap(),
-                    n.as_f64().unwrap(),
-                    "{path} of case {}",
-                    row[0]
-                ),
-                other => panic!("{path}: a headline field is a number, a bool or null: {other}"),
-            }
-        }
-    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
