@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 # The report test (tests/report_browser.rs) loads report.html in headless Chromium.
 if [ ! -x /usr/bin/chromium ]; then
-    apt-get install -y chromium
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get install -y -qq chromium || { apt-get update -qq && apt-get install -y -qq chromium; }
 fi
 cargo test --workspace
 
