@@ -7,6 +7,7 @@
 //! the CLI's path from a scenario to a written folder ([`runner`]).
 
 pub mod checkpoint;
+mod lock;
 pub mod output;
 pub mod paths;
 pub mod report;

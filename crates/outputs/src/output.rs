@@ -7,6 +7,7 @@
 //! files of other studies are removed, and `summary.json` is written last — **a folder holding a
 //! `summary.json` is complete and from one run**.
 
+use crate::lock::take_lock;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -298,106 +299,6 @@ fn remove_if_present(path: &Path) -> Result<(), Error> {
     }
 }
 
-/// Where a process runs, as far as its lock must tell: the host name, the kernel's boot id and
-/// the pid namespace (`/proc/sys/kernel/hostname`, `/proc/sys/kernel/random/boot_id`, the link
-/// `/proc/self/ns/pid`). Two processes with the same place share one pid space, so a pid of the
-/// same place that `/proc` does not list is a process that is gone; on another host, after a
-/// reboot or in another container the pid says nothing. `None` where any part is unknown (no
-/// `/proc`): such a lock is never taken over automatically.
-fn place() -> Option<String> {
-    let read = |p: &str| {
-        std::fs::read_to_string(p)
-            .ok()
-            .map(|s| s.trim().to_string())
-    };
-    let host = read("/proc/sys/kernel/hostname")?;
-    let boot = read("/proc/sys/kernel/random/boot_id")?;
-    let namespace = std::fs::read_link("/proc/self/ns/pid").ok()?;
-    Some(format!("{host} {boot} {}", namespace.display()))
-}
-
-/// What this process writes into its lock file.
-fn lock_contents() -> String {
-    let command: Vec<String> = std::env::args().collect();
-    let started = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    format!(
-        "pid {}\nplace {}\ncommand {}\nstarted {started}\n",
-        std::process::id(),
-        place().unwrap_or_else(|| "unknown".into()),
-        command.join(" ")
-    )
-}
-
-/// The process id recorded in a lock file's text.
-fn lock_pid(text: &str) -> Option<u32> {
-    text.lines()
-        .find_map(|l| l.strip_prefix("pid "))
-        .and_then(|p| p.trim().parse().ok())
-}
-
-/// The place (see [`place`]) recorded in a lock file's text.
-fn lock_place(text: &str) -> Option<&str> {
-    text.lines().find_map(|l| l.strip_prefix("place "))
-}
-
-/// Whether the holder of a lock with `text` is proven gone: its place is this process's place
-/// (same host, boot and pid namespace) and `/proc` does not list its pid. A lock from another
-/// host, boot or container, or without a place (an older washboard), is never proven gone.
-fn holder_gone(text: &str) -> bool {
-    let (Some(pid), Some(theirs), Some(ours)) = (lock_pid(text), lock_place(text), place()) else {
-        return false;
-    };
-    theirs == ours && !Path::new("/proc").join(pid.to_string()).exists()
-}
-
-/// Creates the lock file, taking over a stale one once.
-fn take_lock(lock: &Path) -> Result<(), Error> {
-    let create = || {
-        std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(lock)
-            .and_then(|mut f| f.write_all(lock_contents().as_bytes()))
-    };
-    let busy = |text: &str| Error::OutputInUse {
-        dir: lock.parent().unwrap_or(lock).to_path_buf(),
-        holder: text.trim().replace('\n', "; "),
-        lock: lock.to_path_buf(),
-    };
-    match create() {
-        Ok(()) => return Ok(()),
-        Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
-            return Err(Error::io(lock, e));
-        }
-        Err(_) => {}
-    }
-    let text = std::fs::read_to_string(lock).unwrap_or_default();
-    match holder_gone(&text) {
-        true => {
-            // Stale: remove it only if it still is the same stale lock, then race for it.
-            if std::fs::read_to_string(lock).unwrap_or_default() == text {
-                let _ = std::fs::remove_file(lock);
-            }
-            match create() {
-                Ok(()) => Ok(()),
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    Err(busy(&std::fs::read_to_string(lock).unwrap_or_default()))
-                }
-                Err(e) => Err(Error::io(lock, e)),
-            }
-        }
-        // Alive, elsewhere, or unreadable (being written this instant): in use.
-        false => Err(busy(if text.is_empty() {
-            "a run whose lock file is empty or unreadable"
-        } else {
-            &text
-        })),
-    }
-}
-
 /// Appends `v` in its shortest text that reads back exactly; scientific outside [1e-4, 1e15) so
 /// tiny and huge values stay short (Display never uses an exponent).
 pub fn write_number(out: &mut String, v: f64) {
@@ -463,6 +364,7 @@ impl Csv {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lock::{lock_pid, lock_place, place};
 
     #[test]
     fn csv_round_trips_floats_exactly() {
