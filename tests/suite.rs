@@ -4,7 +4,6 @@
 
 mod bounds;
 mod campaign;
-mod class_traction;
 mod cli;
 mod cli_bad_input;
 mod csv_table;
@@ -34,6 +33,7 @@ mod sweep_columns;
 mod sweep_merge;
 mod traffic;
 mod traffic_files;
+mod traffic_road_laws;
 mod transient_passages;
 
 /// A test file not listed in its crate's `tests/suite.rs` would silently never run (every crate

@@ -3,12 +3,13 @@
 //! road is what the vertical law leaves (every earlier scenario unchanged).
 //!
 //! - `relaxation`: `{"diffusivity": D [m² per pass], "per_second": D_t [m²/s], "interval": Δt
-//!   [s], "repose_angle": θ_r [°]}` — after each pass every ring mode is multiplied by
-//!   `exp(−(D + D_t·Δt)k²)` (Δt the time between two vehicles, needed with `per_second` and only
-//!   there), then with `repose_angle` no slope is left steeper than `tan θ_r`.
+//!   [s] or "flow": q [vehicles per hour], "repose_angle": θ_r [°]}` — after each pass every ring
+//!   mode is multiplied by `exp(−(D + D_t·Δt)k²)` (Δt the time between two vehicles, `3600/q`
+//!   for a flow; needed with `per_second` and only there), then with `repose_angle` no slope is
+//!   left steeper than `tan θ_r`.
 //! - `transport`: `{"coefficient": κ [m²/N per pass], "rolling_resistance": C_rr [-],
 //!   "traction": τ [-]}` — the Exner law `Δu = −∂(κ(C_rr − τ)N_c)/∂x` on the
-//!   compression-positive load N_c. τ is one value for every vehicle (traffic classes share it).
+//!   compression-positive load N_c. A traffic class may set its own τ (`traffic.classes[i].traction`).
 //! - `hardening`: `{"settlement_scale": s₀ [m], "exponent": β [-]}` — the vertical law's factor
 //!   of sample i becomes `(1 + S_i/s₀)^(−β)`, S_i its accumulated downward settlement; only with
 //!   `deformation.load = "total"` (a dynamic load has no settlement to accumulate).
@@ -89,6 +90,7 @@ struct RawRelaxation {
     #[serde(default)]
     per_second: f64,
     interval: Option<f64>,
+    flow: Option<f64>,
     repose_angle: Option<f64>,
 }
 
@@ -132,10 +134,26 @@ fn relaxation(value: Value) -> Result<RelaxationSpec, ScenarioError> {
             format!("must be > 0 (the time between two vehicles, s), got {dt}"),
         ));
     }
-    if raw.per_second > 0.0 && raw.interval.is_none() {
+    let interval = match (raw.interval, raw.flow) {
+        (Some(_), Some(_)) => {
+            return Err(ScenarioError::new(
+                join(path, "flow"),
+                "give the time between two vehicles either as interval [s] or as flow [vehicles per hour], not both",
+            ));
+        }
+        (None, Some(q)) if !(q.is_finite() && q > 0.0) => {
+            return Err(ScenarioError::new(
+                join(path, "flow"),
+                format!("must be > 0 (vehicles per hour), got {q}"),
+            ));
+        }
+        (None, Some(q)) => Some(3600.0 / q),
+        (dt, None) => dt,
+    };
+    if raw.per_second > 0.0 && interval.is_none() {
         return Err(ScenarioError::new(
             join(path, "interval"),
-            "needed with per_second: the time between two vehicles [s] over which the road relaxes at per_second",
+            "needed with per_second: the time between two vehicles over which the road relaxes at per_second, as interval [s] or flow [vehicles per hour]",
         ));
     }
     if let Some(theta) = raw.repose_angle
@@ -149,7 +167,7 @@ fn relaxation(value: Value) -> Result<RelaxationSpec, ScenarioError> {
     Ok(RelaxationSpec {
         diffusivity: raw.diffusivity,
         per_second: raw.per_second,
-        interval: raw.interval.unwrap_or(0.0),
+        interval: interval.unwrap_or(0.0),
         repose_angle: raw.repose_angle,
     })
 }

@@ -1,6 +1,7 @@
-//! A traffic class's own traction (`traffic.classes[i].traction`): a driven class beside a towed
-//! one moves material the other way, and the fleet's road follows the product of each class's
-//! factor of the linear theory, written here.
+//! The road laws of traffic: a class's own traction (`traffic.classes[i].traction`) — a driven
+//! class beside a towed one moves material the other way, and the fleet's road follows the
+//! product of each class's factor of the linear theory, written here — and a traffic flow in
+//! vehicles per hour as the time between vehicles of the relaxation.
 
 use num_complex::Complex64;
 use serde_json::{Value, json};
@@ -116,4 +117,23 @@ fn a_class_traction_needs_the_transport_and_a_finite_value() {
     text["traffic"]["classes"][1]["traction"] = json!("fast");
     let e = from_value(text, "bad").unwrap_err();
     assert_eq!(e.path, "traffic.classes[1].traction");
+}
+
+#[test]
+fn a_traffic_flow_is_the_interval_between_vehicles() {
+    // 240 vehicles per hour are one every 15 s: the same relaxation, the same run identity.
+    let with = |relaxation: Value| {
+        let mut v = scenario(None, 2);
+        v["deformation"]["relaxation"] = relaxation;
+        from_value(v, "flow").map(|s| washboard::Plan::new(&s).unwrap().identity)
+    };
+    let by_flow = with(json!({ "per_second": 1e-4, "flow": 240.0 })).unwrap();
+    let by_interval = with(json!({ "per_second": 1e-4, "interval": 15.0 })).unwrap();
+    assert_eq!(by_flow, by_interval);
+    let both = with(json!({ "per_second": 1e-4, "flow": 240.0, "interval": 15.0 }));
+    assert_eq!(both.unwrap_err().path, "deformation.relaxation.flow");
+    let zero = with(json!({ "per_second": 1e-4, "flow": 0.0 }));
+    assert_eq!(zero.unwrap_err().path, "deformation.relaxation.flow");
+    let none = with(json!({ "per_second": 1e-4 }));
+    assert_eq!(none.unwrap_err().path, "deformation.relaxation.interval");
 }
