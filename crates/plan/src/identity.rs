@@ -122,7 +122,7 @@ fn vehicle_value(s: &Scenario) -> Value {
 
 /// The road profile's canonical form (a file's by the digest of its resolved `ring` samples).
 fn profile_value(s: &Scenario, ring: Option<&[f64]>) -> Value {
-    let profile = match &s.road.profile {
+    match &s.road.profile {
         ProfileSpec::Harmonic {
             wavelength,
             amplitude,
@@ -172,8 +172,7 @@ fn profile_value(s: &Scenario, ring: Option<&[f64]>) -> Value {
                     "waviness": road.waviness, "seed": road.seed,
                     "wavelengths": road.wavelengths.map(|(a, b)| [a, b]), "amplitudes": amplitudes })
         }
-    };
-    profile
+    }
 }
 
 /// The deformation law, its load basis, decay and road laws (each only where it differs from the earliest default).
@@ -244,7 +243,7 @@ fn solver_value(s: &Scenario) -> Value {
 
 /// The study and its inputs (fields added later only where set).
 fn study_value(s: &Scenario) -> Value {
-    let study = match &s.study {
+    match &s.study {
         StudySpec::Amplification => json!({ "type": "amplification" }),
         StudySpec::Map { quantity, x, y } => {
             let q = match quantity {
@@ -301,8 +300,7 @@ fn study_value(s: &Scenario) -> Value {
             }
             study
         }
-    };
-    study
+    }
 }
 
 /// The canonical traffic: each class's vehicle written as the top-level one would be.

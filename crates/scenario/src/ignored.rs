@@ -255,6 +255,71 @@ pub fn warnings(s: &Scenario) -> Vec<String> {
         .collect()
 }
 
+/// The `stability` rows of the module's table.
+fn stability_entries(s: &Scenario, out: &mut Vec<Unused>) {
+    let why = "`stability` computes the linear growth of each mode of a flat road";
+    out.push(entry(
+        "speed",
+        &format!("{why} at every speed of `study.speed`"),
+        false,
+    ));
+    if let Some(t) = &s.traffic {
+        for i in 0..t.classes.len() {
+            out.push(entry(
+                &format!("traffic.classes[{i}].speed"),
+                &format!("{why}: every class drives at each speed of `study.speed`"),
+                false,
+            ));
+        }
+    }
+    out.push(entry(
+        "solver",
+        &format!("{why}: nothing is integrated"),
+        s.solver != SolverSpec::default(),
+    ));
+    out.push(entry(
+        "gravity",
+        &format!("{why}: the static load is uniform and holds no mode"),
+        s.gravity != 9.81,
+    ));
+    let shape = format!(
+        "{why}: a mode's growth does not depend on the road's initial shape (only the ring's length and spacing are used)"
+    );
+    match &s.road.profile {
+        ProfileSpec::Harmonic { phase, .. } => {
+            out.push(entry("road.profile.amplitude", &shape, false));
+            out.push(entry("road.profile.phase", &shape, *phase != 0.0));
+        }
+        ProfileSpec::File { unit, columns, .. } => {
+            out.push(entry("road.profile.columns", &shape, columns.is_some()));
+            out.push(entry(
+                "road.profile.unit",
+                &shape,
+                *unit != washboard_road::ColumnUnits::default(),
+            ));
+        }
+        ProfileSpec::Iso8608 { .. } => out.push(entry("road.profile", &shape, false)),
+    }
+    if s.vehicle.rigid_wheel().is_none() {
+        // (a rigid wheel's shifted deposit of the static load is a mode's: the load is used)
+        out.push(entry(
+            "deformation.load",
+            &format!("{why}: the total load adds a uniform settlement only"),
+            s.deposition.load != LoadBasis::Dynamic,
+        ));
+    }
+    out.push(entry(
+        "deformation.decay",
+        &format!("{why}: a fresh road has the decay factor 1"),
+        s.deposition.decay != 1.0,
+    ));
+    out.push(entry(
+        "deformation.hardening",
+        &format!("{why}: a fresh road has not settled yet, so its hardening factor is 1"),
+        s.deposition.laws.hardening.is_some(),
+    ));
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -337,69 +402,4 @@ mod tests {
         v["gravity"] = json!(1.0);
         assert!(table(&from_value(v, "x").unwrap()).is_empty());
     }
-}
-
-/// The `stability` rows of the module's table.
-fn stability_entries(s: &Scenario, out: &mut Vec<Unused>) {
-    let why = "`stability` computes the linear growth of each mode of a flat road";
-    out.push(entry(
-        "speed",
-        &format!("{why} at every speed of `study.speed`"),
-        false,
-    ));
-    if let Some(t) = &s.traffic {
-        for i in 0..t.classes.len() {
-            out.push(entry(
-                &format!("traffic.classes[{i}].speed"),
-                &format!("{why}: every class drives at each speed of `study.speed`"),
-                false,
-            ));
-        }
-    }
-    out.push(entry(
-        "solver",
-        &format!("{why}: nothing is integrated"),
-        s.solver != SolverSpec::default(),
-    ));
-    out.push(entry(
-        "gravity",
-        &format!("{why}: the static load is uniform and holds no mode"),
-        s.gravity != 9.81,
-    ));
-    let shape = format!(
-        "{why}: a mode's growth does not depend on the road's initial shape (only the ring's length and spacing are used)"
-    );
-    match &s.road.profile {
-        ProfileSpec::Harmonic { phase, .. } => {
-            out.push(entry("road.profile.amplitude", &shape, false));
-            out.push(entry("road.profile.phase", &shape, *phase != 0.0));
-        }
-        ProfileSpec::File { unit, columns, .. } => {
-            out.push(entry("road.profile.columns", &shape, columns.is_some()));
-            out.push(entry(
-                "road.profile.unit",
-                &shape,
-                *unit != washboard_road::ColumnUnits::default(),
-            ));
-        }
-        ProfileSpec::Iso8608 { .. } => out.push(entry("road.profile", &shape, false)),
-    }
-    if s.vehicle.rigid_wheel().is_none() {
-        // (a rigid wheel's shifted deposit of the static load is a mode's: the load is used)
-        out.push(entry(
-            "deformation.load",
-            &format!("{why}: the total load adds a uniform settlement only"),
-            s.deposition.load != LoadBasis::Dynamic,
-        ));
-    }
-    out.push(entry(
-        "deformation.decay",
-        &format!("{why}: a fresh road has the decay factor 1"),
-        s.deposition.decay != 1.0,
-    ));
-    out.push(entry(
-        "deformation.hardening",
-        &format!("{why}: a fresh road has not settled yet, so its hardening factor is 1"),
-        s.deposition.laws.hardening.is_some(),
-    ));
 }
