@@ -65,3 +65,22 @@ pub(crate) fn assert_same_run(
         );
     }
 }
+
+/// Runs the scenario `v` the CLI's way into a fresh temporary folder (named by `tag`), and
+/// returns `cascade.csv` by header name with the summary; the folder is removed.
+pub(crate) fn run_cascade(
+    v: serde_json::Value,
+    tag: &str,
+) -> (HashMap<String, Vec<f64>>, serde_json::Value) {
+    let dir = std::env::temp_dir().join(format!("washboard-cascade-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let s = washboard::scenario::from_value(v, tag).expect("valid scenario");
+    let options = washboard::runner::RunOptions {
+        out: Some(dir.clone()),
+        ..Default::default()
+    };
+    let report = washboard::runner::run(&s, &options).expect("run");
+    let cascade = columns(&dir.join("cascade.csv"));
+    let _ = std::fs::remove_dir_all(&dir);
+    (cascade, report.summary)
+}

@@ -16,8 +16,6 @@ use num_complex::Complex64;
 use serde_json::json;
 use std::f64::consts::{PI, TAU};
 use washboard::harmonic::linear::LinearVehicle;
-use washboard::runner::{RunOptions, run};
-use washboard::scenario::from_value;
 use washboard::vehicle::{QuarterCar, Suspension};
 
 #[test]
@@ -42,25 +40,11 @@ fn hardening_with_relaxation_transport_and_patch_follows_the_two_mode_recursion(
         "solver": { "method": "exact" },
         "study": { "type": "multipass", "vehicles": vehicles, "harmonics": 2 }
     });
-    let dir = std::env::temp_dir().join(format!("washboard-hardening-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let s = from_value(v, "hardening").unwrap();
-    run(
-        &s,
-        &RunOptions {
-            out: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .expect("run");
-    let csv = std::fs::read_to_string(dir.join("cascade.csv")).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
-    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
-    let col = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
-    let (ca, cp) = (col("A1"), col("phi1"));
-    let cascade: Vec<(f64, f64)> = rows[1..]
+    let (table, _) = crate::csv_table::run_cascade(v, "hardening");
+    let cascade: Vec<(f64, f64)> = table["A1"]
         .iter()
-        .map(|r| (r[ca].parse().unwrap(), r[cp].parse().unwrap()))
+        .zip(&table["phi1"])
+        .map(|(a, p)| (*a, *p))
         .collect();
 
     let car = QuarterCar {

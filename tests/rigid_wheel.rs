@@ -6,8 +6,6 @@
 use num_complex::Complex64;
 use serde_json::{Value, json};
 use std::f64::consts::{PI, TAU};
-use std::path::PathBuf;
-use washboard::runner::{RunOptions, run};
 use washboard::scenario::from_value;
 
 const BODY: f64 = 400.0;
@@ -36,28 +34,9 @@ fn scenario(amplitude: f64, per: usize, p: f64, vehicles: usize) -> Value {
 
 /// The run's `cascade.csv` columns A1 and phi1 per vehicle, and its summary.
 fn base_cascade(v: Value, tag: &str) -> (Vec<(f64, f64)>, Value) {
-    let dir: PathBuf =
-        std::env::temp_dir().join(format!("washboard-rigid-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let s = from_value(v, "rigid").expect("valid scenario");
-    let report = run(
-        &s,
-        &RunOptions {
-            out: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .expect("run");
-    let csv = std::fs::read_to_string(dir.join("cascade.csv")).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
-    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
-    let col = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
-    let (a, phi) = (col("A1"), col("phi1"));
-    let cascade = rows[1..]
-        .iter()
-        .map(|r| (r[a].parse().unwrap(), r[phi].parse().unwrap()))
-        .collect();
-    (cascade, report.summary)
+    let (cascade, summary) = crate::csv_table::run_cascade(v, tag);
+    let rows = cascade["A1"].iter().zip(&cascade["phi1"]);
+    (rows.map(|(a, phi)| (*a, *phi)).collect(), summary)
 }
 
 #[test]

@@ -12,9 +12,7 @@
 
 use num_complex::Complex64;
 use serde_json::{Value, json};
-use std::path::PathBuf;
 use washboard::compute::stability::{Critical, StabilityResult};
-use washboard::runner::{RunOptions, run};
 use washboard::scenario::from_value;
 use washboard::{Error, StudyResult};
 
@@ -126,27 +124,11 @@ fn the_critical_mode_reaches_growth_one_at_the_critical_speed() {
 
 /// The amplitude ratios A_j(K)/A_j(0) of harmonics 1..=H after K vehicles from `cascade.csv`.
 fn cascade_ratios(v: Value, tag: &str) -> Vec<f64> {
-    let dir: PathBuf =
-        std::env::temp_dir().join(format!("washboard-stability-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let s = from_value(v, "onset").expect("valid scenario");
-    run(
-        &s,
-        &RunOptions {
-            out: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .expect("run");
-    let csv = std::fs::read_to_string(dir.join("cascade.csv")).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
-    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
-    let header = &rows[0];
-    let (first, last) = (&rows[1], &rows[rows.len() - 1]);
-    (1..)
-        .map_while(|j| header.iter().position(|h| *h == format!("A{j}")))
-        .map(|c| last[c].parse::<f64>().unwrap() / first[c].parse::<f64>().unwrap())
-        .collect()
+    let (cascade, _) = crate::csv_table::run_cascade(v, tag);
+    let last = cascade["A1"].len() - 1;
+    let first = crate::csv_table::harmonics_row(&cascade, "A", 0);
+    let final_row = crate::csv_table::harmonics_row(&cascade, "A", last);
+    final_row.iter().zip(&first).map(|(b, a)| b / a).collect()
 }
 
 #[test]

@@ -6,9 +6,7 @@
 use num_complex::Complex64;
 use serde_json::{Value, json};
 use std::f64::consts::TAU;
-use std::path::PathBuf;
 use washboard::harmonic::linear::LinearVehicle;
-use washboard::runner::{RunOptions, run};
 use washboard::scenario::from_value;
 use washboard::vehicle::{QuarterCar, Suspension};
 
@@ -46,24 +44,9 @@ fn scenario(second_traction: Option<f64>, vehicles: usize) -> Value {
 }
 
 fn final_base_amplitude(v: Value, tag: &str) -> f64 {
-    let dir: PathBuf =
-        std::env::temp_dir().join(format!("washboard-traction-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let s = from_value(v, "traction").expect("valid scenario");
-    run(
-        &s,
-        &RunOptions {
-            out: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .expect("run");
-    let csv = std::fs::read_to_string(dir.join("cascade.csv")).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
-    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
-    let col = rows[0].iter().position(|h| *h == "A1").unwrap();
-    let a = |r: &Vec<&str>| r[col].parse::<f64>().unwrap();
-    a(&rows[rows.len() - 1]) / a(&rows[1])
+    let (cascade, _) = crate::csv_table::run_cascade(v, tag);
+    let a = &cascade["A1"];
+    a[a.len() - 1] / a[0]
 }
 
 /// `|g(τ)|` = |e^(−D k²)(1 + p G T + i k κ (C_rr − τ) G T)| at k = 1 (as tests/road_laws.rs).
