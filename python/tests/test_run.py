@@ -176,3 +176,27 @@ def test_the_gil_is_released_while_a_study_runs(root):
     thread.join()
     assert elapsed[0] > 0.02, "the study must take long enough to tell"
     assert longest < 0.5 * elapsed[0], (longest, elapsed[0])
+
+
+def test_numpy_overrides_are_their_python_values(root):
+    # np.int64 / np.float32 / np.bool_ and arrays are what they hold; the run is the same bit
+    # for bit (float32(0.5) is exactly 0.5).
+    path = str(root / "scenarios" / "fig7-bilinear.json")
+    plain = washboard.run(path, overrides={"study.vehicles": 3, "road.ring_wavelengths": 2, "speed": 0.5})
+    numpy = washboard.run(
+        path,
+        overrides={
+            "study.vehicles": np.int64(3),
+            "road.ring_wavelengths": np.int32(2),
+            "speed": np.float32(0.5),
+        },
+    )
+    assert np.array_equal(plain.amplitudes, numpy.amplitudes)
+    with pytest.raises(washboard.ScenarioError, match="speed"):
+        washboard.run(path, overrides={"speed": object()})
+
+
+def test_the_version_is_the_workspace_version(root):
+    cargo = (root / "Cargo.toml").read_text()
+    version = next(l.split('"')[1] for l in cargo.splitlines() if l.startswith("version = "))
+    assert washboard.__version__ == version

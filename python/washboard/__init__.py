@@ -24,7 +24,11 @@ import numpy as np
 from . import _native
 from ._native import RunError, ScenarioError
 
+#: The package's version (the Rust workspace's).
+__version__: str = _native.__version__
+
 __all__ = [
+    "__version__",
     "run",
     "check",
     "sweep",
@@ -49,11 +53,31 @@ def _source(scenario: Source) -> "tuple[str, bool]":
     )
 
 
+def _json_value(path: str, value: Any) -> str:
+    """An override's value as JSON: NumPy scalars (``np.int64``, ``np.float32``, ``np.bool_``)
+    as the Python numbers they hold, NumPy arrays as lists; anything else that JSON cannot hold
+    is a ``ScenarioError`` naming the path."""
+
+    def plain(v: Any) -> Any:
+        if isinstance(v, np.generic):
+            return v.item()
+        if isinstance(v, np.ndarray):
+            return v.tolist()
+        raise ScenarioError(
+            f"{path}: a {type(v).__name__} is not a JSON value (a number, string, bool, list or dict)"
+        )
+
+    try:
+        return json.dumps(value, allow_nan=False, default=plain)
+    except ValueError as e:
+        raise ScenarioError(f"{path}: {e}") from None
+
+
 def _assignments(overrides: Optional[Mapping[str, Any]]) -> List[str]:
     """`{path: value}` as the CLI's `--set PATH=VALUE` strings (VALUE as JSON)."""
     if overrides is None:
         return []
-    return [f"{path}={json.dumps(value, allow_nan=False)}" for path, value in overrides.items()]
+    return [f"{path}={_json_value(path, value)}" for path, value in overrides.items()]
 
 
 # Result.per_pass key -> passes.csv column
