@@ -15,8 +15,6 @@
 use num_complex::Complex64;
 use serde_json::json;
 use std::f64::consts::{PI, TAU};
-use washboard::harmonic::linear::LinearVehicle;
-use washboard::vehicle::{QuarterCar, Suspension};
 
 #[test]
 fn hardening_with_relaxation_transport_and_patch_follows_the_two_mode_recursion() {
@@ -47,14 +45,7 @@ fn hardening_with_relaxation_transport_and_patch_follows_the_two_mode_recursion(
         .map(|(a, p)| (*a, *p))
         .collect();
 
-    let car = QuarterCar {
-        mass: 1.0,
-        suspension: Suspension::linear(1.0, 0.2),
-    };
-    let gain = LinearVehicle::quarter(&car)
-        .unwrap()
-        .passage_gain(0.8, 1.0)
-        .unwrap();
+    let gain = crate::road_laws::lumped_gain();
     let t = ((0.5 * a).sin() / (0.5 * a)).powi(2);
     let i = Complex64::new(0.0, 1.0);
     let load = 1.0 * g_acc;

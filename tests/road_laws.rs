@@ -75,6 +75,30 @@ fn scenario(deformation: Value, contact_length: f64, samples: usize, vehicles: u
 
 /// The base harmonic's column `key` (`A`: amplitude, `phi`: phase, `linear_A`: the linear
 /// prediction) of `cascade.csv` after vehicle `k`.
+/// The passage gain G [N/m] of [`scenario`]'s lumped linear car (m = 1 kg, c = 1 N/m,
+/// d = 0.2 N s/m) at 0.8 m/s on its base mode k = 1 rad/m.
+pub(crate) fn lumped_gain() -> Complex64 {
+    let car = QuarterCar {
+        mass: 1.0,
+        suspension: Suspension::linear(1.0, 0.2),
+    };
+    LinearVehicle::quarter(&car)
+        .unwrap()
+        .passage_gain(0.8, 1.0)
+        .unwrap()
+}
+
+/// The per-pass factor of that car's base mode under the linear law p [m/N], relaxation D [m²]
+/// and transport `κ(C_rr − τ)` [m²/N] on a patch a [m], written from the gain alone:
+/// `e^(−D k²)(1 + pGT + ik·κ(C_rr − τ)·G·T)` with `T = sinc²(ka/2)`, k = 1 (the transport reads
+/// N_c = Σ S − load, whose mode is −G·T·û; the flux's derivative is −ik).
+pub(crate) fn lumped_factor(p: f64, d: f64, transport: f64, a: f64) -> Complex64 {
+    let g = lumped_gain();
+    let t = ((0.5 * a).sin() / (0.5 * a)).powi(2);
+    let i = Complex64::new(0.0, 1.0);
+    (Complex64::new(1.0, 0.0) + g * (p * t) + i * (transport * t) * g) * (-d).exp()
+}
+
 fn base(s: &Table, key: &str, k: usize) -> f64 {
     s[&format!("{key}1")][k]
 }
@@ -139,19 +163,8 @@ fn a_linear_car_follows_the_pass_theory_with_relaxation_and_transport() {
         20,
     );
     let s = summary("theory", &v);
-    let car = QuarterCar {
-        mass: 1.0,
-        suspension: Suspension::linear(1.0, 0.2),
-    };
-    let g = LinearVehicle::quarter(&car)
-        .unwrap()
-        .passage_gain(0.8, 1.0)
-        .unwrap();
-    let t = ((0.5 * a).sin() / (0.5 * a)).powi(2);
-    let i = Complex64::new(0.0, 1.0);
-    let factor =
-        (Complex64::new(1.0, 0.0) + g * (p * t) + i * (kappa * (crr - tau) * t) * g) * (-d).exp();
-    let no_transport = (Complex64::new(1.0, 0.0) + g * (p * t)) * (-d).exp();
+    let factor = lumped_factor(p, d, kappa * (crr - tau), a);
+    let no_transport = lumped_factor(p, d, 0.0, a);
     assert!(
         (factor - no_transport).norm() > 1e-3,
         "the transport must change the factor visibly"

@@ -3,12 +3,9 @@
 //! product of each class's factor of the linear theory, written here — and a traffic flow in
 //! vehicles per hour as the time between vehicles of the relaxation.
 
-use num_complex::Complex64;
 use serde_json::{Value, json};
 use std::f64::consts::TAU;
-use washboard::harmonic::linear::LinearVehicle;
 use washboard::scenario::from_value;
-use washboard::vehicle::{QuarterCar, Suspension};
 
 const P: f64 = 0.05;
 const D: f64 = 0.002;
@@ -49,21 +46,9 @@ fn final_base_amplitude(v: Value, tag: &str) -> f64 {
     a[a.len() - 1] / a[0]
 }
 
-/// `|g(τ)|` = |e^(−D k²)(1 + p G T + i k κ (C_rr − τ) G T)| at k = 1 (as tests/road_laws.rs).
+/// `|g(τ)|` = |e^(−D k²)(1 + p G T + i k κ (C_rr − τ) G T)| at k = 1 (tests/road_laws.rs).
 fn factor(traction: f64) -> f64 {
-    let car = QuarterCar {
-        mass: 1.0,
-        suspension: Suspension::linear(1.0, 0.2),
-    };
-    let g = LinearVehicle::quarter(&car)
-        .unwrap()
-        .passage_gain(0.8, 1.0)
-        .unwrap();
-    let t = ((0.5 * A).sin() / (0.5 * A)).powi(2);
-    let i = Complex64::new(0.0, 1.0);
-    ((Complex64::new(1.0, 0.0) + g * (P * t) + i * (KAPPA * (C_RR - traction) * t) * g)
-        * (-D).exp())
-    .norm()
+    crate::road_laws::lumped_factor(P, D, KAPPA * (C_RR - traction), A).norm()
 }
 
 #[test]
