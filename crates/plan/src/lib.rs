@@ -17,6 +17,7 @@ mod multipass;
 pub mod pass_theory;
 #[cfg(test)]
 mod pass_theory_tests;
+mod rigid_wheel;
 pub mod ring;
 pub mod road_laws;
 pub mod scales;

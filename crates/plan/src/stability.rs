@@ -158,7 +158,7 @@ fn class(
 ) -> Result<StabilityClass, Error> {
     let vehicle = &one.vehicle;
     let laws = RoadLaws::new(&one.deposition.laws, one.deposition.load)?;
-    let (_, envelope) = crate::multipass::rigid_wheel_of(one, vehicle.mass() * one.gravity, 1)?;
+    let (_, envelope) = crate::rigid_wheel::rigid_wheel_of(one, vehicle.mass() * one.gravity, 1)?;
     let linear = linear_part(vehicle).map_err(|e| invalid(path, e))?;
     if !vehicle.is_linear() {
         warnings.push(format!(
