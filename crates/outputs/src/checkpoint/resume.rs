@@ -1,15 +1,13 @@
 //! Resuming from a checkpoint: every field checked against the plan (its shape, naming it),
 //! then its numbers by the digests (see the parent module).
 
-use super::{
-    CHECKPOINT, CHECKPOINT_ROWS, FORMAT, PREVIOUS_FORMAT, RowLine, RowsDigest, StateFile,
-    UNDIGESTED_FORMAT, from_row,
-};
+use super::{CHECKPOINT, CHECKPOINT_ROWS, FORMAT, PREVIOUS_FORMAT, StateFile, UNDIGESTED_FORMAT};
 use std::path::Path;
 use washboard_campaign::CampaignState;
 use washboard_error::{Error, ScenarioError};
 use washboard_plan::MultipassPlan;
-use washboard_spectrum::Tracker;
+
+mod rows;
 
 /// A checkpoint refused: bad input naming the file and the field.
 fn refuse(file: &Path, field: &str, message: String) -> Error {
@@ -24,9 +22,32 @@ fn refuse(file: &Path, field: &str, message: String) -> Error {
 /// non-finite value — is bad input (exit 2) naming the checkpoint file and the field.
 pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
     let path = dir.join(CHECKPOINT);
+    let mut state = read_state(dir, &path, plan)?;
+    check_road(&path, plan, &state.road)?;
+    check_warm_starts(&path, plan, &state)?;
+    // Each field's shape checked first (a message naming it), then its numbers by the digest.
+    check_seal(&path, &mut state)?;
+    let rows = rows::read(&dir.join(CHECKPOINT_ROWS), plan, &state)?;
+    let settled = settled_state(&path, plan, state.settled)?;
+    let mut ring = plan.ring.clone();
+    ring.samples_mut().copy_from_slice(&state.road);
+    Ok(CampaignState {
+        settled,
+        ring,
+        tracker: rows.tracker,
+        warm: state.warm,
+        passes: rows.passes,
+        metrics: rows.metrics,
+        snapshots: rows.snapshots,
+    })
+}
+
+/// Reads `checkpoint.json` and checks what decides whether it can resume this run at all:
+/// its format, its run identity and a pass count within `study.vehicles`.
+fn read_state(dir: &Path, path: &Path, plan: &MultipassPlan) -> Result<StateFile, Error> {
     if !path.exists() {
         return Err(refuse(
-            &path,
+            path,
             "",
             format!(
                 "no checkpoint in {}: nothing to resume (run without --resume to start afresh)",
@@ -34,20 +55,20 @@ pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
             ),
         ));
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-    let mut state: StateFile = serde_json::from_str(&text)
-        .map_err(|e| refuse(&path, "", format!("not a checkpoint: {e}")))?;
-    check_format(&path, plan, &state)?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let state: StateFile = serde_json::from_str(&text)
+        .map_err(|e| refuse(path, "", format!("not a checkpoint: {e}")))?;
+    check_format(path, plan, &state)?;
     if state.identity != plan.resume_identity {
         return Err(refuse(
-            &path,
+            path,
             "identity",
             "the checkpoint belongs to another scenario (only study.vehicles may change on --resume)".into(),
         ));
     }
     if state.passes > plan.vehicles {
         return Err(refuse(
-            &path,
+            path,
             "passes",
             format!(
                 "the checkpoint holds {} passages, more than study.vehicles = {}",
@@ -55,20 +76,31 @@ pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
             ),
         ));
     }
+    Ok(state)
+}
+
+/// The checkpoint's road: one finite sample per ring sample.
+fn check_road(path: &Path, plan: &MultipassPlan, road: &[f64]) -> Result<(), Error> {
     let n = plan.ring.len();
-    if state.road.len() != n {
+    if road.len() != n {
         return Err(refuse(
-            &path,
+            path,
             "road",
-            format!("holds {} samples, the ring has {n}", state.road.len()),
+            format!("holds {} samples, the ring has {n}", road.len()),
         ));
     }
-    if let Some(i) = state.road.iter().position(|u| !u.is_finite()) {
-        return Err(refuse(&path, "road", format!("sample {i} is not finite")));
+    if let Some(i) = road.iter().position(|u| !u.is_finite()) {
+        return Err(refuse(path, "road", format!("sample {i} is not finite")));
     }
+    Ok(())
+}
+
+/// One warm start per traffic class: present exactly when a passage of its class is done, and
+/// of the shape its passage accepts.
+fn check_warm_starts(path: &Path, plan: &MultipassPlan, state: &StateFile) -> Result<(), Error> {
     if state.warm.len() != plan.classes() {
         return Err(refuse(
-            &path,
+            path,
             "warm",
             format!(
                 "holds {} warm starts, this run has {} (one per traffic class)",
@@ -89,14 +121,14 @@ pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
             (None, false) => {}
             (None, true) => {
                 return Err(refuse(
-                    &path,
+                    path,
                     &field,
                     "missing after a finished passage of its class".into(),
                 ));
             }
             (Some(_), false) => {
                 return Err(refuse(
-                    &path,
+                    path,
                     &field,
                     "present before any passage of its class".into(),
                 ));
@@ -104,158 +136,10 @@ pub fn load(dir: &Path, plan: &MultipassPlan) -> Result<CampaignState, Error> {
             (Some(w), true) => plan
                 .class_passage(class)
                 .accepts(w)
-                .map_err(|m| refuse(&path, &field, m))?,
+                .map_err(|m| refuse(path, &field, m))?,
         }
     }
-    // Each field's shape checked first (a message naming it), then its numbers by the digest.
-    check_seal(&path, &mut state)?;
-    let rows_path = dir.join(CHECKPOINT_ROWS);
-    let rows_text = std::fs::read_to_string(&rows_path)
-        .map_err(|e| refuse(&rows_path, "", format!("cannot read: {e}")))?;
-    let mut tracker = Tracker::new(plan.harmonics);
-    let mut passes = Vec::with_capacity(state.passes);
-    let mut metrics = Vec::with_capacity(state.passes);
-    let mut snapshots = Vec::new();
-    let mut lines = rows_text.lines();
-    let mut rows_digest = RowsDigest::default();
-    for k in 0..=state.passes {
-        let field = format!("line {}", k + 1);
-        let text = lines.next().ok_or_else(|| {
-            refuse(
-                &rows_path,
-                &field,
-                format!(
-                    "missing: the state counts {} passages, so {} lines are needed",
-                    state.passes,
-                    state.passes + 1
-                ),
-            )
-        })?;
-        rows_digest.push(text);
-        rows_digest.push("\n");
-        let parsed: RowLine = serde_json::from_str(text)
-            .map_err(|e| refuse(&rows_path, &field, format!("not a checkpoint row: {e}")))?;
-        if state.format == FORMAT {
-            check_row_identity(&rows_path, k, parsed.identity.as_deref(), plan)?;
-        }
-        if parsed.row.len() != plan.harmonics {
-            return Err(refuse(
-                &rows_path,
-                &format!("{field}.row"),
-                format!(
-                    "holds {} harmonics, study.harmonics = {}",
-                    parsed.row.len(),
-                    plan.harmonics
-                ),
-            ));
-        }
-        if parsed.row.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(refuse(
-                &rows_path,
-                &format!("{field}.row"),
-                "a value is not finite".into(),
-            ));
-        }
-        let snapshot_due = k > 0 && plan.snapshot_every.is_some_and(|every| k % every == 0);
-        match (snapshot_due, parsed.road) {
-            (false, None) => {}
-            (true, Some(road)) if road.len() == n && road.iter().all(|u| u.is_finite()) => {
-                snapshots.push((k, road));
-            }
-            (true, _) => {
-                return Err(refuse(
-                    &rows_path,
-                    &format!("{field}.road"),
-                    format!("a snapshot of {n} finite samples is due after vehicle {k}"),
-                ));
-            }
-            (false, Some(_)) => {
-                return Err(refuse(
-                    &rows_path,
-                    &format!("{field}.road"),
-                    "no snapshot is due here".into(),
-                ));
-            }
-        }
-        match (k, parsed.metrics) {
-            (0, None) => {}
-            (0, Some(_)) => {
-                return Err(refuse(
-                    &rows_path,
-                    "line 1.metrics",
-                    "the initial row has no passage".into(),
-                ));
-            }
-            (_, None) => {
-                return Err(refuse(
-                    &rows_path,
-                    &format!("{field}.metrics"),
-                    "missing".into(),
-                ));
-            }
-            (_, Some(m)) => metrics.push(m),
-        }
-        match (k, parsed.pass) {
-            (0, None) => {
-                if from_row(&parsed.row) != plan.initial {
-                    return Err(refuse(
-                        &rows_path,
-                        "line 1.row",
-                        "is not the harmonics of this scenario's initial road".into(),
-                    ));
-                }
-            }
-            (0, Some(_)) => {
-                return Err(refuse(
-                    &rows_path,
-                    "line 1.pass",
-                    "the initial row has no passage".into(),
-                ));
-            }
-            (_, None) => {
-                return Err(refuse(
-                    &rows_path,
-                    &format!("{field}.pass"),
-                    "missing".into(),
-                ));
-            }
-            (_, Some(p)) => {
-                if p.vehicle != k {
-                    return Err(refuse(
-                        &rows_path,
-                        &format!("{field}.pass.vehicle"),
-                        format!("is {}, expected {k}", p.vehicle),
-                    ));
-                }
-                passes.push(p);
-            }
-        }
-        tracker.push(from_row(&parsed.row))?;
-    }
-    if let Some(digest) = &state.rows_digest
-        && *digest != rows_digest.hex()
-    {
-        return Err(refuse(
-            &rows_path,
-            "",
-            format!(
-                "its first {} lines are not those {CHECKPOINT} counts (rows_digest): edited, or of another run",
-                state.passes + 1
-            ),
-        ));
-    }
-    let settled = settled_state(&path, plan, state.settled)?;
-    let mut ring = plan.ring.clone();
-    ring.samples_mut().copy_from_slice(&state.road);
-    Ok(CampaignState {
-        settled,
-        ring,
-        tracker,
-        warm: state.warm,
-        passes,
-        metrics,
-        snapshots,
-    })
+    Ok(())
 }
 
 /// The hardening's settlement of a checkpoint: present exactly when the plan hardens, one
@@ -338,25 +222,4 @@ fn check_seal(path: &Path, state: &mut StateFile) -> Result<(), Error> {
         ));
     }
     Ok(())
-}
-
-/// Line `k` of a format-6 rows file carries the run identity exactly when it is line 0.
-fn check_row_identity(
-    rows_path: &Path,
-    k: usize,
-    identity: Option<&str>,
-    plan: &MultipassPlan,
-) -> Result<(), Error> {
-    let field = format!("line {}.identity", k + 1);
-    match (k, identity) {
-        (0, Some(id)) if id == plan.resume_identity => Ok(()),
-        (0, Some(_)) => Err(refuse(
-            rows_path,
-            &field,
-            "the rows belong to another scenario".into(),
-        )),
-        (0, None) => Err(refuse(rows_path, &field, "missing".into())),
-        (_, None) => Ok(()),
-        (_, Some(_)) => Err(refuse(rows_path, &field, "only line 1 holds it".into())),
-    }
 }
