@@ -46,7 +46,7 @@
 //! - J. P. Den Hartog, Trans. ASME 53 (1931) 107–115 (the non-stop / stick boundary).
 
 use super::StudyOutput;
-use crate::output::Csv;
+use crate::output::{Csv, OutputFile};
 use serde_json::{Map, Value, json};
 pub use washboard_compute::validation::{
     Errors, MethodResult, PointStatus, ValidationGrid, ValidationPoint, compute, compute_study,
@@ -243,58 +243,99 @@ pub fn outputs(grid: &ValidationGrid, name: &str) -> Result<StudyOutput, Error> 
     let mut points = Vec::with_capacity(grid.points.len());
     for (k, p) in grid.points.iter().enumerate() {
         let (xv, yv) = at(k);
-        let g = &p.groups;
-        let nan3 = [f64::NAN; 3];
-        let triple = |m: Option<&MethodResult>| m.map_or(nan3, |m| [m.a0, m.a1, m.eps]);
-        let num = triple(p.numeric.as_ref());
-        let hb1 = triple(p.hb1.as_ref().ok());
-        let mhb = triple(p.mhb.as_ref().ok());
-        let (e1, e2) = (&p.hb1_errors, &p.mhb_errors);
-        let sticks = match p.status {
-            PointStatus::StickPhases { per_period } => per_period as f64,
-            _ => 0.0,
-        };
-        let mut row = vec![xv, yv, g.beta, g.zeta, g.r, g.eta];
-        row.extend(num);
-        row.extend(hb1);
-        row.extend(mhb);
-        row.extend([
-            e1.a0, e1.a1, e1.eps, e1.force, e2.a0, e2.a1, e2.eps, e2.force,
-        ]);
-        row.extend([p.status.code(), sticks, f64::from(u8::from(p.hb1_non_stop))]);
-        csv.push(row);
-
-        let mut obj = Map::new();
-        obj.insert("x".into(), xv.into());
-        obj.insert("y".into(), yv.into());
-        obj.insert(
-            "groups".into(),
-            json!({ "beta": g.beta, "zeta": g.zeta, "r": g.r, "eta": g.eta }),
-        );
-        obj.insert("status".into(), p.status.key().into());
-        match &p.status {
-            PointStatus::StickPhases { per_period } => {
-                obj.insert("stick_phases_per_period".into(), (*per_period).into());
-            }
-            PointStatus::Failed { reason } => {
-                obj.insert("reason".into(), reason.clone().into());
-            }
-            _ => {}
-        }
-        obj.insert("hb1_status".into(), hb1_status(p).into());
-        obj.insert(
-            "numeric".into(),
-            json!({ "a0": num[0], "a1": num[1], "eps": num[2] }),
-        );
-        obj.insert("hb1".into(), method_json(&p.hb1));
-        obj.insert("mhb".into(), method_json(&p.mhb));
-        obj.insert(
-            "errors".into(),
-            json!({ "hb1": errors_json(e1), "mhb": errors_json(e2) }),
-        );
-        points.push(Value::Object(obj));
+        csv.push(point_row(xv, yv, p));
+        points.push(point_json(xv, yv, p));
     }
+    let counts = counts_json(grid);
+    let mut summary = Map::new();
+    summary.insert("x_group".into(), group_key(grid.x_group).into());
+    summary.insert("y_group".into(), group_key(grid.y_group).into());
+    summary.insert("x".into(), grid.x.clone().into());
+    summary.insert("y".into(), grid.y.clone().into());
+    summary.insert("harmonics".into(), grid.harmonics.into());
+    summary.insert("mhb_harmonics".into(), grid.mhb_harmonics.into());
+    summary.insert("errors".into(), error_statistics(grid));
+    summary.insert("counts".into(), counts.clone());
+    summary.insert("points".into(), Value::Array(points));
+    let warnings = grid_warnings(grid, &counts);
+    let [hb1_svg, hb1_png, mhb_svg, mhb_png] = error_maps(grid, name)?;
+    Ok(StudyOutput {
+        summary,
+        files: vec![
+            csv.into_file("validation.csv"),
+            hb1_svg,
+            hb1_png,
+            mhb_svg,
+            mhb_png,
+        ],
+        warnings,
+    })
+}
 
+/// `(a0, a1, ε)` of a method's result, NaN where it has none.
+fn triple(m: Option<&MethodResult>) -> [f64; 3] {
+    m.map_or([f64::NAN; 3], |m| [m.a0, m.a1, m.eps])
+}
+
+/// One row of `validation.csv` (the columns of [`CSV_COLUMNS`]) for the point at `(xv, yv)`.
+fn point_row(xv: f64, yv: f64, p: &ValidationPoint) -> Vec<f64> {
+    let g = &p.groups;
+    let (e1, e2) = (&p.hb1_errors, &p.mhb_errors);
+    let sticks = match p.status {
+        PointStatus::StickPhases { per_period } => per_period as f64,
+        _ => 0.0,
+    };
+    let mut row = vec![xv, yv, g.beta, g.zeta, g.r, g.eta];
+    row.extend(triple(p.numeric.as_ref()));
+    row.extend(triple(p.hb1.as_ref().ok()));
+    row.extend(triple(p.mhb.as_ref().ok()));
+    row.extend([
+        e1.a0, e1.a1, e1.eps, e1.force, e2.a0, e2.a1, e2.eps, e2.force,
+    ]);
+    row.extend([p.status.code(), sticks, f64::from(u8::from(p.hb1_non_stop))]);
+    row
+}
+
+/// The summary's entry of the point at `(xv, yv)`: groups, status, the three methods' results
+/// and the two balances' errors.
+fn point_json(xv: f64, yv: f64, p: &ValidationPoint) -> Value {
+    let g = &p.groups;
+    let num = triple(p.numeric.as_ref());
+    let mut obj = Map::new();
+    obj.insert("x".into(), xv.into());
+    obj.insert("y".into(), yv.into());
+    obj.insert(
+        "groups".into(),
+        json!({ "beta": g.beta, "zeta": g.zeta, "r": g.r, "eta": g.eta }),
+    );
+    obj.insert("status".into(), p.status.key().into());
+    match &p.status {
+        PointStatus::StickPhases { per_period } => {
+            obj.insert("stick_phases_per_period".into(), (*per_period).into());
+        }
+        PointStatus::Failed { reason } => {
+            obj.insert("reason".into(), reason.clone().into());
+        }
+        _ => {}
+    }
+    obj.insert("hb1_status".into(), hb1_status(p).into());
+    obj.insert(
+        "numeric".into(),
+        json!({ "a0": num[0], "a1": num[1], "eps": num[2] }),
+    );
+    obj.insert("hb1".into(), method_json(&p.hb1));
+    obj.insert("mhb".into(), method_json(&p.mhb));
+    obj.insert(
+        "errors".into(),
+        json!({ "hb1": errors_json(&p.hb1_errors), "mhb": errors_json(&p.mhb_errors) }),
+    );
+    Value::Object(obj)
+}
+
+/// Each balance's error statistics per quantity over the non-stop points.
+fn error_statistics(grid: &ValidationGrid) -> Value {
+    let nx = grid.x.len();
+    let at = |k: usize| (grid.x[k % nx], grid.y[k / nx]);
     let non_stop = |k: &usize| grid.points[*k].status == PointStatus::NonStop;
     let method_stats = |pick: &dyn Fn(&ValidationPoint) -> &Errors| {
         let mut m = Map::new();
@@ -306,8 +347,17 @@ pub fn outputs(grid: &ValidationGrid, name: &str) -> Result<StudyOutput, Error> 
         }
         Value::Object(m)
     };
+    json!({
+        "over": "non_stop points where the method has a solution",
+        "hb1": method_stats(&|p| &p.hb1_errors),
+        "mhb": method_stats(&|p| &p.mhb_errors),
+    })
+}
+
+/// The points per status, and where HB1 has no non-stop solution or the MHB failed.
+fn counts_json(grid: &ValidationGrid) -> Value {
     let count = |f: &dyn Fn(&ValidationPoint) -> bool| grid.points.iter().filter(|p| f(p)).count();
-    let counts = json!({
+    json!({
         "points": grid.points.len(),
         "non_stop": count(&|p| p.status == PointStatus::NonStop),
         "stick_phases": count(&|p| matches!(p.status, PointStatus::StickPhases { .. })),
@@ -315,26 +365,13 @@ pub fn outputs(grid: &ValidationGrid, name: &str) -> Result<StudyOutput, Error> 
         "failed": count(&|p| matches!(p.status, PointStatus::Failed { .. })),
         "hb1_no_non_stop_solution": count(&|p| !p.hb1_non_stop),
         "mhb_failed": count(&|p| p.mhb.is_err() && p.numeric.is_some()),
-    });
+    })
+}
 
-    let mut summary = Map::new();
-    summary.insert("x_group".into(), group_key(grid.x_group).into());
-    summary.insert("y_group".into(), group_key(grid.y_group).into());
-    summary.insert("x".into(), grid.x.clone().into());
-    summary.insert("y".into(), grid.y.clone().into());
-    summary.insert("harmonics".into(), grid.harmonics.into());
-    summary.insert("mhb_harmonics".into(), grid.mhb_harmonics.into());
-    summary.insert(
-        "errors".into(),
-        json!({
-            "over": "non_stop points where the method has a solution",
-            "hb1": method_stats(&|p| &p.hb1_errors),
-            "mhb": method_stats(&|p| &p.mhb_errors),
-        }),
-    );
-    summary.insert("counts".into(), counts.clone());
-    summary.insert("points".into(), Value::Array(points));
-
+/// The grid's warnings: points with no time-domain steady state, HB1 withheld where it has a
+/// non-stop solution in principle (e.g. several amplitudes: a cubic spring's fold: say where,
+/// so that no map of its errors hides it), and MHB failures.
+fn grid_warnings(grid: &ValidationGrid, counts: &Value) -> Vec<String> {
     let mut warnings = Vec::new();
     let failed_n = counts["failed"].as_u64().unwrap_or(0);
     if failed_n > 0 {
@@ -342,8 +379,6 @@ pub fn outputs(grid: &ValidationGrid, name: &str) -> Result<StudyOutput, Error> 
             "{failed_n} grid points have no time-domain steady state (status `failed`)"
         ));
     }
-    // HB1 withheld where it has a non-stop solution in principle (e.g. several amplitudes: a
-    // cubic spring's fold): say where, so that no map of its errors hides it.
     let hb1_withheld: Vec<&str> = grid
         .points
         .iter()
@@ -364,7 +399,11 @@ pub fn outputs(grid: &ValidationGrid, name: &str) -> Result<StudyOutput, Error> 
             "the multi-harmonic balance failed at {mhb_failed} grid points"
         ));
     }
+    warnings
+}
 
+/// The two error maps (HB1's and the MHB's log10 relative a1 error) as SVG and PNG files.
+fn error_maps(grid: &ValidationGrid, name: &str) -> Result<[OutputFile; 4], Error> {
     let hb1_unsolved = |p: &ValidationPoint| match (&p.hb1, p.hb1_non_stop) {
         (Ok(_), _) => None,
         (Err(_), false) => Some(3),
@@ -387,17 +426,7 @@ pub fn outputs(grid: &ValidationGrid, name: &str) -> Result<StudyOutput, Error> 
     )?;
     let [hb1_svg, hb1_png] = crate::output::svg_and_png("validation", hb1_svg)?;
     let [mhb_svg, mhb_png] = crate::output::svg_and_png("validation_mhb", mhb_svg)?;
-    Ok(StudyOutput {
-        summary,
-        files: vec![
-            csv.into_file("validation.csv"),
-            hb1_svg,
-            hb1_png,
-            mhb_svg,
-            mhb_png,
-        ],
-        warnings,
-    })
+    Ok([hb1_svg, hb1_png, mhb_svg, mhb_png])
 }
 
 #[cfg(test)]

@@ -49,6 +49,7 @@ pub fn outputs(
 ) -> Result<StudyOutput, Error> {
     let nx = grid.x.len();
     let values = grid.values(quantity);
+    let (lo, hi) = finite_range(values.iter().copied());
     let mut summary = Map::new();
     summary.insert("quantity".into(), quantity_key(quantity).into());
     summary.insert("x_group".into(), groups::key(x.group).into());
@@ -57,10 +58,6 @@ pub fn outputs(
     summary.insert("y".into(), grid.y.clone().into());
     let rows: Vec<Value> = values.chunks(nx).map(|r| Value::from(r.to_vec())).collect();
     summary.insert("values".into(), Value::Array(rows));
-    let finite = values.iter().copied().filter(|v| v.is_finite());
-    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
     summary.insert("min".into(), Value::from(lo));
     summary.insert("max".into(), Value::from(hi));
     summary.insert("p_hat".into(), Value::from(grid.p_hat));
@@ -74,7 +71,29 @@ pub fn outputs(
             "singular": count(&|v| v.is_nan()),
         }),
     );
-    // The critical p̂ over the points where both groups are > 0.
+    summary.insert("p_hat_critical".into(), p_hat_critical(grid));
+    summary.insert("zero_edges".into(), zero_edges(grid, x, y));
+    let svg = map_svg(grid, quantity, &values, (lo, hi), x, y, title)?;
+    let [svg, png] = crate::output::svg_and_png("map", svg)?;
+    Ok(StudyOutput {
+        summary,
+        files: vec![map_csv(grid, x, y).into_file("map.csv"), svg, png],
+        warnings: Vec::new(),
+    })
+}
+
+/// The least and the greatest finite value (∞ and −∞ when there is none).
+fn finite_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        })
+}
+
+/// The largest critical p̂ over the points where both groups are > 0, and where it is (null
+/// when no point has one).
+fn p_hat_critical(grid: &MapGrid) -> Value {
     let mut crit: Option<(f64, f64, f64)> = None;
     for (iy, &yv) in grid.y.iter().enumerate() {
         for (ix, &xv) in grid.x.iter().enumerate() {
@@ -84,22 +103,21 @@ pub fn outputs(
             }
         }
     }
-    summary.insert(
-        "p_hat_critical".into(),
-        crit.map_or(
-            Value::Null,
-            |(c, xv, yv)| json!({ "value": c, "x": xv, "y": yv }),
-        ),
-    );
-    let mut edges = Map::new();
+    crit.map_or(
+        Value::Null,
+        |(c, xv, yv)| json!({ "value": c, "x": xv, "y": yv }),
+    )
+}
+
+/// The range of V along the grid's edges where a group is zero, keyed by the group that
+/// varies along that edge.
+fn zero_edges(grid: &MapGrid, x: &Axis<MapGroup>, y: &Axis<MapGroup>) -> Value {
+    let nx = grid.x.len();
     let range = |vs: &mut dyn Iterator<Item = f64>| {
-        let (a, b) = vs
-            .filter(|v| v.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
+        let (a, b) = finite_range(vs);
         json!({ "V_min": a, "V_max": b })
     };
+    let mut edges = Map::new();
     if let Some(iy) = grid.y.iter().position(|&v| v == 0.0) {
         let mut it = (0..nx).map(|ix| grid.at(ix, iy).v);
         edges.insert(groups::key(y.group).into(), range(&mut it));
@@ -108,8 +126,11 @@ pub fn outputs(
         let mut it = (0..grid.y.len()).map(|iy| grid.at(ix, iy).v);
         edges.insert(groups::key(x.group).into(), range(&mut it));
     }
-    summary.insert("zero_edges".into(), Value::Object(edges));
+    Value::Object(edges)
+}
 
+/// `map.csv`: both groups, V, Δε [rad] and sgn(V − 1) per grid point, row by row.
+fn map_csv(grid: &MapGrid, x: &Axis<MapGroup>, y: &Axis<MapGroup>) -> Csv {
     let mut csv = Csv::new([
         groups::key(x.group),
         groups::key(y.group),
@@ -123,22 +144,40 @@ pub fn outputs(
             csv.push(vec![xv, yv, p.v, p.delta_eps, growth_sign(p.v)]);
         }
     }
+    csv
+}
 
+/// The heat map of `quantity` (its `values`, finite range `lo..hi`) with V's contours (Δε's
+/// own for the phase map).
+fn map_svg(
+    grid: &MapGrid,
+    quantity: MapQuantity,
+    values: &[f64],
+    (lo, hi): (f64, f64),
+    x: &Axis<MapGroup>,
+    y: &Axis<MapGroup>,
+    title: &str,
+) -> Result<String, Error> {
     let v_field = grid.values(MapQuantity::Amplification);
     let (levels, contour_field, prefix, scale) = match quantity {
         MapQuantity::Amplification => (
             heatmap::nice_levels(lo, hi, 8),
-            &v_field,
+            &v_field[..],
             "",
             Scale::Continuous {
                 label: "V",
                 palette: Palette::Sequential,
             },
         ),
-        MapQuantity::GrowthSign => (vec![1.0], &v_field, "V = ", Scale::Classes(&SIGN_CLASSES)),
+        MapQuantity::GrowthSign => (
+            vec![1.0],
+            &v_field[..],
+            "V = ",
+            Scale::Classes(&SIGN_CLASSES),
+        ),
         MapQuantity::DeltaEps => (
             heatmap::nice_levels(lo, hi, 8),
-            &values,
+            values,
             "",
             Scale::Continuous {
                 label: "Δε [rad]",
@@ -146,10 +185,10 @@ pub fn outputs(
             },
         ),
     };
-    let svg = heatmap::render_svg(&HeatMap {
+    Ok(heatmap::render_svg(&HeatMap {
         x: &grid.x,
         y: &grid.y,
-        values: &values,
+        values,
         contour_values: contour_field,
         levels: &levels,
         label_every: 1,
@@ -161,13 +200,7 @@ pub fn outputs(
         masks: &[],
         nan_label: "V = ∞ (undamped resonance)",
         marker: symmetric_point(x.group, y.group),
-    })?;
-    let [svg, png] = crate::output::svg_and_png("map", svg)?;
-    Ok(StudyOutput {
-        summary,
-        files: vec![csv.into_file("map.csv"), svg, png],
-        warnings: Vec::new(),
-    })
+    })?)
 }
 
 /// The classes of the `growth_sign` map: sgn(V − 1) = +1, −1, 0.

@@ -61,29 +61,11 @@ fn regime_json(r: Regime) -> Value {
 
 /// The summary fields and files of a steady-state result; `name` titles the plot.
 pub fn outputs(r: &SteadyStateResult, name: &str) -> Result<StudyOutput, Error> {
-    let (harmonics, mhb_harmonics, road) = (r.harmonics, r.mhb_harmonics, &r.road);
     let cmp = &r.comparison;
     let num = &cmp.numeric;
     let g = cmp.groups;
     let mut warnings = Vec::new();
     warnings.extend(num.convergence.warning());
-
-    // Half-wave symmetry in the numerical force: even harmonics (Coulomb keeps them at zero)
-    // and odd harmonics above the base (the bilinear damper's signature against HB1).
-    let nf = &num.force_harmonics;
-    let base = nf.get(1).copied().unwrap_or(0.0);
-    let max_rel = |pred: &dyn Fn(usize) -> bool| {
-        (2..nf.len())
-            .filter(|&j| pred(j))
-            .map(|j| nf[j] / base)
-            .fold(0.0, f64::max)
-    };
-    let symmetry = json!({
-        "even_over_base_max": max_rel(&|j| j % 2 == 0),
-        "odd_above_base_over_base_max": max_rel(&|j| j % 2 == 1),
-        "mean_force": nf.first().copied().unwrap_or(0.0),
-    });
-
     let hb1_json = match &cmp.hb1 {
         Ok(h) => json!({ "a0": h.a0, "a1": h.a1, "eps": h.eps }),
         Err(reason) => {
@@ -91,11 +73,10 @@ pub fn outputs(r: &SteadyStateResult, name: &str) -> Result<StudyOutput, Error> 
             json!({ "error": reason })
         }
     };
-    let hb1_force = cmp.hb1.as_ref().ok().map(|h| h.force_harmonics(harmonics));
     let mhb_json = match &cmp.mhb {
         Ok(m) => {
             let (a0, a1, eps) = a0_a1_eps(&m.displacement);
-            json!({ "a0": a0, "a1": a1, "eps": eps, "harmonics": mhb_harmonics,
+            json!({ "a0": a0, "a1": a1, "eps": eps, "harmonics": r.mhb_harmonics,
                     "newton_iterations": m.stats.iterations, "residual": m.stats.residual,
                     "friction_regularisation_width": m.stats.delta })
         }
@@ -104,89 +85,7 @@ pub fn outputs(r: &SteadyStateResult, name: &str) -> Result<StudyOutput, Error> 
             json!({ "error": reason })
         }
     };
-    let mhb_force: Option<Vec<f64>> = cmp.mhb.as_ref().ok().map(|m| {
-        amplitudes(&m.force)
-            .into_iter()
-            .take(harmonics + 1)
-            .collect()
-    });
-    let (times, linear, t0) = (&r.times, r.linear, num.start.t);
-    let s_speed = r.speed;
-    let mut csv = Csv::new(["x", "numeric", "hb1", "mhb", "linear"]);
-    let mut traces: [Vec<(f64, f64)>; 4] = Default::default();
-    for (&t, &n) in times.iter().zip(&r.force) {
-        let x = s_speed * (t - t0);
-        let theta = num.omega * t + road.phase;
-        let hb1 = cmp.hb1.as_ref().map(|h| h.force(theta)).unwrap_or(f64::NAN);
-        let mhb = cmp
-            .mhb
-            .as_ref()
-            .map(|m| series(&m.force, theta))
-            .unwrap_or(f64::NAN);
-        let lin = linear
-            .map(|g| (g * Complex64::from_polar(1.0, theta)).re)
-            .unwrap_or(f64::NAN);
-        csv.push(vec![x, n, hb1, mhb, lin]);
-        for (trace, value) in traces.iter_mut().zip([lin, hb1, mhb, n]) {
-            trace.push((x, value));
-        }
-    }
-    let [lin_t, hb1_t, mhb_t, num_t] = traces;
-    let plot = LinePlot {
-        title: format!(
-            "{}: normalised tyre force n = F/(c û)  (β={:.3}, ζ={:.3}, r={:.3}, η={:.3})",
-            name, g.beta, g.zeta, g.r, g.eta
-        ),
-        x_label: "x [m]".into(),
-        y_label: "n [1]".into(),
-        // Drawing order: the exact curve as a wide pale band, MHB on it, the dashed HB1 on top, so
-        // each stays visible; the residual panels show how far each is from the exact curve.
-        series: vec![
-            Series {
-                label: "linear (ζ = r = 0)".into(),
-                points: lin_t,
-                stroke: Stroke {
-                    color: RGBColor(60, 150, 60),
-                    width: 1,
-                    dashed: true,
-                },
-            },
-            Series {
-                label: "exact (time domain)".into(),
-                points: num_t,
-                stroke: Stroke {
-                    color: RGBColor(185, 185, 185),
-                    width: 7,
-                    dashed: false,
-                },
-            },
-            Series {
-                label: format!("multi-harmonic HB (H = {mhb_harmonics})"),
-                points: mhb_t,
-                stroke: Stroke {
-                    color: RGBColor(230, 60, 40),
-                    width: 2,
-                    dashed: false,
-                },
-            },
-            Series {
-                label: "first-order HB".into(),
-                points: hb1_t,
-                stroke: Stroke {
-                    color: RGBColor(31, 119, 220),
-                    width: 2,
-                    dashed: true,
-                },
-            },
-        ],
-        residuals: Some(Residuals {
-            reference: 1,
-            compared: vec![3, 2],
-            reference_name: "exact".into(),
-        }),
-        log_y: false,
-    };
-
+    let (csv, traces) = force_table(r);
     let mut summary = serde_json::Map::new();
     summary.insert("hb1".into(), hb1_json);
     summary.insert(
@@ -194,14 +93,7 @@ pub fn outputs(r: &SteadyStateResult, name: &str) -> Result<StudyOutput, Error> 
         json!({ "a0": num.a0, "a1": num.a1, "eps": num.eps }),
     );
     summary.insert("mhb".into(), mhb_json);
-    summary.insert(
-        "force_harmonics".into(),
-        json!({
-            "numeric": num.force_harmonics,
-            "hb1": hb1_force.as_ref().map(|f| amplitudes(f)),
-            "mhb": mhb_force,
-        }),
-    );
+    summary.insert("force_harmonics".into(), force_harmonics_json(r));
     summary.insert("periodicity_residual".into(), json!(num.residual));
     summary.insert("periods".into(), json!(num.periods));
     summary.insert("regime".into(), regime_json(num.regime));
@@ -209,17 +101,150 @@ pub fn outputs(r: &SteadyStateResult, name: &str) -> Result<StudyOutput, Error> 
         "hb1_existence".into(),
         json!({ "four_r_over_pi": 4.0 * g.r / std::f64::consts::PI, "eta_squared": g.eta * g.eta, "non_stop_solution": num.hb1_nonstop }),
     );
-    summary.insert("half_wave_symmetry".into(), symmetry);
+    summary.insert(
+        "half_wave_symmetry".into(),
+        half_wave_symmetry(&num.force_harmonics),
+    );
     summary.insert(
         "integrator".into(),
         json!({ "steps": num.stats.steps, "rejected": num.stats.rejected, "rhs_evals": num.stats.rhs_evals, "events": num.stats.events }),
     );
+    let plot = force_plot(r, name, traces);
     let [force_svg, force_png] = crate::output::svg_and_png("force", plot.to_svg()?)?;
     Ok(StudyOutput {
         summary,
         files: vec![csv.into_file("force.csv"), force_svg, force_png],
         warnings,
     })
+}
+
+/// Half-wave symmetry in the numerical force: even harmonics (Coulomb keeps them at zero) and
+/// odd harmonics above the base (the bilinear damper's signature against HB1), each relative
+/// to the base harmonic, and the mean force.
+fn half_wave_symmetry(nf: &[f64]) -> Value {
+    let base = nf.get(1).copied().unwrap_or(0.0);
+    let max_rel = |pred: &dyn Fn(usize) -> bool| {
+        (2..nf.len())
+            .filter(|&j| pred(j))
+            .map(|j| nf[j] / base)
+            .fold(0.0, f64::max)
+    };
+    json!({
+        "even_over_base_max": max_rel(&|j| j % 2 == 0),
+        "odd_above_base_over_base_max": max_rel(&|j| j % 2 == 1),
+        "mean_force": nf.first().copied().unwrap_or(0.0),
+    })
+}
+
+/// The force's harmonic amplitudes 0..=`harmonics`: numeric, HB1's and the MHB's (null where
+/// that balance failed).
+fn force_harmonics_json(r: &SteadyStateResult) -> Value {
+    let cmp = &r.comparison;
+    let hb1_force = cmp
+        .hb1
+        .as_ref()
+        .ok()
+        .map(|h| h.force_harmonics(r.harmonics));
+    let mhb_force: Option<Vec<f64>> = cmp.mhb.as_ref().ok().map(|m| {
+        amplitudes(&m.force)
+            .into_iter()
+            .take(r.harmonics + 1)
+            .collect()
+    });
+    json!({
+        "numeric": cmp.numeric.force_harmonics,
+        "hb1": hb1_force.as_ref().map(|f| amplitudes(f)),
+        "mhb": mhb_force,
+    })
+}
+
+/// The force waveforms over one period as `force.csv` (x [m], then n = F/(c û) numeric, HB1,
+/// MHB, linear) and as the plot's traces in drawing order: linear, HB1, MHB, numeric.
+fn force_table(r: &SteadyStateResult) -> (Csv, [Vec<(f64, f64)>; 4]) {
+    let cmp = &r.comparison;
+    let num = &cmp.numeric;
+    let t0 = num.start.t;
+    let mut csv = Csv::new(["x", "numeric", "hb1", "mhb", "linear"]);
+    let mut traces: [Vec<(f64, f64)>; 4] = Default::default();
+    for (&t, &n) in r.times.iter().zip(&r.force) {
+        let x = r.speed * (t - t0);
+        let theta = num.omega * t + r.road.phase;
+        let hb1 = cmp.hb1.as_ref().map(|h| h.force(theta)).unwrap_or(f64::NAN);
+        let mhb = cmp
+            .mhb
+            .as_ref()
+            .map(|m| series(&m.force, theta))
+            .unwrap_or(f64::NAN);
+        let lin = r
+            .linear
+            .map(|g| (g * Complex64::from_polar(1.0, theta)).re)
+            .unwrap_or(f64::NAN);
+        csv.push(vec![x, n, hb1, mhb, lin]);
+        for (trace, value) in traces.iter_mut().zip([lin, hb1, mhb, n]) {
+            trace.push((x, value));
+        }
+    }
+    (csv, traces)
+}
+
+/// The force plot of the paper's Figs 5–6: the exact curve as a wide pale band, the MHB on it,
+/// the dashed HB1 on top (each stays visible), and residual panels against the exact curve.
+fn force_plot(r: &SteadyStateResult, name: &str, traces: [Vec<(f64, f64)>; 4]) -> LinePlot {
+    let g = r.comparison.groups;
+    let [lin_t, hb1_t, mhb_t, num_t] = traces;
+    let series = |label: String, points, color, width, dashed| Series {
+        label,
+        points,
+        stroke: Stroke {
+            color,
+            width,
+            dashed,
+        },
+    };
+    LinePlot {
+        title: format!(
+            "{}: normalised tyre force n = F/(c û)  (β={:.3}, ζ={:.3}, r={:.3}, η={:.3})",
+            name, g.beta, g.zeta, g.r, g.eta
+        ),
+        x_label: "x [m]".into(),
+        y_label: "n [1]".into(),
+        series: vec![
+            series(
+                "linear (ζ = r = 0)".into(),
+                lin_t,
+                RGBColor(60, 150, 60),
+                1,
+                true,
+            ),
+            series(
+                "exact (time domain)".into(),
+                num_t,
+                RGBColor(185, 185, 185),
+                7,
+                false,
+            ),
+            series(
+                format!("multi-harmonic HB (H = {})", r.mhb_harmonics),
+                mhb_t,
+                RGBColor(230, 60, 40),
+                2,
+                false,
+            ),
+            series(
+                "first-order HB".into(),
+                hb1_t,
+                RGBColor(31, 119, 220),
+                2,
+                true,
+            ),
+        ],
+        residuals: Some(Residuals {
+            reference: 1,
+            compared: vec![3, 2],
+            reference_name: "exact".into(),
+        }),
+        log_y: false,
+    }
 }
 
 #[cfg(test)]
