@@ -7,6 +7,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
 use washboard::scenario::StudySpec;
+use washboard::studies::amplification::LinearPassagePlan;
 use washboard::studies::map::{Execution, compute, outputs};
 
 fn maps(c: &mut Criterion) {
@@ -15,18 +16,19 @@ fn maps(c: &mut Criterion) {
     let StudySpec::Map { quantity, x, y } = scenario.study else {
         panic!("fig4 is a map")
     };
+    let passage = LinearPassagePlan::of(&scenario).unwrap();
     let (mut x, mut y) = (x, y);
     x.n = 401;
     y.n = 401;
     let mut group = c.benchmark_group("linear/map_401x401");
     group.sample_size(20);
     group.bench_function("serial", |b| {
-        b.iter(|| compute(&scenario, &x, &y, Execution::Serial).unwrap())
+        b.iter(|| compute(&passage, &x, &y, Execution::Serial).unwrap())
     });
     group.bench_function("rayon", |b| {
-        b.iter(|| compute(&scenario, &x, &y, Execution::Parallel).unwrap())
+        b.iter(|| compute(&passage, &x, &y, Execution::Parallel).unwrap())
     });
-    let grid = compute(&scenario, &x, &y, Execution::Parallel).unwrap();
+    let grid = compute(&passage, &x, &y, Execution::Parallel).unwrap();
     group.sample_size(10);
     group.bench_function("outputs_csv_svg", |b| {
         b.iter(|| outputs(&grid, quantity, &x, &y, "fig4").unwrap())

@@ -26,6 +26,7 @@ use std::path::Path;
 use washboard::groups::{OperatingPoint, set_group};
 use washboard::harmonic::linear::{LinearHalfCar, LinearQuarterCar, LinearVehicle, amplification};
 use washboard::scenario::{MapGroup, Scenario, StudySpec};
+use washboard::studies::amplification::LinearPassagePlan;
 use washboard::studies::map::{Execution, MapGrid, compute};
 use washboard::vehicle::{Axle, HalfCar, QuarterCar, Suspension};
 use washboard_test_models::rk4_step;
@@ -391,12 +392,23 @@ fn sign_convention_pressing_lowers_the_road() {
     assert!(change[kmin] < 0.0);
 }
 
+/// The planned base passage of a map scenario.
+fn passage(s: &Scenario) -> LinearPassagePlan {
+    LinearPassagePlan::of(s).unwrap()
+}
+
 fn map_of(name: &str) -> (Scenario, MapGrid) {
     let s = load(name);
     let StudySpec::Map { x, y, .. } = &s.study else {
         panic!("{name} is not a map")
     };
-    let grid = compute(&s, x, y, Execution::Parallel).unwrap();
+    let grid = compute(
+        &LinearPassagePlan::of(&s).unwrap(),
+        x,
+        y,
+        Execution::Parallel,
+    )
+    .unwrap();
     (s, grid)
 }
 
@@ -432,7 +444,13 @@ fn fig4_beta_hat_one_amplifies_everywhere_above_critical_p_hat() {
     let StudySpec::Map { x, y, .. } = &s.study else {
         unreachable!()
     };
-    let low = compute(&below, x, y, Execution::Serial).unwrap();
+    let low = compute(
+        &LinearPassagePlan::of(&below).unwrap(),
+        x,
+        y,
+        Execution::Serial,
+    )
+    .unwrap();
     let interior_below_one =
         low.points.iter().enumerate().any(|(i, pt)| {
             low.x[i % low.x.len()] > 0.0 && low.y[i / low.x.len()] > 0.0 && pt.v < 1.0
@@ -490,13 +508,13 @@ fn map_is_bit_identical_at_any_thread_count() {
     let StudySpec::Map { x, y, .. } = &s.study else {
         panic!()
     };
-    let serial = compute(&s, x, y, Execution::Serial).unwrap();
+    let serial = compute(&passage(&s), x, y, Execution::Serial).unwrap();
     for threads in [1, 2, 3] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
-        let par = pool.install(|| compute(&s, x, y, Execution::Parallel).unwrap());
+        let par = pool.install(|| compute(&passage(&s), x, y, Execution::Parallel).unwrap());
         let same = serial.points.iter().zip(&par.points).all(|(a, b)| {
             a.v.to_bits() == b.v.to_bits() && a.delta_eps.to_bits() == b.delta_eps.to_bits()
         });
@@ -545,7 +563,7 @@ fn amplification_study_equals_the_map_point_and_quarter_car_map_is_closed_form()
         .as_f64()
         .unwrap();
     let grid = compute(
-        &s,
+        &passage(&s),
         &axis(MapGroup::Eta, eta),
         &axis(MapGroup::Mu, mu),
         Execution::Serial,
@@ -574,7 +592,7 @@ fn amplification_study_equals_the_map_point_and_quarter_car_map_is_closed_form()
     let StudySpec::Map { x, y, .. } = &q.study else {
         unreachable!()
     };
-    let grid = compute(&q, x, y, Execution::Parallel).unwrap();
+    let grid = compute(&passage(&q), x, y, Execution::Parallel).unwrap();
     let p_hat = 3e-5 * 20000.0;
     for (iy, &bh) in grid.y.iter().enumerate() {
         for (ix, &r) in grid.x.iter().enumerate() {

@@ -6,13 +6,13 @@
 //! undamped resonance holds NaN.
 
 use super::Execution;
-use super::linear::{critical_p_hat, linear_p, linear_vehicle, reference_stiffness};
+use super::linear::{LinearPassagePlan, critical_p_hat, linear_vehicle};
 use rayon::prelude::*;
 use washboard_error::Error;
 use washboard_harmonic::HarmonicError;
-use washboard_harmonic::linear::{amplification, contact_patch_factor};
-use washboard_scenario::groups::{OperatingPoint, set_group};
-use washboard_scenario::{Axis, MapGroup, MapQuantity, Scenario, StudySpec};
+use washboard_harmonic::linear::amplification;
+use washboard_scenario::groups::set_group;
+use washboard_scenario::{Axis, MapGroup, MapQuantity, StudySpec};
 
 /// One grid point's results (NaN where the response is singular).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,10 +78,10 @@ fn failed(e: impl Into<Error>) -> Error {
     Error::study("map", e)
 }
 
-/// Computes the map of one passage over `x` × `y` for the scenario's vehicle, speed, road and
-/// linear deformation law (the scenario's own `study` is not read).
+/// Computes the map of one passage over `x` × `y` about the planned base passage (vehicle,
+/// speed, wavenumber, the linear law's p, the patch factor; see [`LinearPassagePlan`]).
 pub fn compute(
-    scenario: &Scenario,
+    passage: &LinearPassagePlan,
     x: &Axis<MapGroup>,
     y: &Axis<MapGroup>,
     execution: Execution,
@@ -92,12 +92,11 @@ pub fn compute(
             "the two axes must vary different groups",
         ));
     }
-    let p = linear_p(scenario)?;
-    let base = OperatingPoint::of(scenario);
+    let base = passage.base;
     linear_vehicle(&base.vehicle).map_err(failed)?;
-    let patch = contact_patch_factor(base.wavenumber, scenario.vehicle.contact_length());
-    let p_eff = p * patch * patch;
-    let c_ref = reference_stiffness(&base.vehicle);
+    let patch = passage.patch_factor;
+    let p_eff = passage.p * patch * patch;
+    let c_ref = passage.reference_stiffness;
     let (xs, ys) = (x.values(), y.values());
     // Setting every axis value once up front reports a bad axis before any work.
     for (axis, values) in [(x, &xs), (y, &ys)] {
@@ -166,13 +165,14 @@ pub struct MapResult {
     pub y: Axis<MapGroup>,
 }
 
-/// Computes the scenario's map (rows in parallel on rayon's global pool).
-pub fn compute_result(scenario: &Scenario) -> Result<MapResult, Error> {
-    let StudySpec::Map { quantity, x, y } = &scenario.study else {
+/// Computes the `map` study `study` about the planned base passage (rows in parallel on rayon's
+/// global pool).
+pub fn compute_result(study: &StudySpec, passage: &LinearPassagePlan) -> Result<MapResult, Error> {
+    let StudySpec::Map { quantity, x, y } = study else {
         return Err(Error::WrongStudy { study: "map" });
     };
     Ok(MapResult {
-        grid: compute(scenario, x, y, Execution::Parallel)?,
+        grid: compute(passage, x, y, Execution::Parallel)?,
         quantity: *quantity,
         x: *x,
         y: *y,

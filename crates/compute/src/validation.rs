@@ -280,14 +280,40 @@ pub struct ValidationGrid {
     pub mhb_harmonics: usize,
 }
 
-/// Computes the grid `x` × `y` for the scenario's quarter car, speed, harmonic road and solver
-/// settings (its own `study` is not read).
+/// The base point of a validation grid as the plan resolved it: the lumped quarter car, the
+/// harmonic road, the speed v [m/s] and the solver settings.
+#[derive(Debug, Clone, Copy)]
+pub struct BasePoint<'a> {
+    /// The lumped quarter car.
+    pub car: QuarterCar,
+    /// The harmonic road.
+    pub road: HarmonicRoad,
+    /// Speed v [m/s].
+    pub speed: f64,
+    /// Integrator and steady-state settings.
+    pub solver: &'a SolverSpec,
+}
+
+impl<'a> BasePoint<'a> {
+    /// The scenario's quarter car on its harmonic road (an error for any other vehicle or road).
+    pub fn of(scenario: &'a Scenario) -> Result<Self, Error> {
+        let (car, road) = quarter_car_on_harmonic_road(scenario)?;
+        Ok(Self {
+            car,
+            road,
+            speed: scenario.speed,
+            solver: &scenario.solver,
+        })
+    }
+}
+
+/// Computes the grid `x` × `y` about the base point (a scenario's `study` is not read).
 ///
 /// # Errors
-/// Not a quarter car on a harmonic road, equal groups on both axes, or an axis value outside its
-/// group's domain (checked before any work).
+/// Equal groups on both axes, or an axis value outside its group's domain (checked before any
+/// work).
 pub fn compute(
-    scenario: &Scenario,
+    base: &BasePoint,
     x: &Axis<QuarterGroup>,
     y: &Axis<QuarterGroup>,
     harmonics: usize,
@@ -295,12 +321,12 @@ pub fn compute(
     execution: Execution,
 ) -> Result<ValidationGrid, Error> {
     let hidden = indicatif::ProgressBar::hidden();
-    compute_with_progress(scenario, x, y, harmonics, mhb_harmonics, execution, &hidden)
+    compute_with_progress(base, x, y, harmonics, mhb_harmonics, execution, &hidden)
 }
 
 /// [`compute`], advancing `progress` by one per finished grid point.
 pub fn compute_with_progress(
-    scenario: &Scenario,
+    base: &BasePoint,
     x: &Axis<QuarterGroup>,
     y: &Axis<QuarterGroup>,
     harmonics: usize,
@@ -311,26 +337,20 @@ pub fn compute_with_progress(
     if x.group == y.group {
         return Err(failed("the two axes must vary different groups"));
     }
-    let (car, road) = quarter_car_on_harmonic_road(scenario)?;
+    let (car, road, speed) = (base.car, base.road, base.speed);
     let (xs, ys) = (x.values(), y.values());
     for (axis, values, path) in [(x, &xs, "study.x"), (y, &ys, "study.y")] {
         for &v in values.iter() {
-            set_quarter_group(
-                &mut car.clone(),
-                &mut scenario.speed.clone(),
-                &road,
-                axis.group,
-                v,
-            )
-            .map_err(|e| failed(format!("{path}: {e}")))?;
+            set_quarter_group(&mut car.clone(), &mut speed.clone(), &road, axis.group, v)
+                .map_err(|e| failed(format!("{path}: {e}")))?;
         }
     }
     let nx = xs.len();
     let point = |i: usize| -> Result<ValidationPoint, Error> {
-        let (mut c, mut v) = (car, scenario.speed);
+        let (mut c, mut v) = (car, speed);
         set_quarter_group(&mut c, &mut v, &road, y.group, ys[i / nx])?;
         set_quarter_group(&mut c, &mut v, &road, x.group, xs[i % nx])?;
-        let result = validate_point(&c, &road, v, harmonics, mhb_harmonics, &scenario.solver);
+        let result = validate_point(&c, &road, v, harmonics, mhb_harmonics, base.solver);
         progress.inc(1);
         result
     };
@@ -353,9 +373,16 @@ pub fn compute_with_progress(
     })
 }
 
-/// Computes the scenario's `hb_validation` grid (points in parallel on rayon's global pool),
-/// with a progress bar over the points when `progress`.
-pub fn compute_study(scenario: &Scenario, progress: bool) -> Result<ValidationGrid, Error> {
+/// Computes the scenario's `hb_validation` grid about the planned quarter car `car` on the
+/// harmonic road `road` (points in parallel on rayon's global pool), with a progress bar over
+/// the points when `progress`. Of the scenario it reads the study, the name, the speed and the
+/// solver settings.
+pub fn compute_study(
+    scenario: &Scenario,
+    car: QuarterCar,
+    road: HarmonicRoad,
+    progress: bool,
+) -> Result<ValidationGrid, Error> {
     let StudySpec::HbValidation {
         x,
         y,
@@ -378,8 +405,14 @@ pub fn compute_study(scenario: &Scenario, progress: bool) -> Result<ValidationGr
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     bar.set_message(scenario.name.clone());
+    let base = BasePoint {
+        car,
+        road,
+        speed: scenario.speed,
+        solver: &scenario.solver,
+    };
     let grid = compute_with_progress(
-        scenario,
+        &base,
         x,
         y,
         *harmonics,

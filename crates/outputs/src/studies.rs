@@ -125,15 +125,15 @@ pub fn compute(plan: &Plan, how: &Compute) -> Result<StudyResult, Error> {
 pub fn compute_keeping(plan: &Plan, how: &Compute) -> Result<StudyResult, Box<Failure>> {
     let s = &plan.scenario;
     Ok(match &plan.study {
-        StudyPlan::Amplification { linear, p } => {
-            StudyResult::Amplification(amplification::compute(s, linear, *p)?)
+        StudyPlan::Amplification { linear, passage } => {
+            StudyResult::Amplification(amplification::compute(linear, passage)?)
         }
-        StudyPlan::Map { .. } => StudyResult::Map(map::compute_result(s)?),
+        StudyPlan::Map { passage } => StudyResult::Map(map::compute_result(&s.study, passage)?),
         StudyPlan::SteadyState { car, road } => {
             StudyResult::SteadyState(Box::new(washboard_compute::steady::compute(s, car, road)?))
         }
-        StudyPlan::HbValidation { .. } => {
-            StudyResult::HbValidation(hb_validation::compute_study(s, how.progress)?)
+        StudyPlan::HbValidation { car, road } => {
+            StudyResult::HbValidation(hb_validation::compute_study(s, *car, *road, how.progress)?)
         }
         StudyPlan::Stability(st) => StudyResult::Stability(Box::new(
             washboard_compute::stability::compute(st, washboard_compute::Execution::Parallel),

@@ -30,11 +30,12 @@ pub mod traffic;
 pub use cost::{Cost, CostItem};
 pub use multipass::{MultipassPlan, ShortWave};
 
+use linear::linear_p;
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_road::HarmonicRoad;
 use washboard_scenario::groups::Groups;
-use washboard_scenario::{DeformationSpec, ProfileSpec, Scenario, StudySpec, VehicleSpec};
+use washboard_scenario::{ProfileSpec, Scenario, StudySpec, VehicleSpec};
 
 /// How a plan is built.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -46,17 +47,17 @@ pub struct PlanOptions {
 /// What each study runs on.
 #[derive(Debug, Clone)]
 pub enum StudyPlan {
-    /// `amplification`: the linear vehicle and p [m/N].
+    /// `amplification`: the linear vehicle and its passage.
     Amplification {
         /// The (validated linear) vehicle.
         linear: LinearVehicle,
-        /// Deformation factor p [m/N].
-        p: f64,
+        /// The passage: operating point, p [m/N], patch factor, reference stiffness.
+        passage: linear::LinearPassagePlan,
     },
-    /// `map`: the base linear vehicle and p [m/N] (axes checked).
+    /// `map`: the base point's passage (axes checked).
     Map {
-        /// Deformation factor p [m/N].
-        p: f64,
+        /// The base passage: operating point, p [m/N], patch factor, reference stiffness.
+        passage: linear::LinearPassagePlan,
     },
     /// `steady_state`: the quarter car on the harmonic road.
     SteadyState {
@@ -95,19 +96,6 @@ pub struct Plan {
 
 fn invalid(path: &str, message: impl Into<String>) -> Error {
     Error::Invalid(ScenarioError::new(path, message))
-}
-
-fn linear_p(s: &Scenario) -> Result<f64, Error> {
-    match s.deformation {
-        DeformationSpec::Linear { p } => Ok(p),
-        DeformationSpec::Power { .. } => Err(invalid(
-            "deformation.law",
-            format!(
-                "`{}` needs the linear deformation law Δu = p·N (V and Δε are not defined for a power law)",
-                s.study.kind()
-            ),
-        )),
-    }
 }
 
 fn linear_vehicle(v: &VehicleSpec) -> Result<LinearVehicle, Error> {

@@ -46,14 +46,18 @@ pub fn reference_stiffness(vehicle: &VehicleSpec) -> f64 {
     }
 }
 
-/// The deformation factor p [m/N] of a linear law; an error for any other law.
-pub fn linear_p(scenario: &Scenario) -> Result<f64, Error> {
-    match scenario.deformation {
+/// The deformation factor p [m/N] of a linear law; for any other law bad input naming
+/// `deformation.law`.
+pub fn linear_p(s: &Scenario) -> Result<f64, Error> {
+    match s.deformation {
         DeformationSpec::Linear { p } => Ok(p),
-        DeformationSpec::Power { .. } => Err(Error::Needs {
-            what: format!("`{}`", scenario.study.kind()),
-            needs: "the linear deformation law Δu = p·N (V and Δε are not defined for a power law)",
-        }),
+        DeformationSpec::Power { .. } => Err(crate::invalid(
+            "deformation.law",
+            format!(
+                "`{}` needs the linear deformation law Δu = p·N (V and Δε are not defined for a power law)",
+                s.study.kind()
+            ),
+        )),
     }
 }
 
@@ -64,5 +68,38 @@ pub fn critical_p_hat(gain_hat: Complex64) -> f64 {
         -2.0 * gain_hat.re / gain_hat.norm_sqr()
     } else {
         0.0
+    }
+}
+
+/// One passage of the linear vehicle over the harmonic road, resolved once for `amplification`
+/// and `map`: the operating point (vehicle, speed, wavenumber), the linear law's p and the
+/// contact patch's factor at the road's wavenumber. Nothing after the plan reads the scenario's
+/// road or vehicle for these studies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearPassagePlan {
+    /// The vehicle, the speed v [m/s] and the road's base wavenumber Ω_w [rad/m].
+    pub base: washboard_scenario::groups::OperatingPoint,
+    /// Deformation factor p [m/N] of the linear law.
+    pub p: f64,
+    /// The contact-patch factor `f = sinc(Ω_w a/2)` at the base wavenumber (1 for point
+    /// contact) [-]; maps keep it over the grid, since no group changes a or Ω_w.
+    pub patch_factor: f64,
+    /// The reference stiffness c_ref [N/m] of `p̂ = p·c_ref` and `Ĝ = G/c_ref`.
+    pub reference_stiffness: f64,
+}
+
+impl LinearPassagePlan {
+    /// The scenario's passage (its deformation law must be linear).
+    pub fn of(scenario: &Scenario) -> Result<Self, Error> {
+        let base = washboard_scenario::groups::OperatingPoint::of(scenario);
+        Ok(Self {
+            base,
+            p: linear_p(scenario)?,
+            patch_factor: washboard_harmonic::linear::contact_patch_factor(
+                base.wavenumber,
+                scenario.vehicle.contact_length(),
+            ),
+            reference_stiffness: reference_stiffness(&scenario.vehicle),
+        })
     }
 }

@@ -2,12 +2,12 @@
 //! the plan's [`Cost`], checked by [`crate::Plan::with_options`] unless forced).
 
 use crate::cost::{self, Cost};
+use crate::linear::LinearPassagePlan;
 use crate::{
-    MultipassPlan, PlanOptions, StudyPlan, harmonic_quarter_car, invalid, linear_p, linear_vehicle,
-    stability,
+    MultipassPlan, PlanOptions, StudyPlan, harmonic_quarter_car, invalid, linear_vehicle, stability,
 };
 use washboard_error::Error;
-use washboard_scenario::groups::{OperatingPoint, set_group};
+use washboard_scenario::groups::set_group;
 use washboard_scenario::stability::StabilitySpec;
 use washboard_scenario::{Axis, MapGroup, QuarterGroup, Scenario};
 
@@ -21,7 +21,7 @@ pub(crate) fn amplification(s: &Scenario) -> Result<StudyPlan, Error> {
         .map_err(|e| invalid("speed", e.to_string()))?;
     Ok(StudyPlan::Amplification {
         linear,
-        p: linear_p(s)?,
+        passage: LinearPassagePlan::of(s)?,
     })
 }
 
@@ -32,8 +32,8 @@ pub(crate) fn map(
     y: &Axis<MapGroup>,
     cost: &mut Cost,
 ) -> Result<StudyPlan, Error> {
-    let p = linear_p(s)?;
-    let base = OperatingPoint::of(s);
+    let passage = LinearPassagePlan::of(s)?;
+    let base = passage.base;
     linear_vehicle(&base.vehicle)?;
     if x.group == y.group {
         return Err(invalid(
@@ -52,7 +52,7 @@ pub(crate) fn map(
         x.n as u128 * y.n as u128,
         cost::MAP_POINTS_MAX,
     );
-    Ok(StudyPlan::Map { p })
+    Ok(StudyPlan::Map { passage })
 }
 
 /// `steady_state`: the lumped quarter car on the harmonic road.

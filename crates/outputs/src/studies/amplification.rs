@@ -14,11 +14,10 @@ use super::StudyOutput;
 use num_complex::Complex64;
 use serde_json::{Map, Value, json};
 use washboard_error::Error;
-use washboard_harmonic::linear::{
-    Amplification, LinearVehicle, amplification, contact_patch_factor,
+use washboard_harmonic::linear::{Amplification, LinearVehicle, amplification};
+pub use washboard_plan::linear::{
+    LinearPassagePlan, critical_p_hat, linear_p, linear_vehicle, reference_stiffness,
 };
-pub use washboard_plan::linear::{critical_p_hat, linear_p, linear_vehicle, reference_stiffness};
-use washboard_scenario::Scenario;
 
 /// The result of the `amplification` study.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,24 +38,23 @@ pub struct AmplificationResult {
     pub p_hat_critical: f64,
 }
 
-/// Computes the study for the plan's linear vehicle and p [m/N].
+/// Computes the study for the plan's linear vehicle and its passage.
 pub fn compute(
-    scenario: &Scenario,
     vehicle: &LinearVehicle,
-    p: f64,
+    passage: &LinearPassagePlan,
 ) -> Result<AmplificationResult, Error> {
-    let k = scenario.road.wavenumber();
-    let patch = contact_patch_factor(k, scenario.vehicle.contact_length());
-    let gain = vehicle.passage_gain(scenario.speed, k)?;
-    let Amplification { v, delta_eps, .. } = amplification(gain, p * patch * patch);
-    let gain_hat = gain / reference_stiffness(&scenario.vehicle);
+    let (k, speed) = (passage.base.wavenumber, passage.base.speed);
+    let patch = passage.patch_factor;
+    let gain = vehicle.passage_gain(speed, k)?;
+    let Amplification { v, delta_eps, .. } = amplification(gain, passage.p * patch * patch);
+    let gain_hat = gain / passage.reference_stiffness;
     Ok(AmplificationResult {
         v,
         delta_eps,
         gain,
         gain_hat,
         contact_patch_factor: patch,
-        omega: scenario.speed * k,
+        omega: speed * k,
         p_hat_critical: critical_p_hat(gain_hat),
     })
 }

@@ -49,8 +49,9 @@ use super::StudyOutput;
 use crate::output::{Csv, OutputFile};
 use serde_json::{Map, Value, json};
 pub use washboard_compute::validation::{
-    Errors, MethodResult, PointStatus, ValidationGrid, ValidationPoint, compute, compute_study,
-    compute_with_progress, group_key, group_symbol, set_quarter_group, validate_point,
+    BasePoint, Errors, MethodResult, PointStatus, ValidationGrid, ValidationPoint, compute,
+    compute_study, compute_with_progress, group_key, group_symbol, set_quarter_group,
+    validate_point,
 };
 use washboard_error::Error;
 use washboard_plot::RGBColor;
@@ -492,13 +493,16 @@ mod tests {
             unreachable!()
         };
         let csv = |grid: &ValidationGrid| outputs(grid, "t").unwrap().files[0].contents.clone();
-        let serial = csv(&compute(&s, x, y, 4, 4, Execution::Serial).unwrap());
+        let serial =
+            csv(&compute(&BasePoint::of(&s).unwrap(), x, y, 4, 4, Execution::Serial).unwrap());
         for threads in [1, 3] {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let par = pool.install(|| compute(&s, x, y, 4, 4, Execution::Parallel).unwrap());
+            let par = pool.install(|| {
+                compute(&BasePoint::of(&s).unwrap(), x, y, 4, 4, Execution::Parallel).unwrap()
+            });
             assert_eq!(csv(&par), serial, "{threads} threads");
         }
     }
@@ -525,7 +529,7 @@ mod tests {
         let StudySpec::HbValidation { x, y, .. } = &s.study else {
             unreachable!()
         };
-        let grid = compute(&s, x, y, 4, 16, Execution::Serial).unwrap();
+        let grid = compute(&BasePoint::of(&s).unwrap(), x, y, 4, 16, Execution::Serial).unwrap();
         for p in &grid.points {
             assert!(p.groups.cubic > 0.1, "{:?}", p.groups);
             assert_eq!(p.status, PointStatus::NonStop, "{:?}", p.groups);
@@ -552,8 +556,9 @@ mod tests {
         let StudySpec::HbValidation { x, .. } = &s.study else {
             unreachable!()
         };
-        assert!(compute(&s, x, x, 2, 2, Execution::Serial).is_err());
-        let out = outputs(&compute_study(&s, false).unwrap(), "t").unwrap();
+        assert!(compute(&BasePoint::of(&s).unwrap(), x, x, 2, 2, Execution::Serial).is_err());
+        let base = BasePoint::of(&s).unwrap();
+        let out = outputs(&compute_study(&s, base.car, base.road, false).unwrap(), "t").unwrap();
         assert_eq!(
             out.files.len(),
             5,
