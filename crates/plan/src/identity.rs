@@ -360,6 +360,33 @@ pub fn canonical_text(value: &Value) -> String {
     }
 }
 
+/// The value with one spelling per number, for JSON as people type it (a sweep's values, a
+/// base scenario's tree): integral floats below 2⁵³ in magnitude become integers (`1.0` → `1`;
+/// `-0.0` stays a float), so that [`canonical_text`] of `1` and of `1.0` is the same. Typed
+/// values (the canonical scenario) need no such step: their numbers have one type each.
+pub fn one_spelling_per_number(value: &Value) -> Value {
+    match value {
+        Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            if x.fract() == 0.0
+                && x.abs() < 9_007_199_254_740_992.0
+                && x.to_bits() != (-0.0f64).to_bits()
+            {
+                Value::from(x as i64)
+            } else {
+                value.clone()
+            }
+        }
+        Value::Array(items) => Value::Array(items.iter().map(one_spelling_per_number).collect()),
+        Value::Object(map) => Value::Object(
+            map.iter()
+                .map(|(k, v)| (k.clone(), one_spelling_per_number(v)))
+                .collect(),
+        ),
+        other => other.clone(),
+    }
+}
+
 /// The SHA-256 of the canonical JSON text.
 pub fn digest(canonical: &Value) -> String {
     sha256_hex(canonical_text(canonical).as_bytes())
@@ -373,4 +400,36 @@ pub fn resume_identity(canonical: &Value) -> String {
         study.remove("vehicles");
     }
     digest(&c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One spelling per number: integral floats below 2⁵³ become integers, the rest keep their
+    /// type, and every text parses back to the same number (2⁵³ itself stays a float, since
+    /// above it not every integer is a float).
+    #[test]
+    fn one_spelling_per_number_keeps_every_value() {
+        let two53 = 9_007_199_254_740_992.0f64;
+        let cases = [
+            (json!(1.0), "1"),
+            (json!(-3.0), "-3"),
+            (json!(-0.0), "-0.0"),
+            (json!(0.5), "0.5"),
+            (json!(two53 - 1.0), "9007199254740991"),
+            (json!(two53), "9007199254740992.0"),
+            (json!({"b": [2.0, 2.5], "a": 7}), r#"{"a":7,"b":[2,2.5]}"#),
+        ];
+        for (value, text) in cases {
+            let got = canonical_text(&one_spelling_per_number(&value));
+            assert_eq!(got, text, "{value}");
+            let back: Value = serde_json::from_str(&got).unwrap();
+            assert_eq!(
+                back.as_f64().map(f64::to_bits),
+                value.as_f64().map(f64::to_bits),
+                "{got}"
+            );
+        }
+    }
 }

@@ -3,9 +3,9 @@
 
 use super::spec::{Combine, Sweep};
 use serde_json::Value;
-use std::fmt::Write as _;
 use std::path::Path;
 use washboard_error::{Error, ScenarioError};
+use washboard_plan::identity;
 use washboard_scenario as scenario;
 use washboard_scenario::path::within;
 
@@ -25,58 +25,10 @@ pub struct Case {
 
 /// JSON text with sorted object keys, no whitespace, and one spelling per number: integral
 /// floats below 2⁵³ as integers (`1.0` → `1`), other floats in their shortest round-trip form.
-/// The same value gives the same text on every machine.
+/// The same value gives the same text on every machine. The run identity's canonical text
+/// ([`identity::canonical_text`]) of the value with [`identity::one_spelling_per_number`].
 pub fn canonical_json(value: &Value) -> String {
-    let mut out = String::new();
-    write_canonical(value, &mut out);
-    out
-}
-
-fn write_canonical(value: &Value, out: &mut String) {
-    match value {
-        Value::Null | Value::Bool(_) | Value::String(_) => {
-            out.push_str(&serde_json::to_string(value).unwrap_or_default());
-        }
-        Value::Number(n) => {
-            if n.is_i64() || n.is_u64() {
-                let _ = write!(out, "{n}");
-            } else {
-                let x = n.as_f64().unwrap_or(f64::NAN);
-                if x.fract() == 0.0
-                    && x.abs() < 9_007_199_254_740_992.0
-                    && x.to_bits() != (-0.0f64).to_bits()
-                {
-                    let _ = write!(out, "{}", x as i64);
-                } else {
-                    out.push_str(&serde_json::to_string(value).unwrap_or_default());
-                }
-            }
-        }
-        Value::Array(items) => {
-            out.push('[');
-            for (i, item) in items.iter().enumerate() {
-                if i > 0 {
-                    out.push(',');
-                }
-                write_canonical(item, out);
-            }
-            out.push(']');
-        }
-        Value::Object(map) => {
-            let mut keys: Vec<&String> = map.keys().collect();
-            keys.sort();
-            out.push('{');
-            for (i, key) in keys.into_iter().enumerate() {
-                if i > 0 {
-                    out.push(',');
-                }
-                out.push_str(&serde_json::to_string(key).unwrap_or_default());
-                out.push(':');
-                write_canonical(&map[key], out);
-            }
-            out.push('}');
-        }
-    }
+    identity::canonical_text(&identity::one_spelling_per_number(value))
 }
 
 /// 64-bit FNV-1a of `text` as 16 hex digits.
