@@ -172,7 +172,7 @@ fn not_periodic_diagnosis(
             last.vehicle
         ));
     }
-    if plan.vehicle.contact_length() == 0.0 {
+    if plan.patch.length() == 0.0 {
         message.push_str("; rising numbers mean a road roughened at the sample scale: set vehicle.contact_length to a tyre patch");
     }
     message

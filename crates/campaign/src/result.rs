@@ -145,7 +145,7 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
     // load the linear law adds the uniform settlement −p·Σ S_w only, which no harmonic holds.
     let p = p * plan.passes_per_vehicle as f64;
     let mut out = Vec::new();
-    let a = plan.vehicle.contact_length();
+    let a = plan.patch.length();
     let omega_w = plan.ring.wavenumber();
     let base = initial[0].amplitude;
     // The per-pass transfers of the one linear theory (washboard_plan::pass_theory): what the
@@ -253,7 +253,7 @@ fn law_predictions(
         let mut theory = washboard_plan::pass_theory::PassTheory::single(
             &lin,
             plan.speed,
-            plan.vehicle.contact_length(),
+            plan.patch.length(),
             p * m as f64,
             plan.ring.spacing(),
         )
@@ -414,7 +414,7 @@ pub fn compute(
     let config = plan.passage.config();
     let numerics = Numerics {
         driver: plan.passage.describe(),
-        patch: plan.vehicle.contact_length() > 0.0,
+        patch: plan.patch.length() > 0.0,
         load_window: 2.0 * config.half_width(),
         samples: config.samples,
         spacing: config.spacing,

@@ -393,12 +393,8 @@ pub fn growth_factor(gain: Complex64, p: f64, patch: f64) -> f64 {
     (1.0 + s * gain.re).hypot(s * gain.im)
 }
 
-/// The uniform contact-patch factor `sinc(k a / 2) = sin(k a/2) / (k a/2)` [-] for wavenumber `k`
-/// [rad/m] and contact length `a` [m] (1 at `k a = 0`): [`washboard_road::patch::sinc`], the
-/// one `sinc` of the workspace.
-pub fn contact_patch_factor(wavenumber: f64, contact_length: f64) -> f64 {
-    washboard_road::patch::sinc(0.5 * wavenumber * contact_length)
-}
+/// The uniform contact-patch factor `sinc(k a/2)` [-] (defined once, in the road crate).
+pub use washboard_road::patch::contact_patch_factor;
 
 /// Amplitude and phase tables `[k][j − 1]` (k = 0..=K vehicles, j = 1..=H) of a cascade.
 pub type CascadeTables = (Vec<Vec<f64>>, Vec<Vec<f64>>);

@@ -95,7 +95,7 @@ impl LinearPassagePlan {
         Ok(Self {
             base,
             p: linear_p(scenario)?,
-            patch_factor: washboard_harmonic::linear::contact_patch_factor(
+            patch_factor: washboard_road::patch::contact_patch_factor(
                 base.wavenumber,
                 scenario.vehicle.contact_length(),
             ),

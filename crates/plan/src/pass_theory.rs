@@ -43,7 +43,7 @@
 
 use num_complex::Complex64;
 use washboard_harmonic::linear::LinearVehicle;
-use washboard_road::patch::sinc;
+use washboard_road::patch::contact_patch_factor;
 
 /// The per-pass transfer `T(k)` [-] of a road mode of wavenumber `k` [rad/m] (see the module
 /// docs): `sinc(k a/2)` (the seen road) times `sinc(k w/2)` (the load window), for a contact
@@ -55,7 +55,7 @@ pub fn transfer(wavenumber: f64, contact_length: f64, spacing: f64) -> f64 {
 /// What the wheel sees of a mode of wavenumber `k` [rad/m] through a patch of length `a` [m]:
 /// `sinc(k a/2)` [-] (1 for point contact).
 pub fn seen_factor(wavenumber: f64, contact_length: f64) -> f64 {
-    sinc(0.5 * wavenumber * contact_length)
+    contact_patch_factor(wavenumber, contact_length)
 }
 
 /// The load window's factor [-] on a mode of wavenumber `k` [rad/m]: the mean over the patch of
@@ -66,7 +66,7 @@ pub fn load_factor(wavenumber: f64, contact_length: f64, spacing: f64) -> f64 {
     } else {
         spacing
     };
-    sinc(0.5 * wavenumber * window)
+    contact_patch_factor(wavenumber, window)
 }
 
 /// One vehicle class as the linear theory sees it.

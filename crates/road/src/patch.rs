@@ -62,6 +62,14 @@ impl std::fmt::Debug for ContactPatch {
     }
 }
 
+/// The uniform contact patch's factor `sinc(k a/2) = sin(k a/2)/(k a/2)` [-] on a mode of
+/// wavenumber `k` [rad/m] through a patch of length `a` [m] (1 for point contact, `a = 0`): what
+/// the wheel sees of the mode, and the mean of a load spread over the patch. The one definition
+/// of the workspace ([`ContactPatch::transfer`], the linear theory and the studies call it).
+pub fn contact_patch_factor(wavenumber: f64, contact_length: f64) -> f64 {
+    sinc(0.5 * wavenumber * contact_length)
+}
+
 /// `sin z / z`, with its Taylor series near 0 (relative error < 1e-16 for |z| < 1e-3).
 pub fn sinc(z: f64) -> f64 {
     if z.abs() < 1e-3 {
@@ -153,7 +161,7 @@ impl ContactPatch {
 
     /// The filter's factor `sinc(k a/2)` [-] at wavenumber `k` [rad/m] (1 for a = 0).
     pub fn transfer(&self, k: f64) -> f64 {
-        sinc(0.5 * k * self.length)
+        contact_patch_factor(k, self.length)
     }
 
     /// Replaces `samples` (road elevations [m] or loads [N] at the ring's samples) by their patch
