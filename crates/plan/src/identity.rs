@@ -160,6 +160,21 @@ fn profile_value(s: &Scenario, ring: Option<&[f64]>) -> Value {
             }
             profile
         }
+        // An inline profile by the digest of its resolved ring samples, as a file's.
+        ProfileSpec::Samples {
+            wavelength,
+            amplitude,
+            ..
+        } => {
+            let samples = ring.map_or_else(
+                || "unread:road.profile".to_string(),
+                |r| {
+                    let bytes: Vec<u8> = r.iter().flat_map(|v| v.to_bits().to_le_bytes()).collect();
+                    sha256_hex(&bytes)
+                },
+            );
+            json!({ "type": "samples", "wavelength": wavelength, "amplitude": amplitude, "samples_sha256": samples })
+        }
         // The generated road is a function of these fields alone (platform-stable generator).
         ProfileSpec::Iso8608 {
             road, wavelength, ..

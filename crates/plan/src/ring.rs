@@ -86,6 +86,11 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
                 .map(|w| format!("{}: {w}", path.display()));
             return Ok((ring, warnings.into_iter().collect()));
         }
+        ProfileSpec::Samples {
+            x, u, wavelength, ..
+        } => {
+            return samples_ring(s, x, u, *wavelength);
+        }
         ProfileSpec::Iso8608 {
             road, wavelength, ..
         } => iso8608_modes(
@@ -104,6 +109,41 @@ pub fn initial_ring_with_warnings(s: &Scenario) -> Result<(Ring, Vec<String>), E
         }),
     };
     Ok((ring?, Vec::new()))
+}
+
+/// The ring of an inline profile (`road.profile.x`, `.u`, checked by the scenario: finite,
+/// strictly increasing x, at least 4 points), resampled as a file profile is; a span that does not fit
+/// the ring is an error naming `road.profile.x`, the seam warning names `road.profile`.
+fn samples_ring(
+    s: &Scenario,
+    x: &[f64],
+    u: &[f64],
+    wavelength: f64,
+) -> Result<(Ring, Vec<String>), Error> {
+    let profile = washboard_road::import::MeasuredProfile {
+        x: x.to_vec(),
+        u: u.to_vec(),
+        lines: (0..x.len()).collect(),
+        source: std::path::PathBuf::from("road.profile"),
+    };
+    let (ring, seam) = Ring::from_measured(
+        &profile,
+        wavelength,
+        s.road.ring_wavelengths,
+        s.road.samples_per_wavelength,
+    )
+    .map_err(|e| {
+        // The span against the ring: the positions are what is wrong (no file line to name).
+        let message = match e {
+            washboard_road::RoadError::Parse { message, .. } => message,
+            e => e.to_string(),
+        };
+        Error::Invalid(ScenarioError::new("road.profile.x", message))
+    })?;
+    let warnings = seam
+        .warning(SEAM_WARNING_FRACTION)
+        .map(|w| format!("road.profile: {w}"));
+    Ok((ring, warnings.into_iter().collect()))
 }
 
 /// An ISO 8608 road on a ring of `samples` × `spacing` [m] gives some ring mode

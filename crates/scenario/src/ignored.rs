@@ -50,7 +50,7 @@ pub fn table(s: &Scenario) -> Vec<Unused> {
     let mut out = Vec::new();
     let phase = match s.road.profile {
         ProfileSpec::Harmonic { phase, .. } => phase,
-        ProfileSpec::File { .. } | ProfileSpec::Iso8608 { .. } => 0.0,
+        ProfileSpec::File { .. } | ProfileSpec::Samples { .. } | ProfileSpec::Iso8608 { .. } => 0.0,
     };
     if !matches!(
         s.study,
@@ -298,7 +298,9 @@ fn stability_entries(s: &Scenario, out: &mut Vec<Unused>) {
                 *unit != washboard_road::ColumnUnits::default(),
             ));
         }
-        ProfileSpec::Iso8608 { .. } => out.push(entry("road.profile", &shape, false)),
+        ProfileSpec::Samples { .. } | ProfileSpec::Iso8608 { .. } => {
+            out.push(entry("road.profile", &shape, false))
+        }
     }
     if s.vehicle.rigid_wheel().is_none() {
         // (a rigid wheel's shifted deposit of the static load is a mode's: the load is used)

@@ -202,7 +202,12 @@ fn nearest_path(text: &str, line: usize, column: usize) -> String {
 /// The scenario fields whose value is a list (paths without element indices); everywhere else
 /// an array is an error, because serde's structs would read it positionally
 /// (`solver = [1, 2]` as rtol, atol).
-pub const LIST_FIELDS: &[&str] = &["road.profile.wavelengths", "traffic.classes"];
+pub const LIST_FIELDS: &[&str] = &[
+    "road.profile.wavelengths",
+    "road.profile.x",
+    "road.profile.u",
+    "traffic.classes",
+];
 
 /// The first array in `value` (depth first, keys in order) at a path that is not one of
 /// [`LIST_FIELDS`], as `(path, the array's text)`; the elements of an allowed list are searched

@@ -19,6 +19,7 @@ mod parse;
 pub mod path;
 mod road;
 pub mod road_laws;
+mod road_samples;
 pub mod stability;
 pub mod stop;
 pub mod traffic;
@@ -206,6 +207,20 @@ pub enum ProfileSpec {
         /// `x, u`).
         columns: Option<washboard_road::Columns>,
     },
+    /// A measured profile given inline (`road.profile.x`, `.u`: lists, e.g. NumPy arrays from
+    /// Python), read as a file profile's two columns are: strictly increasing x, any spacing,
+    /// resampled onto the ring as one period.
+    Samples {
+        /// Positions [m], strictly increasing (at least 4).
+        x: Vec<f64>,
+        /// Elevations [m], one per position.
+        u: Vec<f64>,
+        /// Base wavelength λ [m] whose harmonics are tracked (default with `road.length`: the
+        /// ring length).
+        wavelength: f64,
+        /// Reference amplitude û [m] for the dimensionless groups (default: the base harmonic's).
+        amplitude: Option<f64>,
+    },
     /// An ISO 8608 random road (`washboard_road::iso8608`).
     Iso8608 {
         /// PSD `G_d(n0)` [m³], waviness, seed, band [m] and amplitude law.
@@ -224,6 +239,7 @@ impl ProfileSpec {
         match self {
             ProfileSpec::Harmonic { wavelength, .. }
             | ProfileSpec::File { wavelength, .. }
+            | ProfileSpec::Samples { wavelength, .. }
             | ProfileSpec::Iso8608 { wavelength, .. } => *wavelength,
         }
     }
@@ -232,7 +248,9 @@ impl ProfileSpec {
     pub fn amplitude(&self) -> Option<f64> {
         match self {
             ProfileSpec::Harmonic { amplitude, .. } => Some(*amplitude),
-            ProfileSpec::File { amplitude, .. } => *amplitude,
+            ProfileSpec::File { amplitude, .. } | ProfileSpec::Samples { amplitude, .. } => {
+                *amplitude
+            }
             ProfileSpec::Iso8608 { .. } => None,
         }
     }

@@ -237,7 +237,10 @@ fn band_holds_modes(road: &Iso8608Road, spec: &RoadSpec) -> Result<(), ScenarioE
 }
 
 /// The base wavelength: given, or the ring length where the ring is sized by `road.length`.
-fn base_wavelength(given: Option<f64>, ring_length: Option<f64>) -> Result<f64, ScenarioError> {
+pub(super) fn base_wavelength(
+    given: Option<f64>,
+    ring_length: Option<f64>,
+) -> Result<f64, ScenarioError> {
     match (given, ring_length) {
         (Some(w), _) => {
             positive("road.profile.wavelength", w)?;
@@ -286,6 +289,7 @@ pub(super) fn profile(
                 columns,
             })
         }
+        "samples" => super::road_samples::samples(rest, ring_length),
         "iso8608" => {
             let raw: RawIso8608 = parse_at(rest, path)?;
             let (gd_n0, class) = match (raw.class.as_deref(), raw.psd) {
@@ -368,7 +372,7 @@ pub(super) fn profile(
             path,
             "type",
             other,
-            &["harmonic", "file", "iso8608"],
+            &["harmonic", "file", "samples", "iso8608"],
         )),
     }
 }
@@ -383,7 +387,7 @@ fn unit_symbol(path: &str, value: &Value) -> Result<LengthUnit, ScenarioError> {
 
 /// `road.profile.unit` of a file profile: one symbol for both columns (default `"m"`), or
 /// `{"x": …, "u": …}`, each `"m"` (default) or `"mm"`.
-fn file_units(value: Option<Value>) -> Result<ColumnUnits, ScenarioError> {
+pub(super) fn file_units(value: Option<Value>) -> Result<ColumnUnits, ScenarioError> {
     let path = "road.profile.unit";
     match value {
         None => Ok(ColumnUnits::default()),
