@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test of the project: the Rust workspace, then the Python package in a fresh virtual
-# environment (numpy, pytest, dask[distributed] and maturin from PyPI), built from source with
+# environment (numpy, pandas, pytest, dask[distributed] and maturin from PyPI), built from source with
 # `pip install ./python` and tested with pytest against the release CLI.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -15,10 +15,10 @@ venv=target/py-venv
 rm -rf "$venv"
 python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet --upgrade pip
-"$venv/bin/pip" install --quiet maturin numpy pytest "dask[distributed]"
+"$venv/bin/pip" install --quiet maturin numpy pandas pytest "dask[distributed]"
 # maturin (the build backend) must be on PATH; the venv's own is used without build isolation.
 # A release build, as users get it; the CLI is built in the same profile as the reference the
-# Python results must equal.
-PATH="$PWD/$venv/bin:$PATH" "$venv/bin/pip" install --quiet --no-build-isolation ./python
+# Python results must equal. Verbose, so that cargo's progress shows while it compiles.
+PATH="$PWD/$venv/bin:$PATH" "$venv/bin/pip" install --verbose --no-build-isolation ./python
 cargo build --release --bin washboard
 WASHBOARD_CLI="$PWD/target/release/washboard" "$venv/bin/python" -m pytest -q python/tests

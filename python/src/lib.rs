@@ -67,9 +67,16 @@ fn load(
 /// The final road: sample positions x [m] and elevations u [m].
 type RoadArrays = (Vec<f64>, Vec<f64>);
 
-/// The per-vehicle tables a multipass run writes (`cascade.csv`, `passes.csv`), as text, for
-/// the Python result's arrays (read before a temporary folder is removed).
-const TABLES: [&str; 2] = ["cascade.csv", "passes.csv"];
+/// The tables a study writes that the Python result holds, as text (read before a temporary
+/// folder is removed): multipass `cascade.csv`, `passes.csv`, `spectrum.csv`; steady state
+/// `force.csv`; HB validation `validation.csv`. A study writes some of them.
+const TABLES: [&str; 5] = [
+    "cascade.csv",
+    "passes.csv",
+    "spectrum.csv",
+    "force.csv",
+    "validation.csv",
+];
 
 /// What a run returns to Python: the summary, the final road, and the text of each of
 /// [`TABLES`] the study wrote.
@@ -128,8 +135,8 @@ fn temporary_folder() -> PathBuf {
 }
 
 /// Runs a scenario (GIL released). Returns `(summary JSON text, road x or None, road u or None,
-/// output folder or None, [cascade.csv text or None, passes.csv text or None])`; without `out`
-/// the files go to a temporary folder that is removed.
+/// output folder or None, [the text of each of TABLES or None], the profile's base wavelength
+/// λ [m])`; without `out` the files go to a temporary folder that is removed.
 #[pyfunction]
 #[pyo3(signature = (source, is_file, overrides, out=None, allow_outside_paths=false))]
 #[allow(clippy::type_complexity)]
@@ -146,6 +153,7 @@ fn run<'py>(
     Option<Bound<'py, PyArray1<f64>>>,
     Option<PathBuf>,
     Vec<Option<String>>,
+    f64,
 )> {
     let result = py.detach(|| {
         let scenario = load(source, is_file, &overrides, allow_outside_paths)?;
@@ -156,9 +164,9 @@ fn run<'py>(
         }
         let (summary, road, tables) = result?;
         let text = serde_json::to_string(&summary)?;
-        Ok::<_, Error>((text, road, tables))
+        Ok::<_, Error>((text, road, tables, scenario.road.profile.wavelength()))
     });
-    let (text, road, tables) = result.map_err(|e| to_py(py, e))?;
+    let (text, road, tables, wavelength) = result.map_err(|e| to_py(py, e))?;
     let (x, u) = match road {
         Some((x, u)) => (
             Some(PyArray1::from_vec(py, x)),
@@ -166,7 +174,7 @@ fn run<'py>(
         ),
         None => (None, None),
     };
-    Ok((text, x, u, out, tables))
+    Ok((text, x, u, out, tables, wavelength))
 }
 
 /// Validates a scenario; returns JSON text `{"study", "name", "groups"}`.

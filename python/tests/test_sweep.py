@@ -99,3 +99,39 @@ def test_bad_sweeps_raise_scenario_error_naming_the_field(root, tmp_path):
     with pytest.raises(washboard.ScenarioError):
         washboard.sweep(small_sweep(root), out=tmp_path / "never", shard="2/2")
     assert not (tmp_path / "never").exists()
+
+
+def test_to_dataframe_is_numeric_and_case_gives_that_cases_result(cli_table, root, tmp_path):
+    import numpy as np
+
+    file, table = cli_table
+    result = washboard.sweep(file, out=tmp_path / "py", jobs=2)
+    frame = result.to_dataframe()
+    text = rows(table)
+    columns = list(text[0])
+    for name in columns:
+        values = np.asarray(frame[name])
+        if name in ("case", "status"):
+            assert values.dtype.kind in "OU", name
+            continue
+        # every other column numeric (`error` too while no case failed: all empty, NaN)
+        assert values.dtype == np.float64, (name, values.dtype)
+        # each cell the float its text holds (empty: NaN), bit for bit
+        expected = np.array([float(r[name]) if r[name] else np.nan for r in text])
+        assert values.tobytes() == expected.tobytes(), name
+    assert list(np.asarray(frame["speed"])) == [0.8, 0.8, 1.5, 1.5]
+
+    # case(id): the run of the base with that case's overrides
+    row = text[2]
+    case = result.case(row["case"])
+    overrides = {"speed": float(row["speed"]),
+                 "vehicle.suspension.damping": float(row["vehicle.suspension.damping"]),
+                 "study.vehicles": 3, "road.ring_wavelengths": 2}
+    direct = washboard.run(root / "scenarios" / "fig7-bilinear.json", overrides=overrides)
+    assert case.out_dir.endswith(row["case"])
+    assert case.amplitudes.tobytes() == direct.amplitudes.tobytes()
+    assert case.road_u.tobytes() == direct.road_u.tobytes()
+    assert case.wavelength == direct.wavelength
+    assert float(row["results.iri_m_per_km.final"]) == case.passes["iri_m_per_km"].iloc[-1]
+    with pytest.raises(KeyError, match="no case"):
+        result.case("0123456789abcdef")

@@ -12,8 +12,8 @@ Units are SI throughout (m, s, kg, N, rad); see the README's scenario table.
 
 from __future__ import annotations
 
-import csv
 import json
+import math
 import os
 import uuid
 import warnings
@@ -23,6 +23,7 @@ import numpy as np
 
 from . import _native
 from ._native import RunError, ScenarioError
+from ._result import Result, SweepResult
 
 #: The package's version (the Rust workspace's).
 __version__: str = _native.__version__
@@ -42,10 +43,36 @@ __all__ = [
 Source = Union[Mapping[str, Any], str, "os.PathLike[str]"]
 
 
+def _bad(path: str, message: str) -> ScenarioError:
+    """A ScenarioError naming `path` (its `.path`), as the native layer raises them."""
+    error = ScenarioError(f"{path}: {message}" if path else message)
+    error.path = path
+    return error
+
+
+def _plain(value: Any, path: str) -> Any:
+    """A scenario tree with NumPy scalars and arrays as the Python numbers and lists they hold
+    (a road as `{"type": "samples", "x": np.array, "u": np.array}`); a NaN or infinity, or a
+    value JSON cannot hold, is a ScenarioError naming its path (`road.profile.u[3]`)."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v, f"{path}.{k}" if path else str(k)) for k, v in value.items()}
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        raise _bad(path, f"must be a finite number, got {value}")
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    raise _bad(path, f"a {type(value).__name__} is not a JSON value (a number, string, bool, list or dict)")
+
+
 def _source(scenario: Source) -> "tuple[str, bool]":
     """(text or path, is_file) for the native layer: a mapping is sent as JSON text."""
     if isinstance(scenario, Mapping):
-        return json.dumps(scenario, allow_nan=False), False
+        return json.dumps(_plain(scenario, ""), allow_nan=False), False
     if isinstance(scenario, (str, os.PathLike)):
         return os.fspath(scenario), True
     raise TypeError(
@@ -58,19 +85,7 @@ def _json_value(path: str, value: Any) -> str:
     as the Python numbers they hold, NumPy arrays as lists; anything else that JSON cannot hold
     is a ``ScenarioError`` naming the path."""
 
-    def plain(v: Any) -> Any:
-        if isinstance(v, np.generic):
-            return v.item()
-        if isinstance(v, np.ndarray):
-            return v.tolist()
-        raise ScenarioError(
-            f"{path}: a {type(v).__name__} is not a JSON value (a number, string, bool, list or dict)"
-        )
-
-    try:
-        return json.dumps(value, allow_nan=False, default=plain)
-    except ValueError as e:
-        raise ScenarioError(f"{path}: {e}") from None
+    return json.dumps(_plain(value, path), allow_nan=False)
 
 
 def _assignments(overrides: Optional[Mapping[str, Any]]) -> List[str]:
@@ -78,97 +93,6 @@ def _assignments(overrides: Optional[Mapping[str, Any]]) -> List[str]:
     if overrides is None:
         return []
     return [f"{path}={_json_value(path, value)}" for path, value in overrides.items()]
-
-
-# Result.per_pass key -> passes.csv column
-_PER_PASS = {
-    "V": "base_growth_v",
-    "delta_eps": "base_phase_change_rad",
-    "laps": "laps",
-    "residual": "residual",
-    "steps": "steps",
-    "events": "events",
-    "dynamic_load_coefficient": "dynamic_load_coefficient",
-    "min_contact_force": "wheel_min_contact_force_n",
-    "untracked_fraction": "untracked_fraction",
-}
-
-
-def _columns(text: str) -> Dict[str, np.ndarray]:
-    """A CSV table's numeric columns by header name (empty cells NaN; text columns left out).
-    Every number is written in its shortest round-trip form, so `float` gives the bits."""
-    rows = list(csv.reader(text.splitlines()))
-    out: Dict[str, np.ndarray] = {}
-    for i, name in enumerate(rows[0]):
-        try:
-            out[name] = np.array(
-                [float(r[i]) if r[i] != "" else np.nan for r in rows[1:]], dtype=np.float64
-            )
-        except ValueError:
-            continue
-    return out
-
-
-def _array(value: Any) -> Optional[np.ndarray]:
-    return None if value is None else np.asarray(value, dtype=np.float64)
-
-
-class Result:
-    """A finished study: its summary and, where the study has them, NumPy arrays.
-
-    Attributes:
-        summary: the full `summary.json` as a dict (`study`, `name`, `groups`, `elapsed_s` [s],
-            `warnings`, then the study's own fields, as the README's table lists them).
-        out_dir: the output folder, or None when the run had no `out` (its files were removed).
-        amplitudes: multipass: (K+1, H) road harmonic amplitudes A_j after k vehicles, row k,
-            normalised by the initial base amplitude [-].
-        phases: multipass: (K+1, H) phases φ_j [rad] of u(x) = Σ A_j cos(jΩ_w x + φ_j).
-        road_x, road_u: multipass: the final road, positions x [m] and elevations u [m].
-        per_pass: multipass: dict of (K,) arrays per vehicle: `V` [-] and `delta_eps` [rad] of
-            the base measured each passage; `laps`, `residual` [-], `steps`, `events`,
-            `dynamic_load_coefficient` [-], `min_contact_force` [N], `untracked_fraction` [-].
-        values: map: (ny, nx) map values (V [-], Δε [rad] or sgn(V − 1)); `x`, `y` its axes.
-    """
-
-    def __init__(
-        self,
-        summary: Dict[str, Any],
-        road_x: Any,
-        road_u: Any,
-        out_dir: Any,
-        tables: Optional[List[Optional[str]]] = None,
-    ) -> None:
-        self.summary: Dict[str, Any] = summary
-        self.out_dir: Optional[str] = None if out_dir is None else os.fspath(out_dir)
-        self.road_x: Optional[np.ndarray] = road_x
-        self.road_u: Optional[np.ndarray] = road_u
-        cascade, passes = (list(tables) + [None, None])[:2] if tables else (None, None)
-        self.amplitudes: Optional[np.ndarray] = None
-        self.phases: Optional[np.ndarray] = None
-        if cascade is not None:
-            columns = _columns(cascade)
-            h = int(summary["harmonics"]["count"])
-            self.amplitudes = np.column_stack([columns[f"A{j}"] for j in range(1, h + 1)])
-            self.phases = np.column_stack([columns[f"phi{j}"] for j in range(1, h + 1)])
-        self.per_pass: Dict[str, np.ndarray] = {}
-        if passes is not None:
-            columns = _columns(passes)
-            # row 0 of passes.csv is the initial road; the per-pass arrays start at vehicle 1
-            for key, column in _PER_PASS.items():
-                self.per_pass[key] = columns[column][1:]
-        is_map = summary.get("study") == "map"
-        self.values: Optional[np.ndarray] = _array(summary.get("values")) if is_map else None
-        self.x: Optional[np.ndarray] = _array(summary.get("x")) if is_map else None
-        self.y: Optional[np.ndarray] = _array(summary.get("y")) if is_map else None
-
-    @property
-    def study(self) -> str:
-        """The study type (`multipass`, `map`, `amplification`, ...)."""
-        return str(self.summary["study"])
-
-    def __repr__(self) -> str:
-        where = f", out_dir={self.out_dir!r}" if self.out_dir else ""
-        return f"<washboard.Result {self.study} {self.summary.get('name')!r}{where}>"
 
 
 def run(
@@ -181,8 +105,10 @@ def run(
     """Runs a scenario, like `washboard run FILE [--out OUT] [--set PATH=VALUE ...]`.
 
     Args:
-        scenario: a scenario dict (relative profile paths resolve against the working folder),
-            or the path of a scenario JSON file.
+        scenario: a scenario dict (relative profile paths resolve against the working folder;
+            NumPy scalars and arrays stand for the numbers and lists they hold, so a measured
+            road is `{"type": "samples", "x": x, "u": u}` with x [m], u [m] arrays), or the
+            path of a scenario JSON file.
         out: the output folder for summary.json and the study's files; None runs into a
             temporary folder that is removed afterwards.
         overrides: `{field path: value}`, e.g. `{"speed": 20.0}` [SI units], as `--set`.
@@ -190,7 +116,9 @@ def run(
             folder for a dict), as `--allow-outside-paths`; refused by default.
 
     Returns:
-        The Result (summary dict and NumPy arrays).
+        The Result: the summary dict, the tables (`passes`, `cascade`, `spectrum` as pandas
+        DataFrames, NumPy record arrays without pandas) and NumPy arrays; the same numbers
+        bit for bit with or without `out`.
 
     Raises:
         ScenarioError: a bad scenario; the message names the field path like the CLI.
@@ -198,10 +126,10 @@ def run(
     """
     text, is_file = _source(scenario)
     out_path = None if out is None else os.fspath(out)
-    summary, road_x, road_u, out_dir, tables = _native.run(
+    summary, road_x, road_u, out_dir, tables, wavelength = _native.run(
         text, is_file, _assignments(overrides), out_path, allow_outside_paths
     )
-    return Result(json.loads(summary), road_x, road_u, out_dir, tables)
+    return Result(json.loads(summary), road_x, road_u, out_dir, tables, wavelength)
 
 
 def check(
@@ -221,40 +149,6 @@ def check(
     """
     text, is_file = _source(scenario)
     return json.loads(_native.check(text, is_file, _assignments(overrides), allow_outside_paths))
-
-
-class SweepResult:
-    """A finished sweep.
-
-    Attributes:
-        dir: the sweep folder (`sweep.json`, `cases/<id>/`, `sweep.csv`, `sweep.svg`).
-        table: the path of `sweep.csv`, or None for a shard (run `merge` when all are done).
-        total: cases in the sweep; selected: cases of this shard; skipped: already finished;
-        failed: cases that failed (recorded in the table, the others went on);
-        missing: (merge) cases that never finished.
-    """
-
-    def __init__(self, info: Dict[str, Any]) -> None:
-        self.dir: str = os.fspath(info["dir"])
-        self.table: Optional[str] = info.get("table")
-        self.total: int = int(info["total"])
-        self.selected: int = int(info["selected"])
-        self.skipped: int = int(info["skipped"])
-        self.failed: int = int(info["failed"])
-        self.missing: int = int(info.get("missing", 0))
-
-    def rows(self) -> List[Dict[str, str]]:
-        """The rows of `sweep.csv` as dicts of strings (column header → cell)."""
-        if self.table is None:
-            raise RunError("a shard writes no table: call washboard.merge(dir) after all shards")
-        with open(self.table, newline="") as f:
-            return list(csv.DictReader(f))
-
-    def __repr__(self) -> str:
-        return (
-            f"<washboard.SweepResult {self.dir!r}: {self.selected} of {self.total} cases, "
-            f"{self.skipped} skipped, {self.failed} failed>"
-        )
 
 
 def _run_case(

@@ -36,14 +36,36 @@ class Result:
     per_pass: Dict[str, npt.NDArray[np.float64]]
     """multipass: (K,) arrays: V [-], delta_eps [rad], laps, residual [-], steps, events,
     dynamic_load_coefficient [-], min_contact_force [N], untracked_fraction [-]."""
+    wavelength: Optional[float]
+    """The profile's base wavelength λ [m]; harmonic j has wavelength λ/j."""
+    waveform: Dict[str, npt.NDArray[np.float64]]
+    """steady_state: `x` [m] and the normalised tyre force [-] of numeric, hb1, mhb, linear."""
+    grid: Dict[str, npt.NDArray[np.float64]]
+    """hb_validation: (ny, nx) array per column of validation.csv."""
     values: Optional[npt.NDArray[np.float64]]
     """map: (ny, nx) values of the mapped quantity."""
     x: Optional[npt.NDArray[np.float64]]
-    """map: the x axis' group values [-]."""
+    """map, hb_validation: the x axis' group values [-]."""
     y: Optional[npt.NDArray[np.float64]]
-    """map: the y axis' group values [-]."""
+    """map, hb_validation: the y axis' group values [-]."""
     @property
     def study(self) -> str: ...
+    @property
+    def harmonics(self) -> int: ...
+    @property
+    def wavelengths(self) -> Optional[npt.NDArray[np.float64]]:
+        """multipass: wavelength λ/j [m] of harmonic j = 1 … H."""
+    @property
+    def passes(self) -> Any:
+        """multipass: passes.csv as a pandas DataFrame (NumPy record array without pandas)."""
+    @property
+    def cascade(self) -> Any:
+        """multipass: cascade.csv as a DataFrame (record array without pandas)."""
+    @property
+    def spectrum(self) -> Any:
+        """multipass: spectrum.csv as a DataFrame (record array without pandas)."""
+    def to_xarray(self) -> Any:
+        """multipass: an xarray.Dataset over vehicle and wavelength [m]; needs xarray."""
 
 class SweepResult:
     """A finished sweep (or shard)."""
@@ -56,6 +78,10 @@ class SweepResult:
     failed: int
     missing: int
     def rows(self) -> List[Dict[str, str]]: ...
+    def to_dataframe(self) -> Any:
+        """sweep.csv with numeric dtypes (a NumPy record array without pandas)."""
+    def case(self, case_id: str) -> Result:
+        """The Result of case `case_id` (sweep.csv's `case` column)."""
 
 def run(
     scenario: Source,
