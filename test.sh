@@ -20,5 +20,9 @@ python3 -m venv "$venv"
 # A release build, as users get it; the CLI is built in the same profile as the reference the
 # Python results must equal. Verbose, so that cargo's progress shows while it compiles.
 PATH="$PWD/$venv/bin:$PATH" "$venv/bin/pip" install --verbose --no-build-isolation ./python
-cargo build --release --bin washboard
+# The CLI with the package's feature set (-p washboard-python: pyo3 and numpy switch on features
+# of shared crates, e.g. matrixmultiply's cgemm under nalgebra, syn's extra-traits under
+# serde_derive): every crate the package build just compiled is reused, only the binary is
+# built. `--bin washboard` alone would compile the workspace a third time.
+cargo build --release -p washboard -p washboard-python --bin washboard
 WASHBOARD_CLI="$PWD/target/release/washboard" "$venv/bin/python" -m pytest -q python/tests
