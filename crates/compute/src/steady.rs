@@ -10,6 +10,7 @@
 use nalgebra::Vector2;
 use num_complex::Complex64;
 use washboard_error::Error;
+use washboard_harmonic::HarmonicError;
 use washboard_harmonic::hb1::{Hb1Solution, QuarterCarGroups, solve_hb1};
 use washboard_harmonic::linear::LinearQuarterCar;
 use washboard_harmonic::mhb::{MhbConfig, MhbSolution, MhbSolver};
@@ -99,9 +100,9 @@ pub struct Comparison {
     /// Time-domain steady state.
     pub numeric: HarmonicSteadyState,
     /// First-order HB, or why there is none.
-    pub hb1: Result<Hb1Solution, String>,
+    pub hb1: Result<Hb1Solution, HarmonicError>,
     /// Multi-harmonic balance, or why it failed.
-    pub mhb: Result<MhbSolution, String>,
+    pub mhb: Result<MhbSolution, HarmonicError>,
 }
 
 /// Runs the time domain, HB1 and MHB for one quarter car on one harmonic road.
@@ -115,7 +116,7 @@ pub fn compare(
 ) -> Result<Comparison, Error> {
     let groups = QuarterCarGroups::from_physical(car, speed, road.wavenumber(), road.amplitude)
         .map_err(|e| failed("groups", e))?;
-    let hb1 = solve_hb1(&groups).map_err(|e| e.to_string());
+    let hb1 = solve_hb1(&groups);
     // Start on the first-order HB orbit where it exists, so that few periods are needed:
     // x = û(a0 + a1 cos(θ − ε)), θ = Ωt + φ, at t = 0.
     let warm = hb1.as_ref().ok().map(|h| {
@@ -135,15 +136,11 @@ pub fn compare(
         warm,
     )
     .map_err(|e| failed("time-domain steady state", e))?;
-    let mhb = MhbSolver::new(MhbConfig::new(mhb_harmonics))
-        .map_err(|e| e.to_string())
-        .and_then(|mut solver| {
-            let mut unit_road = vec![Complex64::new(0.0, 0.0); mhb_harmonics + 1];
-            unit_road[1] = Complex64::new(1.0, 0.0);
-            solver
-                .solve(&groups, &unit_road, None)
-                .map_err(|e| e.to_string())
-        });
+    let mhb = MhbSolver::new(MhbConfig::new(mhb_harmonics)).and_then(|mut solver| {
+        let mut unit_road = vec![Complex64::new(0.0, 0.0); mhb_harmonics + 1];
+        unit_road[1] = Complex64::new(1.0, 0.0);
+        solver.solve(&groups, &unit_road, None)
+    });
     Ok(Comparison {
         groups,
         numeric,

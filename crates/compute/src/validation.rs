@@ -9,6 +9,7 @@ use num_complex::Complex64;
 use rayon::prelude::*;
 use std::f64::consts::{PI, TAU};
 use washboard_error::Error;
+use washboard_harmonic::HarmonicError;
 use washboard_harmonic::hb1::{Hb1Solution, QuarterCarGroups, solve_hb1};
 use washboard_harmonic::mhb::MhbSolution;
 use washboard_road::HarmonicRoad;
@@ -128,6 +129,17 @@ impl PointStatus {
     }
 }
 
+/// Why a balance has no result at a grid point.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MethodFailure {
+    /// The balance itself has no solution there, or did not converge.
+    #[error(transparent)]
+    Balance(#[from] HarmonicError),
+    /// Not computed, because the time domain it is compared with failed.
+    #[error("not computed: the time domain failed")]
+    NotComputed,
+}
+
 /// One grid point: the groups, the three steady states and the errors.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidationPoint {
@@ -140,9 +152,9 @@ pub struct ValidationPoint {
     /// Time-domain steady state (`None` when it failed).
     pub numeric: Option<MethodResult>,
     /// First-order HB, or why there is none.
-    pub hb1: Result<MethodResult, String>,
+    pub hb1: Result<MethodResult, MethodFailure>,
     /// Multi-harmonic balance, or why it failed.
-    pub mhb: Result<MethodResult, String>,
+    pub mhb: Result<MethodResult, MethodFailure>,
     /// HB1 against the time domain.
     pub hb1_errors: Errors,
     /// MHB against the time domain.
@@ -221,8 +233,8 @@ pub fn validate_point(
                 numeric: None,
                 hb1: solve_hb1(&groups)
                     .map(|h| hb1_result(&h, harmonics))
-                    .map_err(|e| e.to_string()),
-                mhb: Err("not computed: the time domain failed".into()),
+                    .map_err(MethodFailure::Balance),
+                mhb: Err(MethodFailure::NotComputed),
                 hb1_errors: Errors::NONE,
                 mhb_errors: Errors::NONE,
             });
@@ -240,9 +252,15 @@ pub fn validate_point(
         eps: num.eps,
         force: num.force_harmonics.clone(),
     };
-    let hb1 = cmp.hb1.map(|h| hb1_result(&h, harmonics));
-    let mhb = cmp.mhb.map(|m| mhb_result(&m, harmonics));
-    let errors = |m: &Result<MethodResult, String>| match (m, &status) {
+    let hb1 = cmp
+        .hb1
+        .map(|h| hb1_result(&h, harmonics))
+        .map_err(MethodFailure::Balance);
+    let mhb = cmp
+        .mhb
+        .map(|m| mhb_result(&m, harmonics))
+        .map_err(MethodFailure::Balance);
+    let errors = |m: &Result<MethodResult, MethodFailure>| match (m, &status) {
         (Ok(m), PointStatus::NonStop | PointStatus::StickPhases { .. }) => {
             Errors::between(m, &numeric, harmonics)
         }

@@ -49,8 +49,8 @@ use super::StudyOutput;
 use crate::output::{Csv, OutputFile};
 use serde_json::{Map, Value, json};
 pub use washboard_compute::validation::{
-    BasePoint, Errors, MethodResult, PointStatus, ValidationGrid, ValidationPoint, compute,
-    compute_study, compute_with_progress, group_key, group_symbol, set_quarter_group,
+    BasePoint, Errors, MethodFailure, MethodResult, PointStatus, ValidationGrid, ValidationPoint,
+    compute, compute_study, compute_with_progress, group_key, group_symbol, set_quarter_group,
     validate_point,
 };
 use washboard_error::Error;
@@ -91,10 +91,10 @@ pub const CSV_COLUMNS: [&str; 26] = [
 /// drawn as 1e-16, the relative resolution of f64.
 pub const LOG_FLOOR: f64 = 1e-16;
 
-fn method_json(m: &Result<MethodResult, String>) -> Value {
+fn method_json(m: &Result<MethodResult, MethodFailure>) -> Value {
     match m {
         Ok(m) => json!({ "a0": m.a0, "a1": m.a1, "eps": m.eps }),
-        Err(reason) => json!({ "error": reason }),
+        Err(reason) => json!({ "error": reason.to_string() }),
     }
 }
 
@@ -380,11 +380,11 @@ fn grid_warnings(grid: &ValidationGrid, counts: &Value) -> Vec<String> {
             "{failed_n} grid points have no time-domain steady state (status `failed`)"
         ));
     }
-    let hb1_withheld: Vec<&str> = grid
+    let hb1_withheld: Vec<&MethodFailure> = grid
         .points
         .iter()
         .filter_map(|p| match (&p.hb1, p.hb1_non_stop) {
-            (Err(reason), true) => Some(reason.as_str()),
+            (Err(reason), true) => Some(reason),
             _ => None,
         })
         .collect();

@@ -70,7 +70,7 @@ pub fn outputs(r: &SteadyStateResult, name: &str) -> Result<StudyOutput, Error> 
         Ok(h) => json!({ "a0": h.a0, "a1": h.a1, "eps": h.eps }),
         Err(reason) => {
             warnings.push(format!("first-order harmonic balance: {reason}"));
-            json!({ "error": reason })
+            json!({ "error": reason.to_string() })
         }
     };
     let mhb_json = match &cmp.mhb {
@@ -82,7 +82,7 @@ pub fn outputs(r: &SteadyStateResult, name: &str) -> Result<StudyOutput, Error> 
         }
         Err(reason) => {
             warnings.push(format!("multi-harmonic balance: {reason}"));
-            json!({ "error": reason })
+            json!({ "error": reason.to_string() })
         }
     };
     let (csv, traces) = force_table(r);
