@@ -15,9 +15,11 @@ fn plots(c: &mut Criterion) {
                 .collect()
         })
         .collect();
+    let shown: Vec<(usize, f64)> = (1..=10).map(|j| (j, 1.0 / j as f64)).collect();
     let cascade = || {
         Cascade {
             amplitudes: &rows,
+            shown: &shown,
             predictions: vec![("first-order HB".into(), &rows), ("MHB".into(), &rows)],
             title: "cascade",
         }

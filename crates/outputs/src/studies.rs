@@ -16,6 +16,7 @@ pub mod amplification;
 pub mod hb_validation;
 pub mod map;
 pub mod multipass;
+pub mod multipass_cascade;
 pub mod multipass_metrics;
 pub mod multipass_results;
 pub mod multipass_traffic;
@@ -70,7 +71,7 @@ impl StudyResult {
             StudyResult::Map(r) => map::result_outputs(r, scenario),
             StudyResult::SteadyState(r) => steady_state::outputs(r, &scenario.name),
             StudyResult::HbValidation(g) => hb_validation::outputs(g, &scenario.name),
-            StudyResult::Multipass(r) => multipass::outputs(r, &scenario.name),
+            StudyResult::Multipass(r) => multipass::outputs(r, scenario),
             StudyResult::Stability(r) => stability::outputs(r, &scenario.name),
         }
     }

@@ -291,6 +291,7 @@ fn study_value(s: &Scenario) -> Value {
             stop,
             snapshot_every,
             passes_per_vehicle,
+            track,
         } => {
             let mut study =
                 json!({ "type": "multipass", "vehicles": vehicles, "harmonics": harmonics });
@@ -304,6 +305,10 @@ fn study_value(s: &Scenario) -> Value {
             }
             if *passes_per_vehicle != 1 {
                 study["passes_per_vehicle"] = json!(passes_per_vehicle);
+            }
+            // Left out for the harmonics (today's cascade), so those digests stay as they were.
+            if *track != washboard_scenario::track::TrackSpec::Harmonics {
+                study["track"] = track.to_json();
             }
             study
         }

@@ -25,6 +25,7 @@ pub mod scaling;
 pub mod solver;
 pub mod stability;
 mod study_plans;
+pub mod track;
 pub mod traffic;
 
 pub use cost::{Cost, CostItem};

@@ -92,6 +92,8 @@ pub struct MultipassPlan {
     /// The rigid wheel's shifted deposit per pass `E = p·ΣS·R_Δ` [m²] under the total load (0
     /// otherwise; [`crate::pass_theory::PassTheory::envelope_change`]).
     pub envelope: f64,
+    /// The modes the cascade shows (`study.track`); `harmonics` is its span.
+    pub track: crate::track::Track,
 }
 
 /// The passage configuration of a scenario.
@@ -286,6 +288,7 @@ impl MultipassPlan {
             stop,
             snapshot_every,
             passes_per_vehicle,
+            ..
         } = s.study
         else {
             return Err(invalid("study.type", "not a multipass study"));
@@ -396,8 +399,28 @@ impl MultipassPlan {
             laws,
             rigid_wheel,
             envelope,
+            track: crate::track::Track::all(harmonics, None),
         }
-        .with_traffic(s, vehicles)
+        .with_traffic(s, vehicles)?
+        .with_track(s)
+    }
+
+    /// The plan with its track resolved on the (fleet's) short-wave report: the campaign then
+    /// tracks harmonics 1..=span, the initial row analysed to match.
+    fn with_track(mut self, s: &Scenario) -> Result<Self, Error> {
+        let track = crate::track::Track::resolve(s, self.short_wave.as_ref().ok(), &self.ring)?;
+        if let Some(why) = &track.fallback {
+            self.road_warnings.push(why.clone());
+        }
+        if track.span != self.harmonics {
+            self.harmonics = track.span;
+            self.initial = Analyser::new(self.ring.len(), self.ring_wavelengths)
+                .and_then(|mut a| a.analyse(self.ring.samples(), track.span))
+                .map_err(|e| invalid("road", e.to_string()))?
+                .harmonics;
+        }
+        self.track = track;
+        Ok(self)
     }
 
     /// The plan with the traffic of `s` (if any) planned; a mixed fleet's short-wave report and

@@ -84,15 +84,33 @@ pub fn power_of_ten(e: i32) -> String {
 pub type Prediction<'a> = (String, &'a [Vec<f64>]);
 
 /// What to draw: `amplitudes[k][j − 1]` is harmonic j after k vehicles, normalised by the
-/// initial base amplitude; each prediction has the same layout.
+/// initial base amplitude; each prediction has the same layout. Only the harmonics of `shown`
+/// are drawn, each labelled with its wavelength.
 #[derive(Debug, Clone)]
 pub struct Cascade<'a> {
     /// Exact cascade, rows 0..=K, columns harmonics 1..=H.
     pub amplitudes: &'a [Vec<f64>],
+    /// The harmonics drawn: (j, 1-based, at most H; its wavelength [m]), in legend order.
+    pub shown: &'a [(usize, f64)],
     /// Predictions: (legend name, table like `amplitudes`); one panel each.
     pub predictions: Vec<Prediction<'a>>,
     /// Caption.
     pub title: &'a str,
+}
+
+/// A wavelength [m] for a legend or a column name: four significant digits, trailing zeros
+/// dropped (`6.283`, `100`, `0.8`, `5.263`).
+pub fn wavelength_label(w: f64) -> String {
+    if !w.is_finite() || w <= 0.0 {
+        return format!("{w}");
+    }
+    let decimals = (3 - w.log10().floor() as i32).max(0) as usize;
+    let text = format!("{w:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
 }
 
 /// The legend name of a prediction from its summary key (`linear`, `hb1`, `mhb`).
@@ -142,12 +160,17 @@ const LEGEND: u32 = 170;
 impl Cascade<'_> {
     /// The amplitude axis shared by every panel: the decades of the exact and predicted values.
     pub fn axis(&self) -> DecadeAxis {
-        let exact = self.amplitudes.iter().flatten().copied();
-        let predicted = self
-            .predictions
-            .iter()
-            .flat_map(|(_, t)| t.iter().flatten().copied());
-        DecadeAxis::from_values(exact.chain(predicted))
+        let columns = |t: &'_ [Vec<f64>]| {
+            let shown = self.shown;
+            t.iter()
+                .flat_map(move |row| shown.iter().filter_map(|(j, _)| row.get(j - 1).copied()))
+                .collect::<Vec<f64>>()
+        };
+        let mut values = columns(self.amplitudes);
+        for (_, t) in &self.predictions {
+            values.extend(columns(t));
+        }
+        DecadeAxis::from_values(values)
     }
 
     /// Renders as SVG text (1000 px wide, 330 px per panel plus the title).
@@ -156,6 +179,11 @@ impl Cascade<'_> {
         let harmonics = self.amplitudes.first().map_or(0, Vec::len);
         if rows == 0 || harmonics == 0 || self.amplitudes.iter().any(|r| r.len() != harmonics) {
             return Err(plot_error("the amplitude table is empty or ragged"));
+        }
+        if self.shown.is_empty() || self.shown.iter().any(|(j, _)| *j == 0 || *j > harmonics) {
+            return Err(plot_error(format!(
+                "the harmonics shown must lie in 1..={harmonics}"
+            )));
         }
         if let Some((name, _)) = self
             .predictions
@@ -230,7 +258,7 @@ impl Cascade<'_> {
                     pieces.retain(|p| !p.is_empty());
                     pieces
                 };
-                for j in 1..=harmonics {
+                for &(j, _) in self.shown {
                     let band = harmonic_color(j).mix(0.35).stroke_width(6);
                     for piece in line(self.amplitudes, j) {
                         chart
@@ -239,7 +267,7 @@ impl Cascade<'_> {
                     }
                 }
                 if let Some((_, table)) = panel {
-                    for j in 1..=harmonics {
+                    for &(j, _) in self.shown {
                         let dashed = harmonic_color(j).stroke_width(2);
                         for piece in line(table, j) {
                             chart
@@ -249,17 +277,17 @@ impl Cascade<'_> {
                     }
                 }
             }
-            draw_legend(&legend, harmonics, axis).map_err(plot_error)?;
+            draw_legend(&legend, self.shown, axis).map_err(plot_error)?;
             root.present().map_err(plot_error)?;
         }
         Ok(svg)
     }
 }
 
-/// The legend column: line styles, then one colour per harmonic.
+/// The legend column: line styles, then one colour per harmonic with its wavelength.
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
-    harmonics: usize,
+    shown: &[(usize, f64)],
     axis: DecadeAxis,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let font = ("sans-serif", 15).into_font();
@@ -279,14 +307,15 @@ fn draw_legend<DB: DrawingBackend>(
     ))?;
     area.draw(&Text::new("prediction", (48, y - 7), font.clone()))?;
     y += 34;
-    area.draw(&Text::new("harmonic j", (10, y - 7), font.clone()))?;
+    area.draw(&Text::new("harmonic j: λ", (10, y - 7), font.clone()))?;
     y += 20;
     // Up to 30 entries fit a one-panel picture; beyond that every n-th is listed.
-    let step = harmonics.div_ceil(30).max(1);
-    for j in (1..=harmonics).step_by(step) {
+    let step = shown.len().div_ceil(30).max(1);
+    for &(j, w) in shown.iter().step_by(step) {
         let c = harmonic_color(j);
         area.draw(&PathElement::new(vec![(10, y), (40, y)], c.stroke_width(3)))?;
-        area.draw(&Text::new(format!("{j}"), (48, y - 7), font.clone()))?;
+        let text = format!("{j}: {} m", wavelength_label(w));
+        area.draw(&Text::new(text, (48, y - 7), font.clone()))?;
         y += 18;
     }
     y += 16;
@@ -354,8 +383,10 @@ mod tests {
         let rows: Vec<Vec<f64>> = (0..=100)
             .map(|k| (1..=10).map(|j| 1.01f64.powi(k) * 10f64.powi(-j)).collect())
             .collect();
+        let shown: Vec<(usize, f64)> = (1..=10).map(|j| (j, 8.0 / j as f64)).collect();
         let svg = Cascade {
             amplitudes: &rows,
+            shown: &shown,
             predictions: vec![("first-order HB".into(), &rows), ("MHB".into(), &rows)],
             title: "cascade",
         }
@@ -364,16 +395,56 @@ mod tests {
         assert!(svg.starts_with("<svg") && svg.contains("cascade"));
         assert!(svg.contains("first-order HB (dashed)") && svg.contains("MHB (dashed)"));
         assert!(svg.contains("10⁻¹⁰") && svg.contains("10⁰"));
+        // every harmonic's legend entry carries its wavelength
+        assert!(svg.contains("1: 8 m") && svg.contains("3: 2.667 m") && svg.contains("10: 0.8 m"));
         // A ragged prediction is an error, not a panic.
         let short = &rows[..3];
         assert!(
             Cascade {
                 amplitudes: &rows,
+                shown: &shown,
                 predictions: vec![("x".into(), short)],
                 title: "t"
             }
             .to_svg()
             .is_err()
         );
+        // a harmonic the table does not hold is an error too
+        assert!(
+            Cascade {
+                amplitudes: &rows,
+                shown: &[(11, 1.0)],
+                predictions: vec![],
+                title: "t"
+            }
+            .to_svg()
+            .is_err()
+        );
+    }
+
+    /// Only the harmonics shown set the axis: a column far below them changes nothing.
+    #[test]
+    fn only_shown_harmonics_are_drawn() {
+        let rows = vec![vec![1.0, 1e-12, 0.5]; 3];
+        let cascade = |shown: &[(usize, f64)]| {
+            Cascade {
+                amplitudes: &rows,
+                shown,
+                predictions: vec![],
+                title: "t",
+            }
+            .axis()
+        };
+        assert_eq!(cascade(&[(1, 1.0), (3, 0.3)]).lo, -1);
+        assert_eq!(cascade(&[(1, 1.0), (2, 0.5)]).lo, -12);
+    }
+
+    #[test]
+    fn wavelength_labels_have_four_digits() {
+        assert_eq!(wavelength_label(std::f64::consts::TAU), "6.283");
+        assert_eq!(wavelength_label(100.0), "100");
+        assert_eq!(wavelength_label(100.0 / 19.0), "5.263");
+        assert_eq!(wavelength_label(0.8), "0.8");
+        assert_eq!(wavelength_label(12345.0), "12345");
     }
 }

@@ -207,6 +207,7 @@ pub const LIST_FIELDS: &[&str] = &[
     "road.profile.x",
     "road.profile.u",
     "traffic.classes",
+    "study.track",
 ];
 
 /// The first array in `value` (depth first, keys in order) at a path that is not one of

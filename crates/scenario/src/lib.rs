@@ -22,6 +22,7 @@ pub mod road_laws;
 mod road_samples;
 pub mod stability;
 pub mod stop;
+pub mod track;
 pub mod traffic;
 mod vehicle;
 mod wheel;
@@ -474,6 +475,8 @@ pub enum StudySpec {
         /// Represented passes per simulated passage M ≥ 1 (`study.passes_per_vehicle`; `vehicles`
         /// counts simulated passages, K·M are represented).
         passes_per_vehicle: usize,
+        /// The modes the cascade follows (`study.track`, resolved to the road's default).
+        track: track::TrackSpec,
     },
     /// The linear per-pass growth of a flat road's modes against speed, and the critical speed
     /// below which every mode decays.

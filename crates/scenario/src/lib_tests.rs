@@ -61,6 +61,7 @@ fn contract_example_parses_with_defaults() {
             stop: stop::StopSpec::default(),
             snapshot_every: None,
             passes_per_vehicle: 1,
+            track: track::TrackSpec::Harmonics,
         }
     );
     assert_eq!(s.road.samples(), 2048);

@@ -80,6 +80,7 @@ pub(super) struct RawMultipass {
     stop: Option<Value>,
     snapshot_every: Option<usize>,
     passes_per_vehicle: Option<Value>,
+    track: Option<Value>,
 }
 
 #[derive(Deserialize)]
@@ -273,7 +274,8 @@ pub(super) fn count(path: &str, value: usize, min: usize, max: usize) -> Result<
     Ok(())
 }
 
-pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
+/// The `study` object; `road` resolves and checks `study.track` of a multipass study.
+pub(super) fn study(value: Value, road: &RoadSpec) -> Result<StudySpec, ScenarioError> {
     let path = "study";
     let (kind, rest) = split_tag(value, path, "type")?;
     match kind.as_str() {
@@ -320,6 +322,7 @@ pub(super) fn study(value: Value) -> Result<StudySpec, ScenarioError> {
                 stop: stop::parse_stop(raw.stop)?,
                 snapshot_every: raw.snapshot_every,
                 passes_per_vehicle: super::deposition::passes_per_vehicle(raw.passes_per_vehicle)?,
+                track: super::track::parse(raw.track, road)?,
             })
         }
         "stability" => Ok(StudySpec::Stability(super::stability::parse(rest)?)),
@@ -511,6 +514,7 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
     };
     let road = road::road_spec(raw.road.profile, geometry)?;
     let (deformation, deposition) = deformation(raw.deformation)?;
+    let study = study(raw.study, &road)?;
     let scenario = Scenario {
         name,
         description: raw.description,
@@ -522,7 +526,7 @@ pub fn from_value(value: Value, default_name: &str) -> Result<Scenario, Scenario
         deposition,
         solver: raw.solver,
         gravity: raw.gravity,
-        study: study(raw.study)?,
+        study,
     };
     combinations(&scenario)?;
     crate::limits::check(&scenario)?;

@@ -3,23 +3,27 @@
 //! ([`washboard_campaign`]) on the plan ([`washboard_plan::MultipassPlan`]); this file writes its
 //! typed result ([`MultipassResult`]) as the summary fields and files.
 //!
-//! Files: `cascade.csv` (per vehicle: A_j, φ_j, each available prediction's A_j, its
-//! difference and its φ_j), `cascade.svg`, `road_final.csv` (x, u); the CLI adds the checkpoint
+//! Files: `cascade.csv` (per vehicle: A_j, A_j in mm, φ_j, each available prediction's A_j,
+//! its difference and its φ_j; see [`super::multipass_cascade`]), `cascade.svg`,
+//! `road_final.csv` (x, u); the CLI adds the checkpoint
 //! (`checkpoint.json`, `checkpoint_rows.jsonl`, see [`crate::checkpoint`]).
 
 use super::StudyOutput;
-use crate::output::{Csv, OutputFile};
+use super::multipass_cascade as cascade;
+use crate::output::OutputFile;
 use serde_json::{Value, json};
-use washboard_campaign::{MultipassResult, Prediction};
+use washboard_campaign::MultipassResult;
 use washboard_error::Error;
-use washboard_plot::{cascade, cascade::Cascade};
+use washboard_scenario::Scenario;
 
 pub use crate::checkpoint::CHECKPOINT;
 pub use washboard_campaign::PassRecord;
 
-/// The summary fields and files of a multipass result; `name` titles the plot.
-pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
-    let (vehicles, harmonics) = (r.vehicles, r.harmonics);
+/// The summary fields and files of a multipass result of the scenario `s` (its name titles the
+/// plots, its `study.track` picks the harmonics shown).
+pub fn outputs(r: &MultipassResult, s: &Scenario) -> Result<StudyOutput, Error> {
+    let name = s.name.as_str();
+    let vehicles = r.vehicles;
     let amplitudes = &r.amplitudes;
     let mut prediction_json = serde_json::Map::new();
     for p in &r.predictions {
@@ -38,55 +42,18 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
         prediction_json.insert(p.name.into(), value);
     }
 
-    // cascade.csv: numeric amplitudes and phases, then each prediction, its difference and its
-    // phases.
-    let mut header = vec!["vehicle".to_string()];
-    header.extend((1..=harmonics).map(|j| format!("A{j}")));
-    header.extend((1..=harmonics).map(|j| format!("phi{j}")));
-    let available: Vec<&Prediction> = r.predictions.iter().filter(|p| p.result.is_ok()).collect();
-    for p in &available {
-        header.extend((1..=harmonics).map(|j| format!("{}_A{j}", p.name)));
-        header.extend((1..=harmonics).map(|j| format!("{}_diff_A{j}", p.name)));
-        header.extend((1..=harmonics).map(|j| format!("{}_phi{j}", p.name)));
-    }
-    let mut csv = Csv::new(header);
-    for k in 0..=vehicles {
-        let mut row = vec![k as f64];
-        row.extend(&amplitudes[k]);
-        row.extend(&r.phases[k]);
-        for p in &available {
-            if let Ok((amps, phs)) = &p.result {
-                row.extend(&amps[k]);
-                row.extend(amps[k].iter().zip(&amplitudes[k]).map(|(a, b)| b - a));
-                row.extend(&phs[k]);
-            }
-        }
-        csv.push(row);
-    }
-    let [svg, png] = crate::output::svg_and_png(
-        "cascade",
-        Cascade {
-            amplitudes,
-            predictions: available
-                .iter()
-                .filter_map(|p| p.result.as_ref().ok().map(|(a, _)| (p.name, a.as_slice())))
-                .map(|(key, a)| (cascade::prediction_name(key, harmonics), a))
-                .collect(),
-            title: &format!("{name}: road harmonics over {vehicles} vehicles"),
-        }
-        .to_svg()?,
-    )?;
+    let track = cascade::track_of(r, s)?;
+    let shown = cascade::shown(r, &track);
+    let reference = cascade::reference_amplitude(r)?;
+    let csv = cascade::csv(r, reference);
+    let [svg, png] = cascade::plot(r, name, &shown)?;
     let road_csv = washboard_road::io::format_csv(&washboard_road::io::Profile::from_ring(&r.road));
 
     let mut summary = serde_json::Map::new();
     // Per-vehicle rows live in cascade.csv and passes.csv; the summary keeps the ends.
     summary.insert(
         "harmonics".into(),
-        json!({
-            "count": harmonics,
-            "initial": { "amplitudes": amplitudes[0], "phases": r.phases[0] },
-            "final": { "amplitudes": amplitudes[vehicles], "phases": r.phases[vehicles] },
-        }),
+        cascade::summary(r, &track, &shown, reference),
     );
     summary.insert(
         "first_pass".into(),
@@ -188,12 +155,7 @@ pub fn outputs(r: &MultipassResult, name: &str) -> Result<StudyOutput, Error> {
     if let Some(stopped) = super::multipass_metrics::stopped_json(r) {
         summary.insert("stopped".into(), stopped);
     }
-    let mut files = vec![
-        csv.into_file("cascade.csv"),
-        svg,
-        png,
-        OutputFile::text("road_final.csv", road_csv),
-    ];
+    let mut files = vec![csv, svg, png, OutputFile::text("road_final.csv", road_csv)];
     files.extend(super::multipass_metrics::files(r, name, &r.class)?);
     files.extend(super::road_crg::files(r, name)?);
     Ok(StudyOutput {
