@@ -26,7 +26,7 @@ fn half_car() -> Value {
 /// Asserts that `check` and `run` both reject `file` (with `overrides`) with exit 2, exactly one
 /// line on stderr that names `file_shown` and contains `needle` (the field path), and that `run`
 /// leaves neither its `--out` folder nor a default `out/` behind.
-fn assert_rejected(file: &Path, overrides: &[&str], needle: &str) {
+pub(crate) fn assert_rejected(file: &Path, overrides: &[&str], needle: &str) {
     let tmp = TempDir::new("bad");
     let out_dir = tmp.path().join("result");
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();

@@ -35,6 +35,7 @@ mod sweep;
 mod sweep_columns;
 mod sweep_guards;
 mod sweep_merge;
+mod track;
 mod traffic;
 mod traffic_files;
 mod traffic_road_laws;

@@ -18,6 +18,7 @@ pub mod map;
 pub mod multipass;
 pub mod multipass_cascade;
 pub mod multipass_metrics;
+pub mod multipass_panels;
 pub mod multipass_results;
 pub mod multipass_traffic;
 pub mod road_crg;

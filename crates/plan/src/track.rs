@@ -192,3 +192,71 @@ fn dominant_harmonic(ring: &Ring, resolved: usize) -> Result<usize, Error> {
 fn invalid(path: &str, message: String) -> Error {
     Error::Invalid(ScenarioError::new(path, message))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    /// A 10 m ring of 0.1 m samples (base λ = L = 10 m) with a road that is harmonic 3 of it.
+    fn scenario(track: serde_json::Value) -> (Scenario, Ring) {
+        let s = washboard_scenario::from_value(
+            json!({
+                "vehicle": { "type": "quarter_car", "mass": 1.0,
+                             "suspension": { "stiffness": 1.0, "damping": 0.2 } },
+                "road": { "profile": { "type": "iso8608", "class": "A", "seed": 1 },
+                          "length": 10.0, "spacing": 0.1 },
+                "speed": 1.0,
+                "study": { "type": "multipass", "vehicles": 1, "harmonics": 4, "track": track }
+            }),
+            "t",
+        )
+        .unwrap();
+        let samples: Vec<f64> = (0..100)
+            .map(|i| (std::f64::consts::TAU * 3.0 * i as f64 / 100.0).cos())
+            .collect();
+        let ring = Ring::from_samples(10.0, 1, samples).unwrap();
+        (s, ring)
+    }
+
+    fn report(bin: usize) -> ShortWave {
+        ShortWave {
+            max_growth_factor: 1.1,
+            wavenumber: std::f64::consts::TAU * bin as f64 / 10.0,
+            bin,
+            at_nyquist: false,
+            base_growth_factor: 1.0,
+        }
+    }
+
+    #[test]
+    fn unstable_shows_the_mode_its_neighbours_and_the_dominant_one() {
+        let (s, ring) = scenario(json!("unstable"));
+        let t = Track::resolve(&s, Some(&report(20)), &ring).unwrap();
+        assert_eq!(t.harmonics, vec![3, 19, 20, 21]);
+        assert_eq!((t.span, t.unstable, t.dominant), (21, Some(20), Some(3)));
+        // at the ring's longest mode it has no neighbour below
+        let t = Track::resolve(&s, Some(&report(1)), &ring).unwrap();
+        assert_eq!(t.harmonics, vec![1, 2, 3]);
+    }
+
+    #[test]
+    fn unstable_without_a_short_wave_report_falls_back_with_a_warning() {
+        let (s, ring) = scenario(json!("unstable"));
+        let t = Track::resolve(&s, None, &ring).unwrap();
+        assert_eq!(
+            (t.kind, t.span, t.harmonics.clone()),
+            ("harmonics", 4, vec![1, 2, 3, 4])
+        );
+        assert!(t.fallback.unwrap().contains("study.track"));
+    }
+
+    #[test]
+    fn a_span_beyond_the_limit_names_the_field() {
+        // 1000 samples: harmonic 300 (λ = 0.0333 m) is resolved but beyond SPAN_MAX
+        let (s, _) = scenario(json!("unstable"));
+        let ring = Ring::from_samples(10.0, 1, vec![0.0; 1000]).unwrap();
+        let e = Track::resolve(&s, Some(&report(300)), &ring).unwrap_err();
+        assert!(e.to_string().contains("study.track"), "{e}");
+    }
+}

@@ -123,7 +123,7 @@ pub fn prediction_name(key: &str, harmonics: usize) -> String {
     }
 }
 
-/// Colour of harmonic j (1-based): the ten-colour qualitative "tab10" palette, darker for
+/// Colour of the j-th line (1-based; harmonic j where harmonics 1..=H are drawn): the ten-colour qualitative "tab10" palette, darker for
 /// j = 11..20 and so on.
 pub fn harmonic_color(j: usize) -> RGBColor {
     const TAB10: [(u8, u8, u8); 10] = [
@@ -258,8 +258,9 @@ impl Cascade<'_> {
                     pieces.retain(|p| !p.is_empty());
                     pieces
                 };
-                for &(j, _) in self.shown {
-                    let band = harmonic_color(j).mix(0.35).stroke_width(6);
+                // colours by place in the legend (harmonic j itself when 1..=H are shown)
+                for (i, &(j, _)) in self.shown.iter().enumerate() {
+                    let band = harmonic_color(i + 1).mix(0.35).stroke_width(6);
                     for piece in line(self.amplitudes, j) {
                         chart
                             .draw_series(LineSeries::new(piece, band))
@@ -267,8 +268,8 @@ impl Cascade<'_> {
                     }
                 }
                 if let Some((_, table)) = panel {
-                    for &(j, _) in self.shown {
-                        let dashed = harmonic_color(j).stroke_width(2);
+                    for (i, &(j, _)) in self.shown.iter().enumerate() {
+                        let dashed = harmonic_color(i + 1).stroke_width(2);
                         for piece in line(table, j) {
                             chart
                                 .draw_series(DashedLineSeries::new(piece, 7, 4, dashed))
@@ -311,8 +312,8 @@ fn draw_legend<DB: DrawingBackend>(
     y += 20;
     // Up to 30 entries fit a one-panel picture; beyond that every n-th is listed.
     let step = shown.len().div_ceil(30).max(1);
-    for &(j, w) in shown.iter().step_by(step) {
-        let c = harmonic_color(j);
+    for (i, &(j, w)) in shown.iter().enumerate().step_by(step) {
+        let c = harmonic_color(i + 1);
         area.draw(&PathElement::new(vec![(10, y), (40, y)], c.stroke_width(3)))?;
         let text = format!("{j}: {} m", wavelength_label(w));
         area.draw(&Text::new(text, (48, y - 7), font.clone()))?;

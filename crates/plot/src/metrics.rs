@@ -1,18 +1,57 @@
 //! Stacked panels of per-pass quantities over the pass number (the `metrics.svg` of a
-//! multipass run): one panel per quantity, a shared horizontal axis.
+//! multipass run): one panel per quantity, a shared horizontal axis. A curve is a line (a
+//! quantity that changes smoothly from pass to pass, e.g. the road's IRI) or unconnected
+//! markers (a quantity of each vehicle's own lap in mixed traffic, one colour per class, so
+//! alternating classes do not fill the panel with vertical strokes).
 
 use super::{padded_range, plot_error};
 use crate::PlotError;
 use plotters::prelude::*;
 
-/// One panel: its axis title and the values per pass (index = pass number; non-finite values
-/// are skipped).
+/// How a curve is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// A line through the passes.
+    Line,
+    /// A filled dot per pass.
+    Dot,
+    /// A hollow circle per pass.
+    Ring,
+}
+
+/// One curve: legend label, values per pass (index = pass number; non-finite values are
+/// skipped, so a class's curve holds NaN at the other classes' passes), colour and marker.
+#[derive(Debug, Clone)]
+pub struct Curve {
+    /// Legend label.
+    pub label: String,
+    /// Values per pass.
+    pub values: Vec<f64>,
+    /// Colour: an index into the palette ([`colour`]).
+    pub colour: usize,
+    /// Line or markers.
+    pub marker: Marker,
+}
+
+impl Curve {
+    /// A line of palette colour `colour`.
+    pub fn line(label: impl Into<String>, values: Vec<f64>, colour: usize) -> Self {
+        Self {
+            label: label.into(),
+            values,
+            colour,
+            marker: Marker::Line,
+        }
+    }
+}
+
+/// One panel: its axis title and its curves.
 #[derive(Debug, Clone)]
 pub struct Panel {
     /// Vertical axis title, with the unit.
     pub label: String,
-    /// Curves of the panel: legend label and values per pass.
-    pub curves: Vec<(String, Vec<f64>)>,
+    /// Curves of the panel.
+    pub curves: Vec<Curve>,
 }
 
 /// Stacked panels over the pass number.
@@ -24,7 +63,24 @@ pub struct MetricsPlot {
     pub panels: Vec<Panel>,
 }
 
-const COLOURS: [RGBColor; 3] = [BLACK, RGBColor(200, 40, 40), RGBColor(40, 90, 200)];
+const COLOURS: [RGBColor; 8] = [
+    BLACK,
+    RGBColor(200, 40, 40),
+    RGBColor(40, 90, 200),
+    RGBColor(30, 150, 60),
+    RGBColor(230, 130, 0),
+    RGBColor(140, 70, 170),
+    RGBColor(0, 160, 170),
+    RGBColor(150, 100, 60),
+];
+
+/// Palette colour `i` (black, red, blue, green, orange, purple, teal, brown, then again).
+pub fn colour(i: usize) -> RGBColor {
+    COLOURS[i % COLOURS.len()]
+}
+
+/// Most markers a curve draws: passes beyond it are drawn every n-th (the CSV holds them all).
+const MARKERS_MAX: usize = 500;
 
 /// A vertical tick label: plain decimals between 10⁻³ and 10⁵ (four significant digits, no
 /// trailing zeros), scientific notation outside.
@@ -45,6 +101,27 @@ fn tick_label(v: f64) -> String {
     }
 }
 
+/// Every n-th finite value of a marker curve, so that it draws at most [`MARKERS_MAX`].
+fn marker_stride(values: &[f64]) -> usize {
+    values
+        .iter()
+        .filter(|v| v.is_finite())
+        .count()
+        .div_ceil(MARKERS_MAX)
+        .max(1)
+}
+
+/// The styles of a curve's legend sample: its line's and its marker's (the unused one
+/// transparent).
+fn legend_styles(marker: Marker, colour: RGBColor) -> (ShapeStyle, ShapeStyle) {
+    let none = ShapeStyle::from(TRANSPARENT);
+    match marker {
+        Marker::Line => (colour.stroke_width(2), none),
+        Marker::Dot => (none, colour.filled()),
+        Marker::Ring => (none, colour.stroke_width(1)),
+    }
+}
+
 impl MetricsPlot {
     /// Renders the panels as SVG text (900 px wide, 220 px a panel). Passes beyond 2000 are
     /// drawn every ⌈passes/2000⌉-th (the file stays small; the CSV holds every pass).
@@ -52,7 +129,7 @@ impl MetricsPlot {
         let passes = self
             .panels
             .iter()
-            .flat_map(|p| p.curves.iter().map(|c| c.1.len()))
+            .flat_map(|p| p.curves.iter().map(|c| c.values.len()))
             .max()
             .unwrap_or(0);
         let stride = passes.div_ceil(2000).max(1);
@@ -68,8 +145,10 @@ impl MetricsPlot {
             // Pass numbers are whole: an integer axis gets integer ticks.
             let x1 = (passes.max(2) - 1) as i64;
             for (panel, area) in self.panels.iter().zip(&areas) {
-                let (y0, y1) =
-                    padded_range(panel.curves.iter().flat_map(|c| c.1.iter().copied()), 1e-12);
+                let (y0, y1) = padded_range(
+                    panel.curves.iter().flat_map(|c| c.values.iter().copied()),
+                    1e-12,
+                );
                 // The right margin leaves room for the last tick's label (centred on the end).
                 let mut chart = ChartBuilder::on(area)
                     .margin(8)
@@ -87,20 +166,44 @@ impl MetricsPlot {
                     .y_label_formatter(&|v| tick_label(*v))
                     .draw()
                     .map_err(plot_error)?;
-                for (i, (name, values)) in panel.curves.iter().enumerate() {
-                    let style = ShapeStyle::from(COLOURS[i % COLOURS.len()]).stroke_width(2);
-                    let points: Vec<(i64, f64)> = values
-                        .iter()
-                        .enumerate()
-                        .step_by(stride)
-                        .filter(|(_, v)| v.is_finite())
-                        .map(|(k, &v)| (k as i64, v))
-                        .collect();
-                    chart
-                        .draw_series(LineSeries::new(points, style))
-                        .map_err(plot_error)?
-                        .label(name)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                for curve in &panel.curves {
+                    let colour = colour(curve.colour);
+                    let style = ShapeStyle::from(colour).stroke_width(2);
+                    let all = curve.values.iter().enumerate();
+                    // A line samples the passes (every stride-th); markers sample a class's own.
+                    let points: Vec<(i64, f64)> = match curve.marker {
+                        Marker::Line => all
+                            .step_by(stride)
+                            .filter(|(_, v)| v.is_finite())
+                            .map(|(k, &v)| (k as i64, v))
+                            .collect(),
+                        Marker::Dot | Marker::Ring => all
+                            .filter(|(_, v)| v.is_finite())
+                            .step_by(marker_stride(&curve.values))
+                            .map(|(k, &v)| (k as i64, v))
+                            .collect(),
+                    };
+                    let marker = curve.marker;
+                    let drawn = match marker {
+                        Marker::Line => chart.draw_series(LineSeries::new(points, style)),
+                        Marker::Dot => chart.draw_series(
+                            points
+                                .into_iter()
+                                .map(|p| Circle::new(p, 2, colour.filled())),
+                        ),
+                        Marker::Ring => chart.draw_series(
+                            points
+                                .into_iter()
+                                .map(|p| Circle::new(p, 3, colour.stroke_width(1))),
+                        ),
+                    }
+                    .map_err(plot_error)?;
+                    let (line, dot) = legend_styles(marker, colour);
+                    drawn.label(&curve.label).legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (20, 0)], line)
+                            + Circle::new((10, 0), 3, dot)
+                    });
                 }
                 chart
                     .configure_series_labels()
@@ -136,13 +239,13 @@ mod tests {
             panels: vec![
                 Panel {
                     label: "IRI [m/km]".into(),
-                    curves: vec![("iri".into(), (0..30).map(f64::from).collect())],
+                    curves: vec![Curve::line("iri", (0..30).map(f64::from).collect(), 0)],
                 },
                 Panel {
                     label: "force [N]".into(),
                     curves: vec![
-                        ("min".into(), vec![1.0; 30]),
-                        ("max".into(), vec![f64::NAN; 30]),
+                        Curve::line("min", vec![1.0; 30], 0),
+                        Curve::line("max", vec![f64::NAN; 30], 1),
                     ],
                 },
             ],

@@ -8,7 +8,6 @@ use crate::output::{OutputFile, write_number};
 use std::fmt::Write as _;
 use washboard_campaign::MultipassResult;
 use washboard_error::Error;
-use washboard_plot::metrics::{MetricsPlot, Panel};
 use washboard_plot::spectrum::SpectrumPlot;
 
 /// A CSV row: the vehicle, its speed, a text column `class`, then numbers (numbers as
@@ -253,47 +252,7 @@ pub fn files(r: &MultipassResult, name: &str, class: &str) -> Result<Vec<OutputF
     let series = |f: &dyn Fn(&washboard_campaign::metrics::RoadMetrics) -> f64| -> Vec<f64> {
         roads.iter().map(|m| f(m)).collect()
     };
-    let lap = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
-        std::iter::once(f64::NAN)
-            .chain((0..r.metrics.len()).map(f))
-            .collect()
-    };
-    let metrics = MetricsPlot {
-        title: format!("{name}: per-pass metrics"),
-        panels: vec![
-            Panel {
-                label: "IRI [m/km]".into(),
-                curves: vec![("IRI".into(), series(&|m| m.iri))],
-            },
-            Panel {
-                label: "RMS roughness [mm]".into(),
-                curves: vec![("RMS".into(), series(&|m| 1e3 * m.rms))],
-            },
-            // on its own axis: the mean settles by far more than the roughness grows
-            Panel {
-                label: "mean settlement [mm]".into(),
-                curves: vec![(
-                    "mean settlement (down)".into(),
-                    series(&|m| 1e3 * m.settlement),
-                )],
-            },
-            Panel {
-                label: "contact force [N]".into(),
-                curves: vec![
-                    ("min".into(), lap(&|k| r.metrics[k].contact.min)),
-                    ("max".into(), lap(&|k| r.metrics[k].contact.max)),
-                ],
-            },
-            Panel {
-                label: "DLC [-]".into(),
-                curves: vec![(
-                    "dynamic load coefficient".into(),
-                    lap(&|k| r.passes[k].dynamic_load_coefficient),
-                )],
-            },
-        ],
-    }
-    .to_svg()?;
+    let metrics = super::multipass_panels::svg(r, name)?;
     let wavelengths: Vec<f64> = r.band_centres.iter().map(|c| 1.0 / c).collect();
     let psd: Vec<Vec<Option<f64>>> = roads.iter().map(|m| m.bands.clone()).collect();
     let dominant = series(&|m| m.dominant_wavelength);
