@@ -221,8 +221,21 @@ fn check_study_fields(file: &Path, raw: &Value, summary: &Value) {
             }
         }
         "multipass" => {
-            let (k, h) = (count("vehicles", 100), count("harmonics", 10));
+            let k = count("vehicles", 100);
             let harmonics = &summary["harmonics"];
+            // H: study.harmonics, or with another study.track the largest harmonic shown (the
+            // campaign tracks 1..=H)
+            let h = match harmonics["track"].as_str() {
+                Some("harmonics") => count("harmonics", 10),
+                _ => harmonics["shown"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|e| e["harmonic"].as_u64().unwrap() as usize)
+                    .max()
+                    .unwrap(),
+            };
+            assert_eq!(harmonics["count"], json!(h), "{}", file.display());
             for end in ["initial", "final"] {
                 for key in ["amplitudes", "phases"] {
                     array_of(file, &harmonics[end], key, h);

@@ -126,3 +126,44 @@ fn every_masked_category_of_a_validation_map_has_a_legend_entry() {
     }
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// Mixed traffic: each class's lap quantities are drawn as markers of that class's colour (one
+/// legend entry per class), never one line zigzagging between the classes; the contact panel
+/// is there.
+#[test]
+fn metrics_separate_the_traffic_classes_and_show_the_contact() {
+    let out = out_dir("metrics-classes");
+    run_scenario(
+        "gravel-road-random.json",
+        &["study.vehicles=30", "study.snapshot_every=30"],
+        &out,
+    );
+    let svg = std::fs::read_to_string(out.join("metrics.svg")).unwrap();
+    for label in [
+        "car dynamic load coefficient",
+        "truck dynamic load coefficient",
+        "car in contact (fraction of the lap)",
+        "truck lift-off (fraction of the ring)",
+        "contact [-]",
+    ] {
+        assert!(svg.contains(label), "{label}");
+    }
+    // the passes.csv classes: as many markers of each class in the DLC panel as its passes
+    let passes = std::fs::read_to_string(out.join("passes.csv")).unwrap();
+    let trucks = passes.lines().filter(|l| l.contains(",truck,")).count();
+    let cars = passes.lines().filter(|l| l.contains(",car,")).count();
+    assert_eq!(cars + trucks, 30);
+    assert!(trucks > 0 && cars > 0, "both classes drove");
+    // the classes' colours (palette 1 and 2: red, blue) as filled dots
+    let dots = |colour: &str| svg.matches(&format!("fill=\"{colour}\"")).count();
+    assert!(
+        dots("#C82828") >= 2 * cars,
+        "car markers: {}",
+        dots("#C82828")
+    );
+    assert!(
+        dots("#285AC8") >= 2 * trucks,
+        "truck markers: {}",
+        dots("#285AC8")
+    );
+}

@@ -154,7 +154,8 @@ fn a_run_below_the_critical_speed_decays_in_every_mode_and_one_above_grows_as_pr
         let mut v = scenario(
             length,
             spacing,
-            json!({ "type": "multipass", "vehicles": vehicles, "harmonics": 16 }),
+            json!({ "type": "multipass", "vehicles": vehicles, "harmonics": 16,
+                    "track": "harmonics" }),
         );
         v["speed"] = json!(speed);
         v
