@@ -16,10 +16,10 @@ pub const REPORT_FILE: &str = "report.html";
 pub fn caption(svg_name: &str) -> &'static str {
     match svg_name {
         "cascade.svg" => {
-            "Road harmonics per vehicle: the base amplitude's growth or decay, and which higher harmonics the vehicles carve in (dashed: the predictions)."
+            "Road harmonics per vehicle, each labelled with its wavelength: the base amplitude's growth or decay, and which harmonics the vehicles carve in (on a random or measured road the most unstable one and its neighbours; dashed: the predictions)."
         }
         "metrics.svg" => {
-            "Per-pass metrics: how fast the IRI and the roughness grow, and whether the contact force approaches zero (lift-off)."
+            "Per-pass metrics: how fast the IRI and the roughness grow, whether the contact force approaches zero, and how much of each lap the wheel spends on the road (one colour per traffic class)."
         }
         "spectrum.svg" => {
             "Road PSD per pass by third-octave band: which wavelengths gain energy; the lines mark the dominant and the most unstable wavelength."
