@@ -33,7 +33,9 @@ impl TrackSpec {
     pub fn default_for(road: &RoadSpec) -> Self {
         match road.profile {
             ProfileSpec::Harmonic { .. } => TrackSpec::Harmonics,
-            ProfileSpec::File { .. } | ProfileSpec::Iso8608 { .. } => TrackSpec::Unstable,
+            ProfileSpec::File { .. }
+            | ProfileSpec::Samples { .. }
+            | ProfileSpec::Iso8608 { .. } => TrackSpec::Unstable,
         }
     }
 
