@@ -12,40 +12,59 @@ use std::path::{Component, Path, PathBuf};
 /// The most bytes a scenario or sweep file may hold: 64 MiB.
 pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
+/// Why a scenario or sweep file was not read (the message leaves out the path, which the
+/// caller names).
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    /// The file could not be opened or read.
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    /// The path is a folder.
+    #[error("is a folder")]
+    Folder,
+    /// The path is a FIFO, a device or a socket.
+    #[error("is not a regular file (a FIFO, a device or a socket)")]
+    NotRegular,
+    /// The file is larger than [`MAX_INPUT_BYTES`] (its size where the metadata tells it).
+    #[error("{}", too_large(*.0))]
+    TooLarge(Option<u64>),
+}
+
+fn too_large(bytes: Option<u64>) -> String {
+    match bytes {
+        Some(n) => format!("holds {n} bytes, more than the {MAX_INPUT_BYTES} allowed"),
+        None => format!("holds more than the {MAX_INPUT_BYTES} bytes allowed"),
+    }
+}
+
+/// A regular file of at most [`MAX_INPUT_BYTES`], by its metadata.
+fn check_regular(meta: &std::fs::Metadata) -> Result<(), InputError> {
+    if meta.is_dir() {
+        return Err(InputError::Folder);
+    }
+    if !meta.is_file() {
+        return Err(InputError::NotRegular);
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(InputError::TooLarge(Some(meta.len())));
+    }
+    Ok(())
+}
+
 /// The text of the scenario or sweep file `path`: a regular file (not a FIFO, device or
 /// folder, which are refused before they are opened, and again on what was opened) of at most
-/// [`MAX_INPUT_BYTES`]. The error says why, without the path.
-pub fn read_input(path: &Path) -> Result<String, String> {
-    let regular = |meta: &std::fs::Metadata| {
-        if !meta.is_file() {
-            let kind = if meta.is_dir() {
-                "a folder"
-            } else {
-                "not a regular file (a FIFO, a device or a socket)"
-            };
-            return Err(format!("is {kind}"));
-        }
-        if meta.len() > MAX_INPUT_BYTES {
-            return Err(format!(
-                "holds {} bytes, more than the {MAX_INPUT_BYTES} allowed",
-                meta.len()
-            ));
-        }
-        Ok(())
-    };
-    regular(&std::fs::metadata(path).map_err(|e| e.to_string())?)?;
-    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
-    regular(&file.metadata().map_err(|e| e.to_string())?)?;
+/// [`MAX_INPUT_BYTES`].
+pub fn read_input(path: &Path) -> Result<String, InputError> {
+    check_regular(&std::fs::metadata(path)?)?;
+    let file = std::fs::File::open(path)?;
+    check_regular(&file.metadata()?)?;
     let mut text = String::new();
     std::io::Read::read_to_string(
         &mut std::io::Read::take(file, MAX_INPUT_BYTES + 1),
         &mut text,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     if text.len() as u64 > MAX_INPUT_BYTES {
-        return Err(format!(
-            "holds more than the {MAX_INPUT_BYTES} bytes allowed"
-        ));
+        return Err(InputError::TooLarge(None));
     }
     Ok(text)
 }
