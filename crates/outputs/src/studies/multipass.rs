@@ -12,8 +12,9 @@ use super::StudyOutput;
 use super::multipass_cascade as cascade;
 use crate::output::OutputFile;
 use serde_json::{Value, json};
-use washboard_campaign::MultipassResult;
+use washboard_campaign::{MultipassResult, Numerics};
 use washboard_error::Error;
+use washboard_plan::ShortWave;
 use washboard_scenario::Scenario;
 
 pub use crate::checkpoint::CHECKPOINT;
@@ -23,25 +24,6 @@ pub use washboard_campaign::PassRecord;
 /// plots, its `study.track` picks the harmonics shown).
 pub fn outputs(r: &MultipassResult, s: &Scenario) -> Result<StudyOutput, Error> {
     let name = s.name.as_str();
-    let vehicles = r.vehicles;
-    let amplitudes = &r.amplitudes;
-    let mut prediction_json = serde_json::Map::new();
-    for p in &r.predictions {
-        let value = match &p.result {
-            Ok((amps, phs)) => {
-                let diff: Vec<f64> = amps[vehicles]
-                    .iter()
-                    .zip(&amplitudes[vehicles])
-                    .map(|(a, b)| b - a)
-                    .collect();
-                json!({ "final_amplitudes": amps[vehicles], "final_phases": phs[vehicles],
-                    "final_difference": diff })
-            }
-            Err(reason) => json!({ "error": reason }),
-        };
-        prediction_json.insert(p.name.into(), value);
-    }
-
     let track = cascade::track_of(r, s)?;
     let shown = cascade::shown(r, &track);
     let reference = cascade::reference_amplitude(r)?;
@@ -63,22 +45,10 @@ pub fn outputs(r: &MultipassResult, s: &Scenario) -> Result<StudyOutput, Error> 
                 .map(|c| json!({ "V": c.v, "delta_eps": c.delta_eps }))
         ),
     );
-    if let Some(s) = &r.short_wave {
+    if let Some(short_wave) = &r.short_wave {
         summary.insert(
             "short_wave".into(),
-            json!({
-                "max_growth_factor": s.max_growth_factor,
-                "wavenumber": s.wavenumber,
-                "wavelength": std::f64::consts::TAU / s.wavenumber,
-                "bin": s.bin,
-                "at_nyquist": s.at_nyquist,
-                "base_growth_factor": s.base_growth_factor,
-                "law": if r.numerics.patch {
-                    "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k a/2)^2|"
-                } else {
-                    "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k dx/2)| (point contact: the cell-mean load window)"
-                },
-            }),
+            short_wave_json(short_wave, r.numerics.patch),
         );
     }
     if let Some(t) = &r.traffic {
@@ -104,50 +74,9 @@ pub fn outputs(r: &MultipassResult, s: &Scenario) -> Result<StudyOutput, Error> 
             json!({ "count": r.transient_vehicles.len() }),
         );
     }
-    summary.insert("predictions".into(), Value::Object(prediction_json));
-    let n = &r.numerics;
-    summary.insert(
-        "numerics".into(),
-        json!({
-            "driver": n.driver,
-            "interpolation": "periodic C2 cubic spline through the samples (as seen through the contact patch)",
-            "road_load": if n.patch {
-                "mean wheel force while the contact patch [x_i - a/2, x_i + a/2] covers sample i (exact, from momentum)"
-            } else {
-                "mean wheel force while the wheel crosses cell [x_i - dx/2, x_i + dx/2] (exact, from momentum)"
-            },
-            "load_window": n.load_window,
-            "samples": n.samples,
-            "spacing": n.spacing,
-            "total_steps": n.total_steps,
-            "total_events": n.total_events,
-            "max_residual": n.max_residual,
-        }),
-    );
-    // The exact path's event search split each half knot interval (reported only then).
-    if let (Some(pieces), Some(Value::Object(numerics))) =
-        (n.exact_subintervals, summary.get_mut("numerics"))
-        && pieces > 1
-    {
-        numerics.insert(
-            "exact_subintervals".into(),
-            json!({
-                "per_half_interval": pieces,
-                "why": "a half knot interval lasts longer than half the shortest damped half period of the car: it is split so that the event search sees at most one sign change of the relative acceleration per piece (the result stays exact)",
-            }),
-        );
-    }
-    summary.insert(
-        "spectrum".into(),
-        json!({
-            "bands": "third octave, base 2, referred to 1 cycle/m (spectrum.csv)",
-            "dominant_wavelength": {
-                "initial": r.initial_metrics.dominant_wavelength,
-                "final": r.metrics.last().map(|m| m.road.dominant_wavelength),
-            },
-            "most_unstable_wavelength": super::multipass_metrics::most_unstable_wavelength(r),
-        }),
-    );
+    summary.insert("predictions".into(), predictions_json(r));
+    summary.insert("numerics".into(), numerics_json(&r.numerics));
+    summary.insert("spectrum".into(), spectrum_json(r));
     summary.insert(
         "deposition".into(),
         super::multipass_metrics::deposition_json(&r.deposition),
@@ -168,6 +97,88 @@ pub fn outputs(r: &MultipassResult, s: &Scenario) -> Result<StudyOutput, Error> 
             .chain(super::multipass_results::unresolved_warning(r))
             .chain(super::multipass_results::stop_met_initially_warning(r))
             .collect(),
+    })
+}
+
+/// Each prediction's final amplitudes, phases and difference to the numerics (last vehicle),
+/// or why there is none.
+fn predictions_json(r: &MultipassResult) -> Value {
+    let vehicles = r.vehicles;
+    let mut predictions = serde_json::Map::new();
+    for p in &r.predictions {
+        let value = match &p.result {
+            Ok((amps, phs)) => {
+                let diff: Vec<f64> = amps[vehicles]
+                    .iter()
+                    .zip(&r.amplitudes[vehicles])
+                    .map(|(a, b)| b - a)
+                    .collect();
+                json!({ "final_amplitudes": amps[vehicles], "final_phases": phs[vehicles],
+                    "final_difference": diff })
+            }
+            Err(reason) => json!({ "error": reason }),
+        };
+        predictions.insert(p.name.into(), value);
+    }
+    Value::Object(predictions)
+}
+
+/// The short-wave report: the largest growth factor per pass over the ring's modes, where it
+/// lies, and the law it was computed with (`patch`: a contact patch, else point contact).
+fn short_wave_json(s: &ShortWave, patch: bool) -> Value {
+    json!({
+        "max_growth_factor": s.max_growth_factor,
+        "wavenumber": s.wavenumber,
+        "wavelength": std::f64::consts::TAU / s.wavenumber,
+        "bin": s.bin,
+        "at_nyquist": s.at_nyquist,
+        "base_growth_factor": s.base_growth_factor,
+        "law": if patch {
+            "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k a/2)^2|"
+        } else {
+            "linear part of the vehicle (bilinear, friction, cubic terms dropped), |1 + p G(k) sinc(k dx/2)| (point contact: the cell-mean load window)"
+        },
+    })
+}
+
+/// How the run computed: driver, interpolation, road load, ring and work totals, and where the
+/// exact path's event search split each half knot interval (reported only then).
+fn numerics_json(n: &Numerics) -> Value {
+    let mut numerics = json!({
+        "driver": n.driver,
+        "interpolation": "periodic C2 cubic spline through the samples (as seen through the contact patch)",
+        "road_load": if n.patch {
+            "mean wheel force while the contact patch [x_i - a/2, x_i + a/2] covers sample i (exact, from momentum)"
+        } else {
+            "mean wheel force while the wheel crosses cell [x_i - dx/2, x_i + dx/2] (exact, from momentum)"
+        },
+        "load_window": n.load_window,
+        "samples": n.samples,
+        "spacing": n.spacing,
+        "total_steps": n.total_steps,
+        "total_events": n.total_events,
+        "max_residual": n.max_residual,
+    });
+    if let Some(pieces) = n.exact_subintervals
+        && pieces > 1
+    {
+        numerics["exact_subintervals"] = json!({
+            "per_half_interval": pieces,
+            "why": "a half knot interval lasts longer than half the shortest damped half period of the car: it is split so that the event search sees at most one sign change of the relative acceleration per piece (the result stays exact)",
+        });
+    }
+    numerics
+}
+
+/// The spectrum's bands, the dominant wavelength before and after, the most unstable one.
+fn spectrum_json(r: &MultipassResult) -> Value {
+    json!({
+        "bands": "third octave, base 2, referred to 1 cycle/m (spectrum.csv)",
+        "dominant_wavelength": {
+            "initial": r.initial_metrics.dominant_wavelength,
+            "final": r.metrics.last().map(|m| m.road.dominant_wavelength),
+        },
+        "most_unstable_wavelength": super::multipass_metrics::most_unstable_wavelength(r),
     })
 }
 
