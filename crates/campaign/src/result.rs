@@ -369,7 +369,7 @@ pub fn compute(
         )
     {
         warnings.push(format!(
-            "{} of {} passages found no periodic lap within solver.max_laps and recorded a transient passage (vehicles {:?}{}): the vehicle's motion does not settle on this road (solver.passage = \"auto\"; see passes.csv's `transient` column)",
+            "{} of {} passages found no periodic lap (within solver.max_laps, or sooner where the residuals showed none would come) and recorded a transient passage (vehicles {:?}{}): the vehicle's motion does not settle on this road (solver.passage = \"auto\"; see passes.csv's `transient` column)",
             transient.len(),
             passes.len(),
             &transient[..transient.len().min(10)],

@@ -31,6 +31,7 @@ fn bench(c: &mut Criterion) {
         steady: SteadySettings {
             tol: 1e-10,
             max_periods: 200,
+            give_up_early: false,
         },
     };
     let car = WheeledQuarterCar {

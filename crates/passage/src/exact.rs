@@ -158,7 +158,7 @@ impl ExactDriver {
                 RoadView::from_spline(road),
                 start,
                 config.steady.tol,
-                config.steady.max_periods,
+                config.steady.limit(),
                 positions,
                 lap_work,
             )

@@ -158,7 +158,7 @@ impl ExactWheeledDriver {
                 RoadView::from_spline(road),
                 start,
                 config.steady.tol,
-                config.steady.max_periods,
+                config.steady.limit(),
                 positions,
             )
         })?;

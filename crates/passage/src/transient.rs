@@ -21,7 +21,11 @@
 //!   came before, on any thread and after any resume.
 //! - **Auto** ([`PassageMode::Auto`] in [`Passage::lap_into`]) tries the periodic lap and, on
 //!   the one error that says none was found ([`PassageError::is_not_periodic`]), records the
-//!   transient passage instead and says so ([`PassageOutcome`]).
+//!   transient passage instead and says so ([`PassageOutcome`]). Its periodic search ends
+//!   early (`give_up_early` of the steady settings) once its residuals show it will not
+//!   converge within the laps left ([`washboard_vehicle::residual_trend::will_not_converge`]:
+//!   a full window of residuals growing, oscillating, without trend, or falling too slowly),
+//!   so a vehicle without a periodic lap costs a few laps, not `max_laps` of them.
 //!
 //! # The entry state
 //! The vehicle arrives at speed v from a flat approach that meets the ring at x = 0 at the
@@ -51,12 +55,14 @@
 //! `approach_laps` is [`DEFAULT_APPROACH_LAPS`].
 
 use crate::Passage;
+use crate::config::PassageConfig;
 use crate::driver::SteadyLapDriver;
 use crate::error::PassageError;
 use crate::lap::Lap;
 use crate::warm::WarmStart;
 use crate::work::PassageWork;
 use washboard_road::{PeriodicCubicSpline, RoadProfile};
+use washboard_vehicle::hybrid::SteadySettings;
 
 /// Approach laps of a transient passage when the scenario names none: the entry disturbance
 /// of a damped car has then decayed by its lap contraction squared, and the passage costs 3
@@ -182,7 +188,18 @@ impl Passage {
                 Ok(outcome(PassageKind::Transient, None))
             }
             PassageMode::Auto { approach_laps } => {
-                match self.steady_lap_into(road, warm, work, lap) {
+                // The periodic search may end early: it has the transient passage to fall
+                // back on (see `washboard_vehicle::residual_trend::will_not_converge`).
+                let steady = SteadySettings {
+                    give_up_early: true,
+                    ..self.config.steady
+                };
+                let config = PassageConfig {
+                    steady,
+                    ..self.config
+                };
+                let periodic = self.driver.steady_lap_into(&config, road, warm, work, lap);
+                match periodic {
                     Ok(()) => Ok(outcome(PassageKind::Periodic, None)),
                     Err(e) if e.is_not_periodic() => {
                         self.transient_lap_into(road, approach_laps, work, lap)?;

@@ -184,7 +184,7 @@ impl LumpedUnilateralDriver {
         };
         let positions = window_edges(config, &mut work.positions);
         let view = RoadView::from_spline(road);
-        let (tol, max_laps) = (config.steady.tol, config.steady.max_periods);
+        let (tol, max_laps) = (config.steady.tol, config.steady.limit());
         let steady = steady_from_extrapolated(start, plain, |start| {
             exact.steady_lap(view, start, tol, max_laps, positions)
         })

@@ -28,6 +28,7 @@ fn config(window: LoadWindow) -> PassageConfig {
         steady: SteadySettings {
             tol: 1e-11,
             max_periods: 400,
+            give_up_early: false,
         },
     }
 }

@@ -26,6 +26,7 @@ fn config(window: LoadWindow, gravity: f64) -> PassageConfig {
         steady: SteadySettings {
             tol: 1e-12,
             max_periods: 200,
+            give_up_early: false,
         },
     }
 }

@@ -28,6 +28,7 @@ fn config(window: LoadWindow, rtol: f64) -> PassageConfig {
         steady: SteadySettings {
             tol: 1e-11,
             max_periods: 500,
+            give_up_early: false,
         },
     }
 }
@@ -232,6 +233,7 @@ pub(crate) fn with_max_periods(c: PassageConfig, laps: usize) -> PassageConfig {
         steady: SteadySettings {
             tol: c.steady.tol,
             max_periods: laps,
+            give_up_early: false,
         },
         ..c
     }

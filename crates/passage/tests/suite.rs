@@ -2,6 +2,7 @@
 //! Each file below is a module of its own; the root's `tests/suite.rs` checks that none is left
 //! out (`autotests = false`).
 
+mod auto_rates;
 mod exact_flight;
 mod exact_wheeled;
 mod passage;

@@ -34,6 +34,7 @@ fn config(speed: f64, window: LoadWindow, contact: ContactLaw, gravity: f64) -> 
         steady: SteadySettings {
             tol: 1e-12,
             max_periods: 500,
+            give_up_early: false,
         },
     }
 }

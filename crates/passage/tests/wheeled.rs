@@ -39,6 +39,7 @@ fn config(contact: ContactLaw, speed: f64) -> PassageConfig {
         steady: SteadySettings {
             tol: 1e-11,
             max_periods: 400,
+            give_up_early: false,
         },
     }
 }

@@ -27,6 +27,7 @@ pub fn steady_settings(solver: &SolverSpec) -> SteadySettings {
     SteadySettings {
         tol: solver.steady_tol,
         max_periods: solver.max_laps,
+        give_up_early: false,
     }
 }
 

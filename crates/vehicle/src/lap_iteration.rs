@@ -5,7 +5,7 @@
 //! Newton and what it does after a Newton step that made things worse).
 
 use crate::VehicleError;
-use crate::steady::{Convergence, ResidualHistory};
+use crate::steady::{Convergence, LapLimit, ResidualHistory};
 
 /// The state of a steady-lap iteration: the tolerance, the residuals so far, the last lap's
 /// residual, round-off floor and event count.
@@ -13,8 +13,8 @@ use crate::steady::{Convergence, ResidualHistory};
 pub(crate) struct LapIteration {
     /// Relative residual tolerance [-].
     tol: f64,
-    /// Laps allowed [-].
-    max_laps: usize,
+    /// Laps allowed, and whether the search may end early.
+    limit: LapLimit,
     /// The residuals so far.
     history: ResidualHistory,
     /// The last lap's residual [-] (∞ before the first).
@@ -26,9 +26,10 @@ pub(crate) struct LapIteration {
 }
 
 impl LapIteration {
-    /// An iteration to the relative tolerance `tol` in at most `max_laps` laps; errors where
-    /// `tol` is not positive and finite or `max_laps` is 0.
-    pub(crate) fn new(tol: f64, max_laps: usize) -> Result<Self, VehicleError> {
+    /// An iteration to the relative tolerance `tol` within `limit` (at most `limit.max_laps`
+    /// laps); errors where `tol` is not positive and finite or `max_laps` is 0.
+    pub(crate) fn new(tol: f64, limit: impl Into<LapLimit>) -> Result<Self, VehicleError> {
+        let limit = limit.into();
         if !(tol.is_finite() && tol > 0.0) {
             return Err(VehicleError::InvalidParameter {
                 name: "tolerance",
@@ -36,7 +37,7 @@ impl LapIteration {
                 requirement: "positive and finite",
             });
         }
-        if max_laps == 0 {
+        if limit.max_laps == 0 {
             return Err(VehicleError::InvalidParameter {
                 name: "max_laps",
                 value: 0.0,
@@ -45,7 +46,7 @@ impl LapIteration {
         }
         Ok(Self {
             tol,
-            max_laps,
+            limit,
             history: ResidualHistory::new(),
             residual: f64::INFINITY,
             floor: 0.0,
@@ -81,11 +82,25 @@ impl LapIteration {
         }
     }
 
-    /// The error after `max_laps` laps without one that closed: the last residual, the
-    /// diagnosis of the residuals and the last ones, the last counted events.
+    /// The laps the search may drive [-].
+    pub(crate) fn max_laps(&self) -> usize {
+        self.limit.max_laps
+    }
+
+    /// True when the search should end now without a periodic lap although laps are left:
+    /// under a limit that may give up early, the residuals so far show it will not converge
+    /// within them ([`ResidualHistory::gives_up`]). Checked after a lap [`Self::judge`] did not
+    /// accept.
+    pub(crate) fn gives_up(&self) -> bool {
+        self.history.gives_up(self.limit, self.tol, self.floor)
+    }
+
+    /// The error after the laps driven without one that closed (all `max_laps`, or fewer where
+    /// the search gave up early): the laps, the last residual, the diagnosis of the residuals
+    /// and the last ones, the last counted events.
     pub(crate) fn not_periodic(&self) -> VehicleError {
         VehicleError::NotPeriodic {
-            laps: self.max_laps,
+            laps: self.history.laps(),
             residual: self.residual,
             tolerance: self.tol,
             diagnosis: self.history.diagnose(self.tol, self.floor),
@@ -155,9 +170,50 @@ mod tests {
                 residual,
                 events,
                 ..
-            } => assert_eq!((laps, residual, events), (3, 1e-6, 7)),
+            } => assert_eq!((laps, residual, events), (2, 1e-6, 7)),
             e => panic!("{e:?}"),
         }
         assert_eq!(it.judge(1e-10, 0.0, None), Some(Convergence::Converged));
+    }
+
+    #[test]
+    fn an_iteration_that_may_give_up_ends_where_the_rule_says_and_reports_its_laps() {
+        use crate::steady::LapLimit;
+        // Falling at 0.984 per lap from 1e-2: reaching 1e-10 needs ln(1e-8)/ln(0.984) ≈ 1 142
+        // laps, more than the 500 allowed. With the early end the search stops once it has the
+        // full window of 8 residuals; without it, it goes on.
+        let limit = LapLimit {
+            max_laps: 500,
+            give_up_early: true,
+        };
+        let mut early = LapIteration::new(1e-10, limit).unwrap();
+        let mut plain = LapIteration::new(1e-10, 500).unwrap();
+        for k in 0..8 {
+            let r = 1e-2 * 0.984f64.powi(k);
+            assert_eq!(early.judge(r, 1e-16, Some(4)), None);
+            assert_eq!(plain.judge(r, 1e-16, Some(4)), None);
+            assert_eq!(early.gives_up(), k == 7, "lap {k}");
+            assert!(!plain.gives_up());
+        }
+        match early.not_periodic() {
+            crate::VehicleError::NotPeriodic { laps, .. } => assert_eq!(laps, 8),
+            e => panic!("{e:?}"),
+        }
+        // The same fall with 2 000 laps allowed reaches the tolerance in time: no early end.
+        let roomy = LapLimit {
+            max_laps: 2000,
+            ..limit
+        };
+        let mut it = LapIteration::new(1e-10, roomy).unwrap();
+        for k in 0..8 {
+            it.judge(1e-2 * 0.984f64.powi(k), 1e-16, None);
+        }
+        assert!(!it.gives_up());
+        // A residual near its round-off floor is left to the stall test.
+        let mut it = LapIteration::new(1e-12, limit).unwrap();
+        for k in 0..8 {
+            it.judge(3e-12 * 0.9999f64.powi(k), 1e-12, None);
+        }
+        assert!(!it.gives_up());
     }
 }

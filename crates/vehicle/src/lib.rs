@@ -28,4 +28,5 @@ pub use params::{
 pub mod exact;
 pub mod exact2;
 pub mod hybrid;
+pub mod residual_trend;
 pub mod steady;

@@ -99,6 +99,28 @@ impl fmt::Display for NonConvergence {
     }
 }
 
+/// How many laps a steady-state search may drive, and whether it ends as soon as its residuals
+/// show that it will not converge within the laps left ([`crate::residual_trend::will_not_converge`];
+/// the caller has a fallback: the transient passage of `solver.passage = "auto"`). A plain
+/// lap count converts into a limit without the early end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LapLimit {
+    /// Laps driven at most [-] (at least 1).
+    pub max_laps: usize,
+    /// End the search early once it cannot converge within `max_laps` (see the type).
+    pub give_up_early: bool,
+}
+
+impl From<usize> for LapLimit {
+    /// `max_laps` laps, all of them driven before the search fails.
+    fn from(max_laps: usize) -> Self {
+        Self {
+            max_laps,
+            give_up_early: false,
+        }
+    }
+}
+
 /// Residuals a [`ResidualHistory`] keeps: enough for [`HISTORY_REPORTED`] and for the
 /// [`STALL_LAPS`] + 1 of [`ResidualHistory::diagnose`].
 const WINDOW: usize = if HISTORY_REPORTED > STALL_LAPS + 1 {
@@ -117,6 +139,8 @@ pub struct ResidualHistory {
     laps: usize,
     /// Minimum of the residuals before the last [`STALL_LAPS`] (∞ while there are none).
     before_min: f64,
+    /// Minimum of the residuals that left the window (∞ while there are none).
+    left_window_min: f64,
 }
 
 impl Default for ResidualHistory {
@@ -125,6 +149,7 @@ impl Default for ResidualHistory {
             window: [0.0; WINDOW],
             laps: 0,
             before_min: f64::INFINITY,
+            left_window_min: f64::INFINITY,
         }
     }
 }
@@ -137,7 +162,12 @@ impl ResidualHistory {
 
     /// Records the residual of one more lap.
     pub fn push(&mut self, residual: f64) {
-        self.window[self.laps % WINDOW] = residual;
+        let slot = &mut self.window[self.laps % WINDOW];
+        if self.laps >= WINDOW {
+            // lap `laps − WINDOW` leaves the window
+            self.left_window_min = self.left_window_min.min(*slot);
+        }
+        *slot = residual;
         self.laps += 1;
         // The lap that just left the last STALL_LAPS (still in the window: WINDOW > STALL_LAPS).
         if self.laps > STALL_LAPS {
@@ -156,6 +186,37 @@ impl ResidualHistory {
     fn last(&self, count: usize) -> impl Iterator<Item = f64> + '_ {
         let count = count.min(self.laps).min(WINDOW);
         (self.laps - count..self.laps).map(|k| self.get(k))
+    }
+
+    /// Laps recorded [-].
+    pub fn laps(&self) -> usize {
+        self.laps
+    }
+
+    /// True when a search under `limit` should end now: it may give up early, its last
+    /// residual is above [`FLOOR_FACTOR`] × `floor` (a residual near its round-off floor is
+    /// left to the stall test) and [`crate::residual_trend::will_not_converge`] says the last
+    /// residuals cannot reach `tolerance` within the laps left. Allocation-free.
+    pub fn gives_up(&self, limit: LapLimit, tolerance: f64, floor: f64) -> bool {
+        use crate::residual_trend::{CLASSIFIED_LAPS, will_not_converge};
+        // the window holds the residuals the rule fits
+        const _: () = assert!(WINDOW >= CLASSIFIED_LAPS);
+        if !limit.give_up_early || self.laps < CLASSIFIED_LAPS {
+            return false;
+        }
+        let mut recent = [0.0; CLASSIFIED_LAPS];
+        for (slot, r) in recent.iter_mut().zip(self.last(CLASSIFIED_LAPS)) {
+            *slot = r;
+        }
+        let last = recent[CLASSIFIED_LAPS - 1];
+        // the smallest residual before the fitted ones: those that left the window, and the
+        // window's older than the last CLASSIFIED_LAPS (none while the two are equal)
+        let best_before = self
+            .last(WINDOW)
+            .take(WINDOW.min(self.laps) - CLASSIFIED_LAPS)
+            .fold(self.left_window_min, f64::min);
+        let laps_left = limit.max_laps.saturating_sub(self.laps);
+        last > FLOOR_FACTOR * floor && will_not_converge(&recent, best_before, tolerance, laps_left)
     }
 
     /// The last [`HISTORY_REPORTED`] residuals, oldest first.

@@ -49,6 +49,7 @@ fn reference(car: &QuarterCar, spline: &PeriodicCubicSpline, speed: f64) -> (usi
     let settings = SteadySettings {
         tol: 1e-12,
         max_periods: 200,
+        give_up_early: false,
     };
     let ss = periodic_steady_state(
         &model,

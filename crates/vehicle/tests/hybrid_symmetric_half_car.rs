@@ -37,6 +37,7 @@ fn settings() -> SteadySettings {
     SteadySettings {
         tol: 1e-10,
         max_periods: 500,
+        give_up_early: false,
     }
 }
 

@@ -75,6 +75,7 @@ fn tolerance_below_epsilon_stalls_at_the_floor_on_both_paths() {
     let settings = SteadySettings {
         tol: 1e-17,
         max_periods: 200,
+        give_up_early: false,
     };
     let period = spline.period() / speed;
     let ss = periodic_steady_state(
@@ -152,6 +153,7 @@ fn too_few_periods_say_the_residual_is_still_falling() {
     let settings = SteadySettings {
         tol: 1e-10,
         max_periods: 12,
+        give_up_early: false,
     };
     let err = periodic_steady_state(
         &model,

@@ -6,6 +6,7 @@ use super::{
     SlipMode, State, SteadyLap, TracePoint,
 };
 use crate::QuarterCar;
+use crate::steady::LapLimit;
 
 impl ExactQuarterCar {
     /// Builds the propagator for `car` at speed `speed` [m/s] over a road with knot spacing
@@ -187,7 +188,7 @@ impl ExactQuarterCar {
         road: RoadView<'_>,
         start: State,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
         positions: &[f64],
     ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
         let probes = self.probes(road, positions)?;
@@ -202,7 +203,7 @@ impl ExactQuarterCar {
         road: RoadView<'_>,
         start: State,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
         positions: &[f64],
         work: &mut LapWorkspace,
     ) -> Result<(), ExactError> {
@@ -239,7 +240,14 @@ impl ExactQuarterCar {
             made.1 = key;
             *probed = Some(made);
         }
-        self.steady_into(road, start, (tol, max_laps), Some(probes), trace, steady)
+        self.steady_into(
+            road,
+            start,
+            (tol, max_laps.into()),
+            Some(probes),
+            trace,
+            steady,
+        )
     }
 
     /// The probes of `positions`: (half step, time into it, index), sorted along the lap.

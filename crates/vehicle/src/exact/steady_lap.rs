@@ -3,6 +3,7 @@
 
 use super::{ExactError, ExactQuarterCar, Lap, Mode, RoadView, State, SteadyLap, TracePoint};
 use crate::lap_iteration::{LapIteration, newton_2x2};
+use crate::steady::LapLimit;
 
 /// The residual after which the next lap (from a Newton step) is expected to be the last, and
 /// so is probed. Newton's error here goes like `K r²` with `K` about 1e-4 on the bilinear
@@ -24,7 +25,7 @@ impl ExactQuarterCar {
         road: RoadView<'_>,
         start: State,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
     ) -> Result<SteadyLap, ExactError> {
         Ok(self.steady(road, start, tol, max_laps, None)?.0)
     }
@@ -36,24 +37,31 @@ impl ExactQuarterCar {
         road: RoadView<'_>,
         start: State,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
         probes: Option<&[(usize, f64, usize)]>,
     ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
         let mut out = SteadyLap::blank();
         let mut trace = Vec::new();
-        self.steady_into(road, start, (tol, max_laps), probes, &mut trace, &mut out)?;
+        self.steady_into(
+            road,
+            start,
+            (tol, max_laps.into()),
+            probes,
+            &mut trace,
+            &mut out,
+        )?;
         Ok((out, trace))
     }
 
     /// [`Self::steady`] into `out` and `trace`, reusing their storage: every lap of the
     /// iteration is driven into `out.lap` (the iteration needs only the last lap's end state,
     /// Jacobian and scales), so nothing is allocated once they hold N loads and the probes.
-    /// `(tol, max_laps)`: the residual tolerance and the most laps, as for [`Self::steady`].
+    /// `(tol, max_laps)`: the residual tolerance and the lap limit, as for [`Self::steady`].
     pub(super) fn steady_into(
         &self,
         road: RoadView<'_>,
         start: State,
-        (tol, max_laps): (f64, usize),
+        (tol, max_laps): (f64, LapLimit),
         probes: Option<&[(usize, f64, usize)]>,
         trace: &mut Vec<TracePoint>,
         out: &mut SteadyLap,
@@ -66,7 +74,7 @@ impl ExactQuarterCar {
         let mut newton_ok = true;
         // Whether `z` is a Newton estimate (else the previous lap's end or the given start).
         let mut from_newton = false;
-        for laps in 1..=max_laps {
+        for laps in 1..=iteration.max_laps() {
             // Probing costs about a lap's propagation again: probe only a lap that is likely the
             // last (Newton converges quadratically, so after a residual below
             // `LIKELY_LAST_RESIDUAL` it usually is); a lap that converged unprobed is driven once
@@ -100,6 +108,11 @@ impl ExactQuarterCar {
                 out.laps = laps;
                 out.convergence = convergence;
                 return Ok(());
+            }
+            // Under a limit that may give up early: the residuals say no periodic lap within
+            // the laps left (see crate::residual_trend::will_not_converge).
+            if iteration.gives_up() {
+                break;
             }
             // A Newton step that made things worse: fall back to the previous lap's end state
             // (a plain iteration) and stop trying Newton. Only a lap started from a Newton step

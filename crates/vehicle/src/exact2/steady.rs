@@ -9,6 +9,7 @@ use super::{
 };
 use crate::ContactMode;
 use crate::lap_iteration::LapIteration;
+use crate::steady::LapLimit;
 use nalgebra::{Matrix4, Vector4};
 
 /// Newton steps that increased the residual after which the plain lap iteration takes over.
@@ -26,7 +27,7 @@ impl ExactWheeledQuarterCar {
         road: RoadView<'_>,
         start: WheeledState,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
     ) -> Result<WheeledSteadyLap, ExactError> {
         Ok(self.steady(road, start, tol, max_laps, None)?.0)
     }
@@ -38,7 +39,7 @@ impl ExactWheeledQuarterCar {
         road: RoadView<'_>,
         start: WheeledState,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
         positions: &[f64],
     ) -> Result<(WheeledSteadyLap, Vec<WheeledTracePoint>), ExactError> {
         let probes = self.probes(road, positions)?;
@@ -50,7 +51,7 @@ impl ExactWheeledQuarterCar {
         road: RoadView<'_>,
         start: WheeledState,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
         probes: Option<&[Probe]>,
     ) -> Result<(WheeledSteadyLap, Vec<WheeledTracePoint>), ExactError> {
         let mut iteration = LapIteration::new(tol, max_laps)?;
@@ -62,7 +63,7 @@ impl ExactWheeledQuarterCar {
         // little about the next), up to MAX_NEWTON_FAILURES.
         let mut failures = 0usize;
         let mut newton_next = true;
-        for laps in 1..=max_laps {
+        for laps in 1..=iteration.max_laps() {
             // Probe (and keep the loads, counters and event log of) only a lap that is likely
             // the last: after a residual below 1e-4 (Newton converges quadratically), or after
             // a Newton step on an affine lap map (no switches and no flights: exact in one
@@ -98,6 +99,11 @@ impl ExactWheeledQuarterCar {
                     },
                     found,
                 ));
+            }
+            // Under a limit that may give up early: the residuals say no periodic lap within
+            // the laps left (see crate::residual_trend::will_not_converge).
+            if iteration.gives_up() {
+                break;
             }
             // A Newton step that made things worse: go back to the previous lap's end state (a
             // plain iteration).

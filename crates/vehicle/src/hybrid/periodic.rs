@@ -2,7 +2,7 @@
 //! start state repeats or its residual stalls at the round-off floor, refusing stiff work.
 
 use super::{HybridError, positive};
-use crate::steady::{Convergence, ResidualHistory};
+use crate::steady::{Convergence, LapLimit, ResidualHistory};
 use washboard_integrator::{IntegratorError, Options, PiecewiseSmooth, Start, Stats, integrate};
 
 /// The most steps per period that the stability limit of the explicit methods may demand before
@@ -19,6 +19,21 @@ pub struct SteadySettings {
     pub tol: f64,
     /// Periods driven at most before [`HybridError::NotPeriodic`] (default 2000).
     pub max_periods: usize,
+    /// End a search early, with [`HybridError::NotPeriodic`], once its residuals show it will
+    /// not converge within the periods left ([`LapLimit::give_up_early`]; default false: all
+    /// `max_periods` are driven). Set where the caller has a fallback (`solver.passage =
+    /// "auto"`).
+    pub give_up_early: bool,
+}
+
+impl SteadySettings {
+    /// The lap limit of a search under these settings (every path's searches take it).
+    pub fn limit(&self) -> LapLimit {
+        LapLimit {
+            max_laps: self.max_periods,
+            give_up_early: self.give_up_early,
+        }
+    }
 }
 
 impl Default for SteadySettings {
@@ -26,6 +41,7 @@ impl Default for SteadySettings {
         Self {
             tol: 1e-10,
             max_periods: 2000,
+            give_up_early: false,
         }
     }
 }
@@ -62,7 +78,8 @@ pub struct SteadyState<M, const N: usize> {
 /// them (a fast, lightly damped ringing the integrator must resolve for accuracy).
 ///
 /// # Errors
-/// [`HybridError::NotPeriodic`] after `settings.max_periods` (saying why), stiffness, or a
+/// [`HybridError::NotPeriodic`] after `settings.max_periods` (or fewer periods where
+/// `settings.give_up_early` and the residuals show none would do; saying why), stiffness, or a
 /// failed integration.
 pub fn periodic_steady_state<S, const N: usize>(
     sys: &S,
@@ -120,9 +137,12 @@ where
                 convergence,
             });
         }
+        if history.gives_up(settings.limit(), settings.tol, floor) {
+            break;
+        }
     }
     Err(HybridError::NotPeriodic {
-        laps: settings.max_periods,
+        laps: history.laps(),
         residual,
         tolerance: settings.tol,
         diagnosis: history.diagnose(settings.tol, floor),

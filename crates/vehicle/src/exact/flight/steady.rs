@@ -5,6 +5,7 @@
 use super::super::{ExactError, ExactQuarterCar, Mode, RoadView};
 use super::{ExactFlightQuarterCar, FlightLap, FlightState, SteadyFlightLap};
 use crate::lap_iteration::{LapIteration, newton_2x2};
+use crate::steady::LapLimit;
 
 impl ExactFlightQuarterCar {
     /// Drives laps from `start` until the lap-start state repeats to the relative tolerance
@@ -20,14 +21,14 @@ impl ExactFlightQuarterCar {
         road: RoadView<'_>,
         start: FlightState,
         tol: f64,
-        max_laps: usize,
+        max_laps: impl Into<LapLimit>,
         positions: &[f64],
     ) -> Result<SteadyFlightLap, ExactError> {
         let mut iteration = LapIteration::new(tol, max_laps)?;
         let mut z = start;
         let (mut prev_residual, mut prev_end) = (f64::INFINITY, None);
         let (mut newton_ok, mut from_newton) = (true, false);
-        for laps in 1..=max_laps {
+        for laps in 1..=iteration.max_laps() {
             let lap = self.drive_lap(road, z, positions)?;
             let residual = Self::residual(&lap);
             let convergence = iteration.judge(residual, lap.round_off_floor, Some(lap.events));
@@ -38,6 +39,11 @@ impl ExactFlightQuarterCar {
                     laps,
                     convergence,
                 });
+            }
+            // Under a limit that may give up early: the residuals say no periodic lap within
+            // the laps left (see crate::residual_trend::will_not_converge).
+            if iteration.gives_up() {
+                break;
             }
             if from_newton && residual > prev_residual {
                 if let Some(end) = prev_end {

@@ -1,0 +1,494 @@
+//! What the residuals of a steady-state search did: falling geometrically (and how many
+//! more laps that needs), growing, oscillating between two levels, or no trend
+//! ([`classify_residuals`]); and the rule by which a search gives up early
+//! ([`will_not_converge`]).
+//!
+//! **Criterion.** Over the last `m` usable residuals `r_k` (the trailing run of positive, finite
+//! values, at most [`CLASSIFIED_LAPS`]; at least 3), `ln r_k` is fitted by least squares with
+//! `a + b k` and, from 5 residuals on, a period-2 term `+ c (−1)^k` (so an alternation neither
+//! hides nor fakes a trend). With the standard errors `σ_b`, `σ_c` of the fit and `t` the
+//! two-sided 95 % Student quantile of its degrees of freedom ([`student_t95`]):
+//! - **falling** when `b + t σ_b < 0`: the rate per lap is `q = e^b`, and reaching the
+//!   tolerance from the last residual needs `ln(tol / r_m) / ln q` more laps;
+//! - **growing** when `b − t σ_b > 0`;
+//! - otherwise **oscillating** when the period-2 term is significant, `|c| − t σ_c > 0` (the
+//!   residual hops between two levels a factor `e^{2|c|}` apart: a 2-cycle of the lap map);
+//! - otherwise **no trend**.
+//!
+//! The fit's residual standard deviation is floored at [`LOG_NOISE_FLOOR`] (in `ln r`), so an
+//! exact synthetic sequence (a zero-residual fit) does not turn a rounding-size slope into a
+//! "significant" trend.
+
+use std::fmt;
+
+/// The most trailing residuals the classification fits (the vehicle crate reports 8).
+pub const CLASSIFIED_LAPS: usize = 8;
+
+/// Floor of the fit's residual standard deviation in `ln r` [-]: a relative wobble of 1e-9 of
+/// a residual is far below anything a lap map shows, and keeps a noise-free fit's standard
+/// errors above rounding.
+pub const LOG_NOISE_FLOOR: f64 = 1e-9;
+
+/// What the last residuals of a steady-state search did (see the module's criterion).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ResidualTrend {
+    /// Falling geometrically: more laps would reach the tolerance.
+    Falling {
+        /// Factor per lap `q = e^b` [-] (< 1).
+        rate: f64,
+        /// Standard error of `ln q` [-].
+        log_rate_error: f64,
+        /// Laps needed at that rate from the last residual to the tolerance (≥ 1).
+        laps_needed: f64,
+        /// Residuals fitted.
+        laps: usize,
+    },
+    /// Growing geometrically.
+    Growing {
+        /// Factor per lap `q = e^b` [-] (> 1).
+        rate: f64,
+        /// Standard error of `ln q` [-].
+        log_rate_error: f64,
+        /// Residuals fitted.
+        laps: usize,
+    },
+    /// No significant trend, alternating between two levels.
+    Oscillating {
+        /// Ratio of the two levels `e^{2|c|}` [-] (> 1).
+        ratio: f64,
+        /// Residuals fitted.
+        laps: usize,
+    },
+    /// Neither a significant trend nor a significant alternation.
+    NoTrend {
+        /// Fitted factor per lap `e^b` [-] (not distinguishable from 1).
+        rate: f64,
+        /// Standard error of `ln q` [-].
+        log_rate_error: f64,
+        /// Residuals fitted.
+        laps: usize,
+    },
+    /// Fewer than 3 usable (positive, finite) trailing residuals.
+    TooFew,
+}
+
+/// The two-sided 95 % quantile of Student's t with `dof` degrees of freedom (exact table to
+/// 10; above, `1.96 + 2.4/dof`, within 1 % of the quantile).
+pub fn student_t95(dof: usize) -> f64 {
+    const TABLE: [f64; 10] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    ];
+    match dof {
+        0 => f64::INFINITY,
+        1..=10 => TABLE[dof - 1],
+        _ => 1.96 + 2.4 / dof as f64,
+    }
+}
+
+/// Classifies the last residuals `history` (oldest first) of a search aiming at `tolerance`
+/// (see the module's criterion).
+pub fn classify_residuals(history: &[f64], tolerance: f64) -> ResidualTrend {
+    let usable = history
+        .iter()
+        .rev()
+        .take_while(|r| r.is_finite() && **r > 0.0)
+        .count()
+        .min(CLASSIFIED_LAPS);
+    if usable < 3 {
+        return ResidualTrend::TooFew;
+    }
+    let recent = &history[history.len() - usable..];
+    // (on the stack: the searches classify after every lap, allocation-free)
+    let mut logs = [0.0; CLASSIFIED_LAPS];
+    for (l, r) in logs.iter_mut().zip(recent) {
+        *l = r.ln();
+    }
+    let fit = LogFit::new(&logs[..usable]);
+    let t = student_t95(fit.dof);
+    let (b, sb) = (fit.slope, fit.slope_error);
+    let laps = usable;
+    if b + t * sb < 0.0 {
+        let last = recent[usable - 1];
+        let laps_needed = ((tolerance / last).ln() / b).max(1.0);
+        ResidualTrend::Falling {
+            rate: b.exp(),
+            log_rate_error: sb,
+            laps_needed,
+            laps,
+        }
+    } else if b - t * sb > 0.0 {
+        ResidualTrend::Growing {
+            rate: b.exp(),
+            log_rate_error: sb,
+            laps,
+        }
+    } else if fit.alternation.abs() - t * fit.alternation_error > 0.0 {
+        ResidualTrend::Oscillating {
+            ratio: (2.0 * fit.alternation.abs()).exp(),
+            laps,
+        }
+    } else {
+        ResidualTrend::NoTrend {
+            rate: b.exp(),
+            log_rate_error: sb,
+            laps,
+        }
+    }
+}
+
+/// The factor by which the residuals of the fitted window must undercut every earlier one of
+/// their search to count as progress in [`will_not_converge`] [-].
+pub const NEW_LOW_FACTOR: f64 = 0.5;
+
+/// The early give-up rule of a steady-state search that has somewhere else to go (under
+/// `solver.passage = "auto"` the transient passage): true when the last [`CLASSIFIED_LAPS`]
+/// residuals `recent` (oldest first; all positive and finite) say the search will not reach
+/// `tolerance` within the `laps_left` laps it may still drive:
+/// - they fall at a rate `q` whose predicted laps to the tolerance (`ln(tol / r_last) / ln q`)
+///   exceed `laps_left`; or
+/// - they are growing, oscillating or have no trend, and made no progress: none of them is
+///   below [`NEW_LOW_FACTOR`] × `best_before`, the smallest residual of the search before
+///   them (∞ where there is none: such a verdict needs more laps than the window). A search
+///   whose Newton steps hop between flight patterns for a few laps before they close reads as
+///   "no trend" over the window; seen on fig7 at 1 000 vehicles converging after up to 16
+///   laps, always below its earlier best within the next window.
+///
+/// False with fewer residuals (the fit is judged on a full window only). The verdict reads
+/// nothing but the search's own residuals, so it is the same on any thread and after a resume.
+pub fn will_not_converge(
+    recent: &[f64],
+    best_before: f64,
+    tolerance: f64,
+    laps_left: usize,
+) -> bool {
+    if recent.len() < CLASSIFIED_LAPS {
+        return false;
+    }
+    let best = recent.iter().copied().fold(f64::INFINITY, f64::min);
+    let progress = best < NEW_LOW_FACTOR * best_before;
+    match classify_residuals(recent, tolerance) {
+        ResidualTrend::Falling {
+            laps_needed, laps, ..
+        } => laps == CLASSIFIED_LAPS && laps_needed > laps_left as f64,
+        ResidualTrend::Growing { laps, .. }
+        | ResidualTrend::Oscillating { laps, .. }
+        | ResidualTrend::NoTrend { laps, .. } => laps == CLASSIFIED_LAPS && !progress,
+        ResidualTrend::TooFew => false,
+    }
+}
+
+/// The least-squares fit `l_k ≈ a + b k (+ c (−1)^k from 5 points on)` with standard errors.
+#[derive(Debug, Clone, Copy)]
+struct LogFit {
+    slope: f64,
+    slope_error: f64,
+    /// `c` (0 without the term).
+    alternation: f64,
+    /// Standard error of `c` (∞ without the term).
+    alternation_error: f64,
+    dof: usize,
+}
+
+impl LogFit {
+    /// Fits `logs` (at least 3 values).
+    fn new(logs: &[f64]) -> Self {
+        let n = logs.len();
+        let p = if n >= 5 { 3 } else { 2 };
+        let basis = |k: usize| -> [f64; 3] {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            [1.0, k as f64, sign]
+        };
+        // normal equations X^T X β = X^T l (p ≤ 3)
+        let mut xtx = [[0.0; 3]; 3];
+        let mut xtl = [0.0; 3];
+        for (k, l) in logs.iter().enumerate() {
+            let x = basis(k);
+            for i in 0..p {
+                xtl[i] += x[i] * l;
+                for j in 0..p {
+                    xtx[i][j] += x[i] * x[j];
+                }
+            }
+        }
+        let inv = invert(&xtx, p);
+        let mut beta = [0.0; 3];
+        for (i, b) in beta.iter_mut().enumerate().take(p) {
+            *b = (0..p).map(|j| inv[i][j] * xtl[j]).sum();
+        }
+        let sse: f64 = logs
+            .iter()
+            .enumerate()
+            .map(|(k, l)| {
+                let x = basis(k);
+                let fitted: f64 = (0..p).map(|i| x[i] * beta[i]).sum();
+                (l - fitted).powi(2)
+            })
+            .sum();
+        let dof = n - p;
+        let s = (sse / dof as f64).sqrt().max(LOG_NOISE_FLOOR);
+        let (alternation, alternation_error) = if p == 3 {
+            (beta[2], s * inv[2][2].sqrt())
+        } else {
+            (0.0, f64::INFINITY)
+        };
+        Self {
+            slope: beta[1],
+            slope_error: s * inv[1][1].sqrt(),
+            alternation,
+            alternation_error,
+            dof,
+        }
+    }
+}
+
+/// The inverse of the leading `p × p` block of `m` (Gauss–Jordan with partial pivoting; the
+/// normal matrices here are well conditioned: distinct k and an alternating column).
+fn invert(m: &[[f64; 3]; 3], p: usize) -> [[f64; 3]; 3] {
+    let mut a = *m;
+    let mut inv = [[0.0; 3]; 3];
+    for (i, row) in inv.iter_mut().enumerate().take(p) {
+        row[i] = 1.0;
+    }
+    for col in 0..p {
+        let pivot = (col..p)
+            .max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))
+            .unwrap_or(col);
+        a.swap(col, pivot);
+        inv.swap(col, pivot);
+        let d = a[col][col];
+        for j in 0..p {
+            a[col][j] /= d;
+            inv[col][j] /= d;
+        }
+        for r in 0..p {
+            if r != col {
+                let f = a[r][col];
+                for j in 0..p {
+                    a[r][j] -= f * a[col][j];
+                    inv[r][j] -= f * inv[col][j];
+                }
+            }
+        }
+    }
+    inv
+}
+
+impl fmt::Display for ResidualTrend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            ResidualTrend::Falling {
+                rate,
+                log_rate_error,
+                laps_needed,
+                laps,
+            } => write!(
+                f,
+                "falling by a factor {rate:.3} per lap (ln q = {:.3e} ± {log_rate_error:.1e} over the last {laps} laps), about {laps_needed:.0} more laps needed (raise solver.max_laps, or record a transient passage)",
+                rate.ln()
+            ),
+            ResidualTrend::Growing {
+                rate,
+                log_rate_error,
+                laps,
+            } => write!(
+                f,
+                "growing by a factor {rate:.3} per lap (ln q = {:.3e} ± {log_rate_error:.1e} over the last {laps} laps): the lap map moves away from its fixed point",
+                rate.ln()
+            ),
+            ResidualTrend::Oscillating { ratio, laps } => write!(
+                f,
+                "oscillating with no trend between two levels a factor {ratio:.3} apart over the last {laps} laps (a 2-cycle of the lap map: a period-2 subharmonic response); record a transient passage"
+            ),
+            ResidualTrend::NoTrend {
+                rate,
+                log_rate_error,
+                laps,
+            } => write!(
+                f,
+                "no trend (factor {rate:.3} per lap, ln q = {:.3e} ± {log_rate_error:.1e}, not distinguishable from 1 over the last {laps} laps): the lap does not close (an irregular response, or a road roughened at the sample scale whose many small events make the lap map jump); record a transient passage",
+                rate.ln()
+            ),
+            ResidualTrend::TooFew => write!(f, "too few laps to tell why"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic uniform noise in [−1, 1) (an LCG: no dependency).
+    fn noise(n: usize, seed: u64) -> Vec<f64> {
+        let mut state = seed;
+        (0..n)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                2.0 * ((state >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_geometric_sequence_falls_at_its_rate_with_the_laps_it_needs() {
+        let r: Vec<f64> = (0..20).map(|k| 1e-2 * 0.984f64.powi(k)).collect();
+        match classify_residuals(&r, 1e-10) {
+            ResidualTrend::Falling {
+                rate,
+                laps_needed,
+                laps,
+                ..
+            } => {
+                assert!((rate - 0.984).abs() < 1e-12, "{rate}");
+                assert_eq!(laps, CLASSIFIED_LAPS);
+                let expected = (1e-10 / r[19]).ln() / 0.984f64.ln();
+                assert!((laps_needed - expected).abs() < 1e-6 * expected);
+            }
+            other => panic!("{other:?}"),
+        }
+        // With 10 % noise on each residual the rate 0.8 is still seen (and within its error).
+        let wobble = noise(8, 7);
+        let r: Vec<f64> = (0..8)
+            .map(|k| 0.8f64.powi(k) * (1.0 + 0.1 * wobble[k as usize]))
+            .collect();
+        match classify_residuals(&r, 1e-10) {
+            ResidualTrend::Falling {
+                rate,
+                log_rate_error,
+                ..
+            } => assert!((rate.ln() - 0.8f64.ln()).abs() < 3.0 * log_rate_error + 1e-3),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_noisy_flat_sequence_has_no_trend() {
+        // Residuals near 1e-2 with ±30 % noise and no trend (fig7's vehicle 1731). The test is
+        // at 95 %: over many seeds about 5 % may read as a trend by chance, not more.
+        let seeds = 400u64;
+        let trends = (0..seeds)
+            .filter(|&seed| {
+                let wobble = noise(8, seed);
+                let r: Vec<f64> = wobble.iter().map(|w| 1e-2 * (1.0 + 0.3 * w)).collect();
+                matches!(
+                    classify_residuals(&r, 1e-10),
+                    ResidualTrend::Falling { .. } | ResidualTrend::Growing { .. }
+                )
+            })
+            .count();
+        assert!(
+            trends as u64 * 10 <= seeds,
+            "{trends} of {seeds} flat sequences read as a trend"
+        );
+        // A fixed one for the exact verdict.
+        let r = [
+            1.1e-2, 0.93e-2, 1.05e-2, 1.02e-2, 0.9e-2, 1.08e-2, 1.07e-2, 0.95e-2,
+        ];
+        assert!(
+            matches!(classify_residuals(&r, 1e-10), ResidualTrend::NoTrend { .. }),
+            "{:?}",
+            classify_residuals(&r, 1e-10)
+        );
+    }
+
+    #[test]
+    fn an_alternating_sequence_oscillates_and_a_decaying_one_falls() {
+        let r: Vec<f64> = (0..8)
+            .map(|k| if k % 2 == 0 { 3e-3 } else { 1e-3 })
+            .collect();
+        match classify_residuals(&r, 1e-10) {
+            ResidualTrend::Oscillating { ratio, laps } => {
+                assert!((ratio - 3.0).abs() < 1e-9, "{ratio}");
+                assert_eq!(laps, 8);
+            }
+            other => panic!("{other:?}"),
+        }
+        // The same alternation on a decay at 0.7 per lap: the trend is seen through it.
+        let r: Vec<f64> = (0..8)
+            .map(|k| 0.7f64.powi(k) * if k % 2 == 0 { 3.0 } else { 1.0 })
+            .collect();
+        match classify_residuals(&r, 1e-10) {
+            ResidualTrend::Falling { rate, .. } => assert!((rate - 0.7).abs() < 1e-9),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn growth_and_too_few_residuals_are_told_apart() {
+        let r: Vec<f64> = (0..8).map(|k| 1e-8 * 1.5f64.powi(k)).collect();
+        assert!(matches!(
+            classify_residuals(&r, 1e-10),
+            ResidualTrend::Growing { rate, .. } if (rate - 1.5).abs() < 1e-9
+        ));
+        assert_eq!(
+            classify_residuals(&[1e-3, 1e-4], 1e-10),
+            ResidualTrend::TooFew
+        );
+        // only the trailing run of usable residuals counts
+        assert_eq!(
+            classify_residuals(&[1e-3, 1e-4, f64::NAN, 1e-5, 1e-6], 1e-10),
+            ResidualTrend::TooFew
+        );
+        assert!(matches!(
+            classify_residuals(&[f64::INFINITY, 1e-3, 1e-4, 1e-5], 1e-10),
+            ResidualTrend::Falling { laps: 3, .. }
+        ));
+        // two-parameter fit below 5 residuals: a clean 3-point decay
+        assert!(matches!(
+            classify_residuals(&[1e-3, 1e-4, 1e-5], 1e-10),
+            ResidualTrend::Falling { rate, laps_needed, .. }
+                if (rate - 0.1).abs() < 1e-12 && (laps_needed - 5.0).abs() < 1e-9
+        ));
+    }
+
+    #[test]
+    fn a_search_gives_up_only_on_a_full_window_that_cannot_reach_the_tolerance() {
+        let falling: Vec<f64> = (0..8).map(|k| 1e-2 * 0.5f64.powi(k)).collect();
+        // 1e-2·0.5^7 = 7.8e-5 to 1e-10 at a factor 2 per lap: log2(7.8e5) = 19.6 laps
+        let needed = (falling[7] / 1e-10).log2();
+        assert!(!will_not_converge(
+            &falling,
+            f64::INFINITY,
+            1e-10,
+            needed.ceil() as usize
+        ));
+        assert!(will_not_converge(
+            &falling,
+            f64::INFINITY,
+            1e-10,
+            needed.floor() as usize
+        ));
+        // fig7's slow flight laps: 0.984 per lap from 1e-2 needs ~1 100 laps
+        let slow: Vec<f64> = (0..8).map(|k| 1e-2 * 0.984f64.powi(k)).collect();
+        assert!(will_not_converge(&slow, f64::INFINITY, 1e-10, 492));
+        assert!(!will_not_converge(&slow, f64::INFINITY, 1e-10, 2000));
+        let flat = [
+            1.1e-2, 0.93e-2, 1.05e-2, 1.02e-2, 0.9e-2, 1.08e-2, 1.07e-2, 0.95e-2,
+        ];
+        assert!(will_not_converge(&flat, 0.9e-2, 1e-10, usize::MAX));
+        let alternating: Vec<f64> = (0..8).map(|k| [3e-3, 1e-3][k % 2]).collect();
+        assert!(will_not_converge(&alternating, 1e-3, 1e-10, usize::MAX));
+        let growing: Vec<f64> = (0..8).map(|k| 1e-8 * 1.5f64.powi(k)).collect();
+        assert!(will_not_converge(&growing, 1e-8, 1e-10, usize::MAX));
+        // fewer than a full window, or a window with a non-finite residual: no verdict
+        assert!(!will_not_converge(&flat[..7], 0.9e-2, 1e-10, 0));
+        let mut broken = flat;
+        broken[2] = f64::NAN;
+        assert!(!will_not_converge(&broken, 0.9e-2, 1e-10, 0));
+        // Hops, then a steep fall (fig7's vehicle 124, Newton between flight patterns, which
+        // closes 6 laps later): no trend over the window; progress where it is the search's
+        // start or its residuals undercut the earlier best.
+        let hops = [
+            3.85e-2, 1.42e-2, 2.25e-2, 8.02e-2, 5.54e-1, 6.55e-2, 1.36e-2, 8.83e-4,
+        ];
+        assert!(matches!(
+            classify_residuals(&hops, 1e-10),
+            ResidualTrend::NoTrend { .. }
+        ));
+        assert!(!will_not_converge(&hops, f64::INFINITY, 1e-10, 492));
+        assert!(!will_not_converge(&hops, 1e-2, 1e-10, 492));
+        // the same window after an earlier, lower residual: no progress, give up
+        assert!(will_not_converge(&hops, 1e-3, 1e-10, 492));
+    }
+}
