@@ -150,3 +150,33 @@ fn extreme_time_scales_are_refused_naming_the_field() {
     v["vehicle"]["mass"] = json!(1e-200);
     refused(&tmp, &v, "vehicle.mass");
 }
+
+/// The general integrator's periodic search refuses, before its first lap, a car whose fastest
+/// mode alone needs more than 10⁵ steps per lap at the explicit method's stability limit
+/// (`T·|λ|/3.25` for DOPRI5). That used to happen in `run` at vehicle 1 (exit 1) after `check`
+/// said ok; `check` now refuses it, exit 2 naming `vehicle`. Fig7's lap is T = 8·2π/0.8 s =
+/// 62.8 s: c = 1e8 N/m on 1 kg (|λ| = 1e4 1/s) needs 1.93e5 steps and is refused; c = 1e7 N/m
+/// (|λ| = 3.16e3 1/s) needs 6.1e4 and is accepted; transient passages make no periodic search
+/// and are accepted too.
+#[test]
+fn a_car_too_stiff_for_the_general_integrator_is_refused_by_check() {
+    let tmp = TempDir::new("bounds-stiff");
+    let mut v = shipped("fig7-bilinear.json");
+    v["solver"] = json!({ "method": "dopri5" });
+    v["vehicle"]["suspension"]["stiffness"] = json!(1e8);
+    let lap = 8.0 * std::f64::consts::TAU / 0.8;
+    let stderr = refused(&tmp, &v, "vehicle");
+    let needed = format!("{:.3e}", lap * 1e4 / 3.25);
+    assert!(stderr.contains(&needed), "{needed} steps: {stderr}");
+    let check = |v: &Value| {
+        let file = tmp.scenario("ok.json", v);
+        bounded(tmp.path(), &["check", file.to_str().unwrap()])
+    };
+    let mut transient = v.clone();
+    transient["solver"]["passage"] = json!("transient");
+    assert_eq!(check(&transient).0, Some(0));
+    let mut softer = v.clone();
+    softer["vehicle"]["suspension"]["stiffness"] = json!(1e7);
+    assert!(lap * 1e7f64.sqrt() / 3.25 < 1e5);
+    assert_eq!(check(&softer).0, Some(0));
+}

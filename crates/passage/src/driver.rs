@@ -91,6 +91,28 @@ pub trait SteadyLapDriver {
     fn exact_subintervals(&self) -> Option<usize> {
         None
     }
+
+    /// The stiffness test the periodic search of a driver on the general integrator makes
+    /// before its first lap ([`washboard_vehicle::hybrid::check_stiffness`] on the lap
+    /// `N Δx / v`), made without a road: it reads the car, the speed, the ring's length and the
+    /// method only, so a plan can refuse what the first vehicle's search would. `Ok` for the
+    /// exact path (no step-size limit) and by default.
+    fn check_stiffness(&self, config: &PassageConfig) -> Result<(), PassageError> {
+        let _ = config;
+        Ok(())
+    }
+}
+
+/// [`washboard_vehicle::hybrid::check_stiffness`] of `model` over one lap of `config`.
+pub(crate) fn stiffness_of<S, const N: usize>(
+    model: &S,
+    config: &PassageConfig,
+) -> Result<(), PassageError>
+where
+    S: washboard_integrator::PiecewiseSmooth<N>,
+{
+    washboard_vehicle::hybrid::check_stiffness(model, config.period(), &config.options)?;
+    Ok(())
 }
 
 pub(crate) fn general_words(config: &PassageConfig) -> &'static str {
@@ -212,6 +234,12 @@ impl SteadyLapDriver for QuarterCarDriver {
     fn describe(&self, config: &PassageConfig) -> &'static str {
         general_words(config)
     }
+    fn check_stiffness(&self, config: &PassageConfig) -> Result<(), PassageError> {
+        stiffness_of(
+            &QuarterCarModel::new(self.car, &check_ring(config)?, config.speed)?,
+            config,
+        )
+    }
 }
 
 /// The event-aware adaptive integrator on the half car (both wheels on the same ring).
@@ -310,6 +338,12 @@ impl SteadyLapDriver for HalfCarDriver {
     fn describe(&self, config: &PassageConfig) -> &'static str {
         general_words(config)
     }
+    fn check_stiffness(&self, config: &PassageConfig) -> Result<(), PassageError> {
+        stiffness_of(
+            &HalfCarModel::new(self.car, &check_ring(config)?, config.speed)?,
+            config,
+        )
+    }
 }
 
 /// The shipped drivers.
@@ -366,5 +400,8 @@ impl SteadyLapDriver for Driver {
 
     fn exact_subintervals(&self) -> Option<usize> {
         self.inner().exact_subintervals()
+    }
+    fn check_stiffness(&self, config: &PassageConfig) -> Result<(), PassageError> {
+        self.inner().check_stiffness(config)
     }
 }

@@ -225,6 +225,13 @@ impl Passage {
         self.driver.describe(&self.config)
     }
 
+    /// Refuses, before any lap, a vehicle whose periodic search the general integrator would
+    /// refuse as stiff at its first lap ([`SteadyLapDriver::check_stiffness`]); `Ok` on the
+    /// exact path.
+    pub fn check_stiffness(&self) -> Result<(), PassageError> {
+        self.driver.check_stiffness(&self.config)
+    }
+
     /// Pieces per half knot interval of the exact path's event search; `None` on the general
     /// integrator.
     pub fn exact_subintervals(&self) -> Option<usize> {

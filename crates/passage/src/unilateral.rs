@@ -326,4 +326,9 @@ impl SteadyLapDriver for LumpedUnilateralDriver {
     fn exact_subintervals(&self) -> Option<usize> {
         self.glued.exact_subintervals()
     }
+    /// The glued driver's test: every periodic lap is first driven glued (a flying lap on the
+    /// general path is tested where it is driven).
+    fn check_stiffness(&self, config: &PassageConfig) -> Result<(), PassageError> {
+        self.glued.check_stiffness(config)
+    }
 }

@@ -4,7 +4,7 @@
 //! helpers the lumped car's flight mode shares ([`crate::unilateral`]).
 
 use crate::config::PassageConfig;
-use crate::driver::{SteadyLapDriver, check_general, check_ring, general_words};
+use crate::driver::{SteadyLapDriver, check_general, check_ring, general_words, stiffness_of};
 use crate::error::PassageError;
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{Lap, LapRequest, LapRun, WheelContact, load_statistics};
@@ -272,6 +272,12 @@ impl SteadyLapDriver for WheeledQuarterDriver {
     fn describe(&self, config: &PassageConfig) -> &'static str {
         general_words(config)
     }
+    fn check_stiffness(&self, config: &PassageConfig) -> Result<(), PassageError> {
+        let flat = check_ring(config)?;
+        let model =
+            WheeledQuarterModel::new(self.car, &flat, config.speed, config.gravity, self.contact)?;
+        stiffness_of(&model, config)
+    }
 }
 
 /// The half car with a wheel and tyre per axle on the event-aware integrator.
@@ -340,5 +346,11 @@ impl SteadyLapDriver for WheeledHalfDriver {
 
     fn describe(&self, config: &PassageConfig) -> &'static str {
         general_words(config)
+    }
+    fn check_stiffness(&self, config: &PassageConfig) -> Result<(), PassageError> {
+        let flat = check_ring(config)?;
+        let model =
+            WheeledHalfModel::new(self.car, &flat, config.speed, config.gravity, self.contact)?;
+        stiffness_of(&model, config)
     }
 }

@@ -5,7 +5,7 @@ use super::ring::initial_ring_with_warnings;
 use super::traffic::FleetPlan;
 use crate::pass_theory::PassTheory;
 use crate::road_laws::RoadLaws;
-use crate::solver::{integrator_options, steady_settings};
+use crate::solver::{check_stiffness, integrator_options, steady_settings};
 use washboard_error::{Error, ScenarioError};
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, PassageMode, Vehicle};
@@ -310,6 +310,7 @@ impl MultipassPlan {
         let choice = driver_choice(s);
         let passage = Passage::new(&vehicle, passage_config(s), choice)
             .map_err(|e| invalid("vehicle", e.to_string()))?;
+        check_stiffness(&passage, &s.solver).map_err(|e| invalid("vehicle", e))?;
         if passage.static_loads().iter().any(|l| !l.is_finite()) {
             return Err(invalid("gravity", "the static wheel loads are not finite"));
         }

@@ -5,6 +5,7 @@
 
 use washboard_error::Error;
 use washboard_integrator::{Method, Options};
+use washboard_passage::{Passage, PassageMode};
 use washboard_road::HarmonicRoad;
 use washboard_scenario::{ProfileSpec, Scenario, SolverMethod, SolverSpec, VehicleSpec};
 use washboard_vehicle::QuarterCar;
@@ -58,4 +59,14 @@ pub fn quarter_car_on_harmonic_road(s: &Scenario) -> Result<(QuarterCar, Harmoni
             phase,
         },
     ))
+}
+
+/// The stiffness test of the first vehicle's periodic search, made here
+/// ([`Passage::check_stiffness`]) where a periodic search runs (`solver.passage` periodic or
+/// auto; a transient passage makes none), so that `check` refuses what `run` would.
+pub(crate) fn check_stiffness(passage: &Passage, solver: &SolverSpec) -> Result<(), String> {
+    match crate::multipass::passage_mode(solver) {
+        PassageMode::Transient { .. } => Ok(()),
+        _ => passage.check_stiffness().map_err(|e| e.to_string()),
+    }
 }

@@ -267,12 +267,15 @@ impl FleetPlan {
                         speed: v,
                         ..*plan.passage.config()
                     };
-                    let p = Passage::new(&model, config, choice).map_err(|e| {
+                    let at_end = |message: String| {
                         Error::Invalid(ScenarioError::new(
                             format!("traffic.classes[{i}].speed.{end}"),
-                            e.to_string(),
+                            message,
                         ))
-                    })?;
+                    };
+                    let p =
+                        Passage::new(&model, config, choice).map_err(|e| at_end(e.to_string()))?;
+                    crate::solver::check_stiffness(&p, &one.solver).map_err(at_end)?;
                     pieces = pieces.max(p.exact_subintervals().unwrap_or(1));
                 }
             }

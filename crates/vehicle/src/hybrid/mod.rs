@@ -35,7 +35,9 @@ pub use contact::{AxleMode, FlightCount, count_flights, free_length};
 pub use half::{HalfCarModel, MAX_MODE_SWEEPS};
 pub use harmonic::{HarmonicSteadyState, Regime, harmonic_steady_state};
 pub use lumped_flight::LumpedFlightModel;
-pub use periodic::{MAX_STEPS_PER_PERIOD, SteadySettings, SteadyState, periodic_steady_state};
+pub use periodic::{
+    MAX_STEPS_PER_PERIOD, SteadySettings, SteadyState, check_stiffness, periodic_steady_state,
+};
 pub use quarter::QuarterCarModel;
 pub use wheeled_half::{WheeledHalfModel, wheeled_half_static_loads};
 pub use wheeled_quarter::WheeledQuarterModel;

@@ -152,8 +152,10 @@ where
 }
 
 /// [`HybridError::Stiff`] when the stability limit alone needs more than
-/// [`MAX_STEPS_PER_PERIOD`] steps per period of `sys`.
-pub(super) fn check_stiffness<S, const N: usize>(
+/// [`MAX_STEPS_PER_PERIOD`] steps per period [s] of `sys` under `opts` (the test
+/// [`periodic_steady_state`] makes before its first period; it reads the system's fastest rate,
+/// the period and the method, nothing of the motion, so a caller can make it before any work).
+pub fn check_stiffness<S, const N: usize>(
     sys: &S,
     period: f64,
     opts: &Options,
