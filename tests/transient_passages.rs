@@ -223,3 +223,113 @@ fn a_failed_run_keeps_its_tables_and_auto_runs_past_the_failure() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&dir_auto);
 }
+
+/// The passenger-car corner (washboard-saturation) with d = 300 N s/m: its wheel flies from
+/// vehicle 29 and bounces irregularly from vehicle 31 (under `periodic` the run stops there).
+fn bouncing_corner(vehicles: usize) -> Value {
+    let path = format!(
+        "{}/scenarios/washboard-saturation.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["vehicle"]["suspension"]["damping"] = json!(300.0);
+    v["study"]["vehicles"] = json!(vehicles);
+    v
+}
+
+/// The full-size check, at full size (about 1.5 s on the release CLI, 45 of the 200
+/// passages transient, 172 flying): the d = 300 N s/m corner runs to 200 vehicles without
+/// stopping under `auto`, every vehicle recorded.
+#[test]
+fn the_bouncing_corner_runs_to_200_vehicles() {
+    let dir = out_dir("corner-200");
+    let report = run_in(&dir, &bouncing_corner(200), false).unwrap();
+    assert_eq!(report.summary["status"], "completed");
+    let transient = transient_column(&dir);
+    assert_eq!(transient.len(), 200);
+    let count = transient.iter().filter(|t| **t == 1.0).count() as u64;
+    assert!(count >= 1, "some passages are transient");
+    assert_eq!(report.summary["transient_passages"]["count"], json!(count));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Killed (SIGKILL) mid-run after passages with flights and transient ones, then resumed from
+/// its checkpoint: every table is the uninterrupted run's, byte for byte.
+#[cfg(unix)]
+#[test]
+fn a_run_killed_mid_way_resumes_identically_with_flights_and_transient_passages() {
+    use std::process::{Command, Stdio};
+    let tmp = out_dir("killed");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let file = tmp.join("corner.json");
+    std::fs::write(&file, bouncing_corner(120).to_string()).unwrap();
+    let bin = env!("CARGO_BIN_EXE_washboard");
+    let run = |out: &Path, resume: bool| {
+        let mut c = Command::new(bin);
+        c.arg("run").arg(&file).arg("--out").arg(out);
+        if resume {
+            c.arg("--resume");
+        }
+        c.stdout(Stdio::null()).stderr(Stdio::null());
+        c
+    };
+    let full = tmp.join("full");
+    assert!(run(&full, false).status().unwrap().success());
+    let part = tmp.join("part");
+    let mut child = run(&part, false).spawn().unwrap();
+    let rows = part.join("checkpoint_rows.jsonl");
+    // past vehicle 40: flights from 29, transient passages from 31
+    while std::fs::read_to_string(&rows).map_or(0, |t| t.lines().count()) < 42 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before the kill"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!part.join("summary.json").exists(), "killed mid-run");
+    assert!(run(&part, true).status().unwrap().success());
+    let passes = std::fs::read_to_string(full.join("passes.csv")).unwrap();
+    assert!(passes.lines().next().unwrap().ends_with(",transient"));
+    for name in [
+        "passes.csv",
+        "cascade.csv",
+        "road_final.csv",
+        "checkpoint_rows.jsonl",
+    ] {
+        let read = |d: &Path| std::fs::read(d.join(name)).unwrap();
+        assert!(
+            read(&full) == read(&part),
+            "{name} differs after the resume"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+}
+
+/// The other full-size check, at full size (about 1.5 s on the release CLI): the
+/// linear car of gravel-road-random (300 kg on 30 kN/m and 1.5 kN s/m, 20 cm patch, at
+/// 15 m/s) alone on its ISO 8608 class C road runs 300 passes without stopping.
+#[test]
+fn the_random_road_car_runs_300_passes() {
+    let path = format!(
+        "{}/scenarios/gravel-road-random.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let car = v["traffic"]["classes"][0]["vehicle"].clone();
+    let map = v.as_object_mut().unwrap();
+    map.remove("traffic");
+    map.insert("vehicle".into(), car);
+    map.insert("speed".into(), json!(15.0));
+    map.insert(
+        "study".into(),
+        json!({ "type": "multipass", "vehicles": 300, "harmonics": 10 }),
+    );
+    let dir = out_dir("random-300");
+    let report = run_in(&dir, &v, false).unwrap();
+    assert_eq!(report.summary["status"], "completed");
+    let passes = std::fs::read_to_string(dir.join("passes.csv")).unwrap();
+    assert_eq!(passes.lines().count(), 1 + 1 + 300);
+    let _ = std::fs::remove_dir_all(&dir);
+}
