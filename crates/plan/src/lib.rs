@@ -22,6 +22,7 @@ pub mod ring;
 pub mod road_laws;
 pub mod scales;
 pub mod scaling;
+mod short_wave;
 pub mod solver;
 pub mod stability;
 mod study_plans;

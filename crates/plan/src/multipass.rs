@@ -3,10 +3,13 @@
 
 use super::ring::initial_ring_with_warnings;
 use super::traffic::FleetPlan;
+use crate::invalid;
 use crate::pass_theory::PassTheory;
 use crate::road_laws::RoadLaws;
+pub use crate::short_wave::ShortWave;
+use crate::short_wave::short_wave;
 use crate::solver::{check_stiffness, integrator_options, steady_settings};
-use washboard_error::{Error, ScenarioError};
+use washboard_error::Error;
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, PassageMode, Vehicle};
 use washboard_road::{ContactPatch, DeformationLaw, Deposition, LoadBasis, RigidWheel, Ring};
@@ -16,23 +19,6 @@ use washboard_scenario::{
 };
 use washboard_spectrum::{Analyser, Harmonic};
 use washboard_vehicle::{Suspension, WheeledHalfCar, WheeledQuarterCar};
-
-/// The linear per-pass growth factor `|1 + p G(k) T(k)|` ([`crate::pass_theory`]; a fleet's
-/// share-weighted geometric mean) at its largest over the resolved wavenumbers of the ring
-/// (bins 1..=N/2), with where it lies.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ShortWave {
-    /// The largest growth factor [-].
-    pub max_growth_factor: f64,
-    /// Its wavenumber [rad/m].
-    pub wavenumber: f64,
-    /// Its FFT bin.
-    pub bin: usize,
-    /// True when it lies at the Nyquist bin N/2.
-    pub at_nyquist: bool,
-    /// The growth factor at the base wavenumber [-].
-    pub base_growth_factor: f64,
-}
 
 /// Everything a multipass campaign runs on.
 #[derive(Debug, Clone)]
@@ -189,44 +175,6 @@ pub fn vehicle_warnings(vehicle: &VehicleSpec) -> Vec<String> {
     out
 }
 
-fn short_wave(
-    s: &Scenario,
-    linear: &LinearVehicle,
-    laws: &RoadLaws,
-    envelope: f64,
-) -> Result<ShortWave, String> {
-    let theory = PassTheory::single(
-        linear,
-        s.speed,
-        s.vehicle.contact_length(),
-        s.deformation.p(),
-        s.road.spacing(),
-    )
-    .with_laws(laws)
-    .with_envelope(envelope);
-    ShortWave::of(&theory, s)
-}
-
-impl ShortWave {
-    /// The report of `theory` over the ring of `s`: its per-pass growth factor
-    /// ([`PassTheory::growth`]) at its largest over bins 1..=N/2 and at the base wavenumber.
-    ///
-    /// # Errors
-    /// A gain that does not exist (named with its class).
-    pub fn of(theory: &PassTheory<'_>, s: &Scenario) -> Result<Self, String> {
-        let m = theory
-            .max_over_ring(s.road.samples(), s.road.wavenumber(), |t, k| t.growth(k))
-            .map_err(|e| format!("short-wave growth: {e}"))?;
-        Ok(Self {
-            max_growth_factor: m.max,
-            wavenumber: m.wavenumber,
-            bin: m.bin,
-            at_nyquist: m.at_nyquist,
-            base_growth_factor: m.base,
-        })
-    }
-}
-
 /// The passage kind a scenario's solver settings ask for.
 pub fn passage_mode(solver: &SolverSpec) -> PassageMode {
     let approach_laps = solver.approach_laps;
@@ -235,10 +183,6 @@ pub fn passage_mode(solver: &SolverSpec) -> PassageMode {
         PassageChoice::Transient => PassageMode::Transient { approach_laps },
         PassageChoice::Auto => PassageMode::Auto { approach_laps },
     }
-}
-
-fn invalid(path: &str, message: impl Into<String>) -> Error {
-    Error::Invalid(ScenarioError::new(path, message))
 }
 
 /// The passage's model of the scenario's vehicle (a half car needs inertia here).
