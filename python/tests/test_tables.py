@@ -60,6 +60,16 @@ def test_tables_equal_the_cli_bit_for_bit_with_and_without_out(cli, root, tmp_pa
     assert passes["class"].iloc[0] == "initial"
     # harmonic j's wavelength is λ/j of the profile's λ = 2π m
     assert bits_equal(with_out.wavelengths, 2 * np.pi / np.arange(1, 11))
+    # absolute amplitudes [mm]: the normalised ones times the profile's amplitude û = 1 m (the
+    # initial road is û cos(2πx/λ), so its base harmonic is û; 1e-9 allows the DFT's round-off),
+    # equal to cascade.csv's mm columns (1e-12: the same product, rounded once more)
+    mm = with_out.amplitudes_mm
+    assert np.isclose(mm[0, 0], 1000.0, rtol=1e-9, atol=0)
+    assert np.allclose(mm, with_out.amplitudes * 1000.0, rtol=1e-9, atol=0)
+    cascade = with_out.cascade
+    for j in range(1, 11):
+        (name,) = [c for c in cascade.columns if c.startswith(f"A{j}_mm_at_")]
+        assert np.allclose(cascade[name], mm[:, j - 1], rtol=1e-12, atol=0), name
 
 
 def test_without_pandas_the_tables_are_record_arrays(root, monkeypatch):

@@ -68,6 +68,10 @@ class Result:
     ) -> None:
         self.summary: Dict[str, Any] = summary
         self.out_dir: Optional[str] = None if out_dir is None else os.fspath(out_dir)
+        # The summary's base wavelength (written by the run) wins over one given by the caller.
+        harmonics = summary.get("harmonics")
+        if isinstance(harmonics, dict) and harmonics.get("base_wavelength_m") is not None:
+            wavelength = float(harmonics["base_wavelength_m"])
         self.wavelength: Optional[float] = wavelength
         self.road_x: Optional[np.ndarray] = road_x
         self.road_u: Optional[np.ndarray] = road_u
@@ -129,6 +133,17 @@ class Result:
             return None
         return self.wavelength / np.arange(1, self.harmonics + 1, dtype=np.float64)
 
+    @property
+    def amplitudes_mm(self) -> Optional[np.ndarray]:
+        """multipass: (K + 1, H) absolute amplitudes [mm]: `amplitudes` (normalised by the
+        initial road's base amplitude) times the summary's `harmonics.reference_amplitude_m`,
+        as `cascade.csv`'s `A{j}_mm_at_…` columns; None without them."""
+        harmonics = self.summary.get("harmonics")
+        reference = harmonics.get("reference_amplitude_m") if isinstance(harmonics, dict) else None
+        if self.amplitudes is None or reference is None:
+            return None
+        return self.amplitudes * float(reference) * 1e3
+
     def _frame(self, name: str) -> Any:
         columns = self._tables[name]
         return None if columns is None else _tables.frame(columns)
@@ -156,8 +171,9 @@ class Result:
 
     def to_xarray(self) -> Any:
         """multipass: an `xarray.Dataset` with dimensions `vehicle` (0 = the initial road …
-        K) and `wavelength` [m] (harmonic j at λ/j): `amplitude` [-] and `phase` [rad] of each
-        harmonic, and every numeric column of `passes.csv` over `vehicle`.
+        K) and `wavelength` [m] (harmonic j at λ/j): `amplitude` [-], `amplitude_mm` [mm] and
+        `phase` [rad] of each harmonic, and every numeric column of `passes.csv` over
+        `vehicle`.
 
         Raises:
             ImportError: xarray is not installed (the same data are in `cascade`/`passes`).
@@ -182,6 +198,8 @@ class Result:
             "amplitude": (("vehicle", "wavelength"), self.amplitudes),
             "phase": (("vehicle", "wavelength"), self.phases),
         }
+        if self.amplitudes_mm is not None:
+            data["amplitude_mm"] = (("vehicle", "wavelength"), self.amplitudes_mm)
         passes = self._tables["passes.csv"]
         if passes is not None:
             for name, column in _tables.numbers(passes).items():
