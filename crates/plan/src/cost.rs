@@ -7,8 +7,10 @@
 //! - `hb_validation`: grid points × (`harmonics` + `mhb_harmonics`), each point one time-domain
 //!   steady state and one Newton solve of the multi-harmonic balance (milliseconds each): the
 //!   limit of 1 000 000 is minutes on two cores;
-//! - `multipass`: ring samples (memory: ~300 bytes a sample, a 2²⁴-sample ring reached 5 GB;
-//!   limit 2²¹ = 2 097 152 samples, ~0.6 GB) and ring samples × sub-steps per sample × vehicles
+//! - `multipass`: ring samples (memory: at most [`RING_BYTES_PER_SAMPLE`] = 650 bytes a sample
+//!   held at once by the plan, the campaign and the output files — 568 measured by
+//!   `tests/memory_limits.rs`, 655 in the resident size of a 2²¹-sample CLI run; limit
+//!   2²¹ = 2 097 152 samples, ~1.4 GB) and ring samples × sub-steps per sample × vehicles
 //!   (time: the fig7 study runs 2·10⁵ in ~0.1 s on the exact path, the general path ~20 times
 //!   slower; limit 10⁹). The exact path's sub-steps per sample exceed 1 only where it splits a
 //!   half knot interval that is long against the car's periods (very low speed or very long
@@ -26,6 +28,14 @@ pub const MAP_POINTS_MAX: u64 = 2_000_000;
 pub const VALIDATION_WORK_MAX: u64 = 1_000_000;
 /// Most ring samples of a `multipass`.
 pub const RING_SAMPLES_MAX: u64 = 1 << 21;
+/// Peak bytes a multipass run holds per ring sample: the plan, the campaign's state and
+/// buffers and the output files in memory (568 measured by `tests/memory_limits.rs`, which
+/// fails above this figure; 655 in a CLI run's resident size at 2²¹ samples).
+pub const RING_BYTES_PER_SAMPLE: u64 = 650;
+/// Peak bytes a multipass run holds per snapshot sample: the snapshot itself (8), its columns
+/// of `roads.csv` and its OpenCRG file in memory (97 measured by `tests/memory_limits.rs`,
+/// which fails above this figure).
+pub const SNAPSHOT_BYTES_PER_SAMPLE: u64 = 110;
 /// Most ring samples × sub-steps per sample × vehicles of a `multipass`.
 pub const PASS_WORK_MAX: u64 = 1_000_000_000;
 /// Most pieces per half knot interval of the exact path's event search: each lap then costs
@@ -35,8 +45,9 @@ pub const EXACT_PIECES_MAX: u64 = 10_000;
 /// `n^(b−1)` are summed one by one (one `powf` each, ~20 ns: 10⁹ is ~20 s); without a decay
 /// the weights are M and cost nothing.
 pub const DECAY_TERMS_MAX: u64 = 1_000_000_000;
-/// Largest number of road samples kept as snapshots (`study.snapshot_every`): 8 bytes each in
-/// memory and about 25 in `roads.csv`, so 2·10⁷ is 160 MB held and 0.5 GB written.
+/// Largest number of road samples kept as snapshots (`study.snapshot_every`): at most
+/// [`SNAPSHOT_BYTES_PER_SAMPLE`] = 110 bytes each held at once (the samples, their `roads.csv`
+/// columns and OpenCRG files), so 2·10⁷ is ~2.2 GB at the limit, about 1 GB of it written.
 pub const SNAPSHOT_SAMPLES_MAX: u64 = 20_000_000;
 
 /// Most speeds × wavelengths × classes of a `stability` study.
