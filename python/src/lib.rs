@@ -67,8 +67,8 @@ fn load(
 /// The final road: sample positions x [m] and elevations u [m].
 type RoadArrays = (Vec<f64>, Vec<f64>);
 
-/// The tables a study writes that the Python result holds, as text (read before a temporary
-/// folder is removed): multipass `cascade.csv`, `passes.csv`, `spectrum.csv`; steady state
+/// The tables a study writes that the Python result holds, as text (from the output folder, or
+/// from memory without one): multipass `cascade.csv`, `passes.csv`, `spectrum.csv`; steady state
 /// `force.csv`; HB validation `validation.csv`. A study writes some of them.
 const TABLES: [&str; 5] = [
     "cascade.csv",
@@ -82,61 +82,71 @@ const TABLES: [&str; 5] = [
 /// [`TABLES`] the study wrote.
 type RunOutput = (Value, Option<RoadArrays>, Vec<Option<String>>);
 
-/// The one call into the library's run API: runs the study, writes its files into `out`, and
-/// returns the summary, the final road when the study makes one (`road_final.csv`) and the
-/// per-vehicle tables.
-fn run_study(scenario: &Scenario, out: &Path) -> Result<RunOutput, Error> {
+/// The final road from the text of `road_final.csv` (`x,u` per line after the header; every
+/// float in its shortest round-trip form, so parsing gives the bits); `path` names it in errors.
+fn road_of(text: &str, path: &Path) -> Result<RoadArrays, Error> {
+    let mut x = Vec::new();
+    let mut u = Vec::new();
+    for line in text.lines().skip(1).filter(|l| !l.is_empty()) {
+        let mut cells = line.split(',').map(str::parse::<f64>);
+        match (cells.next(), cells.next()) {
+            (Some(Ok(xi)), Some(Ok(ui))) => {
+                x.push(xi);
+                u.push(ui);
+            }
+            _ => {
+                return Err(Error::RoadLine {
+                    path: path.to_path_buf(),
+                    line: line.to_string(),
+                });
+            }
+        }
+    }
+    Ok((x, u))
+}
+
+/// The summary, the final road and [`TABLES`] of a run, from a way to read a file's text.
+fn run_output(summary: Value, read: impl Fn(&str) -> Option<String>) -> Result<RunOutput, Error> {
+    let road = read("road_final.csv")
+        .map(|text| road_of(&text, Path::new("road_final.csv")))
+        .transpose()?;
+    let tables = TABLES.iter().map(|name| read(name)).collect();
+    Ok((summary, road, tables))
+}
+
+/// Runs the study the CLI's way: writes its files into `out` (with its checkpoint), and
+/// returns the summary, the final road when the study makes one and the tables, read back.
+fn run_into(scenario: &Scenario, out: &Path) -> Result<RunOutput, Error> {
     let options = washboard::runner::RunOptions {
         out: Some(out.to_path_buf()),
         ..Default::default()
     };
     let report = washboard::runner::run(scenario, &options)?;
-    let road_file = report.out_dir.join("road_final.csv");
-    let road = if road_file.is_file() {
-        // The CSV holds every float in its shortest round-trip form: parsing gives the bits.
-        let text = std::fs::read_to_string(&road_file).map_err(|e| Error::io(&road_file, e))?;
-        let mut x = Vec::new();
-        let mut u = Vec::new();
-        for line in text.lines().skip(1).filter(|l| !l.is_empty()) {
-            let mut cells = line.split(',').map(str::parse::<f64>);
-            match (cells.next(), cells.next()) {
-                (Some(Ok(xi)), Some(Ok(ui))) => {
-                    x.push(xi);
-                    u.push(ui);
-                }
-                _ => {
-                    return Err(Error::RoadLine {
-                        path: road_file.to_path_buf(),
-                        line: line.to_string(),
-                    });
-                }
-            }
-        }
-        Some((x, u))
-    } else {
-        None
-    };
-    let tables = TABLES
-        .iter()
-        .map(|name| std::fs::read_to_string(report.out_dir.join(name)).ok())
-        .collect();
-    Ok((report.summary, road, tables))
+    let dir = report.out_dir;
+    run_output(report.summary, |name| {
+        std::fs::read_to_string(dir.join(name)).ok()
+    })
 }
 
-/// A fresh temporary folder for a run without `out`.
-fn temporary_folder() -> PathBuf {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static COUNT: AtomicUsize = AtomicUsize::new(0);
-    std::env::temp_dir().join(format!(
-        "washboard-py-{}-{}",
-        std::process::id(),
-        COUNT.fetch_add(1, Ordering::Relaxed)
-    ))
+/// Runs the study in memory (no folder, no checkpoint): the same summary and files as
+/// [`run_into`] writes ([`washboard::runner::render`]), taken from memory.
+fn run_in_memory(scenario: &Scenario) -> Result<RunOutput, Error> {
+    let plan = washboard::runner::plan(scenario, false)?;
+    let start = std::time::Instant::now();
+    let result = washboard::studies::compute(&plan, &washboard::studies::Compute::default())?;
+    let rendered = washboard::runner::render(scenario, &result, start.elapsed().as_secs_f64())?;
+    let files = rendered.files;
+    run_output(rendered.summary, |name| {
+        files
+            .iter()
+            .find(|f| f.name == name)
+            .and_then(|f| String::from_utf8(f.contents.clone()).ok())
+    })
 }
 
 /// Runs a scenario (GIL released). Returns `(summary JSON text, road x or None, road u or None,
 /// output folder or None, [the text of each of TABLES or None], the profile's base wavelength
-/// λ [m])`; without `out` the files go to a temporary folder that is removed.
+/// λ [m])`; without `out` the study runs in memory and nothing is written.
 #[pyfunction]
 #[pyo3(signature = (source, is_file, overrides, out=None, allow_outside_paths=false))]
 #[allow(clippy::type_complexity)]
@@ -157,12 +167,10 @@ fn run<'py>(
 )> {
     let result = py.detach(|| {
         let scenario = load(source, is_file, &overrides, allow_outside_paths)?;
-        let folder = out.clone().unwrap_or_else(temporary_folder);
-        let result = run_study(&scenario, &folder);
-        if out.is_none() {
-            let _ = std::fs::remove_dir_all(&folder);
-        }
-        let (summary, road, tables) = result?;
+        let (summary, road, tables) = match &out {
+            Some(folder) => run_into(&scenario, folder)?,
+            None => run_in_memory(&scenario)?,
+        };
         let text = serde_json::to_string(&summary)?;
         Ok::<_, Error>((text, road, tables, scenario.road.profile.wavelength()))
     });

@@ -72,6 +72,15 @@ def test_tables_equal_the_cli_bit_for_bit_with_and_without_out(cli, root, tmp_pa
         assert np.allclose(cascade[name], mm[:, j - 1], rtol=1e-12, atol=0), name
 
 
+def test_without_out_nothing_is_written(root, tmp_path, monkeypatch):
+    """Without `out` the study runs in memory: no folder appears, not even a temporary one."""
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    monkeypatch.chdir(tmp_path)
+    r = washboard.run(root / "scenarios" / "fig7-bilinear.json", overrides=FIG7_SETS)
+    assert r.out_dir is None and r.summary["status"] == "completed"
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_without_pandas_the_tables_are_record_arrays(root, monkeypatch):
     scenario = root / "scenarios" / "fig7-bilinear.json"
     framed = washboard.run(scenario, overrides=FIG7_SETS)

@@ -212,18 +212,32 @@ pub fn write(
     write_into(scenario, result, &folder, elapsed_s)
 }
 
-fn write_into(
+/// A computed result as its output folder holds it, made in memory: the summary, every file
+/// (the report page included; `summary.json` is [`crate::summary_json::to_text`] of `summary`)
+/// and the warnings.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    /// The full `summary.json` contents.
+    pub summary: Value,
+    /// The study's files and `report.html`, in writing order.
+    pub files: Vec<OutputFile>,
+    /// Warnings (also in the summary).
+    pub warnings: Vec<String>,
+}
+
+/// Makes what [`write`] writes, without touching the disk; `elapsed_s` [s] goes into the
+/// summary. The library's in-memory path (`washboard::run`, the Python package without `out`)
+/// and the CLI's folder get the same bytes from it.
+pub fn render(
     scenario: &Scenario,
     result: &StudyResult,
-    folder: &OutputDir,
     elapsed_s: f64,
-) -> Result<RunReport, Error> {
+) -> Result<Rendered, Error> {
     let output = result.outputs(scenario)?;
     // Fields the study ignores come first (washboard_scenario::ignored), then the study's own warnings.
     let mut warnings = washboard_scenario::ignored::warnings(scenario);
     warnings.extend(output.warnings);
     let summary = summary(scenario, elapsed_s, output.summary, &warnings);
-    let text = crate::summary_json::to_text(&summary);
     let mut files = output.files;
     let page = crate::report::run_page(
         &summary,
@@ -231,6 +245,25 @@ fn write_into(
         &washboard_plan::identity::canonical(scenario, None),
     );
     files.push(OutputFile::text(crate::report::REPORT_FILE, page));
+    Ok(Rendered {
+        summary,
+        files,
+        warnings,
+    })
+}
+
+fn write_into(
+    scenario: &Scenario,
+    result: &StudyResult,
+    folder: &OutputDir,
+    elapsed_s: f64,
+) -> Result<RunReport, Error> {
+    let Rendered {
+        summary,
+        files,
+        warnings,
+    } = render(scenario, result, elapsed_s)?;
+    let text = crate::summary_json::to_text(&summary);
     folder.write_outputs(scenario.study.kind(), &files, text.as_bytes())?;
     Ok(RunReport {
         out_dir: folder.path().to_path_buf(),
