@@ -19,8 +19,8 @@
 
 use super::PassRecord;
 use super::metrics::PassMetrics;
-use washboard_plan::MultipassPlan;
 use washboard_plan::scaling::ScalingError;
+use washboard_plan::{MultipassPlan, TheoryError};
 use washboard_road::{DeformationLaw, LoadBasis};
 
 /// How the loads deformed the road, for the summary.
@@ -48,7 +48,7 @@ pub struct DepositionReport {
     /// Passages that clamped at least one sample.
     pub clamped_passes: usize,
     /// The pass-scaling error estimate (M > 1), or why there is none.
-    pub scaling: Option<Result<ScalingError, String>>,
+    pub scaling: Option<Result<ScalingError, TheoryError>>,
 }
 
 /// The report of a campaign's passages.

@@ -94,14 +94,15 @@ fn linear(
     // With relaxation and transport: each pass's factor of the pass theory (slope limit
     // assumed inactive).
     let theory = fleet
-        .theory(p, plan.ring.spacing())?
+        .theory(p, plan.ring.spacing())
+        .map_err(|e| e.to_string())?
         .with_diffusivity(plan.laws.diffusivity);
     // Per class and harmonic the factor 1 + z at a fixed speed (computed once).
     let mut fixed: Vec<Option<Vec<Complex64>>> = Vec::with_capacity(fleet.classes.len());
     let factor = |class: usize, speed: f64, j: usize| -> Result<Complex64, String> {
         theory
             .factor_at(class, speed, j as f64 * omega_w)
-            .map_err(|e| format!("at {speed} m/s: {e}"))
+            .map_err(|e| e.at_speed(speed).to_string())
     };
     for (i, c) in fleet.classes.iter().enumerate() {
         fixed.push(if c.speed.is_fixed() {

@@ -160,20 +160,24 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
     // Linear frequency response, harmonic by harmonic (exact for a linear vehicle).
     if plan.vehicle.is_linear() {
         let coefficients: Vec<Complex64> = initial.iter().map(|h| h.coefficient).collect();
-        let result = plan.linear.clone().and_then(|lin| {
-            linear_cascade(
-                &lin,
-                plan.speed,
-                omega_w,
-                p,
-                &seen,
-                &load,
-                &coefficients,
-                vehicles,
-                base,
-            )
+        let result = plan
+            .linear
+            .clone()
             .map_err(|e| e.to_string())
-        });
+            .and_then(|lin| {
+                linear_cascade(
+                    &lin,
+                    plan.speed,
+                    omega_w,
+                    p,
+                    &seen,
+                    &load,
+                    &coefficients,
+                    vehicles,
+                    base,
+                )
+                .map_err(|e| e.to_string())
+            });
         out.push(Prediction {
             name: "linear",
             result,
@@ -249,32 +253,38 @@ fn law_predictions(
         return vec![no_hb];
     }
     let m = plan.passes_per_vehicle;
-    let result = plan.linear.clone().and_then(|lin| {
-        let mut theory = washboard_plan::pass_theory::PassTheory::single(
-            &lin,
-            plan.speed,
-            plan.patch.length(),
-            p * m as f64,
-            plan.ring.spacing(),
-        )
-        .with_diffusivity(plan.laws.step_diffusivity(m))
-        .with_envelope(plan.envelope * m as f64);
-        theory.classes[0].transport = plan.laws.step_transport(m).flux_per_load();
-        let base = initial[0].amplitude;
-        let omega_w = plan.ring.wavenumber();
-        let mut amps = vec![Vec::with_capacity(initial.len()); vehicles + 1];
-        let mut phases = vec![Vec::with_capacity(initial.len()); vehicles + 1];
-        for (j, h) in initial.iter().enumerate() {
-            let factor = theory.factor_at(0, plan.speed, (j + 1) as f64 * omega_w)?;
-            let mut u = h.coefficient;
-            for k in 0..=vehicles {
-                amps[k].push(2.0 * u.norm() / base);
-                phases[k].push(u.arg());
-                u *= factor;
+    let result = plan
+        .linear
+        .clone()
+        .map_err(|e| e.to_string())
+        .and_then(|lin| {
+            let mut theory = washboard_plan::pass_theory::PassTheory::single(
+                &lin,
+                plan.speed,
+                plan.patch.length(),
+                p * m as f64,
+                plan.ring.spacing(),
+            )
+            .with_diffusivity(plan.laws.step_diffusivity(m))
+            .with_envelope(plan.envelope * m as f64);
+            theory.classes[0].transport = plan.laws.step_transport(m).flux_per_load();
+            let base = initial[0].amplitude;
+            let omega_w = plan.ring.wavenumber();
+            let mut amps = vec![Vec::with_capacity(initial.len()); vehicles + 1];
+            let mut phases = vec![Vec::with_capacity(initial.len()); vehicles + 1];
+            for (j, h) in initial.iter().enumerate() {
+                let factor = theory
+                    .factor_at(0, plan.speed, (j + 1) as f64 * omega_w)
+                    .map_err(|e| e.to_string())?;
+                let mut u = h.coefficient;
+                for k in 0..=vehicles {
+                    amps[k].push(2.0 * u.norm() / base);
+                    phases[k].push(u.arg());
+                    u *= factor;
+                }
             }
-        }
-        Ok((amps, phases))
-    });
+            Ok((amps, phases))
+        });
     vec![
         Prediction {
             name: "linear",

@@ -26,11 +26,13 @@ mod short_wave;
 pub mod solver;
 pub mod stability;
 mod study_plans;
+mod theory_error;
 pub mod track;
 pub mod traffic;
 
 pub use cost::{Cost, CostItem};
 pub use multipass::{MultipassPlan, ShortWave};
+pub use theory_error::TheoryError;
 
 use linear::linear_p;
 use washboard_error::{Error, ScenarioError};

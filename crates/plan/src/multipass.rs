@@ -3,12 +3,12 @@
 
 use super::ring::initial_ring_with_warnings;
 use super::traffic::FleetPlan;
-use crate::invalid;
 use crate::pass_theory::PassTheory;
 use crate::road_laws::RoadLaws;
 pub use crate::short_wave::ShortWave;
 use crate::short_wave::short_wave;
 use crate::solver::{check_stiffness, integrator_options, steady_settings};
+use crate::{TheoryError, invalid};
 use washboard_error::Error;
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_passage::{DriverChoice, LoadWindow, Passage, PassageConfig, PassageMode, Vehicle};
@@ -49,17 +49,17 @@ pub struct MultipassPlan {
     /// Represented passes per simulated passage M (`study.passes_per_vehicle`).
     pub passes_per_vehicle: usize,
     /// The pass-scaling error estimate for M > 1 (`None` for M = 1), or why there is none.
-    pub scaling: Option<Result<super::scaling::ScalingError, String>>,
+    pub scaling: Option<Result<super::scaling::ScalingError, TheoryError>>,
     /// The configured vehicle and its driver.
     pub passage: Passage,
     /// What each passage records: the periodic lap, the transient one, or the periodic one
     /// where it is found and else the transient one (`solver.passage`, `solver.approach_laps`).
     pub passage_mode: PassageMode,
     /// The linear part of the vehicle (ζ, R, c₃ dropped), or why there is none.
-    pub linear: Result<LinearVehicle, String>,
+    pub linear: Result<LinearVehicle, TheoryError>,
     /// The short-wave report, or why it cannot be computed (then it is omitted with a warning;
     /// never a reason to discard results).
-    pub short_wave: Result<ShortWave, String>,
+    pub short_wave: Result<ShortWave, TheoryError>,
     /// The identity a checkpoint must match (the run identity without `study.vehicles`).
     pub resume_identity: String,
     /// When the run ends before K vehicles.
@@ -97,7 +97,7 @@ pub fn passage_config(s: &Scenario) -> PassageConfig {
 }
 
 /// The linear part of the vehicle (ζ, R, c₃ dropped) for the analytic predictions.
-pub fn linear_part(vehicle: &VehicleSpec) -> Result<LinearVehicle, String> {
+pub fn linear_part(vehicle: &VehicleSpec) -> Result<LinearVehicle, TheoryError> {
     let lin = |s: &Suspension| Suspension::linear(s.stiffness, s.damping);
     let mut linear = *vehicle;
     match &mut linear {
@@ -109,7 +109,7 @@ pub fn linear_part(vehicle: &VehicleSpec) -> Result<LinearVehicle, String> {
             car.rear.suspension = lin(&car.rear.suspension);
         }
     }
-    crate::linear::linear_vehicle(&linear).map_err(|e| format!("linear response: {e}"))
+    crate::linear::linear_vehicle(&linear).map_err(TheoryError::LinearResponse)
 }
 
 /// The passage's vehicle of a scenario (the two-mass models where it has wheels).

@@ -41,6 +41,7 @@
 //! represented by its reference speed), and a gain that exists (an undamped resonance returns
 //! the harmonic crate's error, named with its class).
 
+use crate::TheoryError;
 use num_complex::Complex64;
 use washboard_harmonic::linear::LinearVehicle;
 use washboard_road::patch::contact_patch_factor;
@@ -177,7 +178,7 @@ impl<'a> PassTheory<'a> {
     ///
     /// # Errors
     /// A gain that does not exist (undamped resonance), naming the class.
-    pub fn change(&self, class: usize, wavenumber: f64) -> Result<Complex64, String> {
+    pub fn change(&self, class: usize, wavenumber: f64) -> Result<Complex64, TheoryError> {
         let c = &self.classes[class];
         self.change_at(class, c.speed, wavenumber)
     }
@@ -192,12 +193,12 @@ impl<'a> PassTheory<'a> {
         class: usize,
         speed: f64,
         wavenumber: f64,
-    ) -> Result<Complex64, String> {
+    ) -> Result<Complex64, TheoryError> {
         let c = &self.classes[class];
         let gain = c
             .linear
             .passage_gain(speed, wavenumber)
-            .map_err(|e| self.named(class, e))?;
+            .map_err(|e| TheoryError::Gain(e).in_class(c.name))?;
         let seen = seen_factor(wavenumber, c.contact_length);
         let window = load_factor(wavenumber, c.contact_length, self.spacing);
         // (p·f)·l: for a patch (f = l) the rounding of the earlier p·f² exactly.
@@ -237,7 +238,7 @@ impl<'a> PassTheory<'a> {
         class: usize,
         speed: f64,
         wavenumber: f64,
-    ) -> Result<Complex64, String> {
+    ) -> Result<Complex64, TheoryError> {
         let change = Complex64::new(1.0, 0.0) + self.change_at(class, speed, wavenumber)?;
         if self.diffusivity == 0.0 {
             return Ok(change);
@@ -250,7 +251,7 @@ impl<'a> PassTheory<'a> {
     ///
     /// # Errors
     /// As [`PassTheory::change`].
-    pub fn growth(&self, wavenumber: f64) -> Result<f64, String> {
+    pub fn growth(&self, wavenumber: f64) -> Result<f64, TheoryError> {
         if let [c] = self.classes.as_slice() {
             return Ok(self.factor_at(0, c.speed, wavenumber)?.norm());
         }
@@ -267,7 +268,7 @@ impl<'a> PassTheory<'a> {
     ///
     /// # Errors
     /// As [`PassTheory::change`].
-    pub fn mean_square_change(&self, wavenumber: f64) -> Result<f64, String> {
+    pub fn mean_square_change(&self, wavenumber: f64) -> Result<f64, TheoryError> {
         let mut sum = 0.0;
         for (i, c) in self.classes.iter().enumerate() {
             sum += c.share * self.change(i, wavenumber)?.norm_sqr();
@@ -284,8 +285,8 @@ impl<'a> PassTheory<'a> {
         &self,
         samples: usize,
         base: f64,
-        value: impl Fn(&Self, f64) -> Result<f64, String>,
-    ) -> Result<ModeMax, String> {
+        value: impl Fn(&Self, f64) -> Result<f64, TheoryError>,
+    ) -> Result<ModeMax, TheoryError> {
         let ks = washboard_spectrum::wavenumbers(samples, self.spacing);
         let mut best = (f64::NEG_INFINITY, 0usize);
         for (m, &k) in ks.iter().enumerate().skip(1) {
@@ -295,9 +296,7 @@ impl<'a> PassTheory<'a> {
             }
         }
         if best.1 == 0 {
-            return Err(format!(
-                "a ring of {samples} samples resolves no wavenumber"
-            ));
+            return Err(TheoryError::NoWavenumber { samples });
         }
         Ok(ModeMax {
             max: best.0,
@@ -313,18 +312,11 @@ impl<'a> PassTheory<'a> {
     ///
     /// # Errors
     /// As [`PassTheory::change`].
-    pub fn rms_change(&self, wavenumber: f64) -> Result<f64, String> {
+    pub fn rms_change(&self, wavenumber: f64) -> Result<f64, TheoryError> {
         if let [_] = self.classes.as_slice() {
             return Ok(self.change(0, wavenumber)?.norm());
         }
         Ok(self.mean_square_change(wavenumber)?.sqrt())
-    }
-
-    fn named(&self, class: usize, e: impl std::fmt::Display) -> String {
-        match self.classes[class].name {
-            "" => e.to_string(),
-            name => format!("class `{name}`: {e}"),
-        }
     }
 }
 

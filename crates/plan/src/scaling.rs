@@ -21,6 +21,7 @@
 //! is 1.30e-2, 5.19e-2, 0.117, 0.247 where the base's measured error against M = 1 is 1.09e-2,
 //! 4.18e-2, 8.80e-2, 0.165; the maximum over all wavenumbers is ten times larger there).
 
+use crate::TheoryError;
 use crate::pass_theory::PassTheory;
 use washboard_scenario::{DeformationSpec, Scenario};
 
@@ -60,19 +61,19 @@ pub struct ScalingError {
 /// one vehicle).
 pub fn estimate(
     s: &Scenario,
-    theory: Result<&PassTheory<'_>, &String>,
+    theory: Result<&PassTheory<'_>, &TheoryError>,
     vehicles: usize,
     passes_per_vehicle: usize,
-) -> Result<ScalingError, String> {
+) -> Result<ScalingError, TheoryError> {
     let DeformationSpec::Linear { .. } = s.deformation else {
-        return Err("the power law has no linear growth factor to bound it by".into());
+        return Err(TheoryError::PowerLaw);
     };
     let theory = theory.map_err(Clone::clone)?;
     let rms = theory
         .max_over_ring(s.road.samples(), s.road.wavenumber(), |t, k| {
             t.rms_change(k)
         })
-        .map_err(|e| format!("passage gain: {e}"))?;
+        .map_err(|e| TheoryError::PassageGain(Box::new(e)))?;
     let m = passes_per_vehicle as f64;
     let per_step = |z: f64| m * (m - 1.0) * z * z / 2.0;
     Ok(ScalingError {
@@ -88,7 +89,7 @@ pub fn estimate(
 
 /// The warning for a run with pass scaling, if it needs one: an estimate above
 /// [`SCALING_ERROR_WARNING`], or no estimate at all.
-pub fn warning(estimate: &Result<ScalingError, String>) -> Option<String> {
+pub fn warning(estimate: &Result<ScalingError, TheoryError>) -> Option<String> {
     match estimate {
         Ok(e) if e.passes_per_vehicle > 1 && e.total > SCALING_ERROR_WARNING => Some(format!(
             "study.passes_per_vehicle = {}: each simulated passage stands for {} with its loads held fixed; the largest per-pass change |g - 1| = {:.3e} (wavelength {:.6} m) gives an estimated relative cascade error K·M(M-1)|g-1|²/2 = {:.3e} > {SCALING_ERROR_WARNING:e} ({:.3e} at the base wavelength): lower passes_per_vehicle",

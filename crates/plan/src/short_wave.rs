@@ -1,6 +1,7 @@
 //! The short-wave report of a multipass plan: the linear per-pass growth factor at its largest
 //! over the ring's resolved modes, and at the base wavenumber.
 
+use crate::TheoryError;
 use crate::pass_theory::PassTheory;
 use crate::road_laws::RoadLaws;
 use washboard_harmonic::linear::LinearVehicle;
@@ -29,7 +30,7 @@ pub(crate) fn short_wave(
     linear: &LinearVehicle,
     laws: &RoadLaws,
     envelope: f64,
-) -> Result<ShortWave, String> {
+) -> Result<ShortWave, TheoryError> {
     let theory = PassTheory::single(
         linear,
         s.speed,
@@ -48,10 +49,10 @@ impl ShortWave {
     ///
     /// # Errors
     /// A gain that does not exist (named with its class).
-    pub fn of(theory: &PassTheory<'_>, s: &Scenario) -> Result<Self, String> {
+    pub fn of(theory: &PassTheory<'_>, s: &Scenario) -> Result<Self, TheoryError> {
         let m = theory
             .max_over_ring(s.road.samples(), s.road.wavenumber(), |t, k| t.growth(k))
-            .map_err(|e| format!("short-wave growth: {e}"))?;
+            .map_err(|e| TheoryError::ShortWave(Box::new(e)))?;
         Ok(Self {
             max_growth_factor: m.max,
             wavenumber: m.wavenumber,

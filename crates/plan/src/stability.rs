@@ -159,7 +159,7 @@ fn class(
     let vehicle = &one.vehicle;
     let laws = RoadLaws::new(&one.deposition.laws, one.deposition.load)?;
     let (_, envelope) = crate::rigid_wheel::rigid_wheel_of(one, vehicle.mass() * one.gravity, 1)?;
-    let linear = linear_part(vehicle).map_err(|e| invalid(path, e))?;
+    let linear = linear_part(vehicle).map_err(|e| invalid(path, e.to_string()))?;
     if !vehicle.is_linear() {
         warnings.push(format!(
             "{path}: the stability of a flat road uses the suspension's linear part (bilinear, friction and cubic terms dropped)"

@@ -28,6 +28,7 @@
 //! `cᵢ(D) ≤ D·sᵢ` with the counts summing to D gives `cᵢ(D) = D·sᵢ` exactly, the deficits
 //! return to 0 and the pattern repeats with period D.
 
+use crate::TheoryError;
 use crate::pass_theory::{PassTheory, TheoryClass};
 use crate::road_laws::RoadLaws;
 use rand_chacha::ChaCha8Rng;
@@ -78,7 +79,7 @@ pub struct ClassPlan {
     /// Sum of its static wheel loads [N].
     pub static_total: f64,
     /// The linear part of its vehicle (for the fleet's linear prediction), or why there is none.
-    pub linear: Result<LinearVehicle, String>,
+    pub linear: Result<LinearVehicle, TheoryError>,
     /// Most pieces per half knot interval of the exact path over its speeds (1 on the general
     /// integrator).
     pub pieces: usize,
@@ -321,15 +322,15 @@ impl FleetPlan {
     ///
     /// # Errors
     /// A class without a linear part (why, named with the class).
-    pub fn theory(&self, p: f64, spacing: f64) -> Result<PassTheory<'_>, String> {
+    pub fn theory(&self, p: f64, spacing: f64) -> Result<PassTheory<'_>, TheoryError> {
         let classes = self
             .classes
             .iter()
             .map(|c| {
-                let linear = c
-                    .linear
-                    .as_ref()
-                    .map_err(|e| format!("class `{}`: {e}", c.name))?;
+                let linear = c.linear.as_ref().map_err(|e| TheoryError::Class {
+                    name: c.name.clone(),
+                    source: Box::new(e.clone()),
+                })?;
                 Ok(TheoryClass {
                     name: &c.name,
                     share: c.share,
@@ -340,7 +341,7 @@ impl FleetPlan {
                     envelope: c.envelope,
                 })
             })
-            .collect::<Result<_, String>>()?;
+            .collect::<Result<_, TheoryError>>()?;
         Ok(PassTheory {
             classes,
             p,

@@ -175,7 +175,7 @@ pub fn deposition_json(d: &washboard_campaign::deposition::DepositionReport) -> 
                 "estimate": "K·M(M-1)|g-1|²/2 relative, |g-1| = |p G f²| the largest per-pass change of a resolved wavenumber (linear part of the vehicle)",
             });
         }
-        Some(Err(why)) => out["scaling_error"] = json!({ "error": why }),
+        Some(Err(why)) => out["scaling_error"] = json!({ "error": why.to_string() }),
         None => {}
     }
     out
