@@ -9,10 +9,10 @@
 //! every class linear and the linear law Δu = p·N; the first- and multi-harmonic balance
 //! cascades assume one quarter car at one speed and are left out for traffic (with the reason).
 
-use super::Prediction;
+use super::{Prediction, PredictionError};
 use num_complex::Complex64;
-use washboard_plan::MultipassPlan;
 use washboard_plan::traffic::{Draw, FleetPlan};
+use washboard_plan::{MultipassPlan, TheoryError};
 use washboard_spectrum::Harmonic;
 
 /// One class as the summary reports it.
@@ -78,31 +78,29 @@ fn linear(
     p: f64,
     initial: &[Harmonic],
     vehicles: usize,
-) -> Result<washboard_harmonic::CascadeTables, String> {
+) -> Result<washboard_harmonic::CascadeTables, PredictionError> {
     if let Some(c) = fleet.classes.iter().find(|c| !c.vehicle.is_linear()) {
-        return Err(format!(
-            "the linear cascade needs every traffic class linear; `{}` is not",
-            c.name
-        ));
+        return Err(PredictionError::NonlinearClass {
+            name: c.name.clone(),
+        });
     }
     let harmonics = initial.len();
     let omega_w = plan.ring.wavenumber();
     let base = initial[0].amplitude;
     if plan.laws.hardening.is_some() {
-        return Err("deformation.hardening changes the law's factor every pass; the linear prediction assumes a constant p".into());
+        return Err(PredictionError::Hardening);
     }
     // With relaxation and transport: each pass's factor of the pass theory (slope limit
     // assumed inactive).
     let theory = fleet
-        .theory(p, plan.ring.spacing())
-        .map_err(|e| e.to_string())?
+        .theory(p, plan.ring.spacing())?
         .with_diffusivity(plan.laws.diffusivity);
     // Per class and harmonic the factor 1 + z at a fixed speed (computed once).
     let mut fixed: Vec<Option<Vec<Complex64>>> = Vec::with_capacity(fleet.classes.len());
-    let factor = |class: usize, speed: f64, j: usize| -> Result<Complex64, String> {
+    let factor = |class: usize, speed: f64, j: usize| -> Result<Complex64, TheoryError> {
         theory
             .factor_at(class, speed, j as f64 * omega_w)
-            .map_err(|e| e.at_speed(speed).to_string())
+            .map_err(|e| e.at_speed(speed))
     };
     for (i, c) in fleet.classes.iter().enumerate() {
         fixed.push(if c.speed.is_fixed() {
@@ -151,10 +149,9 @@ pub fn predictions(
     let Some(p) = plan.linear_p else {
         return vec![Prediction {
             name: "linear",
-            result: Err("predictions need the linear deformation law".into()),
+            result: Err(PredictionError::PowerLaw),
         }];
     };
-    let one_vehicle = "the harmonic-balance cascades assume one quarter car at one speed; with traffic only the linear cascade (the product of each pass's linear factor) is predicted";
     vec![
         Prediction {
             name: "linear",
@@ -162,7 +159,7 @@ pub fn predictions(
         },
         Prediction {
             name: "hb1",
-            result: Err(one_vehicle.into()),
+            result: Err(PredictionError::OneVehicleOnly),
         },
     ]
 }

@@ -27,11 +27,13 @@ pub mod fleet;
 pub mod laws;
 pub mod metrics;
 mod observer;
+mod prediction_error;
 pub mod progress;
 pub mod result;
 pub mod stop;
 
 pub use observer::{Observer, Observers, ProgressObserver};
+pub use prediction_error::PredictionError;
 pub use result::{MultipassResult, Numerics, Prediction, RunFailure};
 
 /// A campaign that stopped on an error: the error, and the result of the vehicles done before

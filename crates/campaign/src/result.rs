@@ -3,7 +3,7 @@
 
 use super::metrics::{PassMetrics, RoadMetrics};
 use super::stop::{self, Stopped};
-use super::{CampaignState, PassRecord};
+use super::{CampaignState, PassRecord, PredictionError};
 use num_complex::Complex64;
 use washboard_error::Error;
 use washboard_harmonic::hb1::QuarterCarGroups;
@@ -21,7 +21,7 @@ pub struct Prediction {
     /// `linear`, `hb1` or `mhb`.
     pub name: &'static str,
     /// Amplitude and phase tables (rows 0..=K, normalised like the numerical ones), or why not.
-    pub result: Result<CascadeTables, String>,
+    pub result: Result<CascadeTables, PredictionError>,
 }
 
 /// How the campaign was computed, for the summary.
@@ -127,13 +127,13 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
     let Some(p) = plan.linear_p else {
         return vec![Prediction {
             name: "hb1",
-            result: Err("predictions need the linear deformation law".into()),
+            result: Err(PredictionError::PowerLaw),
         }];
     };
     if plan.deposition.decay != 1.0 {
         return vec![Prediction {
             name: "hb1",
-            result: Err("deformation.decay changes the law's factor every pass; the predictions assume a constant p".into()),
+            result: Err(PredictionError::Decay),
         }];
     }
     if !plan.laws.is_none() {
@@ -163,7 +163,7 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
         let result = plan
             .linear
             .clone()
-            .map_err(|e| e.to_string())
+            .map_err(PredictionError::from)
             .and_then(|lin| {
                 linear_cascade(
                     &lin,
@@ -176,7 +176,7 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
                     vehicles,
                     base,
                 )
-                .map_err(|e| e.to_string())
+                .map_err(PredictionError::from)
             });
         out.push(Prediction {
             name: "linear",
@@ -190,7 +190,7 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
         && car.suspension.cubic_stiffness == 0.0
     {
         let groups = QuarterCarGroups::from_physical(car, plan.speed, omega_w, base)
-            .map_err(|e| e.to_string());
+            .map_err(PredictionError::from);
         let initial_u: Vec<Complex64> = std::iter::once(Complex64::new(0.0, 0.0))
             .chain(initial.iter().map(|h| 2.0 * h.coefficient / base))
             .collect();
@@ -211,7 +211,7 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
                 };
                 predict_cascade(&config)
                     .map(|c| (c.amplitudes, c.phases))
-                    .map_err(|e| e.to_string())
+                    .map_err(PredictionError::from)
             });
             out.push(Prediction { name, result });
         }
@@ -219,7 +219,7 @@ fn predictions(plan: &MultipassPlan, initial: &[Harmonic], vehicles: usize) -> V
     if out.is_empty() {
         out.push(Prediction {
             name: "hb1",
-            result: Err("harmonic balance is implemented for the lumped quarter car (no wheel) and the linear theory for linear vehicles; this vehicle has neither".into()),
+            result: Err(PredictionError::NoModel),
         });
     }
     out
@@ -238,13 +238,13 @@ fn law_predictions(
 ) -> Vec<Prediction> {
     let no_hb = Prediction {
         name: "hb1",
-        result: Err("the harmonic-balance cascades model the vertical law alone, not deformation.relaxation, .transport or .hardening".into()),
+        result: Err(PredictionError::VerticalLawOnly),
     };
     if plan.laws.hardening.is_some() {
         return vec![
             Prediction {
                 name: "linear",
-                result: Err("deformation.hardening changes the law's factor every pass; the linear prediction assumes a constant p".into()),
+                result: Err(PredictionError::Hardening),
             },
             no_hb,
         ];
@@ -256,7 +256,7 @@ fn law_predictions(
     let result = plan
         .linear
         .clone()
-        .map_err(|e| e.to_string())
+        .map_err(PredictionError::from)
         .and_then(|lin| {
             let mut theory = washboard_plan::pass_theory::PassTheory::single(
                 &lin,
@@ -273,9 +273,7 @@ fn law_predictions(
             let mut amps = vec![Vec::with_capacity(initial.len()); vehicles + 1];
             let mut phases = vec![Vec::with_capacity(initial.len()); vehicles + 1];
             for (j, h) in initial.iter().enumerate() {
-                let factor = theory
-                    .factor_at(0, plan.speed, (j + 1) as f64 * omega_w)
-                    .map_err(|e| e.to_string())?;
+                let factor = theory.factor_at(0, plan.speed, (j + 1) as f64 * omega_w)?;
                 let mut u = h.coefficient;
                 for k in 0..=vehicles {
                     amps[k].push(2.0 * u.norm() / base);

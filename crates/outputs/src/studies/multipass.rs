@@ -116,7 +116,7 @@ fn predictions_json(r: &MultipassResult) -> Value {
                 json!({ "final_amplitudes": amps[vehicles], "final_phases": phs[vehicles],
                     "final_difference": diff })
             }
-            Err(reason) => json!({ "error": reason }),
+            Err(reason) => json!({ "error": reason.to_string() }),
         };
         predictions.insert(p.name.into(), value);
     }
