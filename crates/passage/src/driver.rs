@@ -3,7 +3,7 @@
 //! enum over the shipped ones (a new model joins by implementing the trait and adding a variant).
 
 use crate::config::PassageConfig;
-use crate::error::PassageError;
+use crate::error::{PassageError, WarmStartMismatch};
 pub use crate::exact::ExactDriver;
 use crate::exact_wheeled::ExactWheeledDriver;
 use crate::general::{GeneralLap, general_lap};
@@ -81,7 +81,7 @@ pub trait SteadyLapDriver {
     fn static_loads(&self, gravity: f64) -> Vec<f64>;
 
     /// Checks that `warm` could start this driver (its kind, length and finiteness).
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String>;
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch>;
 
     /// What drives the laps, in words.
     fn describe(&self, config: &PassageConfig) -> &'static str;
@@ -146,23 +146,26 @@ pub(crate) fn check_road(
     Ok(())
 }
 
-pub(crate) fn check_general(warm: &WarmStart, len: usize, wheels: usize) -> Result<(), String> {
+pub(crate) fn check_general(
+    warm: &WarmStart,
+    len: usize,
+    wheels: usize,
+) -> Result<(), WarmStartMismatch> {
     match warm {
         WarmStart::General { state, modes, .. } if state.len() == len && modes.len() == wheels => {
             if warm.is_finite() {
                 Ok(())
             } else {
-                Err("the state is not finite".into())
+                Err(WarmStartMismatch::NotFinite)
             }
         }
-        WarmStart::General { state, modes, .. } => Err(format!(
-            "holds {} state values and {} modes, this vehicle has {len} and {wheels}",
-            state.len(),
-            modes.len()
-        )),
-        WarmStart::Exact { .. } => {
-            Err("belongs to the exact path, this run uses the general integrator".into())
-        }
+        WarmStart::General { state, modes, .. } => Err(WarmStartMismatch::Shape {
+            state: state.len(),
+            modes: modes.len(),
+            len,
+            wheels,
+        }),
+        WarmStart::Exact { .. } => Err(WarmStartMismatch::ExactPath),
     }
 }
 
@@ -227,7 +230,7 @@ impl SteadyLapDriver for QuarterCarDriver {
         vec![self.car.mass * gravity]
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         check_general(warm, 2, 1)
     }
 
@@ -331,7 +334,7 @@ impl SteadyLapDriver for HalfCarDriver {
         self.split(gravity).to_vec()
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         check_general(warm, 4, 2)
     }
 
@@ -390,7 +393,7 @@ impl SteadyLapDriver for Driver {
         self.inner().static_loads(gravity)
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         self.inner().accepts(warm)
     }
 

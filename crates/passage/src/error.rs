@@ -25,7 +25,7 @@ pub enum PassageError {
     },
     /// The warm start belongs to another driver or vehicle.
     #[error("warm start: {0}")]
-    WarmStart(String),
+    WarmStart(WarmStartMismatch),
     /// The vehicle's exact or general (event-aware integrator) path failed. Displayed as the
     /// vehicle crate's message, except that a steady-state search that found no periodic lap
     /// ([`washboard_vehicle::VehicleError::NotPeriodic`]) says what its last residuals did as
@@ -54,4 +54,34 @@ impl PassageError {
             PassageError::Vehicle(washboard_vehicle::VehicleError::NotPeriodic { .. })
         )
     }
+}
+
+/// Why a warm start cannot start a driver (the text follows `warm start: ` in a passage's error
+/// and `warm[i]` in a checkpoint's refusal).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum WarmStartMismatch {
+    /// A value of its state is NaN or infinite.
+    #[error("the state is not finite")]
+    NotFinite,
+    /// A general-integrator start of another vehicle's shape.
+    #[error("holds {state} state values and {modes} modes, this vehicle has {len} and {wheels}")]
+    Shape {
+        /// State values it holds.
+        state: usize,
+        /// Contact modes it holds.
+        modes: usize,
+        /// State values this vehicle has.
+        len: usize,
+        /// Wheels (contact modes) this vehicle has.
+        wheels: usize,
+    },
+    /// An exact-path start offered to the general integrator.
+    #[error("belongs to the exact path, this run uses the general integrator")]
+    ExactPath,
+    /// A general-integrator start offered to the exact path.
+    #[error("belongs to the general integrator, this run uses the exact path")]
+    GeneralPath,
+    /// A general-integrator start without a state vector to extrapolate from.
+    #[error("holds no state vector")]
+    NoStateVector,
 }

@@ -5,7 +5,7 @@
 
 use crate::config::{LoadWindow, PassageConfig};
 use crate::driver::SteadyLapDriver;
-use crate::error::PassageError;
+use crate::error::{PassageError, WarmStartMismatch};
 use crate::lap::{
     Lap, LapRequest, LapRun, LapStats, WheelContact, load_statistics, probed_window_means_into,
     window_edges,
@@ -236,13 +236,11 @@ impl SteadyLapDriver for ExactDriver {
         vec![self.car.mass * gravity]
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         match warm {
             WarmStart::Exact { .. } if warm.is_finite() => Ok(()),
-            WarmStart::Exact { .. } => Err("the state is not finite".into()),
-            WarmStart::General { .. } => {
-                Err("belongs to the general integrator, this run uses the exact path".into())
-            }
+            WarmStart::Exact { .. } => Err(WarmStartMismatch::NotFinite),
+            WarmStart::General { .. } => Err(WarmStartMismatch::GeneralPath),
         }
     }
 

@@ -10,7 +10,7 @@
 
 use crate::config::{LoadWindow, PassageConfig};
 use crate::driver::{SteadyLapDriver, check_general};
-use crate::error::PassageError;
+use crate::error::{PassageError, WarmStartMismatch};
 use crate::exact::relative;
 use crate::lap::{
     Lap, LapRequest, LapRun, LapStats, WheelContact, load_statistics, probed_window_means_into,
@@ -137,7 +137,7 @@ impl ExactWheeledDriver {
                 // vehicles the first lap lands near the periodic state, so Newton needs a lap
                 // less. Only the start changes; the returned lap still meets the tolerance.
                 let Some(extrapolated) = w.general_start(config.speed) else {
-                    return Err(PassageError::WarmStart("holds no state vector".into()));
+                    return Err(PassageError::WarmStart(WarmStartMismatch::NoStateVector));
                 };
                 let at = |z: &[f64]| WheeledState {
                     ys: z[0],
@@ -245,7 +245,7 @@ impl SteadyLapDriver for ExactWheeledDriver {
         vec![self.car.total_mass() * gravity]
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         check_general(warm, 4, 1)
     }
 

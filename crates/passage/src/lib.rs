@@ -38,7 +38,7 @@ mod work;
 
 pub use config::{LoadWindow, PassageConfig};
 pub use driver::{Driver, ExactDriver, HalfCarDriver, QuarterCarDriver, SteadyLapDriver};
-pub use error::PassageError;
+pub use error::{PassageError, WarmStartMismatch};
 pub use exact_wheeled::ExactWheeledDriver;
 pub use lap::{Lap, LapRequest, LapRun, LapStats, WheelContact};
 pub use residuals::{ResidualTrend, classify_residuals};
@@ -211,7 +211,7 @@ impl Passage {
     }
 
     /// Checks that `warm` could start this passage's driver.
-    pub fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    pub fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         self.driver.accepts(warm)
     }
 

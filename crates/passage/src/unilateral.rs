@@ -3,7 +3,7 @@
 
 use crate::config::PassageConfig;
 use crate::driver::{Driver, SteadyLapDriver, check_general, check_ring};
-use crate::error::PassageError;
+use crate::error::{PassageError, WarmStartMismatch};
 use crate::lap::{
     Lap, LapRequest, LapRun, LapStats, WheelContact, probed_window_means_into, window_edges,
 };
@@ -312,7 +312,7 @@ impl SteadyLapDriver for LumpedUnilateralDriver {
         vec![self.car.mass * gravity]
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         match warm {
             WarmStart::General { .. } => check_general(warm, 2, 1),
             w => self.glued.accepts(w),

@@ -5,7 +5,7 @@
 
 use crate::config::PassageConfig;
 use crate::driver::{SteadyLapDriver, check_general, check_ring, general_words, stiffness_of};
-use crate::error::PassageError;
+use crate::error::{PassageError, WarmStartMismatch};
 use crate::general::{GeneralLap, general_lap};
 use crate::lap::{Lap, LapRequest, LapRun, WheelContact, load_statistics};
 use crate::transient::{axle_entry, entry_height};
@@ -121,9 +121,7 @@ pub(crate) fn start_of<const W: usize, const N: usize>(
                 step: None,
             })
         }
-        Some(WarmStart::Exact { .. }) => Err(PassageError::WarmStart(
-            "belongs to the exact path, this run uses the general integrator".into(),
-        )),
+        Some(WarmStart::Exact { .. }) => Err(PassageError::WarmStart(WarmStartMismatch::ExactPath)),
     }
 }
 
@@ -265,7 +263,7 @@ impl SteadyLapDriver for WheeledQuarterDriver {
         vec![self.car.total_mass() * gravity]
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         check_general(warm, 4, 1)
     }
 
@@ -340,7 +338,7 @@ impl SteadyLapDriver for WheeledHalfDriver {
         wheeled_half_static_loads(&self.car, gravity).to_vec()
     }
 
-    fn accepts(&self, warm: &WarmStart) -> Result<(), String> {
+    fn accepts(&self, warm: &WarmStart) -> Result<(), WarmStartMismatch> {
         check_general(warm, 8, 2)
     }
 

@@ -5,6 +5,7 @@
 use washboard_integrator::{Method, Options};
 use washboard_passage::{
     Driver, DriverChoice, Lap, LoadWindow, Passage, PassageConfig, Vehicle, WarmStart,
+    WarmStartMismatch,
 };
 use washboard_road::PeriodicCubicSpline;
 use washboard_vehicle::hybrid::SteadySettings;
@@ -155,13 +156,28 @@ fn a_warm_start_of_the_other_path_is_refused_with_its_reason() {
         vec![washboard_passage::ContactMode::Stick; 2],
         Vec::new(),
     );
-    assert!(g.accepts(&wrong).unwrap_err().contains("4 state values"));
+    let shape = g.accepts(&wrong).unwrap_err();
+    // The quarter car's general path holds 2 state values (y, ẏ) and 1 wheel.
+    let (state, modes, len, wheels) = (4, 2, 2, 1);
+    assert_eq!(
+        shape,
+        WarmStartMismatch::Shape {
+            state,
+            modes,
+            len,
+            wheels
+        }
+    );
+    assert_eq!(
+        shape.to_string(),
+        "holds 4 state values and 2 modes, this vehicle has 2 and 1"
+    );
     let nan = WarmStart::general(
         vec![f64::NAN, 0.0],
         vec![washboard_passage::ContactMode::Stick],
         Vec::new(),
     );
-    assert!(g.accepts(&nan).is_err());
+    assert_eq!(g.accepts(&nan), Err(WarmStartMismatch::NotFinite));
 }
 
 /// A half car with `J = m s_f s_r` decouples (the coupling term `1/m − s_f s_r/J` vanishes):

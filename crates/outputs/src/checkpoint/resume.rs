@@ -136,7 +136,7 @@ fn check_warm_starts(path: &Path, plan: &MultipassPlan, state: &StateFile) -> Re
             (Some(w), true) => plan
                 .class_passage(class)
                 .accepts(w)
-                .map_err(|m| refuse(path, &field, m))?,
+                .map_err(|m| refuse(path, &field, m.to_string()))?,
         }
     }
     Ok(())
