@@ -43,11 +43,12 @@ mod transient_passages;
 
 /// A test file not listed in its crate's `tests/suite.rs` would silently never run (every crate
 /// sets `autotests = false`): every `tests/*.rs` file of the workspace is a module of its suite,
-/// or one of the root's binaries of their own (`campaign_alloc.rs`, `fuzz_scenarios.rs`).
+/// or one of the root's binaries of their own (`campaign_alloc.rs`, `fuzz_scenarios.rs`,
+/// `memory_limits.rs`).
 #[test]
 fn every_test_file_is_a_module_of_its_suite() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let own = ["campaign_alloc.rs", "fuzz_scenarios.rs"];
+    let own = ["campaign_alloc.rs", "fuzz_scenarios.rs", "memory_limits.rs"];
     let mut dirs = vec![root.join("tests")];
     for entry in std::fs::read_dir(root.join("crates")).unwrap() {
         // Crates without a suite (one test file) keep cargo's automatic test targets.
