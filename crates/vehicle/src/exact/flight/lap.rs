@@ -1,7 +1,7 @@
 //! One lap under unilateral contact: reconciling the start with the road, the knot-by-knot
 //! drive in pieces, the probes, the cell-mean loads and the lap map's Jacobian.
 
-use super::super::linalg::IDENTITY;
+use super::super::linalg::{IDENTITY, ProbeHints};
 use super::super::{ExactError, ExactQuarterCar, HalfRoad, M, RoadView, State};
 use super::segment::{Acc, Phase, Rel, phase_mode};
 use super::{ContactEvent, ExactFlightQuarterCar, FlightLap, FlightProbe, FlightState};
@@ -84,6 +84,18 @@ impl ExactFlightQuarterCar {
         start: FlightState,
         positions: &[f64],
     ) -> Result<FlightLap, ExactError> {
+        let probes = self.probes_of(road, positions)?;
+        self.drive_probed(road, start, &probes)
+    }
+
+    /// The probes `(half step, time into it, index)` of `positions` on `road`, sorted along the
+    /// lap, after checking the road's spacing (the first checks of [`Self::drive_lap`]): a
+    /// steady search makes them once for all its laps ([`Self::drive_probed`]).
+    pub(super) fn probes_of(
+        &self,
+        road: RoadView<'_>,
+        positions: &[f64],
+    ) -> Result<Vec<(usize, f64, usize)>, ExactError> {
         let car = &self.car;
         if ((road.spacing() - car.spacing) / car.spacing).abs() > 1e-12 {
             return Err(ExactError::SpacingMismatch {
@@ -91,7 +103,17 @@ impl ExactFlightQuarterCar {
                 road: road.spacing(),
             });
         }
-        let probes = car.probes(road, positions)?;
+        car.probes(road, positions)
+    }
+
+    /// [`Self::drive_lap`] with its probes made by [`Self::probes_of`] (one per position).
+    pub(super) fn drive_probed(
+        &self,
+        road: RoadView<'_>,
+        start: FlightState,
+        probes: &[(usize, f64, usize)],
+    ) -> Result<FlightLap, ExactError> {
+        let car = &self.car;
         let coeffs = road.coefficients();
         let n = coeffs.len();
         let v = car.speed;
@@ -116,6 +138,7 @@ impl ExactFlightQuarterCar {
             contact: Vec::new(),
             noise_x2: 0.0,
             noise_w2: 0.0,
+            transitions: ProbeHints::new(),
         };
         let mut mids = vec![0.0; n];
         let mut trace = vec![
@@ -125,7 +148,7 @@ impl ExactFlightQuarterCar {
                 ydot: 0.0,
                 flight: false,
             };
-            positions.len()
+            probes.len()
         ];
         let (mut max_v, mut max_x, mut max_u) = (0.0_f64, 0.0_f64, 0.0_f64);
         let (mut u_end, mut ud_end) = (c0[0], v * c0[1]);

@@ -32,6 +32,7 @@
 //! saltation `[[1, 0], [N_g/(m w), 1]]` (the acceleration jumps by `N_g/m`); the steady lap takes
 //! Newton steps on it as [`super::ExactQuarterCar::steady_lap`] does.
 
+use super::linalg::{Mat2, transition};
 use super::{ExactError, ExactQuarterCar, Mode, RoadView};
 use crate::QuarterCar;
 use crate::steady::Convergence;
@@ -141,6 +142,9 @@ pub struct ExactFlightQuarterCar {
     /// Pieces per half knot interval and their length [s].
     pieces: usize,
     piece_len: f64,
+    /// Each slip mode's transition matrix at τ = 0 (every slip segment evaluates its start
+    /// through it).
+    phi_zero: [Mat2; 2],
 }
 
 impl ExactFlightQuarterCar {
@@ -182,7 +186,9 @@ impl ExactFlightQuarterCar {
         } else {
             1
         };
+        let phi_zero = [0, 1].map(|k| transition(exact.slip[k].a, exact.b, 0.0));
         Ok(Self {
+            phi_zero,
             damping: s.damping,
             bilinear: s.bilinear,
             gravity,

@@ -2,7 +2,7 @@
 //! and flight, their switching functions, the events and the Jacobian's transitions and
 //! saltations.
 
-use super::super::linalg::{Mat2, mat_mul, mat_vec, transition};
+use super::super::linalg::{Mat2, ProbeHints, mat_mul, mat_vec, transition};
 use super::super::{ExactError, HalfRoad, MAX_EVENTS_PER_HALF_STEP, Mode};
 use super::roots::{Jet, sign_changes};
 use super::{ContactEventKind, ExactFlightQuarterCar};
@@ -36,6 +36,10 @@ pub(super) struct Acc {
     pub contact: Vec<(f64, ContactEventKind)>,
     pub noise_x2: f64,
     pub noise_w2: f64,
+    /// The slip modes' transition matrices over the segment lengths met so far (the same few
+    /// lengths recur at every knot: to a probe, from a probe to the half step's end, the whole
+    /// half step), each made once per lap by the same function (the same bits).
+    pub transitions: ProbeHints,
 }
 
 /// The first event of a smooth segment.
@@ -59,6 +63,17 @@ impl ExactFlightQuarterCar {
         let e1 = -6.0 * hr.p3 * c.inv_b;
         let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * c.inv_b;
         (e0, e1)
+    }
+
+    /// `transition(a_k, b, tau)` of slip mode `k`, from `cache` where it holds `tau` (or can
+    /// take it), else made directly: the same bits either way.
+    #[inline]
+    fn transition_over(&self, k: usize, tau: f64, cache: &mut ProbeHints) -> Mat2 {
+        let (slip, b) = (&self.car.slip, self.car.b);
+        match cache.get(tau, |j| transition(slip[j].a, b, tau)) {
+            Some(both) => both[k],
+            None => transition(slip[k].a, b, tau),
+        }
     }
 
     /// `(x, w, ẇ, ẅ)` at `t` slipping in mode `k` from `ξ` at `t0`.
@@ -186,9 +201,10 @@ impl ExactFlightQuarterCar {
         let xi = [rel.x - e0 - e1 * t, rel.w - e1];
         // The root searches evaluate the closed form at the segment's ends again and again:
         // both are computed once (the same values: the closed form is a pure function).
-        let phi_tb = transition(md.a, self.car.b, tb - t);
+        let phi_tb = self.transition_over(k, tb - t, &mut acc.transitions);
         let (at_t, at_tb) = (
-            self.slip_at(k, xi, (e0, e1), t, t),
+            // `transition(a, b, t − t)`: the one at zero, made once.
+            self.slip_from(k, &self.phi_zero[k], xi, (e0, e1), t),
             self.slip_from(k, &phi_tb, xi, (e0, e1), tb),
         );
         let at = |tau: f64| {

@@ -25,11 +25,13 @@ impl ExactFlightQuarterCar {
         positions: &[f64],
     ) -> Result<SteadyFlightLap, ExactError> {
         let mut iteration = LapIteration::new(tol, max_laps)?;
+        // The probes depend on the positions, the road and the car only: made once.
+        let probes = self.probes_of(road, positions)?;
         let mut z = start;
         let (mut prev_residual, mut prev_end) = (f64::INFINITY, None);
         let (mut newton_ok, mut from_newton) = (true, false);
         for laps in 1..=iteration.max_laps() {
-            let lap = self.drive_lap(road, z, positions)?;
+            let lap = self.drive_probed(road, z, &probes)?;
             let residual = Self::residual(&lap);
             let convergence = iteration.judge(residual, lap.round_off_floor, Some(lap.events));
             if let Some(convergence) = convergence {
