@@ -50,6 +50,11 @@ impl Roots {
 /// changes sign at most once on `[a, b]` (**assumption**, stated by the caller: a homogeneous
 /// solution on a piece shorter than its half period, or a polynomial of degree `level`), located
 /// to `tol` [s]. A value of exactly zero counts as non-negative.
+///
+/// Inlined, so that the common case (no sign change at either end: nothing inside) costs the
+/// two end evaluations only, without a call or a copy of the empty list; the search itself is
+/// [`split_and_polish`].
+#[inline(always)]
 pub(super) fn sign_changes(
     eval: impl Fn(f64) -> Jet,
     a: f64,
@@ -64,6 +69,13 @@ pub(super) fn sign_changes(
     if (0..=level.min(2)).all(|l| (ja[l] >= 0.0) == (jb[l] >= 0.0)) {
         return Roots::new();
     }
+    split_and_polish(eval, a, b, level, tol)
+}
+
+/// The search of [`sign_changes`] where the ends do not rule a sign change out: split where
+/// the derivatives change sign, then polish each sign change of the function.
+#[inline(never)]
+fn split_and_polish(eval: impl Fn(f64) -> Jet, a: f64, b: f64, level: usize, tol: f64) -> Roots {
     // Breakpoints between which every derivative below the current level keeps its sign.
     let mut points = [0.0; MAX_ROOTS];
     let mut n = 2;
