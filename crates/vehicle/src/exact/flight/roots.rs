@@ -72,6 +72,23 @@ pub(super) fn sign_changes(
     split_and_polish(eval, a, b, level, tol)
 }
 
+/// [`sign_changes`]`(…).first_falling(after)`, without the list in the common case: inlined,
+/// so that a piece without a sign change returns `None` from the two end evaluations alone.
+#[inline(always)]
+pub(super) fn first_falling(
+    eval: impl Fn(f64) -> Jet,
+    (a, b): (f64, f64),
+    level: usize,
+    tol: f64,
+    after: f64,
+) -> Option<f64> {
+    let (ja, jb) = (eval(a), eval(b));
+    if (0..=level.min(2)).all(|l| (ja[l] >= 0.0) == (jb[l] >= 0.0)) {
+        return None;
+    }
+    split_and_polish(eval, a, b, level, tol).first_falling(after)
+}
+
 /// The search of [`sign_changes`] where the ends do not rule a sign change out: split where
 /// the derivatives change sign, then polish each sign change of the function.
 #[inline(never)]

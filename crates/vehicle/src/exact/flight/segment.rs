@@ -4,7 +4,7 @@
 
 use super::super::linalg::{Mat2, ProbeHints, mat_mul, mat_vec, transition};
 use super::super::{ExactError, HalfRoad, MAX_EVENTS_PER_HALF_STEP, Mode};
-use super::roots::{Jet, sign_changes};
+use super::roots::{Jet, first_falling, sign_changes};
 use super::{ContactEventKind, ExactFlightQuarterCar};
 
 /// The phase of the car: the suspension slipping (index 0: `w > 0`, 1: `w < 0`), sticking, or
@@ -221,7 +221,7 @@ impl ExactFlightQuarterCar {
         let mut first: Option<(f64, Event)> = None;
         if !fresh && normal(t)[0] < 0.0 {
             first = Some((t, Event::LiftOff));
-        } else if let Some(r) = sign_changes(normal, t, tb, 2, tol).first_falling(skip) {
+        } else if let Some(r) = first_falling(normal, (t, tb), 2, tol, skip) {
             first = Some((r, Event::LiftOff));
         }
         if !self.car.smooth {
@@ -233,7 +233,7 @@ impl ExactFlightQuarterCar {
             let w_event = if !fresh && s * rel.w < 0.0 {
                 Some(t)
             } else {
-                sign_changes(sw, t, first.map_or(tb, |f| f.0), 1, tol).first_falling(skip)
+                first_falling(sw, (t, first.map_or(tb, |f| f.0)), 1, tol, skip)
             };
             if let Some(r) = w_event.filter(|r| first.is_none_or(|f| *r < f.0)) {
                 first = Some((r, Event::WZero));
