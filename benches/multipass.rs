@@ -7,6 +7,7 @@
 //! ratio between the two paths. `multipass_road_laws`: fig7 in memory under the total load,
 //! without and with relaxation, transport and hardening together (target: ≤ 10 % more; fig7's
 //! exact laps are the cheapest passes there are, so this is the laws' worst case).
+//! `multipass_contact`: fig7 at 1 000 vehicles in memory, unilateral (as shipped) against glued.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
@@ -78,6 +79,20 @@ fn study(c: &mut Criterion) {
     }
     long.finish();
     let _ = std::fs::remove_dir_all(&out);
+
+    // Unilateral against glued at 1 000 vehicles, in memory (issue 17's target: within 2×; from
+    // vehicle 120 on the unilateral wheel flies, its laps on the exact flight mode).
+    let mut contact = c.benchmark_group("multipass_contact");
+    contact.sample_size(10);
+    contact.warm_up_time(Duration::from_millis(1));
+    for (label, contact_law) in [("unilateral", "unilateral"), ("glued", "bilateral")] {
+        let law = format!("vehicle.contact=\"{contact_law}\"");
+        let s = load("fig7-bilinear", &["study.vehicles=1000", law.as_str()]);
+        contact.bench_function(format!("fig7-bilinear/1000_vehicles_{label}"), |b| {
+            b.iter(|| washboard::run(&s).unwrap())
+        });
+    }
+    contact.finish();
 
     let mut laws = c.benchmark_group("multipass_road_laws");
     laws.sample_size(10);
