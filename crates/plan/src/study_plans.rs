@@ -35,6 +35,24 @@ pub(crate) fn map(
     let passage = LinearPassagePlan::of(s)?;
     let base = passage.base;
     linear_vehicle(&base.vehicle)?;
+    check_axes(x, y, |group, v| set_group(&mut base.clone(), group, v))?;
+    cost.push(
+        "study.x.n",
+        "map grid points (x.n · y.n)",
+        x.n as u128 * y.n as u128,
+        cost::MAP_POINTS_MAX,
+    );
+    Ok(StudyPlan::Map { passage })
+}
+
+/// A grid's two axes: different groups (else bad input naming `study.y.group`), and every
+/// value of each accepted by `set` (else bad input naming `study.x` or `study.y`), before any
+/// work.
+fn check_axes<G: PartialEq + Copy>(
+    x: &Axis<G>,
+    y: &Axis<G>,
+    set: impl Fn(G, f64) -> Result<(), washboard_error::ScenarioError>,
+) -> Result<(), Error> {
     if x.group == y.group {
         return Err(invalid(
             "study.y.group",
@@ -43,16 +61,10 @@ pub(crate) fn map(
     }
     for (axis, path) in [(x, "study.x"), (y, "study.y")] {
         for v in axis.values() {
-            set_group(&mut base.clone(), axis.group, v).map_err(|e| invalid(path, e.message))?;
+            set(axis.group, v).map_err(|e| invalid(path, e.message))?;
         }
     }
-    cost.push(
-        "study.x.n",
-        "map grid points (x.n · y.n)",
-        x.n as u128 * y.n as u128,
-        cost::MAP_POINTS_MAX,
-    );
-    Ok(StudyPlan::Map { passage })
+    Ok(())
 }
 
 /// `steady_state`: the lumped quarter car on the harmonic road.
@@ -71,24 +83,15 @@ pub(crate) fn hb_validation(
     cost: &mut Cost,
 ) -> Result<StudyPlan, Error> {
     let (car, road) = harmonic_quarter_car(s)?;
-    if x.group == y.group {
-        return Err(invalid(
-            "study.y.group",
-            "the two axes must vary different groups",
-        ));
-    }
-    for (axis, path) in [(x, "study.x"), (y, "study.y")] {
-        for v in axis.values() {
-            washboard_scenario::groups::set_quarter_group(
-                &mut car.clone(),
-                &mut s.speed.clone(),
-                &road,
-                axis.group,
-                v,
-            )
-            .map_err(|e| invalid(path, e.message))?;
-        }
-    }
+    check_axes(x, y, |group, v| {
+        washboard_scenario::groups::set_quarter_group(
+            &mut car.clone(),
+            &mut s.speed.clone(),
+            &road,
+            group,
+            v,
+        )
+    })?;
     cost.push(
         "study.x.n",
         "grid points × harmonics (x.n · y.n · (harmonics + mhb_harmonics))",
