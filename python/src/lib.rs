@@ -128,12 +128,12 @@ fn run_into(scenario: &Scenario, out: &Path) -> Result<RunOutput, Error> {
     })
 }
 
-/// Runs the study in memory (no folder, no checkpoint): the same summary and files as
-/// [`run_into`] writes ([`washboard::runner::render`]), taken from memory.
+/// Runs the study in memory ([`washboard::run`]: no folder, no checkpoint): the same summary
+/// and files as [`run_into`] writes ([`washboard::runner::render`]), taken from memory;
+/// `elapsed_s` includes the plan.
 fn run_in_memory(scenario: &Scenario) -> Result<RunOutput, Error> {
-    let plan = washboard::runner::plan(scenario, false)?;
     let start = std::time::Instant::now();
-    let result = washboard::studies::compute(&plan, &washboard::studies::Compute::default())?;
+    let result = washboard::run(scenario)?;
     let rendered = washboard::runner::render(scenario, &result, start.elapsed().as_secs_f64())?;
     let files = rendered.files;
     run_output(rendered.summary, |name| {
