@@ -17,7 +17,7 @@ use crate::lap::{
     window_edges,
 };
 use crate::transient::entry_height;
-use crate::warm::{WarmStart, steady_from_extrapolated};
+use crate::warm::{Extrapolation, WarmStart, steady_from_extrapolated};
 use washboard_vehicle::WheeledQuarterCar;
 use washboard_vehicle::exact::RoadView;
 use washboard_vehicle::exact2::{
@@ -136,7 +136,8 @@ impl ExactWheeledDriver {
                 // `WarmStart::general_start`): on a road that changes steadily between
                 // vehicles the first lap lands near the periodic state, so Newton needs a lap
                 // less. Only the start changes; the returned lap still meets the tolerance.
-                let Some(extrapolated) = w.general_start(config.speed) else {
+                let Some(extrapolated) = w.general_start(config.speed, Extrapolation::Quadratic)
+                else {
                     return Err(PassageError::WarmStart(WarmStartMismatch::NoStateVector));
                 };
                 let at = |z: &[f64]| WheeledState {

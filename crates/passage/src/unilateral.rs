@@ -8,7 +8,7 @@ use crate::lap::{
     Lap, LapRequest, LapRun, LapStats, WheelContact, probed_window_means_into, window_edges,
 };
 use crate::transient::entry_height;
-use crate::warm::{WarmStart, steady_from_extrapolated};
+use crate::warm::{Extrapolation, WarmStart, steady_from_extrapolated};
 use crate::wheeled::{
     OneWheel, flying_lap, one_wheel_lap, quarter_loads, start_of, unilateral_statistics,
 };
@@ -166,7 +166,7 @@ impl LumpedUnilateralDriver {
                     flight: w.flies(0),
                 };
                 let extrapolated = w
-                    .general_start(config.speed)
+                    .general_start(config.speed, Extrapolation::Linear)
                     .unwrap_or_else(|| state.clone());
                 let plain = at(state);
                 let start = at(&extrapolated);
@@ -215,6 +215,18 @@ impl LumpedUnilateralDriver {
                 .map(|e| (e.t, e.kind == ContactEventKind::LiftOff)),
         );
         let end = lap.end_state;
+        let warm = if c.flights == 0 && !end.flight {
+            // on the road all lap: the next vehicle tries the glued lap first again
+            WarmStart::exact_after(None, config.speed, (end.y, end.ydot, end.mode))
+        } else {
+            WarmStart::general_after(
+                warm,
+                config.speed,
+                vec![end.y, end.ydot],
+                vec![end.mode],
+                vec![end.flight],
+            )
+        };
         Some(Lap {
             loads,
             stats: LapStats {
@@ -230,13 +242,7 @@ impl LumpedUnilateralDriver {
                 contact_fraction: c.contact_fraction,
                 longest_flight: c.longest_flight,
             }],
-            warm: WarmStart::general_after(
-                warm,
-                config.speed,
-                vec![end.y, end.ydot],
-                vec![end.mode],
-                vec![end.flight],
-            ),
+            warm,
         })
     }
 
@@ -261,6 +267,20 @@ impl LumpedUnilateralDriver {
 }
 
 impl LumpedUnilateralDriver {
+    /// Whether `warm` comes from a lap of the exact flight mode that lifted off: a general
+    /// warm start while the glued driver is the exact path (a glued exact lap, and a flight
+    /// lap that never lifted off, hand on an exact one; see [`Self::exact_flight_lap`]). The
+    /// next lap is then driven with the flight mode directly: the wheel that flew on the
+    /// previous vehicle's road most likely flies on this one, and the glued lap driven first
+    /// would cost its laps for nothing. Where this lap does not lift off after all, the
+    /// flight mode's lap is the glued motion (the same model while in contact) to the
+    /// tolerance, and the glued-first order resumes with the next vehicle.
+    fn flew_before(&self, warm: Option<&WarmStart>) -> bool {
+        self.exact_flight.is_some()
+            && matches!(*self.glued, Driver::Exact(_))
+            && matches!(warm, Some(WarmStart::General { .. }))
+    }
+
     /// The warm start of the glued driver: a flight lap's general state that ends on the road,
     /// read as the exact path's state where the glued driver is exact; `None` where the warm
     /// start flies (the flight lap takes it as it is).
@@ -300,6 +320,10 @@ impl SteadyLapDriver for LumpedUnilateralDriver {
             return Ok(());
         };
         let glued_warm = converted.as_ref().or(warm);
+        if self.flew_before(warm) {
+            *lap = self.flight_lap(config, road, run, work)?;
+            return Ok(());
+        }
         self.glued
             .steady_lap_into(config, road, glued_warm, work, lap)?;
         if lap.stats.min_contact_force < 0.0 {

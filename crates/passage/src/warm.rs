@@ -70,6 +70,15 @@ pub(crate) fn steady_from_extrapolated<S, T, E>(
     }
 }
 
+/// How far [`WarmStart::general_start`] extrapolates the class's periodic states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Extrapolation {
+    /// `state + drift`.
+    Linear,
+    /// `state + drift + drift_change`.
+    Quadratic,
+}
+
 /// True when no wheel flies (an empty list included).
 fn all_grounded(flight: &[bool]) -> bool {
     flight.iter().all(|f| !f)
@@ -119,17 +128,20 @@ impl WarmStart {
     }
 
     /// The start state vector of the next lap at `speed` [m/s] from a general warm start: the
-    /// periodic states of the class extrapolated, `state + drift + drift_change` (quadratic) or
-    /// `state + drift` (linear) as far as they were recorded at this very speed with the
-    /// state's length, else `state`. `None` for an exact warm start.
+    /// periodic states of the class extrapolated to `order`, `state + drift + drift_change`
+    /// (quadratic) or `state + drift` (linear) as far as they were recorded at this very speed
+    /// with the state's length, else `state`. `None` for an exact warm start.
     ///
-    /// Why quadratic here and linear on the lumped exact path ([`WarmStart::exact_start`]):
-    /// one Newton step from a start off by `r` leaves about `K r²`, and on the two-mass cascade
-    /// with flights `K` is about 1e-2 (1e-4 on the lumped car's fig7): to meet 1e-10 in one
-    /// step the start must lie within 1e-4, which the linear extrapolation misses on most of
-    /// that cascade's vehicles (1e-3 to 1e-5 off) and the quadratic one meets on most
-    /// (2063 laps for 1000 vehicles instead of 2738).
-    pub fn general_start(&self, speed: f64) -> Option<Vec<f64>> {
+    /// Which order where: one Newton step from a start off by `r` leaves about `K r²`.
+    /// - The two-mass cascade with flights takes the quadratic one: there `K` is about 1e-2,
+    ///   so to meet 1e-10 in one step the start must lie within 1e-4, which the linear
+    ///   extrapolation misses on most of that cascade's vehicles (1e-3 to 1e-5 off) and the
+    ///   quadratic one meets on most (2063 laps for 1000 vehicles instead of 2738).
+    /// - The lumped car's flight mode takes the linear one: on fig7 at 1 000 vehicles (880
+    ///   flying) the quadratic start lands on an unstable periodic lap, or none, on 210
+    ///   vehicles (each then driven on the general path), the linear one on none, in 2 716
+    ///   flight laps against 3 029 from the periodic state itself.
+    pub fn general_start(&self, speed: f64, order: Extrapolation) -> Option<Vec<f64>> {
         let WarmStart::General {
             state,
             speed: recorded,
@@ -142,7 +154,9 @@ impl WarmStart {
         };
         let fits = |d: &&Vec<f64>| *recorded == Some(speed) && d.len() == state.len();
         let linear = drift.as_ref().filter(fits);
-        let quadratic = linear.and(drift_change.as_ref().filter(fits));
+        let quadratic = linear
+            .and(drift_change.as_ref().filter(fits))
+            .filter(|_| order == Extrapolation::Quadratic);
         let mut start = state.clone();
         for d in [linear, quadratic].into_iter().flatten() {
             start.iter_mut().zip(d).for_each(|(x, dx)| *x += dx);
@@ -288,31 +302,60 @@ mod tests {
             WarmStart::general_after(previous, speed, state, modes.clone(), vec![true])
         };
         let first = after(None, 1.5, vec![1.0, 2.0, 3.0, 4.0]);
-        assert_eq!(first.general_start(1.5), Some(vec![1.0, 2.0, 3.0, 4.0]));
+        assert_eq!(
+            first.general_start(1.5, Extrapolation::Quadratic),
+            Some(vec![1.0, 2.0, 3.0, 4.0])
+        );
         let second = after(Some(&first), 1.5, vec![1.5, 1.5, 3.25, 4.0]);
-        assert_eq!(second.general_start(1.5), Some(vec![2.0, 1.0, 3.5, 4.0]));
+        assert_eq!(
+            second.general_start(1.5, Extrapolation::Quadratic),
+            Some(vec![2.0, 1.0, 3.5, 4.0])
+        );
         // The third: a quadratic through the three periodic states (drift 0.5 then 1.0 in
         // the first entry: 2.5 + 1.0 + 0.5).
         let third = after(Some(&second), 1.5, vec![2.5, 1.0, 3.5, 4.0]);
-        assert_eq!(third.general_start(1.5), Some(vec![4.0, 0.5, 3.75, 4.0]));
+        assert_eq!(
+            third.general_start(1.5, Extrapolation::Quadratic),
+            Some(vec![4.0, 0.5, 3.75, 4.0])
+        );
+        // Linear: the last drift alone (2.5 + 1.0), with a drift change recorded.
+        assert_eq!(
+            third.general_start(1.5, Extrapolation::Linear),
+            Some(vec![3.5, 0.5, 3.75, 4.0])
+        );
         let quadratic = |k: f64| 1.0 + 0.5 * k + 0.25 * k * k;
         let mut q = after(None, 1.5, vec![quadratic(0.0)]);
         for k in 1..5 {
             q = after(Some(&q), 1.5, vec![quadratic(k as f64)]);
         }
-        assert_eq!(q.general_start(1.5), Some(vec![quadratic(5.0)]));
+        assert_eq!(
+            q.general_start(1.5, Extrapolation::Quadratic),
+            Some(vec![quadratic(5.0)])
+        );
         // Another speed: the state alone, and no drift across speeds.
-        assert_eq!(second.general_start(1.2), Some(vec![1.5, 1.5, 3.25, 4.0]));
+        assert_eq!(
+            second.general_start(1.2, Extrapolation::Quadratic),
+            Some(vec![1.5, 1.5, 3.25, 4.0])
+        );
         let other = after(Some(&second), 1.2, vec![0.0; 4]);
-        assert_eq!(other.general_start(1.2), Some(vec![0.0; 4]));
+        assert_eq!(
+            other.general_start(1.2, Extrapolation::Quadratic),
+            Some(vec![0.0; 4])
+        );
         // A state of another length (another vehicle) records no drift.
         let longer = after(Some(&second), 1.5, vec![0.0; 6]);
-        assert_eq!(longer.general_start(1.5), Some(vec![0.0; 6]));
+        assert_eq!(
+            longer.general_start(1.5, Extrapolation::Quadratic),
+            Some(vec![0.0; 6])
+        );
         // A general warm start without speed (the general drivers, old checkpoints): none.
         let bare = WarmStart::general(vec![1.0, 2.0], modes.clone(), Vec::new());
-        assert_eq!(bare.general_start(1.5), Some(vec![1.0, 2.0]));
         assert_eq!(
-            WarmStart::exact(0.0, 0.0, modes[0]).general_start(1.5),
+            bare.general_start(1.5, Extrapolation::Quadratic),
+            Some(vec![1.0, 2.0])
+        );
+        assert_eq!(
+            WarmStart::exact(0.0, 0.0, modes[0]).general_start(1.5, Extrapolation::Quadratic),
             None
         );
         // A non-finite drift is not a finite warm start.

@@ -179,26 +179,33 @@ impl ExactFlightQuarterCar {
                     } else {
                         piece as f64 * self.piece_len
                     };
-                    // Stop at the probes inside this piece.
+                    let (piece_start, events_before) = (rel, (acc.events, events_in_half));
+                    self.advance_piece(&mut rel, &hr, t, tb, &mut acc, &mut events_in_half)?;
+                    // The probes inside this piece, from its start: in closed form where the
+                    // piece had no event, else the piece driven again up to the probe.
+                    let clean = acc.events == events_before.0;
                     while next_probe < probes.len()
                         && probes[next_probe].0 == hs
                         && probes[next_probe].1 <= tb
                     {
                         let (_, tau, k) = probes[next_probe];
-                        self.advance_piece(&mut rel, &hr, t, tau, &mut acc, &mut events_in_half)?;
-                        t = t.max(tau);
+                        let from = PieceStart {
+                            rel: piece_start,
+                            t,
+                            events_in_half: events_before.1,
+                        };
+                        let at = self.probe(&from, &hr, tau, clean, &mut acc.transitions)?;
                         let sl = s0 + v * tau;
                         let u = c[0] + sl * (c[1] + sl * (c[2] + sl * c[3]));
                         let ud = v * (c[1] + sl * (2.0 * c[2] + 3.0 * c[3] * sl));
                         trace[k] = FlightProbe {
                             t: hr.t0 + tau,
-                            y: u + rel.x,
-                            ydot: ud + rel.w,
-                            flight: rel.phase == Phase::Flight,
+                            y: u + at.x,
+                            ydot: ud + at.w,
+                            flight: at.phase == Phase::Flight,
                         };
                         next_probe += 1;
                     }
-                    self.advance_piece(&mut rel, &hr, t, tb, &mut acc, &mut events_in_half)?;
                     t = tb;
                 }
                 if half == 0 {
@@ -244,6 +251,56 @@ impl ExactFlightQuarterCar {
             round_off_floor: ExactQuarterCar::relative(acc.noise_x2.sqrt(), scale_y)
                 .max(ExactQuarterCar::relative(acc.noise_w2.sqrt(), max_v)),
         })
+    }
+}
+
+/// Where a piece of a half step started: the state, the time into the half step [s] and the
+/// switches counted in the half step before it (for the Zeno guard of a drive again).
+struct PieceStart {
+    rel: Rel,
+    t: f64,
+    events_in_half: usize,
+}
+
+impl ExactFlightQuarterCar {
+    /// The motion at `tau` [s] into the half step `hr`, inside the piece that started at
+    /// `from`: where the piece had no event (`clean`) the closed form of its start's phase
+    /// (`transitions`: the slip modes' matrices by offset, as the pieces use them), else the
+    /// piece driven again from its start up to `tau` (with scratch accumulators: the lap's
+    /// Jacobian, events and counters are the piece's own).
+    fn probe(
+        &self,
+        from: &PieceStart,
+        hr: &HalfRoad,
+        tau: f64,
+        clean: bool,
+        transitions: &mut ProbeHints,
+    ) -> Result<Rel, ExactError> {
+        let start = from.rel;
+        if tau <= from.t {
+            return Ok(start);
+        }
+        if clean {
+            let [x, w, ..] = match start.phase {
+                Phase::Slip(k) => self.slip_closed_form(k, &start, hr, (from.t, tau), transitions),
+                Phase::Stick => [start.x, 0.0, 0.0, 0.0],
+                Phase::Flight => self.flight_at(hr, (start.x, start.w), from.t, tau),
+            };
+            return Ok(Rel { x, w, ..start });
+        }
+        let mut rel = start;
+        let mut scratch = Acc {
+            jac: IDENTITY,
+            events: 0,
+            substeps: 0,
+            contact: Vec::new(),
+            noise_x2: 0.0,
+            noise_w2: 0.0,
+            transitions: ProbeHints::new(),
+        };
+        let mut events_in_half = from.events_in_half;
+        self.advance_piece(&mut rel, hr, from.t, tau, &mut scratch, &mut events_in_half)?;
+        Ok(rel)
     }
 }
 

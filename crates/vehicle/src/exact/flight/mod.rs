@@ -37,6 +37,7 @@ use super::{ExactError, ExactQuarterCar, Mode, RoadView};
 use crate::QuarterCar;
 use crate::steady::Convergence;
 
+mod clean;
 mod lap;
 mod roots;
 mod segment;
@@ -221,7 +222,7 @@ impl ExactFlightQuarterCar {
     }
 
     /// Damping `d(1 + σζ)` [N s/m] of the glued law at the sign `σ` of `w` (`σ = 0`: `d`).
-    fn glued_damping(&self, sigma: f64) -> f64 {
+    pub(super) fn glued_damping(&self, sigma: f64) -> f64 {
         self.damping * (1.0 + sigma * self.bilinear)
     }
 }

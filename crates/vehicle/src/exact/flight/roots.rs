@@ -65,11 +65,20 @@ pub(super) fn sign_changes(
     // Where the function and every derivative up to `level` have the same sign at both ends,
     // no derivative changes sign inside (the assumption) and so neither does the function:
     // the split below would find nothing (the common case: most pieces have no event).
-    let (ja, jb) = (eval(a), eval(b));
-    if (0..=level.min(2)).all(|l| (ja[l] >= 0.0) == (jb[l] >= 0.0)) {
+    if keeps_signs(eval(a), eval(b), level) {
         return Roots::new();
     }
     split_and_polish(eval, a, b, level, tol)
+}
+
+/// Whether a switching function whose `level`-th derivative changes sign at most once on an
+/// interval (the assumption of [`sign_changes`]) keeps its sign there: true where it and each
+/// derivative up to `level` have the same sign at both ends (`ja`, `jb`; zero counts as
+/// non-negative), since then no derivative changes sign inside and so neither does the
+/// function.
+#[inline(always)]
+pub(super) fn keeps_signs(ja: Jet, jb: Jet, level: usize) -> bool {
+    (0..=level.min(2)).all(|l| (ja[l] >= 0.0) == (jb[l] >= 0.0))
 }
 
 /// [`sign_changes`]`(…).first_falling(after)`, without the list in the common case: inlined,
@@ -82,8 +91,7 @@ pub(super) fn first_falling(
     tol: f64,
     after: f64,
 ) -> Option<f64> {
-    let (ja, jb) = (eval(a), eval(b));
-    if (0..=level.min(2)).all(|l| (ja[l] >= 0.0) == (jb[l] >= 0.0)) {
+    if keeps_signs(eval(a), eval(b), level) {
         return None;
     }
     split_and_polish(eval, a, b, level, tol).first_falling(after)

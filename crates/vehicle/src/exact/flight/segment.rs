@@ -57,7 +57,7 @@ enum Event {
 
 impl ExactFlightQuarterCar {
     /// The slip mode's particular solution `(e₀, e₁)` on the half step `hr`.
-    fn particular(&self, k: usize, hr: &HalfRoad) -> (f64, f64) {
+    pub(super) fn particular(&self, k: usize, hr: &HalfRoad) -> (f64, f64) {
         let c = &self.car;
         let md = &c.slip[k];
         let e1 = -6.0 * hr.p3 * c.inv_b;
@@ -68,12 +68,28 @@ impl ExactFlightQuarterCar {
     /// `transition(a_k, b, tau)` of slip mode `k`, from `cache` where it holds `tau` (or can
     /// take it), else made directly: the same bits either way.
     #[inline]
-    fn transition_over(&self, k: usize, tau: f64, cache: &mut ProbeHints) -> Mat2 {
+    pub(super) fn transition_over(&self, k: usize, tau: f64, cache: &mut ProbeHints) -> Mat2 {
         let (slip, b) = (&self.car.slip, self.car.b);
         match cache.get(tau, |j| transition(slip[j].a, b, tau)) {
             Some(both) => both[k],
             None => transition(slip[k].a, b, tau),
         }
+    }
+
+    /// `(x, w, ẇ, ẅ)` at `t` slipping in mode `k` on the half step `hr` from `start` at `t0`
+    /// (`(t0, t)`), the transition over `t − t0` from `cache` ([`Self::transition_over`]).
+    pub(super) fn slip_closed_form(
+        &self,
+        k: usize,
+        start: &Rel,
+        hr: &HalfRoad,
+        (t0, t): (f64, f64),
+        cache: &mut ProbeHints,
+    ) -> [f64; 4] {
+        let (e0, e1) = self.particular(k, hr);
+        let xi = [start.x - e0 - e1 * t0, start.w - e1];
+        let phi = self.transition_over(k, t - t0, cache);
+        self.slip_from(k, &phi, xi, (e0, e1), t)
     }
 
     /// `(x, w, ẇ, ẅ)` at `t` slipping in mode `k` from `ξ` at `t0`.
@@ -83,7 +99,7 @@ impl ExactFlightQuarterCar {
     }
 
     /// [`Self::slip_at`] at `t` from the transition matrix `phi` over `t − t0`.
-    fn slip_from(
+    pub(super) fn slip_from(
         &self,
         k: usize,
         phi: &Mat2,
@@ -99,7 +115,13 @@ impl ExactFlightQuarterCar {
     }
 
     /// `(x, w, ẇ, ẅ)` at `t` in flight from `(x, w)` at `t0`.
-    fn flight_at(&self, hr: &HalfRoad, (x0, w0): (f64, f64), t0: f64, t: f64) -> [f64; 4] {
+    pub(super) fn flight_at(
+        &self,
+        hr: &HalfRoad,
+        (x0, w0): (f64, f64),
+        t0: f64,
+        t: f64,
+    ) -> [f64; 4] {
         let q2 = 0.5 * self.gravity + hr.p2 + 3.0 * hr.p3 * t0;
         let s = t - t0;
         [
@@ -112,7 +134,7 @@ impl ExactFlightQuarterCar {
 
     /// The jet of `N = S − F` of slip mode `k` (or of the glued law at sign `σ` in flight, with
     /// friction `σR`), from `(x, w, ẇ, ẅ)`.
-    fn normal_jet(&self, damping: f64, friction: f64, s: [f64; 4]) -> Jet {
+    pub(super) fn normal_jet(&self, damping: f64, friction: f64, s: [f64; 4]) -> Jet {
         let c = self.car.stiffness;
         [
             self.static_load - (c * s[0] + damping * s[1] + friction),
@@ -156,6 +178,10 @@ impl ExactFlightQuarterCar {
         let tol = 1e-13 * (hr.t0 + self.car.half);
         let mut t = ta;
         let mut fresh = false;
+        if t < tb && self.clean_piece(rel, hr, (t, tb), acc) {
+            acc.substeps += 1;
+            return Ok(());
+        }
         while t < tb {
             acc.substeps += 1;
             let (te, event) = match rel.phase {
@@ -240,20 +266,33 @@ impl ExactFlightQuarterCar {
             }
         }
         let end = first.map_or(tb, |f| f.0);
-        let st = at(end);
-        rel.x = st[0];
-        rel.w = st[1];
         let phi = if end == tb {
             phi_tb
         } else {
             transition(md.a, self.car.b, end - t)
         };
-        acc.jac = mat_mul(&phi, &acc.jac);
+        Self::finish_slip(rel, acc, &phi, at(end), (e0, e1), end);
+        (end, first.map(|f| f.1))
+    }
+
+    /// Ends a slip segment at `end` [s] with the state `st` there (`(x, w, …)`, particular
+    /// solution `e`) reached by the transition `phi`: moves `rel`, the Jacobian and the
+    /// rounding bound (as the glued path's, see [`super::super::ExactQuarterCar::round_off`]).
+    pub(super) fn finish_slip(
+        rel: &mut Rel,
+        acc: &mut Acc,
+        phi: &Mat2,
+        st: [f64; 4],
+        (e0, e1): (f64, f64),
+        end: f64,
+    ) {
+        rel.x = st[0];
+        rel.w = st[1];
+        acc.jac = mat_mul(phi, &acc.jac);
         let p = [st[0] - e0 - e1 * end, st[1] - e1];
         let eps = f64::EPSILON;
         acc.noise_x2 += (eps * (p[0].abs() + e0.abs() + (e1 * end).abs())).powi(2);
         acc.noise_w2 += (eps * (p[1].abs() + e1.abs())).powi(2);
-        (end, first.map(|f| f.1))
     }
 
     /// Sticking from `t` to the release, the lift-off or `tb` (both closed form: the needed
@@ -391,7 +430,21 @@ impl ExactFlightQuarterCar {
             }
         }
         let end = landing.map_or(tb, |l| l.0);
-        let st = at(end);
+        self.finish_flight(rel, acc, hr, (start, t), (at(end), end));
+        (end, landing.map(|l| Event::Landing(l.1)))
+    }
+
+    /// Ends a flight segment started at `(x, w)` at `t` on the half step `hr`, at `end` [s]
+    /// with the state `st` there: moves `rel`, the Jacobian (the flight flow) and the
+    /// rounding bound.
+    pub(super) fn finish_flight(
+        &self,
+        rel: &mut Rel,
+        acc: &mut Acc,
+        hr: &HalfRoad,
+        (start, t): ((f64, f64), f64),
+        (st, end): ([f64; 4], f64),
+    ) {
         let s = end - t;
         rel.x = st[0];
         rel.w = st[1];
@@ -405,7 +458,6 @@ impl ExactFlightQuarterCar {
                 + (hr.p3 * s * s * s).abs()))
         .powi(2);
         acc.noise_w2 += (eps * (start.1.abs() + (q2 * s).abs() + (hr.p3 * s * s).abs())).powi(2);
-        (end, landing.map(|l| Event::Landing(l.1)))
     }
 
     /// The state change and the Jacobian's saltation at an event at `t`.

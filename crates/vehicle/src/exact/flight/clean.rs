@@ -1,0 +1,115 @@
+//! The common piece of a half step without an event, in slip or in flight: the screens that rule
+//! every event out from the piece's ends, and the end state, without the event searches.
+//!
+//! Each screen is the first test of the corresponding search in [`super::segment`]
+//! ([`keeps_signs`] on the same switching functions at the same ends, under the same
+//! assumption), so a piece taken here is one on which that search finds nothing and its
+//! segment would end at the piece's end with the same closed form.
+
+use super::super::HalfRoad;
+use super::ExactFlightQuarterCar;
+use super::roots::keeps_signs;
+use super::segment::{Acc, Phase, Rel};
+
+impl ExactFlightQuarterCar {
+    /// Propagates `rel` over the piece `(t, tb)` [s] of the half step `hr` where its start is
+    /// not an event's instant and no event can happen on it; returns false, with `rel` and
+    /// `acc` untouched, where one might (the caller then searches).
+    #[inline(always)]
+    pub(super) fn clean_piece(
+        &self,
+        rel: &mut Rel,
+        hr: &HalfRoad,
+        (t, tb): (f64, f64),
+        acc: &mut Acc,
+    ) -> bool {
+        match rel.phase {
+            Phase::Slip(k) => self.clean_slip_piece(rel, k, hr, (t, tb), acc),
+            Phase::Flight => self.clean_flight_piece(rel, hr, (t, tb), acc),
+            Phase::Stick => false,
+        }
+    }
+
+    /// Slip in mode `k` without an event: `N ≥ 0` at the start and neither `N` nor (with a
+    /// switch at `w = 0`) `s·w` can change sign on the piece.
+    #[inline(always)]
+    fn clean_slip_piece(
+        &self,
+        rel: &mut Rel,
+        k: usize,
+        hr: &HalfRoad,
+        (t, tb): (f64, f64),
+        acc: &mut Acc,
+    ) -> bool {
+        let car = &self.car;
+        let md = &car.slip[k];
+        let e = self.particular(k, hr);
+        let xi = [rel.x - e.0 - e.1 * t, rel.w - e.1];
+        let phi = if t == 0.0 && tb == car.half {
+            md.phi
+        } else {
+            self.transition_over(k, tb - t, &mut acc.transitions)
+        };
+        let at_t = self.slip_from(k, &self.phi_zero[k], xi, e, t);
+        let at_tb = self.slip_from(k, &phi, xi, e, tb);
+        let (na, nb) = (
+            self.normal_jet(md.damping, md.friction, at_t),
+            self.normal_jet(md.damping, md.friction, at_tb),
+        );
+        if na[0] < 0.0 || !keeps_signs(na, nb, 2) {
+            return false;
+        }
+        if !car.smooth {
+            let s = md.sign;
+            let sw = |st: [f64; 4]| [s * st[1], s * st[2], s * st[3]];
+            if s * rel.w < 0.0 || !keeps_signs(sw(at_t), sw(at_tb), 1) {
+                return false;
+            }
+        }
+        Self::finish_slip(rel, acc, &phi, at_tb, e, tb);
+        true
+    }
+
+    /// Flight without a landing: `w` keeps its sign (with a switch at `w = 0`), the landing
+    /// functions `x_free − x` and `N_g` keep theirs, and the end is below its landing surface
+    /// (at the piece's midpoint, as the search tests it): the flight goes on, armed.
+    #[inline(always)]
+    fn clean_flight_piece(
+        &self,
+        rel: &mut Rel,
+        hr: &HalfRoad,
+        (t, tb): (f64, f64),
+        acc: &mut Acc,
+    ) -> bool {
+        let start = (rel.x, rel.w);
+        let at = |tau: f64| self.flight_at(hr, start, t, tau);
+        let (at_t, at_tb) = (at(t), at(tb));
+        if !self.car.smooth
+            && !keeps_signs(
+                [at_t[1], at_t[2], at_t[3]],
+                [at_tb[1], at_tb[2], at_tb[3]],
+                1,
+            )
+        {
+            return false;
+        }
+        let at_mid = at(0.5 * (t + tb));
+        let sigma = if at_mid[1] == 0.0 {
+            0.0
+        } else {
+            at_mid[1].signum()
+        };
+        let (damping, friction) = (self.glued_damping(sigma), sigma * self.car.friction);
+        let delta = |st: [f64; 4]| [self.x_free - st[0], -st[1], -st[2]];
+        let normal = |st: [f64; 4]| self.normal_jet(damping, friction, st);
+        if !keeps_signs(delta(at_t), delta(at_tb), 2)
+            || !keeps_signs(normal(at_t), normal(at_tb), 2)
+            || (delta(at_mid)[0] >= 0.0 && normal(at_mid)[0] >= 0.0)
+        {
+            return false;
+        }
+        rel.armed = true;
+        self.finish_flight(rel, acc, hr, (start, t), (at_tb, tb));
+        true
+    }
+}
