@@ -7,6 +7,13 @@ use super::{ExactFlightQuarterCar, FlightLap, FlightState, SteadyFlightLap};
 use crate::lap_iteration::{LapIteration, newton_2x2};
 use crate::steady::LapLimit;
 
+/// The residual after which the next lap (from a Newton step) is expected to be the last, and
+/// so is probed. Newton's error here goes like `K r²` with `K` about 0.2 on fig7's flying
+/// laps (residuals 7.2e-2 → 8.8e-4 → 1.4e-7 → 4e-13), so a residual of 2e-5 leads to about
+/// 1e-10; a wrong guess costs one lap's probes (too low: a lap driven again; too high: a probed
+/// lap that is not the last), never a result.
+const LIKELY_LAST_RESIDUAL: f64 = 2e-5;
+
 impl ExactFlightQuarterCar {
     /// Drives laps from `start` until the lap-start state repeats to the relative tolerance
     /// `tol` (the residual of [`SteadyFlightLap`]), at most `max_laps` laps, and returns that
@@ -31,10 +38,18 @@ impl ExactFlightQuarterCar {
         let (mut prev_residual, mut prev_end) = (f64::INFINITY, None);
         let (mut newton_ok, mut from_newton) = (true, false);
         for laps in 1..=iteration.max_laps() {
-            let lap = self.drive_probed(road, z, &probes)?;
+            // Probe only a lap that is likely the last (the probes change no state: a lap that
+            // converged unprobed is driven once more from the same start, the same lap).
+            let probe_now = prev_residual < LIKELY_LAST_RESIDUAL;
+            let lap = self.drive_probed(road, z, if probe_now { &probes } else { &[] })?;
             let residual = Self::residual(&lap);
             let convergence = iteration.judge(residual, lap.round_off_floor, Some(lap.events));
             if let Some(convergence) = convergence {
+                let lap = if probe_now || probes.is_empty() {
+                    lap
+                } else {
+                    self.drive_probed(road, z, &probes)?
+                };
                 return Ok(SteadyFlightLap {
                     lap,
                     residual,
