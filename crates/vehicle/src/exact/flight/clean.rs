@@ -4,7 +4,14 @@
 //! Each screen is the first test of the corresponding search in [`super::segment`]
 //! ([`keeps_signs`] on the same switching functions at the same ends, under the same
 //! assumption), so a piece taken here is one on which that search finds nothing and its
-//! segment would end at the piece's end with the same closed form.
+//! segment would end at the piece's end with the same closed form. Where a derivative changes
+//! sign inside (an extremum of the function, far from zero on most pieces) the function is
+//! also cleared by a bound of its second derivative ([`bounded_away`]):
+//! - in slip, `N` and `w` are an affine function of τ plus a linear form of the homogeneous
+//!   part `ξ(τ) = e^{Aτ} ξ(t)`, whose second derivative `A² e^{Aτ} ξ(t)` is bounded in the
+//!   ∞-norm by `‖A²‖ e^{‖A‖ Δ} ‖ξ(t)‖` over a piece of length `Δ`;
+//! - in flight, `x_free − x`, `N_g` and `w` are polynomials whose second derivatives are linear
+//!   in τ, so their largest modulus is at an end.
 
 use super::super::HalfRoad;
 use super::ExactFlightQuarterCar;
@@ -56,13 +63,20 @@ impl ExactFlightQuarterCar {
             self.normal_jet(md.damping, md.friction, at_t),
             self.normal_jet(md.damping, md.friction, at_tb),
         );
-        if na[0] < 0.0 || !keeps_signs(na, nb, 2) {
+        let dt = tb - t;
+        // a bound of ‖ξ''‖∞ over the piece
+        let xi2 = self.curvature[k] * xi[0].abs().max(xi[1].abs());
+        let n2 = (car.stiffness.abs() + md.damping.abs()) * xi2;
+        if na[0] < 0.0 || !(keeps_signs(na, nb, 2) || bounded_away(na[0], nb[0], n2, dt)) {
             return false;
         }
         if !car.smooth {
             let s = md.sign;
             let sw = |st: [f64; 4]| [s * st[1], s * st[2], s * st[3]];
-            if s * rel.w < 0.0 || !keeps_signs(sw(at_t), sw(at_tb), 1) {
+            let (swa, swb) = (sw(at_t), sw(at_tb));
+            if s * rel.w < 0.0
+                || !(keeps_signs(swa, swb, 1) || bounded_away(swa[0], swb[0], xi2, dt))
+            {
                 return false;
             }
         }
@@ -84,12 +98,11 @@ impl ExactFlightQuarterCar {
         let start = (rel.x, rel.w);
         let at = |tau: f64| self.flight_at(hr, start, t, tau);
         let (at_t, at_tb) = (at(t), at(tb));
+        let dt = tb - t;
+        let w_jet = |st: [f64; 4]| [st[1], st[2], st[3]];
         if !self.car.smooth
-            && !keeps_signs(
-                [at_t[1], at_t[2], at_t[3]],
-                [at_tb[1], at_tb[2], at_tb[3]],
-                1,
-            )
+            && !(keeps_signs(w_jet(at_t), w_jet(at_tb), 1)
+                || bounded_away(at_t[1], at_tb[1], at_t[3].abs(), dt))
         {
             return false;
         }
@@ -102,8 +115,16 @@ impl ExactFlightQuarterCar {
         let (damping, friction) = (self.glued_damping(sigma), sigma * self.car.friction);
         let delta = |st: [f64; 4]| [self.x_free - st[0], -st[1], -st[2]];
         let normal = |st: [f64; 4]| self.normal_jet(damping, friction, st);
-        if !keeps_signs(delta(at_t), delta(at_tb), 2)
-            || !keeps_signs(normal(at_t), normal(at_tb), 2)
+        // second derivatives, linear in τ: their largest modulus is at an end
+        let delta2 = at_t[2].abs().max(at_tb[2].abs());
+        let normal2 = |st: [f64; 4]| (self.car.stiffness * st[2] + damping * st[3]).abs();
+        let normal2 = normal2(at_t).max(normal2(at_tb));
+        let clears = |g: &dyn Fn([f64; 4]) -> [f64; 3], bound: f64| {
+            let (ga, gb) = (g(at_t), g(at_tb));
+            keeps_signs(ga, gb, 2) || bounded_away(ga[0], gb[0], bound, dt)
+        };
+        if !clears(&delta, delta2)
+            || !clears(&normal, normal2)
             || (delta(at_mid)[0] >= 0.0 && normal(at_mid)[0] >= 0.0)
         {
             return false;
@@ -112,4 +133,15 @@ impl ExactFlightQuarterCar {
         self.finish_flight(rel, acc, hr, (start, t), (at_tb, tb));
         true
     }
+}
+
+/// Whether a function with values `ga`, `gb` at the ends of an interval of length `dt` [s]
+/// and a second derivative bounded by `curvature` in modulus there keeps its sign on it: it
+/// departs from the chord between its ends by at most `curvature dt² / 8`, so it does where
+/// both ends lie beyond twice that on the same side of zero (the factor 2 a margin for the
+/// rounding of the ends).
+#[inline(always)]
+fn bounded_away(ga: f64, gb: f64, curvature: f64, dt: f64) -> bool {
+    let margin = 0.25 * curvature * dt * dt;
+    ga.min(gb) > margin || ga.max(gb) < -margin
 }

@@ -146,6 +146,9 @@ pub struct ExactFlightQuarterCar {
     /// Each slip mode's transition matrix at τ = 0 (every slip segment evaluates its start
     /// through it).
     phi_zero: [Mat2; 2],
+    /// Per slip mode, `‖A²‖∞ e^{‖A‖∞ h_p}` (`h_p` the piece length): times `‖ξ‖∞` at a piece's
+    /// start, a bound of `‖ξ''‖∞ = ‖A² e^{Aτ} ξ‖∞` over the piece (see [`clean`]).
+    curvature: [f64; 2],
 }
 
 impl ExactFlightQuarterCar {
@@ -188,6 +191,14 @@ impl ExactFlightQuarterCar {
             1
         };
         let phi_zero = [0, 1].map(|k| transition(exact.slip[k].a, exact.b, 0.0));
+        let piece_len = exact.half / pieces as f64;
+        let curvature = [0, 1].map(|k| {
+            let (a, b) = (exact.slip[k].a, exact.b);
+            // A = [[0, 1], [−b, −a]], A² = [[−b, −a], [a b, a² − b]]
+            let norm_a = (b.abs() + a.abs()).max(1.0);
+            let norm_a2 = (b.abs() + a.abs()).max((a * b).abs() + (a * a - b).abs());
+            norm_a2 * (norm_a * piece_len).exp()
+        });
         Ok(Self {
             phi_zero,
             damping: s.damping,
@@ -195,7 +206,8 @@ impl ExactFlightQuarterCar {
             gravity,
             static_load,
             x_free: static_load / s.stiffness,
-            piece_len: exact.half / pieces as f64,
+            curvature,
+            piece_len,
             pieces,
             car: exact,
         })
