@@ -137,10 +137,12 @@ impl WarmStart {
     ///   so to meet 1e-10 in one step the start must lie within 1e-4, which the linear
     ///   extrapolation misses on most of that cascade's vehicles (1e-3 to 1e-5 off) and the
     ///   quadratic one meets on most (2063 laps for 1000 vehicles instead of 2738).
-    /// - The lumped car's flight mode takes the linear one: on fig7 at 1 000 vehicles (880
-    ///   flying) the quadratic start lands on an unstable periodic lap, or none, on 210
-    ///   vehicles (each then driven on the general path), the linear one on none, in 2 716
-    ///   flight laps against 3 029 from the periodic state itself.
+    /// - The lumped car's flight mode takes the linear one. On fig7 at 1 000 vehicles (880 of
+    ///   them flying) the linear start needs 2 716 flight laps, against 3 029 from the periodic
+    ///   state itself, and every vehicle finds its periodic lap on the exact flight mode. From
+    ///   the quadratic start the vehicles settle on other periodic laps from about vehicle 130
+    ///   on (several stable ones coexist on a road with flights), and 210 of them then find
+    ///   none on the exact flight mode and are driven on the general path, 3.8× slower.
     pub fn general_start(&self, speed: f64, order: Extrapolation) -> Option<Vec<f64>> {
         let WarmStart::General {
             state,
