@@ -160,3 +160,47 @@ fn a_chain_of_flying_vehicles_on_an_evolving_road_matches_the_general_path() {
         .fold(0.0, f64::max);
     assert!(moved > 1e-3, "the ring moved {moved:e} m");
 }
+
+#[test]
+fn a_vehicle_on_the_road_after_a_flying_one_drives_the_glued_lap_and_hands_on_an_exact_warm_start()
+{
+    // A vehicle after a flying one is driven with the flight mode at once (no glued lap
+    // first). On a road where its wheel stays on, that lap is the glued motion (the same model
+    // in contact): the glued exact path's loads to the tolerance, and it hands on an exact
+    // warm start, so the vehicle after it tries the glued lap first again.
+    let c = config(LoadWindow::Patch { length: 0.2 });
+    let car = car(0.0);
+    let (exact, _) = passages(&car, c);
+    let bilateral = PassageConfig {
+        contact: ContactLaw::Bilateral,
+        ..c
+    };
+    let glued = Passage::new(&Vehicle::QuarterCar(car), bilateral, DriverChoice::Auto).unwrap();
+    assert!(matches!(glued.driver(), Driver::Exact(_)));
+    let s = car.mass * c.gravity;
+    let rough = PeriodicCubicSpline::new(&harmonic(&c, 6e-2), c.spacing).unwrap();
+    let flying = exact.steady_lap(&rough, None).unwrap();
+    assert!(flying.contact[0].flights >= 1, "{:?}", flying.contact);
+    assert!(matches!(flying.warm, WarmStart::General { .. }));
+    // 1 mm: the wheel's load varies by a few per cent of S, far from lifting
+    let calm = PeriodicCubicSpline::new(&harmonic(&c, 1e-3), c.spacing).unwrap();
+    let after = exact.steady_lap(&calm, Some(&flying.warm)).unwrap();
+    assert_eq!(after.contact[0].flights, 0, "{:?}", after.contact);
+    assert_eq!(after.contact[0].contact_fraction, 1.0);
+    assert!(
+        matches!(after.warm, WarmStart::Exact { .. }),
+        "{:?}",
+        after.warm
+    );
+    let reference = glued.steady_lap(&calm, None).unwrap();
+    let d = after
+        .loads
+        .iter()
+        .zip(&reference.loads)
+        .map(|(x, y)| (x - y).abs() / s)
+        .fold(0.0, f64::max);
+    // both periodic to 1e-11 of their scales: the loads agree far below 1e-8 S
+    assert!(d < 1e-8, "loads {d:e} of S apart");
+    let spread = reference.stats.dynamic_load_coefficient;
+    assert!(spread > 1e-3, "not a trivial road: {spread:e}");
+}
