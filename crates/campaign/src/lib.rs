@@ -401,15 +401,19 @@ impl<'p> Campaign<'p> {
                 }
             })?;
         let analysis = &mut work.analysis;
-        work.analyser
-            .analyse_into(self.state.ring.samples(), plan.harmonics, analysis)?;
+        // The road's FFT, read by the harmonics and by the metrics' bands.
+        let coefficients =
+            work.analyser
+                .analyse_keeping(self.state.ring.samples(), plan.harmonics, analysis)?;
         let mut row = work.rows.pop().unwrap_or_default();
         row.clear();
         row.extend_from_slice(&analysis.harmonics);
         self.state.tracker.push(row)?;
         let untracked_fraction = analysis.untracked_fraction;
         let bands = work.bands.pop().unwrap_or_default();
-        let road = work.metrics.road_with(self.state.ring.samples(), bands)?;
+        let road = work
+            .metrics
+            .road_from(self.state.ring.samples(), Some(coefficients), bands)?;
         let mut contact = match &plan.fleet {
             Some(fleet) => {
                 let static_total = fleet.classes[class].static_total;

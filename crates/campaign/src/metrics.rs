@@ -124,13 +124,28 @@ impl MetricsWork {
     pub fn road_with(
         &mut self,
         samples: &[f64],
+        bands: Vec<Option<f64>>,
+    ) -> Result<RoadMetrics, Error> {
+        self.road_from(samples, None, bands)
+    }
+
+    /// [`Self::road_with`], the band PSDs read from `coefficients` where given: the samples'
+    /// normalised FFT coefficients `c_m = X_m/N` (an [`washboard_spectrum::Analyser`]'s), so
+    /// that the bands need no FFT of their own (the same values bit for bit).
+    pub fn road_from(
+        &mut self,
+        samples: &[f64],
+        coefficients: Option<&[num_complex::Complex64]>,
         mut bands: Vec<Option<f64>>,
     ) -> Result<RoadMetrics, Error> {
         let iri = self.iri.compute(samples)?;
         let m = mean(samples);
         let rms =
             (samples.iter().map(|u| (u - m).powi(2)).sum::<f64>() / samples.len() as f64).sqrt();
-        let analysis = self.bands.analyse(samples)?;
+        let analysis = match coefficients {
+            Some(c) => self.bands.analyse_coefficients(c)?,
+            None => self.bands.analyse(samples)?,
+        };
         Ok(RoadMetrics {
             iri,
             rms,

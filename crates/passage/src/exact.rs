@@ -7,8 +7,8 @@ use crate::config::{LoadWindow, PassageConfig};
 use crate::driver::SteadyLapDriver;
 use crate::error::{PassageError, WarmStartMismatch};
 use crate::lap::{
-    Lap, LapRequest, LapRun, LapStats, WheelContact, load_statistics, probed_window_means_into,
-    window_edges,
+    Lap, LapRequest, LapRun, LapStats, WheelContact, WindowTimes, load_statistics,
+    probed_window_means_kept, window_edges,
 };
 use crate::transient::entry_height;
 use crate::warm::{WarmStart, steady_from_extrapolated};
@@ -64,7 +64,7 @@ impl ExactDriver {
         config: &PassageConfig,
         recorded: &exact::Lap,
         trace: &[TracePoint],
-        buffers: (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>),
+        buffers: (&mut Vec<f64>, &mut WindowTimes),
         counts: Recorded,
         lap: &mut Lap,
     ) {
@@ -73,7 +73,7 @@ impl ExactDriver {
         if matches!(config.window, LoadWindow::Patch { .. }) {
             let probed = trace.iter().map(|p| p.ydot);
             let weights = (change, -self.car.mass);
-            probed_window_means_into(&mut lap.loads, config, probed, weights, buffers);
+            probed_window_means_kept(&mut lap.loads, config, probed, weights, buffers);
         } else {
             lap.loads.clear();
             lap.loads.extend_from_slice(&recorded.loads);
@@ -147,8 +147,8 @@ impl ExactDriver {
             exact: lap_work,
             positions,
             ydot,
-            t_in,
-            t_out,
+            window_times,
+            ..
         } = work;
         // With a patch: ẏ where the patch starts and stops covering each sample, probed on the
         // periodic lap itself. Point contact: the exact path's own cell means are the loads.
@@ -173,7 +173,7 @@ impl ExactDriver {
             config,
             &steady.lap,
             lap_work.trace(),
-            (ydot, t_in, t_out),
+            (ydot, window_times),
             recorded,
             lap,
         );
@@ -212,7 +212,7 @@ impl ExactDriver {
             residual,
             transient: true,
         };
-        let buffers = (&mut work.ydot, &mut work.t_in, &mut work.t_out);
+        let buffers = (&mut work.ydot, &mut work.window_times);
         self.record(config, &recorded, &trace, buffers, counts, lap);
         let end = recorded.end_state;
         lap.warm = WarmStart::exact(end.y, end.ydot, end.mode);

@@ -174,10 +174,64 @@ pub(crate) fn probed_window_means_into(
     (q, t_in, t_out): (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>),
 ) {
     let (n, dx, w) = (config.samples, config.spacing, config.half_width());
-    q.clear();
-    q.extend(probed);
     window_times_into(t_in, n, dx, config.speed, -w, 0.0);
     window_times_into(t_out, n, dx, config.speed, w, 0.0);
+    probed_means_at(means, config, probed, (change, scale), (q, t_in, t_out));
+}
+
+/// The window times [s] of one configuration ([`window_times`] at the window edges `∓a/2`),
+/// made once and kept by what they depend on: N, Δx, v and the window's half width, bit for
+/// bit (a campaign's passages ask for the same ones every vehicle).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct WindowTimes {
+    /// `(N, Δx, v, a/2)` as bits (`None` before the first).
+    key: Option<[u64; 4]>,
+    /// Times [s] the windows start covering each sample.
+    t_in: Vec<f64>,
+    /// Times [s] the windows stop covering each sample.
+    t_out: Vec<f64>,
+}
+
+impl WindowTimes {
+    /// The times the windows of `config` start and stop covering each sample [s], made again
+    /// only when N, Δx, v or the half width changed (the same values bit for bit either way).
+    fn of(&mut self, config: &crate::config::PassageConfig) -> (&[f64], &[f64]) {
+        let (n, dx, w) = (config.samples, config.spacing, config.half_width());
+        let key = [n as u64, dx.to_bits(), config.speed.to_bits(), w.to_bits()];
+        if self.key != Some(key) {
+            window_times_into(&mut self.t_in, n, dx, config.speed, -w, 0.0);
+            window_times_into(&mut self.t_out, n, dx, config.speed, w, 0.0);
+            self.key = Some(key);
+        }
+        (&self.t_in, &self.t_out)
+    }
+}
+
+/// [`probed_window_means_into`] with the window times kept in `times` (made on first use and
+/// whenever the configuration's N, Δx, v or window changed) and `q` the probed values' storage:
+/// the same means bit for bit.
+pub(crate) fn probed_window_means_kept(
+    means: &mut Vec<f64>,
+    config: &crate::config::PassageConfig,
+    probed: impl Iterator<Item = f64>,
+    weights: (f64, f64),
+    (q, times): (&mut Vec<f64>, &mut WindowTimes),
+) {
+    let (t_in, t_out) = times.of(config);
+    probed_means_at(means, config, probed, weights, (q, t_in, t_out));
+}
+
+/// The window means of `probed` (stored into `q`) at the window times `t_in`, `t_out` [s].
+fn probed_means_at(
+    means: &mut Vec<f64>,
+    config: &crate::config::PassageConfig,
+    probed: impl Iterator<Item = f64>,
+    (change, scale): (f64, f64),
+    (q, t_in, t_out): (&mut Vec<f64>, &[f64], &[f64]),
+) {
+    let (n, w) = (config.samples, config.half_width());
+    q.clear();
+    q.extend(probed);
     window_means_into(
         means,
         t_in,
@@ -280,4 +334,54 @@ pub fn load_statistics(wheels: &[(&[f64], f64)]) -> (f64, f64) {
         min_contact = min_contact.min(static_load - max);
     }
     (dlc, min_contact)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{LoadWindow, PassageConfig};
+    use washboard_integrator::Options;
+    use washboard_vehicle::ContactLaw;
+    use washboard_vehicle::hybrid::SteadySettings;
+
+    fn patch(speed: f64, length: f64) -> PassageConfig {
+        PassageConfig {
+            speed,
+            spacing: 0.1,
+            samples: 40,
+            window: LoadWindow::Patch { length },
+            gravity: 9.81,
+            contact: ContactLaw::Bilateral,
+            options: Options::default(),
+            steady: SteadySettings {
+                tol: 1e-10,
+                max_periods: 10,
+                give_up_early: false,
+            },
+        }
+    }
+
+    #[test]
+    fn kept_window_times_are_those_of_the_configuration_asked_for() {
+        // Each configuration's times are `window_times` at the edges ∓a/2, whether made
+        // afresh or kept from the same configuration before; a changed speed or patch makes
+        // them again. The first window starts a/2 before sample 0: at (L − a/2)/v, L = N Δx.
+        let mut kept = WindowTimes::default();
+        for c in [
+            patch(2.0, 0.3),
+            patch(2.0, 0.3),
+            patch(3.0, 0.3),
+            patch(3.0, 0.5),
+        ] {
+            let w = c.half_width();
+            let (t_in, t_out) = kept.of(&c);
+            let bits = |t: &[f64]| t.iter().map(|t| t.to_bits()).collect::<Vec<_>>();
+            let fresh = |shift| window_times(c.samples, c.spacing, c.speed, shift, 0.0);
+            assert_eq!(bits(t_in), bits(&fresh(-w)));
+            assert_eq!(bits(t_out), bits(&fresh(w)));
+            let ring = c.samples as f64 * c.spacing;
+            assert!((t_in[0] - (ring - w) / c.speed).abs() < 1e-12);
+            assert!((t_out[0] - w / c.speed).abs() < 1e-12);
+        }
+    }
 }

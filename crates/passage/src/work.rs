@@ -18,6 +18,8 @@ pub struct PassageWork {
     pub(crate) t_in: Vec<f64>,
     /// Times [s] the windows stop covering each sample.
     pub(crate) t_out: Vec<f64>,
+    /// The exact driver's window times, made once per configuration.
+    pub(crate) window_times: crate::lap::WindowTimes,
 }
 
 impl PassageWork {

@@ -177,6 +177,21 @@ impl Analyser {
         count: usize,
         analysis: &mut Analysis,
     ) -> Result<(), SpectrumError> {
+        self.analyse_keeping(samples, count, analysis).map(|_| ())
+    }
+
+    /// [`Analyser::analyse_into`], returning the normalised coefficients `c_m = X_m/N` it read
+    /// (as [`Analyser::coefficients`]; valid until the next call), so that another analysis of
+    /// the same samples (a [`crate::BandAnalyser::analyse_coefficients`]) needs no FFT of its
+    /// own.
+    ///
+    /// Errors: as [`Analyser::harmonics`].
+    pub fn analyse_keeping(
+        &mut self,
+        samples: &[f64],
+        count: usize,
+        analysis: &mut Analysis,
+    ) -> Result<&[Complex64], SpectrumError> {
         let max = self.max_harmonics();
         if count > max {
             return Err(SpectrumError::TooManyHarmonics {
@@ -186,44 +201,51 @@ impl Analyser {
                 ring_wavelengths: self.ring_wavelengths,
             });
         }
-        let (n, n_w) = (self.n_samples, self.ring_wavelengths);
+        let n_w = self.ring_wavelengths;
         let c = self.coefficients(samples)?;
-        analysis.harmonics.clear();
-        analysis.harmonics.extend((1..=count).map(|j| {
-            let coefficient = c[j * n_w];
-            let nyquist = 2 * j * n_w == n;
-            let amplitude = if nyquist {
-                coefficient.norm()
-            } else {
-                2.0 * coefficient.norm()
-            };
-            Harmonic {
-                amplitude,
-                phase: phase_of(coefficient),
-                coefficient,
-            }
-        }));
-        let tracked_limit = count * n_w;
-        let (mut variance, mut untracked) = (0.0, 0.0);
-        for (m, z) in c.iter().enumerate().skip(1) {
-            let e = z.norm_sqr();
-            variance += e;
-            let folded = m.min(n - m);
-            if !(folded % n_w == 0 && folded <= tracked_limit) {
-                untracked += e;
-            }
-        }
-        let fraction = if variance > 0.0 {
-            untracked / variance
-        } else {
-            0.0
-        };
-        analysis.mean = c[0].re;
-        analysis.variance = variance;
-        analysis.untracked_variance = untracked;
-        analysis.untracked_fraction = fraction;
-        Ok(())
+        fill_analysis(c, n_w, count, analysis);
+        Ok(c)
     }
+}
+
+/// Harmonics j = 1..=count (bin `j·n_w`), mean and variances of the coefficients `c` into
+/// `analysis` (its harmonics' storage reused).
+fn fill_analysis(c: &[Complex64], n_w: usize, count: usize, analysis: &mut Analysis) {
+    let n = c.len();
+    analysis.harmonics.clear();
+    analysis.harmonics.extend((1..=count).map(|j| {
+        let coefficient = c[j * n_w];
+        let nyquist = 2 * j * n_w == n;
+        let amplitude = if nyquist {
+            coefficient.norm()
+        } else {
+            2.0 * coefficient.norm()
+        };
+        Harmonic {
+            amplitude,
+            phase: phase_of(coefficient),
+            coefficient,
+        }
+    }));
+    let tracked_limit = count * n_w;
+    let (mut variance, mut untracked) = (0.0, 0.0);
+    for (m, z) in c.iter().enumerate().skip(1) {
+        let e = z.norm_sqr();
+        variance += e;
+        let folded = m.min(n - m);
+        if !(folded % n_w == 0 && folded <= tracked_limit) {
+            untracked += e;
+        }
+    }
+    let fraction = if variance > 0.0 {
+        untracked / variance
+    } else {
+        0.0
+    };
+    analysis.mean = c[0].re;
+    analysis.variance = variance;
+    analysis.untracked_variance = untracked;
+    analysis.untracked_fraction = fraction;
 }
 
 /// `arg z` in (−π, π] (`atan2` gives −π for a negative real with −0 imaginary part).

@@ -210,10 +210,58 @@ impl BandAnalyser {
     ///
     /// Errors: wrong length or a non-finite sample.
     pub fn analyse(&mut self, samples: &[f64]) -> Result<&BandAnalysis, SpectrumError> {
-        let n = self.analyser.n_samples();
         let c = self.analyser.coefficients(samples)?;
+        let bins = Bins {
+            length: self.length,
+            base: self.base,
+            band_of_bin: &self.band_of_bin,
+        };
+        bins.fill(c, &mut self.bin_psd, &mut self.result);
+        Ok(&self.result)
+    }
+
+    /// [`BandAnalyser::analyse`] from the profile's normalised FFT coefficients `c_m = X_m/N`,
+    /// m = 0..N−1 (an [`Analyser`]'s [`Analyser::coefficients`] of the samples): the same
+    /// values bit for bit, without an FFT of its own.
+    ///
+    /// Errors: `c` not of the planned N.
+    pub fn analyse_coefficients(
+        &mut self,
+        c: &[num_complex::Complex64],
+    ) -> Result<&BandAnalysis, SpectrumError> {
+        let n = self.analyser.n_samples();
+        if c.len() != n {
+            return Err(SpectrumError::LengthMismatch {
+                what: "band analysis coefficients",
+                expected: n,
+                got: c.len(),
+            });
+        }
+        let bins = Bins {
+            length: self.length,
+            base: self.base,
+            band_of_bin: &self.band_of_bin,
+        };
+        bins.fill(c, &mut self.bin_psd, &mut self.result);
+        Ok(&self.result)
+    }
+}
+
+/// The planned bins of a [`BandAnalyser`]: the ring length [m], the base wavelength and the
+/// band of every bin.
+struct Bins<'a> {
+    length: f64,
+    base: Option<(f64, usize)>,
+    band_of_bin: &'a [usize],
+}
+
+impl Bins<'_> {
+    /// The bins' PSDs into `bin_psd` and the bands, variance and dominant wavelength into
+    /// `result`, from the coefficients `c` of N samples.
+    fn fill(&self, c: &[num_complex::Complex64], bin_psd: &mut [f64], result: &mut BandAnalysis) {
+        let n = c.len();
         let top = n / 2;
-        for band in &mut self.result.bands {
+        for band in &mut result.bands {
             band.power = 0.0;
         }
         let (mut variance, mut best, mut best_power) = (0.0, 1, -1.0);
@@ -223,23 +271,22 @@ impl BandAnalyser {
             } else {
                 2.0 * z.norm_sqr()
             };
-            self.bin_psd[m] = power * self.length; // G_m = power / Δn
-            self.result.bands[self.band_of_bin[m]].power += power;
+            bin_psd[m] = power * self.length; // G_m = power / Δn
+            result.bands[self.band_of_bin[m]].power += power;
             variance += power;
             if power > best_power {
                 (best, best_power) = (m, power);
             }
         }
-        for band in &mut self.result.bands {
+        for band in &mut result.bands {
             band.psd = (band.bins > 0).then(|| band.power * self.length / band.bins as f64);
         }
-        self.result.variance = variance;
-        self.result.dominant_frequency = best as f64 / self.length;
-        self.result.dominant_wavelength = match self.base {
+        result.variance = variance;
+        result.dominant_frequency = best as f64 / self.length;
+        result.dominant_wavelength = match self.base {
             Some((wavelength, periods)) => wavelength * (periods as f64 / best as f64),
             None => self.length / best as f64,
         };
-        self.result.dominant_power = best_power.max(0.0);
-        Ok(&self.result)
+        result.dominant_power = best_power.max(0.0);
     }
 }

@@ -219,3 +219,40 @@ fn on_a_ring_of_whole_base_wavelengths_the_base_mode_reads_the_base_wavelength()
         );
     }
 }
+
+#[test]
+fn bands_from_an_analysers_coefficients_are_the_bands_of_the_samples_bit_for_bit() {
+    // The documented contract of `analyse_coefficients`: the coefficients an `Analyser` read
+    // (`analyse_keeping`) give the same band analysis as the samples themselves, and the
+    // harmonics `analyse_keeping` writes are those of `analyse_into`.
+    use washboard_spectrum::{Analyser, Analysis};
+    let samples = profile(&power_law_modes(256e-6));
+    let mut bands = BandAnalyser::with_ring(N, L / 8.0, 8, BandWidth::ThirdOctave).unwrap();
+    let direct = bands.analyse(&samples).unwrap().clone();
+    let mut analyser = Analyser::new(N, 8).unwrap();
+    let blank = || Analysis {
+        mean: 0.0,
+        harmonics: Vec::new(),
+        variance: 0.0,
+        untracked_variance: 0.0,
+        untracked_fraction: 0.0,
+    };
+    let (mut kept, mut plain) = (blank(), blank());
+    let c = analyser
+        .analyse_keeping(&samples, 10, &mut kept)
+        .unwrap()
+        .to_vec();
+    assert_eq!(c.as_slice(), analyser.coefficients(&samples).unwrap());
+    analyser.analyse_into(&samples, 10, &mut plain).unwrap();
+    assert_eq!(kept, plain);
+    let via = bands.analyse_coefficients(&c).unwrap();
+    assert_eq!(*via, direct);
+    // (bit for bit: `==` on f64 would also accept −0 for +0)
+    for (a, b) in via.bands.iter().zip(&direct.bands) {
+        assert_eq!(a.power.to_bits(), b.power.to_bits());
+    }
+    assert!(matches!(
+        bands.analyse_coefficients(&c[1..]),
+        Err(SpectrumError::LengthMismatch { .. })
+    ));
+}

@@ -332,6 +332,14 @@ impl ExactQuarterCar {
         trace
     }
 
+    /// Room for `count` trace points in `trace`: kept as they are where it holds `count`
+    /// already (a probed lap overwrites every one), else [`Self::blank_trace_into`].
+    pub(super) fn trace_room(trace: &mut Vec<TracePoint>, count: usize) {
+        if trace.len() != count {
+            Self::blank_trace_into(trace, count);
+        }
+    }
+
     /// [`Self::blank_trace`] into `trace`, reusing its storage.
     pub(super) fn blank_trace_into(trace: &mut Vec<TracePoint>, count: usize) {
         let blank = TracePoint {

@@ -87,7 +87,13 @@ impl ExactQuarterCar {
             // a probed lap is returned (an unprobed one is driven again), so the others skip
             // them; without probes any lap may be the last.
             let full = probes.is_none() || probe_now.is_some();
-            Self::blank_trace_into(trace, probe_now.map_or(0, <[_]>::len));
+            // A probed lap writes every probe's point; the others leave the trace alone (a
+            // placeholder of the probes' length, or the last probed lap's points).
+            match (probe_now, probes) {
+                (Some(p), _) => Self::trace_room(trace, p.len()),
+                (None, None) => trace.clear(),
+                (None, Some(_)) => {}
+            }
             let probe_list = probe_now.unwrap_or(&[]);
             let lap = &mut out.lap;
             if full {
@@ -101,7 +107,7 @@ impl ExactQuarterCar {
             let convergence = iteration.judge(residual, lap.round_off_floor, events);
             if let Some(convergence) = convergence {
                 if let (Some(p), None) = (probes, probe_now) {
-                    Self::blank_trace_into(trace, p.len());
+                    Self::trace_room(trace, p.len());
                     self.drive_into::<true>(road, z, trace, p, lap)?;
                 }
                 out.residual = residual;
