@@ -172,7 +172,7 @@ impl ExactQuarterCar {
                 let events = if self.clean_slip_half::<true, FULL>(&mut rel, &hr, &mut acc) {
                     0
                 } else {
-                    self.advance_half::<true, FULL>(&mut rel, &hr, h, &mut acc, None)?
+                    self.advance_half_on_copies::<FULL>(&mut rel, &hr, &mut acc)?
                 };
                 if probe_idx < probes.len() && probes[probe_idx].0 == hs {
                     // Without a switch on the whole half step (one sub-interval), the motion up to
@@ -237,6 +237,23 @@ impl ExactQuarterCar {
                 .max(Self::relative(acc.noise_w2.sqrt(), scales.v_mid)),
         };
         Ok(())
+    }
+
+    /// [`Self::advance_half`] over a whole half step with the Jacobian, run on copies of
+    /// `rel` and `acc` that are written back: the lap's own state and accumulators are then
+    /// never borrowed by a call that is not inlined, so they stay in registers on the common
+    /// half step (the same values, bit for bit).
+    #[inline(always)]
+    fn advance_half_on_copies<const FULL: bool>(
+        &self,
+        rel: &mut Rel,
+        hr: &HalfRoad,
+        acc: &mut Acc,
+    ) -> Result<usize, ExactError> {
+        let (mut r, mut a) = (*rel, *acc);
+        let events = self.advance_half::<true, FULL>(&mut r, hr, self.half, &mut a, None)?;
+        (*rel, *acc) = (r, a);
+        Ok(events)
     }
 
     /// Errors where `road`'s knot spacing is not this propagator's (to 1e-12 relative).

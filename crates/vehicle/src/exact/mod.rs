@@ -455,6 +455,7 @@ struct HalfRoad {
 }
 
 /// Accumulators of one lap.
+#[derive(Clone, Copy)]
 struct Acc {
     stats: LapStats,
     f2: f64,
