@@ -8,6 +8,8 @@
 //! without and with relaxation, transport and hardening together (target: ≤ 10 % more; fig7's
 //! exact laps are the cheapest passes there are, so this is the laws' worst case).
 //! `multipass_contact`: fig7 at 1 000 vehicles in memory, unilateral (as shipped) against glued.
+//! `multipass_cpu`: fig7 at 100 vehicles in memory timed by the thread's time on the CPU, for
+//! comparisons on a machine shared with other work.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::Path;
@@ -113,6 +115,37 @@ fn study(c: &mut Criterion) {
         });
     }
     laws.finish();
+
+    // fig7 at 100 vehicles in memory timed by this thread's time on the CPU (Linux; the wall
+    // clock elsewhere): on a machine shared with other work the time the run waits for a core is
+    // left out, so two builds compare by the work they do (`washboard::run` of fig7 runs on
+    // the calling thread only).
+    let mut cpu = c.benchmark_group("multipass_cpu");
+    cpu.sample_size(10);
+    cpu.bench_function("fig7-bilinear/100_vehicles_in_memory", |b| {
+        b.iter_custom(|iters| {
+            let (cpu0, wall0) = (thread_cpu_ns(), std::time::Instant::now());
+            for _ in 0..iters {
+                std::hint::black_box(washboard::run(&fig7).unwrap());
+            }
+            match (cpu0, thread_cpu_ns()) {
+                (Some(a), Some(b)) => Duration::from_nanos(b.saturating_sub(a)),
+                _ => wall0.elapsed(),
+            }
+        })
+    });
+    cpu.finish();
+}
+
+/// This thread's time on the CPU so far [ns]: the first field of
+/// `/proc/thread-self/schedstat` (`None` where there is none).
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
 }
 
 criterion_group!(benches, study);
