@@ -151,10 +151,11 @@ impl ExactDriver {
             ..
         } = work;
         // With a patch: ẏ where the patch starts and stops covering each sample, probed on the
-        // periodic lap itself. Point contact: the exact path's own cell means are the loads.
+        // periodic lap itself (only ẏ: the other fields of the trace are not read). Point
+        // contact: the exact path's own cell means are the loads.
         let positions = window_edges(config, positions);
         steady_from_extrapolated(start, unextrapolated, |start| {
-            self.propagator.steady_trace_lap_into(
+            self.propagator.steady_velocity_lap_into(
                 RoadView::from_spline(road),
                 start,
                 config.steady.tol,

@@ -11,6 +11,7 @@ mod exact_friction;
 mod exact_linear;
 mod exact_low_speed;
 mod exact_stick_band;
+mod exact_workspace;
 mod hybrid_flight;
 mod hybrid_half_car_stick;
 mod hybrid_steady;

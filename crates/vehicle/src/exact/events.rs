@@ -57,6 +57,20 @@ impl ExactQuarterCar {
     ) -> SlipStep {
         let e1 = -6.0 * hr.p3 * self.inv_b;
         let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
+        Self::slip_step_with(e0, e1, rel, tau, tau_b, phi)
+    }
+
+    /// [`Self::slip_step`] with the particular solution's `e₀`, `e₁` given (as it computes
+    /// them, e.g. from a [`super::road_table::RoadTable`]).
+    #[inline(always)]
+    pub(super) fn slip_step_with(
+        e0: f64,
+        e1: f64,
+        rel: &Rel,
+        tau: f64,
+        tau_b: f64,
+        phi: &Mat2,
+    ) -> SlipStep {
         let xi = [rel.x - e0 - e1 * tau, rel.w - e1];
         let xi1 = mat_vec(phi, xi);
         SlipStep {
@@ -70,26 +84,22 @@ impl ExactQuarterCar {
         }
     }
 
-    /// The event screen of a slip sub-step started at relative velocity `w_start`: the rounding
-    /// bound of `w` and the rates `s·ẇ` at both ends (an interior minimum of `s·w` lies between
-    /// a negative and a positive one).
+    /// The event screen of a slip sub-step started at relative velocity `w_start`, on a half
+    /// step whose road starts at `u̇ = ud0` [m/s]: the rounding bound of `w` and the rates `s·ẇ`
+    /// at both ends (an interior minimum of `s·w` lies between a negative and a positive one).
     #[inline(always)]
-    fn slip_screen(
-        &self,
-        md: &SlipMode,
-        st: &SlipStep,
-        hr: &HalfRoad,
-        w_start: f64,
-    ) -> (f64, f64, f64) {
+    fn slip_screen(&self, md: &SlipMode, st: &SlipStep, ud0: f64, w_start: f64) -> (f64, f64, f64) {
         let s = md.sign;
-        let noise = 1e-13 * (st.xi1[1].abs() + st.e1.abs() + hr.ud0.abs() + w_start.abs());
+        let noise = 1e-13 * (st.xi1[1].abs() + st.e1.abs() + ud0.abs() + w_start.abs());
         let gda = s * (-self.b * st.xi[0] - md.a * st.xi[1]);
         let gdb = s * (-self.b * st.xi1[0] - md.a * st.xi1[1]);
         (noise, gda, gdb)
     }
 
-    /// Ends a slip sub-step of mode `k` and length `dt` (to `st.tau_b`) without a switch: the end state, with
-    /// `FORCE` the force integrals, with `JAC` the transition `phi` and the rounding bound.
+    /// Ends a slip sub-step of mode `k` and length `dt` (to `st.tau_b`) without a switch: the
+    /// end state, with `FORCE` the counters and (where kept) the force integrals, the road's
+    /// `ü` at `τ` given by `uddot_at` (called only then), with `JAC` the transition `phi` and
+    /// the rounding bound.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn finish_slip<const JAC: bool, const FORCE: bool>(
@@ -99,16 +109,20 @@ impl ExactQuarterCar {
         st: &SlipStep,
         dt: f64,
         phi: &Mat2,
-        hr: &HalfRoad,
+        uddot_at: impl FnOnce(f64) -> f64,
         acc: &mut Acc,
     ) {
         let tau_b = st.tau_b;
         rel.x = st.x1;
         rel.w = st.w1;
         if FORCE {
-            let uddot = 2.0 * hr.p2 + 6.0 * hr.p3 * tau_b;
-            let (fb, fdb) = self.slip_force(k, st.x1, st.w1, uddot);
-            self.accumulate(acc, dt, fb, fdb);
+            if self.force_statistics {
+                let (fb, fdb) = self.slip_force(k, st.x1, st.w1, uddot_at(tau_b));
+                self.accumulate(acc, dt, fb, fdb);
+            } else {
+                // (all `accumulate` does without the statistics)
+                acc.stats.substeps += 1;
+            }
         }
         if JAC {
             acc.jac = mat_mul(phi, &acc.jac);
@@ -117,16 +131,20 @@ impl ExactQuarterCar {
     }
 
     /// The common half step in one piece: slip over the whole half step (`sub = 1`) with no
-    /// event on the way. Returns false, leaving `rel` and `acc` untouched, where
-    /// [`Self::advance`] would take any other branch (stick, a sign change of `w` at either
-    /// end, or an interior extremum of `s·w` that needs its search); otherwise it does exactly
-    /// what `advance` does on its switch-free branch (the same arithmetic in the same order, so
-    /// the same bits) without its loop and event bookkeeping.
+    /// event on the way, from the road's terms `pre` of the half step (`[e₁, e₀ of slip mode
+    /// 0, e₀ of slip mode 1, u̇ at its start]`, see [`super::road_table::KnotTerms`];
+    /// `half_road`: the half step's road, made only for the force statistics). Returns false,
+    /// leaving `rel` and `acc` untouched, where [`Self::advance`] would take any other branch
+    /// (stick, a sign change of `w` at either end, or an interior extremum of `s·w` that needs
+    /// its search); otherwise it does exactly what `advance` does on its switch-free branch (the
+    /// same arithmetic in the same order, so the same bits) without its loop and event
+    /// bookkeeping.
     #[inline(always)]
-    pub(super) fn clean_slip_half<const JAC: bool, const FORCE: bool>(
+    pub(super) fn clean_slip_pre<const JAC: bool, const FORCE: bool>(
         &self,
         rel: &mut Rel,
-        hr: &HalfRoad,
+        pre: &[f64; 4],
+        half_road: impl FnOnce() -> HalfRoad,
         acc: &mut Acc,
     ) -> bool {
         let M::Slip(k) = rel.mode else {
@@ -136,15 +154,21 @@ impl ExactQuarterCar {
             return false;
         }
         let md = &self.slip[k];
-        let st = self.slip_step(md, rel, hr, 0.0, self.half, &md.phi);
+        let [e1, e0_pos, e0_neg, ud0] = *pre;
+        let e0 = if k == 0 { e0_pos } else { e0_neg };
+        let st = Self::slip_step_with(e0, e1, rel, 0.0, self.half, &md.phi);
         if !self.smooth {
-            let (noise, gda, gdb) = self.slip_screen(md, &st, hr, rel.w);
+            let (noise, gda, gdb) = self.slip_screen(md, &st, ud0, rel.w);
             let s = md.sign;
             if s * rel.w < -noise || s * st.w1 < -noise || (gda < 0.0 && gdb > 0.0) {
                 return false;
             }
         }
-        self.finish_slip::<JAC, FORCE>(k, rel, &st, self.half, &md.phi, hr, acc);
+        let uddot_at = |t: f64| {
+            let hr = half_road();
+            2.0 * hr.p2 + 6.0 * hr.p3 * t
+        };
+        self.finish_slip::<JAC, FORCE>(k, rel, &st, self.half, &md.phi, uddot_at, acc);
         true
     }
 
@@ -184,7 +208,7 @@ impl ExactQuarterCar {
                     let SlipStep { e0, e1, xi, w1, .. } = st;
                     if !self.smooth {
                         let s = md.sign;
-                        let (noise, gda, gdb) = self.slip_screen(md, &st, hr, rel.w);
+                        let (noise, gda, gdb) = self.slip_screen(md, &st, hr.ud0, rel.w);
                         let ga = s * rel.w;
                         if ga < -noise && !from_zero {
                             // w has the other sign already (a knot of a non-C¹ road): the
@@ -245,7 +269,8 @@ impl ExactQuarterCar {
                             continue;
                         }
                     }
-                    self.finish_slip::<JAC, FORCE>(k, rel, &st, dt, &phi, hr, acc);
+                    let uddot_at = |t: f64| 2.0 * hr.p2 + 6.0 * hr.p3 * t;
+                    self.finish_slip::<JAC, FORCE>(k, rel, &st, dt, &phi, uddot_at, acc);
                     return Ok(events);
                 }
                 M::Stick => {

@@ -2,6 +2,7 @@
 //! with loads, statistics, probes and the lap map's Jacobian.
 
 use super::linalg::{IDENTITY, Mat2, ProbeHints, transition};
+use super::road_table::RoadTable;
 use super::{
     Acc, ExactError, ExactQuarterCar, HalfRoad, Lap, LapStats, M, Mode, Rel, RoadView, State,
     TracePoint,
@@ -82,11 +83,13 @@ impl ExactQuarterCar {
     }
 
     /// The state at `tau` into a half step from `rel` in slip mode `k` without a switch on the
-    /// way, given `phi = e^{A_k tau}`: the closed form of [`Self::advance`] (its
+    /// way, given `phi = e^{A_k tau}` and the half step's road terms `pre` (see
+    /// [`Self::clean_slip_pre`]): the closed form of [`Self::advance`] (its
     /// [`Self::slip_step`], so the same bits as its switch-free step).
     #[inline(always)]
-    fn slip_closed_form(&self, rel: &Rel, k: usize, hr: &HalfRoad, phi: &Mat2, tau: f64) -> Rel {
-        let st = self.slip_step(&self.slip[k], rel, hr, 0.0, tau, phi);
+    fn slip_closed_form(rel: &Rel, k: usize, pre: &[f64; 4], phi: &Mat2, tau: f64) -> Rel {
+        let e0 = if k == 0 { pre[1] } else { pre[2] };
+        let st = Self::slip_step_with(e0, pre[0], rel, 0.0, tau, phi);
         Rel {
             x: st.x1,
             w: st.w1,
@@ -109,21 +112,27 @@ impl ExactQuarterCar {
         probes: &[(usize, f64, usize)],
     ) -> Result<Lap, ExactError> {
         let mut lap = Lap::blank();
-        self.drive_into::<FULL>(road, start, trace, probes, &mut lap)?;
+        let mut table = RoadTable::default();
+        table.fill(self, road);
+        self.drive_into::<FULL, false>((road, &table), start, trace, probes, &mut lap)?;
         Ok(lap)
     }
 
     /// [`Self::drive`] into `lap`, reusing its loads' storage (no allocation once it holds N);
-    /// every field is overwritten (on error `lap` holds no meaningful lap).
-    pub(super) fn drive_into<const FULL: bool>(
+    /// every field is overwritten (on error `lap` holds no meaningful lap). `ONLY_YDOT`: the
+    /// trace points get their `ẏ`, position, time and mode only (`y` and `force` NaN; see
+    /// [`Self::probe`]). `table`: the road's terms of `road` for this car
+    /// ([`RoadTable::fill`]).
+    pub(super) fn drive_into<const FULL: bool, const ONLY_YDOT: bool>(
         &self,
-        road: RoadView<'_>,
+        (road, table): (RoadView<'_>, &RoadTable),
         start: State,
         trace: &mut [TracePoint],
         probes: &[(usize, f64, usize)],
         lap: &mut Lap,
     ) -> Result<(), ExactError> {
         self.check_spacing(road)?;
+        debug_assert_eq!(table.knots.len(), road.len());
         let coeffs = road.coefficients();
         let n = coeffs.len();
         let v = self.speed;
@@ -145,35 +154,39 @@ impl ExactQuarterCar {
         if FULL {
             mids.resize(n, 0.0);
         }
-        let mut scales = Scales::default();
-        let (mut u_end, mut ud_end) = (c0[0], v * c0[1]);
+        let mut scales = Scales {
+            u: table.scale_u,
+            ..Scales::default()
+        };
         let mut probe_idx = 0usize;
         // Probes at the same offset into their half step share one transition matrix per slip
         // mode (a window of fixed length on a uniform grid has a few dozen offsets, bit for
         // bit): each made on first use (in a fixed table: no allocation per lap).
         let mut hints = ProbeHints::new();
-        for (i, c) in coeffs.iter().enumerate() {
+        for (i, (c, terms)) in coeffs.iter().zip(&table.knots).enumerate() {
             if i > 0 {
                 // Carry the relative state across the knot (exact for a C¹ road; otherwise the
                 // absolute state is what is continuous).
-                rel.x += u_end - c[0];
+                rel.x += terms.carry_x;
                 if rel.mode != M::Stick {
-                    rel.w += ud_end - v * c[1];
+                    rel.w += terms.carry_w;
                 }
             }
-            scales.u = scales.u.max(c[0].abs());
             let t_knot = i as f64 * 2.0 * h;
             let x_knot = i as f64 * dx;
             for half in 0..2 {
                 let s0 = 0.5 * dx * half as f64;
-                let hr = self.half_road(c, s0, t_knot + h * half as f64, x_knot + s0);
+                let (t0, x0) = (t_knot + h * half as f64, x_knot + s0);
+                let half_road = || self.half_road(c, s0, t0, x0);
                 let hs = 2 * i + half;
                 let start_rel = rel;
-                let events = if self.clean_slip_half::<true, FULL>(&mut rel, &hr, &mut acc) {
-                    0
-                } else {
-                    self.advance_half_on_copies::<FULL>(&mut rel, &hr, &mut acc)?
-                };
+                let pre = &terms.halves[half];
+                let events =
+                    if self.clean_slip_pre::<true, FULL>(&mut rel, pre, half_road, &mut acc) {
+                        0
+                    } else {
+                        self.advance_half_on_copies::<FULL>(&mut rel, &half_road(), &mut acc)?
+                    };
                 if probe_idx < probes.len() && probes[probe_idx].0 == hs {
                     // Without a switch on the whole half step (one sub-interval), the motion up to
                     // a probe is the closed form of the start's mode: evaluated directly, without
@@ -184,14 +197,20 @@ impl ExactQuarterCar {
                     while probe_idx < probes.len() && probes[probe_idx].0 == hs {
                         let (_, tau, k) = probes[probe_idx];
                         let hint = hints.get(tau, |k| transition(self.slip[k].a, self.b, tau));
-                        let at = ProbeAt { c, s0, tau };
-                        trace[k] = self.probe(&start_rel, &hr, at, clean, hint)?;
+                        let at = ProbeAt {
+                            c,
+                            s0,
+                            tau,
+                            pre,
+                            origin: (t0, x0),
+                        };
+                        trace[k] =
+                            self.probe::<ONLY_YDOT>(&start_rel, half_road, at, clean, hint)?;
                         probe_idx += 1;
                     }
                 }
                 if half == 0 {
-                    let ud_mid = v * (c[1] + dx * (c[2] + 0.75 * dx * c[3]));
-                    let v_mid = ud_mid + rel.w;
+                    let v_mid = terms.ud_mid + rel.w;
                     if FULL {
                         mids[i] = v_mid;
                     }
@@ -199,9 +218,8 @@ impl ExactQuarterCar {
                     scales.x_mid = scales.x_mid.max(rel.x.abs());
                 }
             }
-            u_end = c[0] + dx * (c[1] + dx * (c[2] + dx * c[3]));
-            ud_end = v * (c[1] + dx * (2.0 * c[2] + 3.0 * dx * c[3]));
         }
+        let (u_end, ud_end) = table.end;
         let end_state = State {
             y: u_end + rel.x,
             ydot: ud_end + rel.w,
@@ -272,7 +290,7 @@ impl ExactQuarterCar {
     /// local coordinate [m]) that starts `s0` [m] into it, at lap time `t0` [s] and position
     /// `x0` [m].
     #[inline(always)]
-    fn half_road(&self, c: &[f64; 4], s0: f64, t0: f64, x0: f64) -> HalfRoad {
+    pub(super) fn half_road(&self, c: &[f64; 4], s0: f64, t0: f64, x0: f64) -> HalfRoad {
         let v = self.speed;
         let (v2, v3) = (v * v, v * v * v);
         HalfRoad {
@@ -287,21 +305,30 @@ impl ExactQuarterCar {
     /// The motion at a probe `at` of the half step `hr` started from `start`: the closed form
     /// of the start's mode where the half step has no switch (`clean`, with the transition
     /// matrices `hint` of the probe's offset), else the half step driven again up to the probe.
+    /// `ONLY_YDOT`: `y` and `force` are left NaN (not computed; `ẏ`, the position, the time and
+    /// the mode are the same bits).
     #[inline(always)]
-    fn probe(
+    fn probe<const ONLY_YDOT: bool>(
         &self,
         start: &Rel,
-        hr: &HalfRoad,
+        half_road: impl Fn() -> HalfRoad,
         at: ProbeAt<'_>,
         clean: bool,
         hint: Option<&[Mat2; 2]>,
     ) -> Result<TracePoint, ExactError> {
-        let ProbeAt { c, s0, tau } = at;
+        let ProbeAt {
+            c,
+            s0,
+            tau,
+            pre,
+            origin: (t0, x0),
+        } = at;
         let v = self.speed;
         let r = match (clean, start.mode, hint) {
-            (true, M::Slip(m), Some(phi)) => self.slip_closed_form(start, m, hr, &phi[m], tau),
+            (true, M::Slip(m), Some(phi)) => Self::slip_closed_form(start, m, pre, &phi[m], tau),
             (true, M::Stick, _) => Rel { w: 0.0, ..*start },
             _ => {
+                let hr = &half_road();
                 let mut r = *start;
                 let (f, fd) = self.force(&r, hr.p2, hr.p3, 0.0);
                 let mut scratch = Acc::start(f, fd, 0.0);
@@ -309,14 +336,20 @@ impl ExactQuarterCar {
                 r
             }
         };
-        let u = c[0] + (s0 + v * tau) * (c[1] + (s0 + v * tau) * (c[2] + (s0 + v * tau) * c[3]));
         let sl = s0 + v * tau;
         let ud = v * (c[1] + sl * (2.0 * c[2] + 3.0 * c[3] * sl));
-        let (force, _) = self.force(&r, hr.p2, hr.p3, tau);
+        let (y, force) = if ONLY_YDOT {
+            (f64::NAN, f64::NAN)
+        } else {
+            let u =
+                c[0] + (s0 + v * tau) * (c[1] + (s0 + v * tau) * (c[2] + (s0 + v * tau) * c[3]));
+            let hr = half_road();
+            (u + r.x, self.force(&r, hr.p2, hr.p3, tau).0)
+        };
         Ok(TracePoint {
-            x: hr.x0 + v * tau,
-            t: hr.t0 + tau,
-            y: u + r.x,
+            x: x0 + v * tau,
+            t: t0 + tau,
+            y,
             ydot: ud + if r.mode == M::Stick { 0.0 } else { r.w },
             force,
             mode: r.mode.public(),
@@ -331,6 +364,10 @@ struct ProbeAt<'c> {
     c: &'c [f64; 4],
     s0: f64,
     tau: f64,
+    /// The half step's road terms (see [`ExactQuarterCar::clean_slip_pre`]).
+    pre: &'c [f64; 4],
+    /// Lap time [s] and position [m] of the half step's start.
+    origin: (f64, f64),
 }
 
 /// The largest moduli over a lap [m, m/s]: of `x` and of `ẏ` at the cells' midpoints, and of

@@ -83,6 +83,7 @@ pub mod flight;
 mod lap;
 mod linalg;
 mod propagator;
+mod road_table;
 mod steady_lap;
 
 use linalg::Mat2;
@@ -335,6 +336,8 @@ pub struct LapWorkspace {
     /// v, bit for bit (`None` until made, and after an error), so that the same probes are not
     /// made again.
     probed: Option<(Vec<f64>, [u64; 4])>,
+    /// The road's terms of the last search (made again by each).
+    table: road_table::RoadTable,
 }
 
 impl Default for LapWorkspace {
@@ -354,6 +357,7 @@ impl LapWorkspace {
             bucket_start: Vec::new(),
             bucket_next: Vec::new(),
             probed: None,
+            table: road_table::RoadTable::default(),
         }
     }
 

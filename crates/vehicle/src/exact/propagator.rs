@@ -207,6 +207,35 @@ impl ExactQuarterCar {
         positions: &[f64],
         work: &mut LapWorkspace,
     ) -> Result<(), ExactError> {
+        self.steady_probed_into::<false>(road, start, (tol, max_laps.into()), positions, work)
+    }
+
+    /// [`Self::steady_trace_lap_into`] for a caller that reads only the velocities of the
+    /// trace (the load windows' momentum): the same lap bit for bit, and trace points whose
+    /// `ydot` [m/s], `x`, `t` and `mode` are those of [`Self::steady_trace_lap_into`], bit for
+    /// bit, while their `y` and `force` are NaN (not computed).
+    pub fn steady_velocity_lap_into(
+        &self,
+        road: RoadView<'_>,
+        start: State,
+        tol: f64,
+        max_laps: impl Into<LapLimit>,
+        positions: &[f64],
+        work: &mut LapWorkspace,
+    ) -> Result<(), ExactError> {
+        self.steady_probed_into::<true>(road, start, (tol, max_laps.into()), positions, work)
+    }
+
+    /// The steady lap probed at `positions` into `work`, the probes made again only where they
+    /// changed; `ONLY_YDOT` as for [`Self::steady_velocity_lap_into`].
+    fn steady_probed_into<const ONLY_YDOT: bool>(
+        &self,
+        road: RoadView<'_>,
+        start: State,
+        (tol, max_laps): (f64, LapLimit),
+        positions: &[f64],
+        work: &mut LapWorkspace,
+    ) -> Result<(), ExactError> {
         let LapWorkspace {
             steady,
             trace,
@@ -215,6 +244,7 @@ impl ExactQuarterCar {
             bucket_start,
             bucket_next,
             probed,
+            table,
         } = work;
         // The probes depend on the positions, the road's N and Δx and this car's Δx and v only:
         // a campaign asks for the same ones every vehicle, so they are made again only when one
@@ -240,14 +270,8 @@ impl ExactQuarterCar {
             made.1 = key;
             *probed = Some(made);
         }
-        self.steady_into(
-            road,
-            start,
-            (tol, max_laps.into()),
-            Some(probes),
-            trace,
-            steady,
-        )
+        let bufs = (trace, table);
+        self.steady_into::<ONLY_YDOT>(road, start, (tol, max_laps), Some(probes), bufs, steady)
     }
 
     /// The probes of `positions`: (half step, time into it, index), sorted along the lap.

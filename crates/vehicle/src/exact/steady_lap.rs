@@ -1,6 +1,7 @@
 //! The periodic steady lap: lap iteration with Newton steps on the lap map's fixed point,
 //! accepting a residual stalled at its round-off floor (see [`crate::steady`]).
 
+use super::road_table::RoadTable;
 use super::{ExactError, ExactQuarterCar, Lap, Mode, RoadView, State, SteadyLap, TracePoint};
 use crate::lap_iteration::{LapIteration, newton_2x2};
 use crate::steady::LapLimit;
@@ -42,12 +43,13 @@ impl ExactQuarterCar {
     ) -> Result<(SteadyLap, Vec<TracePoint>), ExactError> {
         let mut out = SteadyLap::blank();
         let mut trace = Vec::new();
-        self.steady_into(
+        let mut table = RoadTable::default();
+        self.steady_into::<false>(
             road,
             start,
             (tol, max_laps.into()),
             probes,
-            &mut trace,
+            (&mut trace, &mut table),
             &mut out,
         )?;
         Ok((out, trace))
@@ -57,17 +59,24 @@ impl ExactQuarterCar {
     /// iteration is driven into `out.lap` (the iteration needs only the last lap's end state,
     /// Jacobian and scales), so nothing is allocated once they hold N loads and the probes.
     /// `(tol, max_laps)`: the residual tolerance and the lap limit, as for [`Self::steady`].
-    pub(super) fn steady_into(
+    /// `ONLY_YDOT`: the trace points get `ẏ`, position, time and mode only (see
+    /// [`Self::drive_into`]).
+    pub(super) fn steady_into<const ONLY_YDOT: bool>(
         &self,
         road: RoadView<'_>,
         start: State,
         (tol, max_laps): (f64, LapLimit),
         probes: Option<&[(usize, f64, usize)]>,
-        trace: &mut Vec<TracePoint>,
+        (trace, table): (&mut Vec<TracePoint>, &mut RoadTable),
         out: &mut SteadyLap,
     ) -> Result<(), ExactError> {
         let mut iteration = LapIteration::new(tol, max_laps)?;
-        let accel = Self::road_acceleration_range(road, self.speed);
+        // The road's terms, the same for every lap of the search.
+        table.fill(self, road);
+        let table = &*table;
+        // The lap's range of road accelerations, made on first use (only a stuck lap end under
+        // friction reads it).
+        let mut accel = None;
         let mut z = start;
         let mut prev_residual = f64::INFINITY;
         let mut prev_end: Option<State> = None;
@@ -97,9 +106,9 @@ impl ExactQuarterCar {
             let probe_list = probe_now.unwrap_or(&[]);
             let lap = &mut out.lap;
             if full {
-                self.drive_into::<true>(road, z, trace, probe_list, lap)?;
+                self.drive_into::<true, ONLY_YDOT>((road, table), z, trace, probe_list, lap)?;
             } else {
-                self.drive_into::<false>(road, z, trace, probe_list, lap)?;
+                self.drive_into::<false, ONLY_YDOT>((road, table), z, trace, probe_list, lap)?;
             }
             let residual = Self::residual(lap);
             // Met the tolerance, or stalled at the round-off floor (accepted, flagged).
@@ -108,7 +117,7 @@ impl ExactQuarterCar {
             if let Some(convergence) = convergence {
                 if let (Some(p), None) = (probes, probe_now) {
                     Self::trace_room(trace, p.len());
-                    self.drive_into::<true>(road, z, trace, p, lap)?;
+                    self.drive_into::<true, ONLY_YDOT>((road, table), z, trace, p, lap)?;
                 }
                 out.residual = residual;
                 out.laps = laps;
@@ -138,7 +147,7 @@ impl ExactQuarterCar {
             // A lap that ends stuck where the friction holds over the whole next lap has
             // reached a fixed point: the next lap sticks throughout and repeats. Newton would
             // extrapolate instead, to the edge of the stick band (see [`Self::sticks_all_lap`]).
-            let newton = if newton_ok && !self.sticks_all_lap(road, lap.end_state, accel) {
+            let newton = if newton_ok && !self.sticks_all_lap(road, lap.end_state, &mut accel) {
                 self.newton_start(road, lap)
             } else {
                 None
@@ -165,7 +174,8 @@ impl ExactQuarterCar {
     /// Whether `state` sticks and its friction holds over a whole lap from it: the friction
     /// force needed, `f = −m ü − c x` at the fixed deflection `x`, stays inside `[−R, R]` for
     /// every road acceleration in `accel` (the lap's range, from
-    /// [`Self::road_acceleration_range`]; `f` is linear in `ü`, so its ends decide), with a
+    /// [`Self::road_acceleration_range`], made here on first use where `None`; `f` is linear
+    /// in `ü`, so its ends decide), with a
     /// margin of `1e-9 R` for the rounding of `x` across the knots.
     ///
     /// Such a state is a fixed point of the lap map (a lap stuck throughout ends where it
@@ -179,11 +189,13 @@ impl ExactQuarterCar {
         &self,
         road: RoadView<'_>,
         state: State,
-        (accel_min, accel_max): (f64, f64),
+        accel: &mut Option<(f64, f64)>,
     ) -> bool {
         if state.mode != Mode::Stick || self.friction <= 0.0 {
             return false;
         }
+        let (accel_min, accel_max) =
+            *accel.get_or_insert_with(|| Self::road_acceleration_range(road, self.speed));
         let x = state.y - road.coefficients()[0][0];
         let limit = self.friction * (1.0 - 1e-9);
         [accel_min, accel_max]
