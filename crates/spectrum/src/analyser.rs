@@ -209,7 +209,7 @@ impl Analyser {
 }
 
 /// Harmonics j = 1..=count (bin `j·n_w`), mean and variances of the coefficients `c` into
-/// `analysis` (its harmonics' storage reused).
+/// `analysis` (its harmonics' storage reused); `c.len()` is a multiple of `n_w`.
 fn fill_analysis(c: &[Complex64], n_w: usize, count: usize, analysis: &mut Analysis) {
     let n = c.len();
     analysis.harmonics.clear();
@@ -229,11 +229,16 @@ fn fill_analysis(c: &[Complex64], n_w: usize, count: usize, analysis: &mut Analy
     }));
     let tracked_limit = count * n_w;
     let (mut variance, mut untracked) = (0.0, 0.0);
+    // Bin m is tracked where its folded index min(m, N − m) is a multiple of n_w up to the
+    // limit; N is a multiple of n_w, so N − m is one exactly where m is: `phase` = m mod n_w,
+    // kept as m goes (no division per bin).
+    let mut phase = 0usize;
     for (m, z) in c.iter().enumerate().skip(1) {
+        phase = if phase + 1 == n_w { 0 } else { phase + 1 };
         let e = z.norm_sqr();
         variance += e;
         let folded = m.min(n - m);
-        if !(folded % n_w == 0 && folded <= tracked_limit) {
+        if !(phase == 0 && folded <= tracked_limit) {
             untracked += e;
         }
     }
