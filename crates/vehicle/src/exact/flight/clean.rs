@@ -57,7 +57,7 @@ impl ExactFlightQuarterCar {
         } else {
             self.transition_over(k, tb - t, &mut acc.transitions)
         };
-        let at_t = self.slip_from(k, &self.phi_zero[k], xi, e, t);
+        let at_t = self.slip_at_start(k, xi, e, t);
         let at_tb = self.slip_from(k, &phi, xi, e, tb);
         let (na, nb) = (
             self.normal_jet(md.damping, md.friction, at_t),

@@ -32,7 +32,6 @@
 //! saltation `[[1, 0], [N_g/(m w), 1]]` (the acceleration jumps by `N_g/m`); the steady lap takes
 //! Newton steps on it as [`super::ExactQuarterCar::steady_lap`] does.
 
-use super::linalg::{Mat2, transition};
 use super::{ExactError, ExactQuarterCar, Mode, RoadView};
 use crate::QuarterCar;
 use crate::steady::Convergence;
@@ -143,9 +142,6 @@ pub struct ExactFlightQuarterCar {
     /// Pieces per half knot interval and their length [s].
     pieces: usize,
     piece_len: f64,
-    /// Each slip mode's transition matrix at τ = 0 (every slip segment evaluates its start
-    /// through it).
-    phi_zero: [Mat2; 2],
     /// Per slip mode, `‖A²‖∞ e^{‖A‖∞ h_p}` (`h_p` the piece length): times `‖ξ‖∞` at a piece's
     /// start, a bound of `‖ξ''‖∞ = ‖A² e^{Aτ} ξ‖∞` over the piece (see [`clean`]).
     curvature: [f64; 2],
@@ -190,7 +186,6 @@ impl ExactFlightQuarterCar {
         } else {
             1
         };
-        let phi_zero = [0, 1].map(|k| transition(exact.slip[k].a, exact.b, 0.0));
         let piece_len = exact.half / pieces as f64;
         let curvature = [0, 1].map(|k| {
             let (a, b) = (exact.slip[k].a, exact.b);
@@ -200,7 +195,6 @@ impl ExactFlightQuarterCar {
             norm_a2 * (norm_a * piece_len).exp()
         });
         Ok(Self {
-            phi_zero,
             damping: s.damping,
             bilinear: s.bilinear,
             gravity,

@@ -107,9 +107,21 @@ impl ExactFlightQuarterCar {
         (e0, e1): (f64, f64),
         t: f64,
     ) -> [f64; 4] {
+        self.slip_of(k, mat_vec(phi, xi), (e0, e1), t)
+    }
+
+    /// [`Self::slip_at`] at the segment's start, where `e^{A·0}` is the identity: `ξ` itself
+    /// (the same bits as through the identity matrix, but for the sign of a zero).
+    pub(super) fn slip_at_start(&self, k: usize, xi: [f64; 2], e: (f64, f64), t: f64) -> [f64; 4] {
+        self.slip_of(k, xi, e, t)
+    }
+
+    /// `(x, w, ẇ, ẅ)` at `t` in slip mode `k` from the homogeneous part `p = ξ(t)` and the
+    /// particular solution `(e₀, e₁)`.
+    #[inline(always)]
+    fn slip_of(&self, k: usize, p: [f64; 2], (e0, e1): (f64, f64), t: f64) -> [f64; 4] {
         let c = &self.car;
         let a = c.slip[k].a;
-        let p = mat_vec(phi, xi);
         let wd = -c.b * p[0] - a * p[1];
         [p[0] + e0 + e1 * t, p[1] + e1, wd, -c.b * p[1] - a * wd]
     }
@@ -229,8 +241,7 @@ impl ExactFlightQuarterCar {
         // both are computed once (the same values: the closed form is a pure function).
         let phi_tb = self.transition_over(k, tb - t, &mut acc.transitions);
         let (at_t, at_tb) = (
-            // `transition(a, b, t − t)`: the one at zero, made once.
-            self.slip_from(k, &self.phi_zero[k], xi, (e0, e1), t),
+            self.slip_at_start(k, xi, (e0, e1), t),
             self.slip_from(k, &phi_tb, xi, (e0, e1), tb),
         );
         let at = |tau: f64| {
