@@ -100,10 +100,11 @@ impl ExactFlightQuarterCar {
         let (at_t, at_tb) = (at(t), at(tb));
         let dt = tb - t;
         let w_jet = |st: [f64; 4]| [st[1], st[2], st[3]];
-        if !self.car.smooth
-            && !(keeps_signs(w_jet(at_t), w_jet(at_tb), 1)
-                || bounded_away(at_t[1], at_tb[1], at_t[3].abs(), dt))
-        {
+        // (without a switch at w = 0 the sign of w does not matter)
+        let w_clear = self.car.smooth
+            || keeps_signs(w_jet(at_t), w_jet(at_tb), 1)
+            || bounded_away(at_t[1], at_tb[1], at_t[3].abs(), dt);
+        if !w_clear {
             return false;
         }
         let at_mid = at(0.5 * (t + tb));
