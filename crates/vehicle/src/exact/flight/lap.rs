@@ -127,19 +127,11 @@ impl ExactFlightQuarterCar {
             mode: rel.mode,
             flight: rel.phase == Phase::Flight,
         };
-        let mut acc = Acc {
-            jac: if rel.phase == Phase::Stick {
-                [[1.0, 0.0], [0.0, 0.0]]
-            } else {
-                IDENTITY
-            },
-            events: 0,
-            substeps: 0,
-            contact: Vec::new(),
-            noise_x2: 0.0,
-            noise_w2: 0.0,
-            transitions: ProbeHints::new(),
-        };
+        let mut acc = Acc::starting(if rel.phase == Phase::Stick {
+            [[1.0, 0.0], [0.0, 0.0]]
+        } else {
+            IDENTITY
+        });
         let mut mids = vec![0.0; n];
         let mut trace = vec![
             FlightProbe {
@@ -289,15 +281,7 @@ impl ExactFlightQuarterCar {
             return Ok(Rel { x, w, ..start });
         }
         let mut rel = start;
-        let mut scratch = Acc {
-            jac: IDENTITY,
-            events: 0,
-            substeps: 0,
-            contact: Vec::new(),
-            noise_x2: 0.0,
-            noise_w2: 0.0,
-            transitions: ProbeHints::new(),
-        };
+        let mut scratch = Acc::starting(IDENTITY);
         let mut events_in_half = from.events_in_half;
         self.advance_piece(&mut rel, hr, from.t, tau, &mut scratch, &mut events_in_half)?;
         Ok(rel)

@@ -42,6 +42,22 @@ pub(super) struct Acc {
     pub transitions: ProbeHints,
 }
 
+impl Acc {
+    /// The accumulators at a lap's (or a probe's) start: the Jacobian `jac` so far, no events,
+    /// no pieces, no contact events, no rounding noise, no transition matrices made yet.
+    pub(super) fn starting(jac: Mat2) -> Self {
+        Acc {
+            jac,
+            events: 0,
+            substeps: 0,
+            contact: Vec::new(),
+            noise_x2: 0.0,
+            noise_w2: 0.0,
+            transitions: ProbeHints::new(),
+        }
+    }
+}
+
 /// The first event of a smooth segment.
 #[derive(Debug, Clone, Copy)]
 enum Event {
