@@ -136,6 +136,16 @@ impl ExactFlightQuarterCar {
     }
 }
 
+/// `‖A²‖∞ e^{‖A‖∞ Δ}` for `A = [[0, 1], [−b, −a]]` (a slip mode's flow, `a` [1/s], `b`
+/// [1/s²]) and a piece of length `Δ` [s]: times `‖ξ‖∞`, a bound of `‖A² e^{Aτ} ξ‖∞` (the
+/// homogeneous part's second derivative) for every `τ ∈ [0, Δ]`, since `‖e^{Aτ}‖ ≤ e^{‖A‖τ}`.
+pub(super) fn curvature(a: f64, b: f64, piece: f64) -> f64 {
+    // A² = [[−b, −a], [a b, a² − b]]
+    let norm_a = (b.abs() + a.abs()).max(1.0);
+    let norm_a2 = (b.abs() + a.abs()).max((a * b).abs() + (a * a - b).abs());
+    norm_a2 * (norm_a * piece).exp()
+}
+
 /// Whether a function with values `ga`, `gb` at the ends of an interval of length `dt` [s]
 /// and a second derivative bounded by `curvature` in modulus there keeps its sign on it: it
 /// departs from the chord between its ends by at most `curvature dt² / 8`, so it does where
@@ -145,4 +155,73 @@ impl ExactFlightQuarterCar {
 fn bounded_away(ga: f64, gb: f64, curvature: f64, dt: f64) -> bool {
     let margin = 0.25 * curvature * dt * dt;
     ga.min(gb) > margin || ga.max(gb) < -margin
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::linalg::{mat_vec, transition};
+    use super::{bounded_away, curvature};
+
+    #[test]
+    fn the_curvature_bound_holds_for_the_slip_modes_flow() {
+        // ‖A² e^{Aτ} ξ‖∞ against the bound, over τ ∈ [0, Δ], for under-, critically and
+        // over-damped flows and pieces up to about a half period.
+        for &(a, b) in &[
+            (0.2, 1.0),
+            (2.0, 1.0),
+            (0.0, 4.0),
+            (30.0, 50.0),
+            (1e-3, 1e4),
+        ] {
+            for &piece in &[1e-3, 0.05, 0.5] {
+                let bound = curvature(a, b, piece);
+                for &xi in &[[1.0_f64, 0.0], [0.0, 1.0], [0.7, -0.4], [-3.0, 2.0]] {
+                    let norm = f64::max(xi[0].abs(), xi[1].abs());
+                    for i in 0..=100 {
+                        let p = mat_vec(&transition(a, b, piece * i as f64 / 100.0), xi);
+                        // ξ'' = A² ξ(τ)
+                        let second = [-b * p[0] - a * p[1], a * b * p[0] + (a * a - b) * p[1]];
+                        let got = f64::max(second[0].abs(), second[1].abs());
+                        assert!(
+                            got <= bound * norm * (1.0 + 1e-12),
+                            "{a} {b} {piece} {xi:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_function_cleared_by_its_curvature_bound_keeps_its_sign() {
+        // Cubics g(τ) = c0 + c1 τ + c2 τ² + c3 τ³ on [0, 1]: g'' = 2 c2 + 6 c3 τ is linear, so
+        // its largest modulus is at an end (the bound the flight pieces use). Wherever the
+        // screen clears g, g sampled finely never changes sign; and it clears a case with an
+        // interior extremum that the end signs of g' alone would send to the search.
+        let grid = [-3.0, -1.0, -0.3, 0.0, 0.3, 1.0, 3.0];
+        let mut cleared_with_extremum = 0;
+        for &c0 in &[-2.0, -0.5, 0.05, 0.5, 2.0] {
+            for &c1 in &grid {
+                for &c2 in &grid {
+                    for &c3 in &grid {
+                        let g = |t: f64| c0 + t * (c1 + t * (c2 + t * c3));
+                        let dg = |t: f64| c1 + t * (2.0 * c2 + 3.0 * c3 * t);
+                        let curvature = (2.0 * c2).abs().max((2.0 * c2 + 6.0 * c3).abs());
+                        if !bounded_away(g(0.0), g(1.0), curvature, 1.0) {
+                            continue;
+                        }
+                        let sign = g(0.0) > 0.0;
+                        for i in 0..=1000 {
+                            let t = i as f64 / 1000.0;
+                            assert_eq!(g(t) > 0.0, sign, "{c0} {c1} {c2} {c3} at {t}");
+                        }
+                        if (dg(0.0) >= 0.0) != (dg(1.0) >= 0.0) {
+                            cleared_with_extremum += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(cleared_with_extremum > 0);
+    }
 }

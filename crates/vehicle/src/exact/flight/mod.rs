@@ -187,13 +187,7 @@ impl ExactFlightQuarterCar {
             1
         };
         let piece_len = exact.half / pieces as f64;
-        let curvature = [0, 1].map(|k| {
-            let (a, b) = (exact.slip[k].a, exact.b);
-            // A = [[0, 1], [−b, −a]], A² = [[−b, −a], [a b, a² − b]]
-            let norm_a = (b.abs() + a.abs()).max(1.0);
-            let norm_a2 = (b.abs() + a.abs()).max((a * b).abs() + (a * a - b).abs());
-            norm_a2 * (norm_a * piece_len).exp()
-        });
+        let curvature = [0, 1].map(|k| clean::curvature(exact.slip[k].a, exact.b, piece_len));
         Ok(Self {
             damping: s.damping,
             bilinear: s.bilinear,
