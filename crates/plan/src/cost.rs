@@ -7,10 +7,10 @@
 //! - `hb_validation`: grid points × (`harmonics` + `mhb_harmonics`), each point one time-domain
 //!   steady state and one Newton solve of the multi-harmonic balance (milliseconds each): the
 //!   limit of 1 000 000 is minutes on two cores;
-//! - `multipass`: ring samples (memory: at most [`RING_BYTES_PER_SAMPLE`] = 650 bytes a sample
-//!   held at once by the plan, the campaign and the output files — 568 measured by
-//!   `tests/memory_limits.rs`, 655 in the resident size of a 2²¹-sample CLI run; limit
-//!   2²¹ = 2 097 152 samples, ~1.4 GB) and ring samples × sub-steps per sample × vehicles
+//! - `multipass`: ring samples (memory: at most [`RING_BYTES_PER_SAMPLE`] = 750 bytes a sample
+//!   held at once by the plan, the campaign and the output files — 686 measured by
+//!   `tests/memory_limits.rs`, of which the exact path's road table of each steady search
+//!   takes 88; limit 2²¹ = 2 097 152 samples, ~1.6 GB) and ring samples × sub-steps per sample × vehicles
 //!   (time: the fig7 study runs 2·10⁵ in ~0.1 s on the exact path, the general path ~20 times
 //!   slower; limit 10⁹). The exact path's sub-steps per sample exceed 1 only where it splits a
 //!   half knot interval that is long against the car's periods (very low speed or very long
@@ -29,9 +29,9 @@ pub const VALIDATION_WORK_MAX: u64 = 1_000_000;
 /// Most ring samples of a `multipass`.
 pub const RING_SAMPLES_MAX: u64 = 1 << 21;
 /// Peak bytes a multipass run holds per ring sample: the plan, the campaign's state and
-/// buffers and the output files in memory (568 measured by `tests/memory_limits.rs`, which
-/// fails above this figure; 655 in a CLI run's resident size at 2²¹ samples).
-pub const RING_BYTES_PER_SAMPLE: u64 = 650;
+/// buffers (the exact path's road table of 11 numbers a knot included) and the output files in
+/// memory (686 measured by `tests/memory_limits.rs`, which fails above this figure).
+pub const RING_BYTES_PER_SAMPLE: u64 = 750;
 /// Peak bytes a multipass run holds per snapshot sample: the snapshot itself (8), its columns
 /// of `roads.csv` and its OpenCRG file in memory (97 measured by `tests/memory_limits.rs`,
 /// which fails above this figure).
