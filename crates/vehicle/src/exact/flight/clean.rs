@@ -108,13 +108,8 @@ impl ExactFlightQuarterCar {
             return false;
         }
         let at_mid = at(0.5 * (t + tb));
-        let sigma = if at_mid[1] == 0.0 {
-            0.0
-        } else {
-            at_mid[1].signum()
-        };
-        let (damping, friction) = (self.glued_damping(sigma), sigma * self.car.friction);
-        let delta = |st: [f64; 4]| [self.x_free - st[0], -st[1], -st[2]];
+        let (damping, friction) = self.glued_law(at_mid[1]);
+        let delta = |st: [f64; 4]| self.landing_gap(st);
         let normal = |st: [f64; 4]| self.normal_jet(damping, friction, st);
         // second derivatives, linear in τ: their largest modulus is at an end
         let delta2 = at_t[2].abs().max(at_tb[2].abs());

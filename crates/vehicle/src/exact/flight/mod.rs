@@ -221,8 +221,18 @@ impl ExactFlightQuarterCar {
         self.car.lap_duration(road)
     }
 
-    /// Damping `d(1 + σζ)` [N s/m] of the glued law at the sign `σ` of `w` (`σ = 0`: `d`).
-    pub(super) fn glued_damping(&self, sigma: f64) -> f64 {
-        self.damping * (1.0 + sigma * self.bilinear)
+    /// The glued law's damping `d(1 + σζ)` [N s/m] and friction `σR` [N] at the sign `σ` of a
+    /// flight's relative velocity `w` [m/s] (`σ = 0` at `w = 0`: `d` and no friction).
+    pub(super) fn glued_law(&self, w: f64) -> (f64, f64) {
+        let sigma = if w == 0.0 { 0.0 } else { w.signum() };
+        (
+            self.damping * (1.0 + sigma * self.bilinear),
+            sigma * self.car.friction,
+        )
+    }
+
+    /// The jet of the landing gap `x_free − x` from `(x, w, ẇ, ẅ)`.
+    pub(super) fn landing_gap(&self, st: [f64; 4]) -> [f64; 3] {
+        [self.x_free - st[0], -st[1], -st[2]]
     }
 }

@@ -406,18 +406,8 @@ impl ExactFlightQuarterCar {
         let mut landing = None;
         'pieces: for i in 0..n - 1 {
             let (p, q) = (cuts[i], cuts[i + 1]);
-            let sigma = at(0.5 * (p + q))[1].signum();
-            let sigma = if at(0.5 * (p + q))[1] == 0.0 {
-                0.0
-            } else {
-                sigma
-            };
-            let damping = self.glued_damping(sigma);
-            let friction = sigma * self.car.friction;
-            let delta = |tau: f64| {
-                let s = at(tau);
-                [self.x_free - s[0], -s[1], -s[2]]
-            };
+            let (damping, friction) = self.glued_law(at(0.5 * (p + q))[1]);
+            let delta = |tau: f64| self.landing_gap(at(tau));
             let normal = |tau: f64| self.normal_jet(damping, friction, at(tau));
             // Breakpoints: the piece's ends and the roots of both functions, tagged by which
             // function crossed there (true: x_free − x).
