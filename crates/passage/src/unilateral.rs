@@ -267,18 +267,17 @@ impl LumpedUnilateralDriver {
 }
 
 impl LumpedUnilateralDriver {
-    /// Whether `warm` comes from a lap of the exact flight mode that lifted off: a general
-    /// warm start while the glued driver is the exact path (a glued exact lap, and a flight
-    /// lap that never lifted off, hand on an exact one; see [`Self::exact_flight_lap`]). The
+    /// Whether `warm` comes from a lap of the flight mode that lifted off: a general warm
+    /// start while the glued driver is the exact path (there is an exact flight mode only
+    /// then; a glued exact lap, and a flight lap that never lifted off, hand on an exact one,
+    /// see [`Self::exact_flight_lap`]). The
     /// next lap is then driven with the flight mode directly: the wheel that flew on the
     /// previous vehicle's road most likely flies on this one, and the glued lap driven first
     /// would cost its laps for nothing. Where this lap does not lift off after all, the
     /// flight mode's lap is the glued motion (the same model while in contact) to the
     /// tolerance, and the glued-first order resumes with the next vehicle.
     fn flew_before(&self, warm: Option<&WarmStart>) -> bool {
-        self.exact_flight.is_some()
-            && matches!(*self.glued, Driver::Exact(_))
-            && matches!(warm, Some(WarmStart::General { .. }))
+        self.exact_flight.is_some() && matches!(warm, Some(WarmStart::General { .. }))
     }
 
     /// The warm start of the glued driver: a flight lap's general state that ends on the road,
