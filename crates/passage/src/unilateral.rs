@@ -185,10 +185,14 @@ impl LumpedUnilateralDriver {
         let positions = window_edges(config, &mut work.positions);
         let view = RoadView::from_spline(road);
         let (tol, max_laps) = (config.steady.tol, config.steady.limit());
-        let steady = steady_from_extrapolated(start, plain, |start| {
-            exact.steady_lap(view, start, tol, max_laps, positions)
+        let exact_work = &mut work.exact;
+        steady_from_extrapolated(start, plain, |start| {
+            exact
+                .steady_lap_into(view, start, tol, max_laps, positions, exact_work)
+                .map(|_| ())
         })
         .ok()?;
+        let steady = work.exact.flight();
         let lap = &steady.lap;
         // (NaN, a Jacobian that is not finite, counts as unstable)
         if spectral_radius(lap.jacobian).partial_cmp(&1.0) != Some(std::cmp::Ordering::Less) {

@@ -55,9 +55,17 @@ impl ExactQuarterCar {
         tau_b: f64,
         phi: &Mat2,
     ) -> SlipStep {
+        let (e0, e1) = self.particular(md, hr);
+        Self::slip_step_with(e0, e1, rel, tau, tau_b, phi)
+    }
+
+    /// The particular solution `x_p = e₀ + e₁τ` of slip mode `md` on the half step `hr`:
+    /// `(e₀ [m], e₁ [m/s])`, exact since the forcing `−ü − sR/m` is linear in τ.
+    #[inline(always)]
+    pub(super) fn particular(&self, md: &SlipMode, hr: &HalfRoad) -> (f64, f64) {
         let e1 = -6.0 * hr.p3 * self.inv_b;
         let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * self.inv_b;
-        Self::slip_step_with(e0, e1, rel, tau, tau_b, phi)
+        (e0, e1)
     }
 
     /// [`Self::slip_step`] with the particular solution's `e₀`, `e₁` given (as it computes

@@ -275,7 +275,7 @@ impl ExactQuarterCar {
     }
 
     /// Errors where `road`'s knot spacing is not this propagator's (to 1e-12 relative).
-    fn check_spacing(&self, road: RoadView<'_>) -> Result<(), ExactError> {
+    pub(super) fn check_spacing(&self, road: RoadView<'_>) -> Result<(), ExactError> {
         let rel_tol = 1e-12;
         if ((road.spacing() - self.spacing) / self.spacing).abs() > rel_tol {
             return Err(ExactError::SpacingMismatch {
@@ -400,7 +400,7 @@ impl Acc {
 /// The cells' mean forces [N] in place from `ẏ` at the cells' midpoints `mids` [m/s]:
 /// `F̄_i = k (ẏ_{i+½} − ẏ_{i−½})` with `k = −m / (Δx/v)` (backwards, so ẏ_{i−½} is still there);
 /// the cell of sample 0 takes the last midpoint as its left boundary.
-fn cell_means_in_place(mids: &mut [f64], k: f64) {
+pub(super) fn cell_means_in_place(mids: &mut [f64], k: f64) {
     let n = mids.len();
     let last = mids[n - 1];
     for i in (1..n).rev() {

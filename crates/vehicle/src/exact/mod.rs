@@ -82,6 +82,7 @@ mod events;
 pub mod flight;
 mod lap;
 mod linalg;
+mod probes;
 mod propagator;
 mod road_table;
 mod steady_lap;
@@ -328,16 +329,13 @@ impl SteadyLap {
 pub struct LapWorkspace {
     steady: SteadyLap,
     trace: Vec<TracePoint>,
-    probes: Vec<(usize, f64, usize)>,
-    unsorted: Vec<(usize, f64, usize)>,
-    bucket_start: Vec<usize>,
-    bucket_next: Vec<usize>,
-    /// What `probes` were made from: the positions, the road's N and Δx and the car's Δx and
-    /// v, bit for bit (`None` until made, and after an error), so that the same probes are not
-    /// made again.
-    probed: Option<(Vec<f64>, [u64; 4])>,
+    /// The probes of the last positions asked for (made again only when they change).
+    probes: probes::ProbeCache,
     /// The road's terms of the last search (made again by each).
     table: road_table::RoadTable,
+    /// The periodic lap of the last flight-mode search
+    /// ([`flight::ExactFlightQuarterCar::steady_lap_into`]).
+    flight: flight::SteadyFlightLap,
 }
 
 impl Default for LapWorkspace {
@@ -352,12 +350,9 @@ impl LapWorkspace {
         Self {
             steady: SteadyLap::blank(),
             trace: Vec::new(),
-            probes: Vec::new(),
-            unsorted: Vec::new(),
-            bucket_start: Vec::new(),
-            bucket_next: Vec::new(),
-            probed: None,
+            probes: probes::ProbeCache::default(),
             table: road_table::RoadTable::default(),
+            flight: flight::SteadyFlightLap::blank(),
         }
     }
 
@@ -370,6 +365,13 @@ impl LapWorkspace {
     /// Its trace at the probed positions, in the positions' order.
     pub fn trace(&self) -> &[TracePoint] {
         &self.trace
+    }
+
+    /// The periodic lap of the last successful
+    /// [`flight::ExactFlightQuarterCar::steady_lap_into`] (a placeholder before the first;
+    /// unspecified after an error).
+    pub fn flight(&self) -> &flight::SteadyFlightLap {
+        &self.flight
     }
 }
 

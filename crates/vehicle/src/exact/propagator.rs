@@ -240,112 +240,12 @@ impl ExactQuarterCar {
             steady,
             trace,
             probes,
-            unsorted,
-            bucket_start,
-            bucket_next,
-            probed,
             table,
+            ..
         } = work;
-        // The probes depend on the positions, the road's N and Δx and this car's Δx and v only:
-        // a campaign asks for the same ones every vehicle, so they are made again only when one
-        // of those changed (the same probes bit for bit either way).
-        let key = [
-            road.len() as u64,
-            road.spacing().to_bits(),
-            self.spacing.to_bits(),
-            self.speed.to_bits(),
-        ];
-        let same = |(p, k): &(Vec<f64>, [u64; 4])| {
-            *k == key
-                && p.len() == positions.len()
-                && p.iter()
-                    .zip(positions)
-                    .all(|(a, b)| a.to_bits() == b.to_bits())
-        };
-        if !probed.as_ref().is_some_and(same) {
-            let mut made = probed.take().unwrap_or_default();
-            self.probes_into(road, positions, probes, unsorted, bucket_start, bucket_next)?;
-            made.0.clear();
-            made.0.extend_from_slice(positions);
-            made.1 = key;
-            *probed = Some(made);
-        }
+        let probes = probes.probes(self, road, positions)?;
         let bufs = (trace, table);
         self.steady_into::<ONLY_YDOT>(road, start, (tol, max_laps), Some(probes), bufs, steady)
-    }
-
-    /// The probes of `positions`: (half step, time into it, index), sorted along the lap.
-    pub(super) fn probes(
-        &self,
-        road: RoadView<'_>,
-        positions: &[f64],
-    ) -> Result<Vec<(usize, f64, usize)>, ExactError> {
-        let mut probes = Vec::new();
-        let (mut unsorted, mut start, mut next) = (Vec::new(), Vec::new(), Vec::new());
-        self.probes_into(
-            road,
-            positions,
-            &mut probes,
-            &mut unsorted,
-            &mut start,
-            &mut next,
-        )?;
-        Ok(probes)
-    }
-
-    /// [`Self::probes`] into `probes`, with the sort's buffers passed in (all reused).
-    fn probes_into(
-        &self,
-        road: RoadView<'_>,
-        positions: &[f64],
-        probes: &mut Vec<(usize, f64, usize)>,
-        unsorted: &mut Vec<(usize, f64, usize)>,
-        start: &mut Vec<usize>,
-        next: &mut Vec<usize>,
-    ) -> Result<(), ExactError> {
-        let length = road.ring_length();
-        let steps = 2 * road.len();
-        unsorted.clear();
-        for (k, &x) in positions.iter().enumerate() {
-            if !x.is_finite() {
-                return Err(ExactError::InvalidParameter {
-                    name: "trace position",
-                    value: x,
-                    requirement: "finite",
-                });
-            }
-            let xw = washboard_road::wrap_onto_ring(x, length);
-            // `xw ≥ 0`, so the truncating cast is the floor (and saturates, as `floor` would).
-            let hs = ((xw / (0.5 * self.spacing)) as usize).min(steps - 1);
-            let tau = ((xw - hs as f64 * 0.5 * self.spacing) / self.speed).clamp(0.0, self.half);
-            unsorted.push((hs, tau, k));
-        }
-        // Stable sort by (half step, time): a counting sort on the half step, then a stable
-        // sort of each half step's few probes by time (the same order as one comparison sort).
-        start.clear();
-        start.resize(steps + 1, 0);
-        for p in unsorted.iter() {
-            start[p.0 + 1] += 1;
-        }
-        for j in 0..steps {
-            start[j + 1] += start[j];
-        }
-        next.clear();
-        next.extend_from_slice(start);
-        probes.clear();
-        probes.extend_from_slice(unsorted);
-        for &p in unsorted.iter() {
-            probes[next[p.0]] = p;
-            next[p.0] += 1;
-        }
-        for j in 0..steps {
-            let bucket = &mut probes[start[j]..start[j + 1]];
-            if bucket.len() > 1 {
-                // (Stable and in place for the few probes of a half step: no allocation.)
-                insertion_sort_by_time(bucket);
-            }
-        }
-        Ok(())
     }
 
     /// `count` placeholder trace points, overwritten by [`Self::drive`] at each probe's index
@@ -376,17 +276,5 @@ impl ExactQuarterCar {
         };
         trace.clear();
         trace.resize(count, blank);
-    }
-}
-
-/// Stable sort by time (`.1`, total order) of a short list, in place: the same order as
-/// `sort_by(|p, q| p.1.total_cmp(&q.1))`, which may allocate.
-fn insertion_sort_by_time(list: &mut [(usize, f64, usize)]) {
-    for i in 1..list.len() {
-        let mut j = i;
-        while j > 0 && list[j - 1].1.total_cmp(&list[j].1).is_gt() {
-            list.swap(j - 1, j);
-            j -= 1;
-        }
     }
 }

@@ -2,7 +2,8 @@
 //! form reads from the road alone (the particular solution's `e₁` and both slip modes' `e₀`, the
 //! road's `u̇` at the half step's start) and what the knots carry, so that the laps of one
 //! search (the same road and car) do not compute them again (the same values, bit for bit: the
-//! same expressions as [`ExactQuarterCar::half_road`] and [`ExactQuarterCar::slip_step`]).
+//! same functions as the half steps: [`ExactQuarterCar::half_road`] and
+//! [`ExactQuarterCar::particular`]).
 
 use super::{ExactQuarterCar, RoadView};
 
@@ -57,12 +58,9 @@ impl RoadTable {
             let half = |h: usize| {
                 let s0 = 0.5 * dx * h as f64;
                 let hr = car.half_road(c, s0, 0.0, 0.0);
-                let e1 = -6.0 * hr.p3 * car.inv_b;
-                let e0 = |k: usize| {
-                    let md = &car.slip[k];
-                    (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * car.inv_b
-                };
-                [e1, e0(0), e0(1), hr.ud0]
+                let (e0_pos, e1) = car.particular(&car.slip[0], &hr);
+                let (e0_neg, _) = car.particular(&car.slip[1], &hr);
+                [e1, e0_pos, e0_neg, hr.ud0]
             };
             *terms = KnotTerms {
                 carry_x,

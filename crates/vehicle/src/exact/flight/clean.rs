@@ -67,7 +67,8 @@ impl ExactFlightQuarterCar {
         // a bound of ‖ξ''‖∞ over the piece
         let xi2 = self.curvature[k] * xi[0].abs().max(xi[1].abs());
         let n2 = (car.stiffness.abs() + md.damping.abs()) * xi2;
-        if na[0] < 0.0 || !(keeps_signs(na, nb, 2) || bounded_away(na[0], nb[0], n2, dt)) {
+        // (the bound first: it reads the values only, and clears most pieces)
+        if na[0] < 0.0 || !(bounded_away(na[0], nb[0], n2, dt) || keeps_signs(na, nb, 2)) {
             return false;
         }
         if !car.smooth {
@@ -75,7 +76,7 @@ impl ExactFlightQuarterCar {
             let sw = |st: [f64; 4]| [s * st[1], s * st[2], s * st[3]];
             let (swa, swb) = (sw(at_t), sw(at_tb));
             if s * rel.w < 0.0
-                || !(keeps_signs(swa, swb, 1) || bounded_away(swa[0], swb[0], xi2, dt))
+                || !(bounded_away(swa[0], swb[0], xi2, dt) || keeps_signs(swa, swb, 1))
             {
                 return false;
             }
@@ -99,6 +100,21 @@ impl ExactFlightQuarterCar {
         let at = |tau: f64| self.flight_at(hr, start, t, tau);
         let (at_t, at_tb) = (at(t), at(tb));
         let dt = tb - t;
+        // The common flight piece: the road end clear of the road all along (`x_free − x < 0`
+        // throughout, its second derivative `−ẇ` linear in τ), so `min(x_free − x, N_g) < 0`
+        // whatever `N_g` and the sign of `w` do: the search finds no landing and arms the
+        // flight (9 in 10 of fig7's flight pieces).
+        let gap_curvature = at_t[2].abs().max(at_tb[2].abs());
+        if stays_below(
+            self.x_free - at_t[0],
+            self.x_free - at_tb[0],
+            gap_curvature,
+            dt,
+        ) {
+            rel.armed = true;
+            self.finish_flight(rel, acc, hr, (start, t), (at_tb, tb));
+            return true;
+        }
         let w_jet = |st: [f64; 4]| [st[1], st[2], st[3]];
         // (without a switch at w = 0 the sign of w does not matter)
         let w_clear = self.car.smooth
@@ -148,8 +164,13 @@ pub(super) fn curvature(a: f64, b: f64, piece: f64) -> f64 {
 /// rounding of the ends).
 #[inline(always)]
 fn bounded_away(ga: f64, gb: f64, curvature: f64, dt: f64) -> bool {
-    let margin = 0.25 * curvature * dt * dt;
-    ga.min(gb) > margin || ga.max(gb) < -margin
+    stays_below(-ga, -gb, curvature, dt) || stays_below(ga, gb, curvature, dt)
+}
+
+/// [`bounded_away`] below zero only: the function stays negative on the interval.
+#[inline(always)]
+fn stays_below(ga: f64, gb: f64, curvature: f64, dt: f64) -> bool {
+    ga.max(gb) < -0.25 * curvature * dt * dt
 }
 
 #[cfg(test)]

@@ -1,10 +1,13 @@
 //! One lap under unilateral contact: reconciling the start with the road, the knot-by-knot
 //! drive in pieces, the probes, the cell-mean loads and the lap map's Jacobian.
 
+use super::super::lap::cell_means_in_place;
 use super::super::linalg::{IDENTITY, ProbeHints};
+use super::super::probes::Probe;
+use super::super::road_table::RoadTable;
 use super::super::{ExactError, ExactQuarterCar, HalfRoad, M, RoadView, State};
 use super::segment::{Acc, Phase, Rel, phase_mode};
-use super::{ContactEvent, ExactFlightQuarterCar, FlightLap, FlightProbe, FlightState};
+use super::{ExactFlightQuarterCar, FlightLap, FlightProbe, FlightState};
 
 impl ExactFlightQuarterCar {
     /// Reconciles a start state with the road at knot 0 (as the general path's
@@ -84,40 +87,31 @@ impl ExactFlightQuarterCar {
         start: FlightState,
         positions: &[f64],
     ) -> Result<FlightLap, ExactError> {
-        let probes = self.probes_of(road, positions)?;
-        self.drive_probed(road, start, &probes)
+        self.car.check_spacing(road)?;
+        let probes = self.car.probes(road, positions)?;
+        let mut table = RoadTable::default();
+        table.fill(&self.car, road);
+        let mut lap = FlightLap::blank();
+        self.drive_into((road, &table), start, &probes, &mut lap)?;
+        Ok(lap)
     }
 
-    /// The probes `(half step, time into it, index)` of `positions` on `road`, sorted along the
-    /// lap, after checking the road's spacing (the first checks of [`Self::drive_lap`]): a
-    /// steady search makes them once for all its laps ([`Self::drive_probed`]).
-    pub(super) fn probes_of(
+    /// [`Self::drive_lap`] into `lap`, reusing its storage (no allocation once it has held N
+    /// loads and as many probes), with the probes made by [`ExactQuarterCar::probes`] (one per
+    /// position; `lap.probes` in their indices' order) and the road's terms `table`
+    /// ([`RoadTable::fill`] of `road` for this car), on a road of this car's spacing.
+    pub(super) fn drive_into(
         &self,
-        road: RoadView<'_>,
-        positions: &[f64],
-    ) -> Result<Vec<(usize, f64, usize)>, ExactError> {
-        let car = &self.car;
-        if ((road.spacing() - car.spacing) / car.spacing).abs() > 1e-12 {
-            return Err(ExactError::SpacingMismatch {
-                expected: car.spacing,
-                road: road.spacing(),
-            });
-        }
-        car.probes(road, positions)
-    }
-
-    /// [`Self::drive_lap`] with its probes made by [`Self::probes_of`] (one per position).
-    pub(super) fn drive_probed(
-        &self,
-        road: RoadView<'_>,
+        (road, table): (RoadView<'_>, &RoadTable),
         start: FlightState,
-        probes: &[(usize, f64, usize)],
-    ) -> Result<FlightLap, ExactError> {
+        probes: &[Probe],
+        lap: &mut FlightLap,
+    ) -> Result<(), ExactError> {
         let car = &self.car;
         let coeffs = road.coefficients();
         let n = coeffs.len();
+        debug_assert_eq!(table.knots.len(), n);
         let v = car.speed;
-        let (v2, v3) = (v * v, v * v * v);
         let (dx, h) = (car.spacing, car.half);
         let mut rel = self.reconcile(road, start)?;
         let c0 = coeffs[0];
@@ -132,84 +126,47 @@ impl ExactFlightQuarterCar {
         } else {
             IDENTITY
         });
-        let mut mids = vec![0.0; n];
-        let mut trace = vec![
-            FlightProbe {
-                t: 0.0,
-                y: 0.0,
-                ydot: 0.0,
-                flight: false,
-            };
-            probes.len()
-        ];
-        let (mut max_v, mut max_x, mut max_u) = (0.0_f64, 0.0_f64, 0.0_f64);
-        let (mut u_end, mut ud_end) = (c0[0], v * c0[1]);
+        acc.contact = std::mem::take(&mut lap.contact_events);
+        acc.contact.clear();
+        // ẏ at the midpoints (the loads in place at the end) and the probes' motion
+        let mids = &mut lap.loads;
+        mids.clear();
+        mids.resize(n, 0.0);
+        let trace = &mut lap.probes;
+        trace.clear();
+        trace.resize(probes.len(), FlightProbe::BLANK);
+        let (mut max_v, mut max_x) = (0.0_f64, 0.0_f64);
         let mut next_probe = 0usize;
-        for (i, c) in coeffs.iter().enumerate() {
+        for (i, (c, terms)) in coeffs.iter().zip(&table.knots).enumerate() {
             if i > 0 {
-                rel.x += u_end - c[0];
+                rel.x += terms.carry_x;
                 if rel.phase != Phase::Stick {
-                    rel.w += ud_end - v * c[1];
+                    rel.w += terms.carry_w;
                 }
             }
-            max_u = max_u.max(c[0].abs());
             for half in 0..2 {
                 let s0 = 0.5 * dx * half as f64;
-                let hr = HalfRoad {
-                    p2: v2 * (c[2] + 3.0 * c[3] * s0),
-                    p3: v3 * c[3],
-                    ud0: v * (c[1] + s0 * (2.0 * c[2] + 3.0 * c[3] * s0)),
-                    t0: (2 * i + half) as f64 * h,
-                    x0: i as f64 * dx + s0,
-                };
                 let hs = 2 * i + half;
-                let mut events_in_half = 0usize;
-                let mut t = 0.0;
-                for piece in 1..=self.pieces {
-                    let tb = if piece == self.pieces {
-                        h
-                    } else {
-                        piece as f64 * self.piece_len
-                    };
-                    let (piece_start, events_before) = (rel, (acc.events, events_in_half));
-                    self.advance_piece(&mut rel, &hr, t, tb, &mut acc, &mut events_in_half)?;
-                    // The probes inside this piece, from its start: in closed form where the
-                    // piece had no event, else the piece driven again up to the probe.
-                    let clean = acc.events == events_before.0;
-                    while next_probe < probes.len()
-                        && probes[next_probe].0 == hs
-                        && probes[next_probe].1 <= tb
-                    {
-                        let (_, tau, k) = probes[next_probe];
-                        let from = PieceStart {
-                            rel: piece_start,
-                            t,
-                            events_in_half: events_before.1,
-                        };
-                        let at = self.probe(&from, &hr, tau, clean, &mut acc.transitions)?;
-                        let sl = s0 + v * tau;
-                        let u = c[0] + sl * (c[1] + sl * (c[2] + sl * c[3]));
-                        let ud = v * (c[1] + sl * (2.0 * c[2] + 3.0 * c[3] * sl));
-                        trace[k] = FlightProbe {
-                            t: hr.t0 + tau,
-                            y: u + at.x,
-                            ydot: ud + at.w,
-                            flight: at.phase == Phase::Flight,
-                        };
-                        next_probe += 1;
-                    }
-                    t = tb;
+                let hr = car.half_road(c, s0, hs as f64 * h, i as f64 * dx + s0);
+                if next_probe < probes.len() && probes[next_probe].0 == hs {
+                    let here = probes[next_probe..]
+                        .iter()
+                        .take_while(|p| p.0 == hs)
+                        .count();
+                    let probed = &probes[next_probe..next_probe + here];
+                    self.half_step_probed(&mut rel, (c, s0, &hr), &mut acc, probed, trace)?;
+                    next_probe += here;
+                } else {
+                    self.half_step(&mut rel, &hr, &mut acc)?;
                 }
                 if half == 0 {
-                    let ud_mid = v * (c[1] + dx * (c[2] + 0.75 * dx * c[3]));
-                    mids[i] = ud_mid + rel.w;
+                    mids[i] = terms.ud_mid + rel.w;
                     max_v = max_v.max(mids[i].abs());
                     max_x = max_x.max(rel.x.abs());
                 }
             }
-            u_end = c[0] + dx * (c[1] + dx * (c[2] + dx * c[3]));
-            ud_end = v * (c[1] + dx * (2.0 * c[2] + 3.0 * dx * c[3]));
         }
+        let (u_end, ud_end) = table.end;
         let end_state = FlightState {
             y: u_end + rel.x,
             ydot: ud_end + rel.w,
@@ -217,32 +174,89 @@ impl ExactFlightQuarterCar {
             flight: rel.phase == Phase::Flight,
         };
         let cell_time = dx / v;
-        let k = -car.mass / cell_time;
-        let last = mids[n - 1];
-        for i in (1..n).rev() {
-            mids[i] = k * (mids[i] - mids[i - 1]);
+        cell_means_in_place(mids, -car.mass / cell_time);
+        let scale_y = max_x + table.scale_u;
+        lap.start_state = start_state;
+        lap.end_state = end_state;
+        lap.contact_events = acc.contact;
+        lap.events = acc.events;
+        lap.substeps = acc.substeps;
+        lap.duration = n as f64 * cell_time;
+        lap.jacobian = acc.jac;
+        lap.scale_y = scale_y;
+        lap.scale_ydot = max_v;
+        lap.round_off_floor = ExactQuarterCar::relative(acc.noise_x2.sqrt(), scale_y)
+            .max(ExactQuarterCar::relative(acc.noise_w2.sqrt(), max_v));
+        Ok(())
+    }
+
+    /// One half step `hr` without probes: its pieces in turn.
+    #[inline(always)]
+    fn half_step(&self, rel: &mut Rel, hr: &HalfRoad, acc: &mut Acc) -> Result<(), ExactError> {
+        let mut events_in_half = 0usize;
+        let mut t = 0.0;
+        for piece in 1..=self.pieces {
+            let tb = self.piece_end(piece);
+            self.advance_piece(rel, hr, t, tb, acc, &mut events_in_half)?;
+            t = tb;
         }
-        mids[0] = k * (mids[0] - last);
-        let scale_y = max_x + max_u;
-        Ok(FlightLap {
-            loads: mids,
-            start_state,
-            end_state,
-            contact_events: acc
-                .contact
-                .iter()
-                .map(|&(t, kind)| ContactEvent { t, kind })
-                .collect(),
-            events: acc.events,
-            substeps: acc.substeps,
-            probes: trace,
-            duration: n as f64 * cell_time,
-            jacobian: acc.jac,
-            scale_y,
-            scale_ydot: max_v,
-            round_off_floor: ExactQuarterCar::relative(acc.noise_x2.sqrt(), scale_y)
-                .max(ExactQuarterCar::relative(acc.noise_w2.sqrt(), max_v)),
-        })
+        Ok(())
+    }
+
+    /// The end [s] of piece `piece` (1-based) of a half step: the half step's end for the last.
+    #[inline(always)]
+    fn piece_end(&self, piece: usize) -> f64 {
+        if piece == self.pieces {
+            self.car.half
+        } else {
+            piece as f64 * self.piece_len
+        }
+    }
+
+    /// One half step `hr` (starting `s0` [m] into the knot interval of coefficients `c`) with
+    /// the probes `probed` on it (sorted by time), their motion written to `trace`: each
+    /// probe from the start of the piece it lies in ([`Self::probe`]).
+    fn half_step_probed(
+        &self,
+        rel: &mut Rel,
+        (c, s0, hr): (&[f64; 4], f64, &HalfRoad),
+        acc: &mut Acc,
+        probed: &[Probe],
+        trace: &mut [FlightProbe],
+    ) -> Result<(), ExactError> {
+        let v = self.car.speed;
+        let mut events_in_half = 0usize;
+        let mut t = 0.0;
+        let mut next = 0usize;
+        for piece in 1..=self.pieces {
+            let tb = self.piece_end(piece);
+            let (piece_start, events_before) = (*rel, (acc.events, events_in_half));
+            self.advance_piece(rel, hr, t, tb, acc, &mut events_in_half)?;
+            // The probes inside this piece, from its start: in closed form where the piece
+            // had no event, else the piece driven again up to the probe.
+            let clean = acc.events == events_before.0;
+            while next < probed.len() && probed[next].1 <= tb {
+                let (_, tau, k) = probed[next];
+                let from = PieceStart {
+                    rel: piece_start,
+                    t,
+                    events_in_half: events_before.1,
+                };
+                let at = self.probe(&from, hr, tau, clean, &mut acc.transitions)?;
+                let sl = s0 + v * tau;
+                let u = c[0] + sl * (c[1] + sl * (c[2] + sl * c[3]));
+                let ud = v * (c[1] + sl * (2.0 * c[2] + 3.0 * c[3] * sl));
+                trace[k] = FlightProbe {
+                    t: hr.t0 + tau,
+                    y: u + at.x,
+                    ydot: ud + at.w,
+                    flight: at.phase == Phase::Flight,
+                };
+                next += 1;
+            }
+            t = tb;
+        }
+        Ok(())
     }
 }
 

@@ -116,6 +116,42 @@ pub struct FlightLap {
     pub round_off_floor: f64,
 }
 
+impl FlightProbe {
+    /// A placeholder, overwritten by the lap at each probe's index.
+    pub(super) const BLANK: Self = Self {
+        t: 0.0,
+        y: 0.0,
+        ydot: 0.0,
+        flight: false,
+    };
+}
+
+impl FlightLap {
+    /// A placeholder (no loads, no probes) for a lap to overwrite.
+    pub(super) fn blank() -> Self {
+        let state = FlightState {
+            y: 0.0,
+            ydot: 0.0,
+            mode: Mode::Stick,
+            flight: false,
+        };
+        Self {
+            loads: Vec::new(),
+            start_state: state,
+            end_state: state,
+            contact_events: Vec::new(),
+            events: 0,
+            substeps: 0,
+            probes: Vec::new(),
+            duration: 0.0,
+            jacobian: [[0.0; 2]; 2],
+            scale_y: 0.0,
+            scale_ydot: 0.0,
+            round_off_floor: 0.0,
+        }
+    }
+}
+
 /// A lap driven in periodic steady state under unilateral contact.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SteadyFlightLap {
@@ -127,6 +163,18 @@ pub struct SteadyFlightLap {
     pub laps: usize,
     /// Met the tolerance or stalled at the round-off floor.
     pub convergence: Convergence,
+}
+
+impl SteadyFlightLap {
+    /// A placeholder (a blank lap, no laps driven) for the workspace to overwrite.
+    pub(crate) fn blank() -> Self {
+        Self {
+            lap: FlightLap::blank(),
+            residual: f64::INFINITY,
+            laps: 0,
+            convergence: Convergence::Converged,
+        }
+    }
 }
 
 /// The exact propagator of the lumped quarter car with its flight mode at one speed, knot

@@ -5,7 +5,7 @@
 use super::super::linalg::{Mat2, ProbeHints, mat_mul, mat_vec, transition};
 use super::super::{ExactError, HalfRoad, MAX_EVENTS_PER_HALF_STEP, Mode};
 use super::roots::{Jet, first_falling, sign_changes};
-use super::{ContactEventKind, ExactFlightQuarterCar};
+use super::{ContactEvent, ContactEventKind, ExactFlightQuarterCar};
 
 /// The phase of the car: the suspension slipping (index 0: `w > 0`, 1: `w < 0`), sticking, or
 /// the road end in flight.
@@ -33,7 +33,7 @@ pub(super) struct Acc {
     pub jac: Mat2,
     pub events: usize,
     pub substeps: usize,
-    pub contact: Vec<(f64, ContactEventKind)>,
+    pub contact: Vec<ContactEvent>,
     pub noise_x2: f64,
     pub noise_w2: f64,
     /// The slip modes' transition matrices over the segment lengths met so far (the same few
@@ -73,12 +73,9 @@ enum Event {
 
 impl ExactFlightQuarterCar {
     /// The slip mode's particular solution `(e₀, e₁)` on the half step `hr`.
+    #[inline(always)]
     pub(super) fn particular(&self, k: usize, hr: &HalfRoad) -> (f64, f64) {
-        let c = &self.car;
-        let md = &c.slip[k];
-        let e1 = -6.0 * hr.p3 * c.inv_b;
-        let e0 = (-2.0 * hr.p2 - md.friction_accel - md.a * e1) * c.inv_b;
-        (e0, e1)
+        self.car.particular(&self.car.slip[k], hr)
     }
 
     /// `transition(a_k, b, tau)` of slip mode `k`, from `cache` where it holds `tau` (or can
@@ -486,7 +483,10 @@ impl ExactFlightQuarterCar {
                 rel.mode = phase_mode(rel.phase, rel.mode);
                 rel.phase = Phase::Flight;
                 rel.armed = false;
-                acc.contact.push((hr.t0 + t, ContactEventKind::LiftOff));
+                acc.contact.push(ContactEvent {
+                    t: hr.t0 + t,
+                    kind: ContactEventKind::LiftOff,
+                });
             }
             Event::Release => {
                 let f = c.stick_force_needed(rel.x, uddot);
@@ -552,7 +552,10 @@ impl ExactFlightQuarterCar {
                 }
                 rel.phase = new;
                 rel.mode = phase_mode(new, rel.mode);
-                acc.contact.push((hr.t0 + t, ContactEventKind::Landing));
+                acc.contact.push(ContactEvent {
+                    t: hr.t0 + t,
+                    kind: ContactEventKind::Landing,
+                });
             }
         }
     }

@@ -2,7 +2,7 @@
 //! map's fixed point (kept only while they reduce the residual), accepting a residual stalled at
 //! its round-off floor (see [`crate::steady`]).
 
-use super::super::{ExactError, ExactQuarterCar, Mode, RoadView};
+use super::super::{ExactError, ExactQuarterCar, LapWorkspace, Mode, RoadView};
 use super::{ExactFlightQuarterCar, FlightLap, FlightState, SteadyFlightLap};
 use crate::lap_iteration::{LapIteration, newton_2x2};
 use crate::steady::LapLimit;
@@ -31,9 +31,37 @@ impl ExactFlightQuarterCar {
         max_laps: impl Into<LapLimit>,
         positions: &[f64],
     ) -> Result<SteadyFlightLap, ExactError> {
+        let mut work = LapWorkspace::new();
+        self.steady_lap_into(road, start, tol, max_laps, positions, &mut work)?;
+        Ok(work.flight)
+    }
+
+    /// [`Self::steady_lap`] into `work`, reusing its storage (the probes made again only where
+    /// the positions changed, the road's terms, the lap's loads and probes): the same lap bit
+    /// for bit, and no allocation once the workspace has held a lap of this ring and this many
+    /// positions. Returns the lap, which stays in `work` (unspecified after an error).
+    pub fn steady_lap_into<'w>(
+        &self,
+        road: RoadView<'_>,
+        start: FlightState,
+        tol: f64,
+        max_laps: impl Into<LapLimit>,
+        positions: &[f64],
+        work: &'w mut LapWorkspace,
+    ) -> Result<&'w SteadyFlightLap, ExactError> {
         let mut iteration = LapIteration::new(tol, max_laps)?;
-        // The probes depend on the positions, the road and the car only: made once.
-        let probes = self.probes_of(road, positions)?;
+        self.car.check_spacing(road)?;
+        let LapWorkspace {
+            probes,
+            table,
+            flight: out,
+            ..
+        } = work;
+        // The probes depend on the positions, the road's grid and the car only; the road's
+        // terms are the same for every lap of the search.
+        let probes = probes.probes(&self.car, road, positions)?;
+        table.fill(&self.car, road);
+        let table = &*table;
         let mut z = start;
         let (mut prev_residual, mut prev_end) = (f64::INFINITY, None);
         let (mut newton_ok, mut from_newton) = (true, false);
@@ -41,21 +69,19 @@ impl ExactFlightQuarterCar {
             // Probe only a lap that is likely the last (the probes change no state: a lap that
             // converged unprobed is driven once more from the same start, the same lap).
             let probe_now = prev_residual < LIKELY_LAST_RESIDUAL;
-            let lap = self.drive_probed(road, z, if probe_now { &probes } else { &[] })?;
-            let residual = Self::residual(&lap);
+            let probe_list = if probe_now { probes } else { &[] };
+            self.drive_into((road, table), z, probe_list, &mut out.lap)?;
+            let lap = &out.lap;
+            let residual = Self::residual(lap);
             let convergence = iteration.judge(residual, lap.round_off_floor, Some(lap.events));
             if let Some(convergence) = convergence {
-                let lap = if probe_now || probes.is_empty() {
-                    lap
-                } else {
-                    self.drive_probed(road, z, &probes)?
-                };
-                return Ok(SteadyFlightLap {
-                    lap,
-                    residual,
-                    laps,
-                    convergence,
-                });
+                if !probe_now && !probes.is_empty() {
+                    self.drive_into((road, table), z, probes, &mut out.lap)?;
+                }
+                out.residual = residual;
+                out.laps = laps;
+                out.convergence = convergence;
+                return Ok(out);
             }
             // Under a limit that may give up early: the residuals say no periodic lap within
             // the laps left (see crate::residual_trend::will_not_converge).
@@ -73,7 +99,7 @@ impl ExactFlightQuarterCar {
             prev_residual = residual;
             prev_end = Some(lap.end_state);
             let newton = if newton_ok {
-                Self::newton_start(road, self.car.speed, &lap)
+                Self::newton_start(road, self.car.speed, lap)
             } else {
                 None
             };
