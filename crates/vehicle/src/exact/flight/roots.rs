@@ -98,32 +98,32 @@ pub(super) fn first_falling(
 }
 
 /// The search of [`sign_changes`] where the ends do not rule a sign change out: split where
-/// the derivatives change sign, then polish each sign change of the function.
+/// the derivatives change sign, then polish each sign change of the function. Each breakpoint's
+/// jet is evaluated once and kept with it (`eval` is a pure function: the same values as
+/// evaluated again).
 #[inline(never)]
 fn split_and_polish(eval: impl Fn(f64) -> Jet, a: f64, b: f64, level: usize, tol: f64) -> Roots {
-    // Breakpoints between which every derivative below the current level keeps its sign.
-    let mut points = [0.0; MAX_ROOTS];
+    // Breakpoints (with their jets) between which every derivative below the current level
+    // keeps its sign.
+    let mut points = [(0.0, [0.0; 3]); MAX_ROOTS];
     let mut n = 2;
-    points[0] = a;
-    points[1] = b;
+    points[0] = (a, eval(a));
+    points[1] = (b, eval(b));
     for lev in (1..=level.min(2)).rev() {
-        let mut next = [0.0; MAX_ROOTS];
+        let mut next = [(0.0, [0.0; 3]); MAX_ROOTS];
         let mut m = 0;
         for i in 0..n - 1 {
-            let (p, q) = (points[i], points[i + 1]);
-            next[m] = p;
+            let ((p, jp), (q, jq)) = (points[i], points[i + 1]);
+            next[m] = points[i];
             m += 1;
-            let (gp, gq) = (eval(p)[lev], eval(q)[lev]);
-            if (gp >= 0.0) != (gq >= 0.0) && m < MAX_ROOTS - 1 {
-                let r = polish(
-                    |t| eval(t)[lev],
-                    |t| eval(t).get(lev + 1).copied(),
-                    p,
-                    q,
-                    tol,
-                );
+            if (jp[lev] >= 0.0) != (jq[lev] >= 0.0) && m < MAX_ROOTS - 1 {
+                let jet = |t: f64| {
+                    let j = eval(t);
+                    (j[lev], j.get(lev + 1).copied())
+                };
+                let r = polish(jet, (p, jp[lev] >= 0.0), q, tol);
                 if r > p && r < q {
-                    next[m] = r;
+                    next[m] = (r, eval(r));
                     m += 1;
                 }
             }
@@ -135,33 +135,36 @@ fn split_and_polish(eval: impl Fn(f64) -> Jet, a: f64, b: f64, level: usize, tol
     }
     let mut roots = Roots::new();
     for i in 0..n - 1 {
-        let (p, q) = (points[i], points[i + 1]);
-        let (gp, gq) = (eval(p)[0], eval(q)[0]);
+        let ((p, jp), (q, jq)) = (points[i], points[i + 1]);
+        let (gp, gq) = (jp[0], jq[0]);
         if (gp >= 0.0) != (gq >= 0.0) {
-            let r = polish(|t| eval(t)[0], |t| Some(eval(t)[1]), p, q, tol);
+            let jet = |t: f64| {
+                let j = eval(t);
+                (j[0], Some(j[1]))
+            };
+            let r = polish(jet, (p, gp >= 0.0), q, tol);
             roots.push((r, gp >= 0.0));
         }
     }
     roots
 }
 
-/// The root of the monotone `f` in `[lo, hi]` (`f(lo)` and `f(hi)` of opposite sign, zero
-/// counting as non-negative) to `tol` [s]: Newton on `df` while it stays in the bracket and its
-/// steps at least halve, bisection otherwise (and where `df` is not given). Returns the end of
-/// the bracket on the side where `f < 0` starts or ends, so the root's sign test is consistent.
+/// The root of a monotone function in `[lo, hi]` (its value and, where known, its derivative
+/// from `jet`; `lo_nonneg`: its value at `lo` is `≥ 0`, and at `hi` of the other sign) to `tol`
+/// [s]: Newton while it stays in the bracket and its steps at least halve, bisection otherwise
+/// (and where the derivative is not given). Returns the end of the bracket on the side where
+/// `f < 0` starts or ends, so the root's sign test is consistent.
 fn polish(
-    f: impl Fn(f64) -> f64,
-    df: impl Fn(f64) -> Option<f64>,
-    lo: f64,
+    jet: impl Fn(f64) -> (f64, Option<f64>),
+    (lo, lo_nonneg): (f64, bool),
     hi: f64,
     tol: f64,
 ) -> f64 {
-    let lo_nonneg = f(lo) >= 0.0;
     let (mut a, mut b) = (lo, hi);
     let mut t = 0.5 * (a + b);
     let mut last_step = b - a;
     for _ in 0..200 {
-        let g = f(t);
+        let (g, dg) = jet(t);
         if (g >= 0.0) == lo_nonneg {
             a = t;
         } else {
@@ -170,7 +173,7 @@ fn polish(
         if b - a <= tol {
             break;
         }
-        let newton = df(t).map(|d| t - g / d);
+        let newton = dg.map(|d| t - g / d);
         match newton {
             Some(tn) if tn.is_finite() && tn > a && tn < b && (tn - t).abs() <= 0.5 * last_step => {
                 last_step = (tn - t).abs();
