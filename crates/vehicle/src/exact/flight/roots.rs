@@ -152,7 +152,8 @@ fn split_and_polish(eval: impl Fn(f64) -> Jet, a: f64, b: f64, level: usize, tol
 /// The root of a monotone function in `[lo, hi]` (its value and, where known, its derivative
 /// from `jet`; `lo_nonneg`: its value at `lo` is `≥ 0`, and at `hi` of the other sign) to `tol`
 /// [s]: Newton while it stays in the bracket and its steps at least halve, bisection otherwise
-/// (and where the derivative is not given). Returns the end of the bracket on the side where
+/// (and where the derivative is not given); a Newton step within the tolerance is followed by
+/// an iterate across the root, which closes the bracket. Returns the end of the bracket on the side where
 /// `f < 0` starts or ends, so the root's sign test is consistent.
 fn polish(
     jet: impl Fn(f64) -> (f64, Option<f64>),
@@ -177,7 +178,15 @@ fn polish(
         match newton {
             Some(tn) if tn.is_finite() && tn > a && tn < b && (tn - t).abs() <= 0.5 * last_step => {
                 last_step = (tn - t).abs();
-                t = tn;
+                // Newton converges from one side, leaving the bracket's other end where it
+                // was: once its step is within the tolerance, the next iterate is put half a
+                // tolerance past the root's estimate, on the other side, to close the bracket.
+                t = if last_step < 0.5 * tol {
+                    let across = if t == a { tn + 0.5 * tol } else { tn - 0.5 * tol };
+                    across.clamp(a, b)
+                } else {
+                    tn
+                };
             }
             _ => {
                 last_step = b - a;
