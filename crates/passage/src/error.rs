@@ -26,11 +26,10 @@ pub enum PassageError {
     /// The warm start belongs to another driver or vehicle.
     #[error("warm start: {0}")]
     WarmStart(WarmStartMismatch),
-    /// The vehicle's exact or general (event-aware integrator) path failed. Displayed as the
-    /// vehicle crate's message, except that a steady-state search that found no periodic lap
-    /// ([`washboard_vehicle::VehicleError::NotPeriodic`]) says what its last residuals did as
-    /// [`crate::residuals::classify_residuals`] reads them.
-    #[error("{}", vehicle_message(.0))]
+    /// The vehicle's exact or general (event-aware integrator) path failed (a steady-state
+    /// search that found no periodic lap, [`washboard_vehicle::VehicleError::NotPeriodic`],
+    /// says what its last residuals did as [`crate::residuals::classify_residuals`] reads them).
+    #[error(transparent)]
     Vehicle(#[from] washboard_vehicle::VehicleError),
     /// The integrator failed while recording the lap.
     #[error(transparent)]
@@ -38,11 +37,6 @@ pub enum PassageError {
     /// The road spline could not be built.
     #[error(transparent)]
     Road(#[from] washboard_road::RoadError),
-}
-
-/// The message of a vehicle error (see [`PassageError::Vehicle`]).
-fn vehicle_message(error: &washboard_vehicle::VehicleError) -> String {
-    crate::residuals::not_periodic_message(error).unwrap_or_else(|| error.to_string())
 }
 
 impl PassageError {

@@ -1,6 +1,6 @@
 //! The one error type of the vehicle crate (the exact and the general path).
 
-use crate::steady::NonConvergence;
+use crate::residual_trend::ResidualTrend;
 use thiserror::Error;
 use washboard_integrator::IntegratorError;
 
@@ -81,8 +81,8 @@ pub enum VehicleError {
         residual: f64,
         /// Requested tolerance.
         tolerance: f64,
-        /// Why it did not converge.
-        diagnosis: NonConvergence,
+        /// What its last residuals did (boxed: the error stays small).
+        diagnosis: Box<ResidualTrend>,
         /// The last residuals, oldest first.
         history: Vec<f64>,
         /// Mode switches of the last lap whose counters were kept (0 when none was).

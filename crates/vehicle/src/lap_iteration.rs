@@ -103,7 +103,7 @@ impl LapIteration {
             laps: self.history.laps(),
             residual: self.residual,
             tolerance: self.tol,
-            diagnosis: self.history.diagnose(self.tol, self.floor),
+            diagnosis: Box::new(self.history.diagnose(self.tol)),
             history: self.history.recent(),
             events: self.events,
         }

@@ -15,6 +15,13 @@
 //!   residual hops between two levels a factor `e^{2|c|}` apart: a 2-cycle of the lap map);
 //! - otherwise **no trend**.
 //!
+//! Before the fit, a window whose residuals **repeat** with a period `p` of 2 to
+//! [`MAX_CYCLE_PERIOD`] laps (`|ln r_k − ln r_{k−p}| ≤` [`CYCLE_LOG_TOLERANCE`] over at least
+//! two periods) is **oscillating** with that period: the lap map has a `p`-cycle, whose
+//! residuals the straight-line fit would read as a trend wherever the window ends inside a
+//! cycle (a 3-cycle read as "falling by 0.964 per lap", 625 more laps).
+//! (Seen on a lumped car flying over a two-harmonic road.)
+//!
 //! The fit's residual standard deviation is floored at [`LOG_NOISE_FLOOR`] (in `ln r`), so an
 //! exact synthetic sequence (a zero-residual fit) does not turn a rounding-size slope into a
 //! "significant" trend.
@@ -28,6 +35,16 @@ pub const CLASSIFIED_LAPS: usize = 8;
 /// a residual is far below anything a lap map shows, and keeps a noise-free fit's standard
 /// errors above rounding.
 pub const LOG_NOISE_FLOOR: f64 = 1e-9;
+
+/// The longest period of a cycle of residuals that [`classify_residuals`] recognises [laps]
+/// (two periods must fit in its window of [`CLASSIFIED_LAPS`]).
+pub const MAX_CYCLE_PERIOD: usize = 4;
+
+/// How closely residuals one period apart must agree for a cycle, in `ln r` [-]: a lap map's
+/// cycle repeats its residuals to rounding (1e-12 seen), while a search falling or growing at
+/// a rate `q` per lap changes them by `p |ln q|`, which stays above 1e-6 unless `q` is within
+/// 3e-7 of 1 (a search that would need millions of laps either way).
+pub const CYCLE_LOG_TOLERANCE: f64 = 1e-6;
 
 /// What the last residuals of a steady-state search did (see the module's criterion).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,10 +69,13 @@ pub enum ResidualTrend {
         /// Residuals fitted.
         laps: usize,
     },
-    /// No significant trend, alternating between two levels.
+    /// No significant trend, alternating between two levels, or repeating with a period.
     Oscillating {
-        /// Ratio of the two levels `e^{2|c|}` [-] (> 1).
+        /// Ratio of the largest to the smallest level [-] (> 1): `e^{2|c|}` of the fit for
+        /// an alternation, over one period for a cycle.
         ratio: f64,
+        /// The period [laps] (2 for an alternation).
+        period: usize,
         /// Residuals fitted.
         laps: usize,
     },
@@ -103,7 +123,19 @@ pub fn classify_residuals(history: &[f64], tolerance: f64) -> ResidualTrend {
     for (l, r) in logs.iter_mut().zip(recent) {
         *l = r.ln();
     }
-    let fit = LogFit::new(&logs[..usable]);
+    let logs = &logs[..usable];
+    if let Some(period) = cycle_period(logs) {
+        let cycle = &recent[usable - period..];
+        let (lo, hi) = cycle.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &r| {
+            (lo.min(r), hi.max(r))
+        });
+        return ResidualTrend::Oscillating {
+            ratio: hi / lo,
+            period,
+            laps: usable,
+        };
+    }
+    let fit = LogFit::new(logs);
     let t = student_t95(fit.dof);
     let (b, sb) = (fit.slope, fit.slope_error);
     let laps = usable;
@@ -125,6 +157,7 @@ pub fn classify_residuals(history: &[f64], tolerance: f64) -> ResidualTrend {
     } else if fit.alternation.abs() - t * fit.alternation_error > 0.0 {
         ResidualTrend::Oscillating {
             ratio: (2.0 * fit.alternation.abs()).exp(),
+            period: 2,
             laps,
         }
     } else {
@@ -134,6 +167,23 @@ pub fn classify_residuals(history: &[f64], tolerance: f64) -> ResidualTrend {
             laps,
         }
     }
+}
+
+/// The shortest period `p` (2 to [`MAX_CYCLE_PERIOD`]) with which the log residuals `logs`
+/// repeat to [`CYCLE_LOG_TOLERANCE`] over at least two periods, where they are not all equal
+/// (a constant residual is left to the fit: no trend).
+fn cycle_period(logs: &[f64]) -> Option<usize> {
+    let repeats = |p: usize| {
+        logs.len() >= 2 * p
+            && logs
+                .iter()
+                .zip(&logs[p..])
+                .all(|(a, b)| (a - b).abs() <= CYCLE_LOG_TOLERANCE)
+    };
+    if repeats(1) {
+        return None;
+    }
+    (2..=MAX_CYCLE_PERIOD).find(|&p| repeats(p))
 }
 
 /// The factor by which the residuals of the fitted window must undercut every earlier one of
@@ -295,9 +345,21 @@ impl fmt::Display for ResidualTrend {
                 "growing by a factor {rate:.3} per lap (ln q = {:.3e} ± {log_rate_error:.1e} over the last {laps} laps): the lap map moves away from its fixed point",
                 rate.ln()
             ),
-            ResidualTrend::Oscillating { ratio, laps } => write!(
+            ResidualTrend::Oscillating {
+                ratio,
+                period: 2,
+                laps,
+            } => write!(
                 f,
                 "oscillating with no trend between two levels a factor {ratio:.3} apart over the last {laps} laps (a 2-cycle of the lap map: a period-2 subharmonic response); record a transient passage"
+            ),
+            ResidualTrend::Oscillating {
+                ratio,
+                period,
+                laps,
+            } => write!(
+                f,
+                "repeating every {period} laps with no trend, between levels a factor {ratio:.3} apart, over the last {laps} laps (a {period}-cycle of the lap map: a period-{period} subharmonic response); record a transient passage"
             ),
             ResidualTrend::NoTrend {
                 rate,
@@ -398,9 +460,13 @@ mod tests {
             .map(|k| if k % 2 == 0 { 3e-3 } else { 1e-3 })
             .collect();
         match classify_residuals(&r, 1e-10) {
-            ResidualTrend::Oscillating { ratio, laps } => {
+            ResidualTrend::Oscillating {
+                ratio,
+                period,
+                laps,
+            } => {
                 assert!((ratio - 3.0).abs() < 1e-9, "{ratio}");
-                assert_eq!(laps, 8);
+                assert_eq!((period, laps), (2, 8));
             }
             other => panic!("{other:?}"),
         }
@@ -412,6 +478,55 @@ mod tests {
             ResidualTrend::Falling { rate, .. } => assert!((rate - 0.7).abs() < 1e-9),
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn a_cycle_of_three_laps_oscillates_and_a_spiral_into_the_fixed_point_falls() {
+        // A lumped car flying over a two-harmonic road (amplitude 16 m, fig7's car): the lap
+        // map's 3-cycle, its residuals repeating to rounding. The fit alone reads this window
+        // as falling by 0.964 per lap.
+        let levels = [
+            0.245_350_437_729_1,
+            0.645_602_057_897_9,
+            0.885_787_723_202_3,
+        ];
+        let r: Vec<f64> = (0..8)
+            .map(|k| levels[k % 3] * (1.0 + 1e-13 * (k as f64)))
+            .collect();
+        match classify_residuals(&r, 1e-10) {
+            ResidualTrend::Oscillating {
+                ratio,
+                period,
+                laps,
+            } => {
+                assert_eq!((period, laps), (3, 8));
+                assert!((ratio - levels[2] / levels[0]).abs() < 1e-9 * ratio);
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(will_not_converge(&r, levels[0], 1e-10, usize::MAX));
+        // Four-lap cycles too; the same shape decaying by 0.9 per lap is a fall, not a cycle.
+        let r: Vec<f64> = (0..8).map(|k| [1e-3, 4e-3, 2e-3, 8e-3][k % 4]).collect();
+        assert!(matches!(
+            classify_residuals(&r, 1e-10),
+            ResidualTrend::Oscillating { period: 4, .. }
+        ));
+        let r: Vec<f64> = (0..8)
+            .map(|k| levels[k % 3] * 0.9f64.powi(k as i32))
+            .collect();
+        assert!(matches!(
+            classify_residuals(&r, 1e-10),
+            ResidualTrend::Falling { .. } | ResidualTrend::NoTrend { .. }
+        ));
+        assert!(!matches!(
+            classify_residuals(&r, 1e-10),
+            ResidualTrend::Oscillating { .. }
+        ));
+        // A constant residual repeats with every period: left to the fit (no trend).
+        assert!(matches!(
+            classify_residuals(&[2e-3; 8], 1e-10),
+            ResidualTrend::NoTrend { .. }
+        ));
     }
 
     #[test]

@@ -8,10 +8,10 @@
 //! each path from the magnitudes its arithmetic handles (see their `floor` docs); a search
 //! whose residual has stopped decreasing ([`STALL_LAPS`] laps without halving) within
 //! [`FLOOR_FACTOR`] × floor is accepted as [`Convergence::Stalled`], which the caller records as
-//! a warning. Anything else that does not meet the tolerance is an error that says which of
-//! [`NonConvergence`] it is, with the last residuals.
+//! a warning. Anything else that does not meet the tolerance is an error that says what its
+//! last residuals did ([`crate::residual_trend::classify_residuals`]), with the residuals.
 
-use std::fmt;
+use crate::residual_trend::{ResidualTrend, classify_residuals};
 
 /// Laps without the residual halving after which it counts as stalled.
 pub const STALL_LAPS: usize = 5;
@@ -22,9 +22,6 @@ pub const STALL_LAPS: usize = 5;
 /// floor 2.5e-9, residual stuck in a 2-cycle at 3.4e-10); 10 leaves room for an unlucky
 /// walk, while a lap that truly does not close stays orders of magnitude above.
 pub const FLOOR_FACTOR: f64 = 10.0;
-
-/// The least decrease per lap (fraction) that counts as "still decreasing" in a diagnosis.
-pub const MIN_PROGRESS: f64 = 0.01;
 
 /// How many of the last residuals an error reports.
 pub const HISTORY_REPORTED: usize = 8;
@@ -62,43 +59,6 @@ impl Convergence {
     }
 }
 
-/// Why a steady-state search did not meet its tolerance.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum NonConvergence {
-    /// The residual is still falling geometrically (by at least [`MIN_PROGRESS`] per lap): more
-    /// laps would do.
-    StillDecreasing {
-        /// Mean factor per lap (least-squares fit of `ln r` over the last residuals) [-].
-        rate: f64,
-        /// Laps that rate needs to reach the tolerance.
-        laps_needed: f64,
-    },
-    /// The residual stopped decreasing (or grows) far above its round-off floor: the lap does
-    /// not close.
-    NotDecreasing {
-        /// The estimated round-off floor [-].
-        floor: f64,
-    },
-    /// Too few laps to tell.
-    TooFewLaps,
-}
-
-impl fmt::Display for NonConvergence {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            NonConvergence::StillDecreasing { rate, laps_needed } => write!(
-                f,
-                "still decreasing by a factor {rate:.3} per lap, about {laps_needed:.0} more laps needed (raise solver.max_laps)"
-            ),
-            NonConvergence::NotDecreasing { floor } => write!(
-                f,
-                "not decreasing, far above its round-off floor ({floor:.3e}): the lap does not close (a subharmonic or irregular response, or a road roughened at the sample scale whose many small events make the lap map jump)"
-            ),
-            NonConvergence::TooFewLaps => write!(f, "too few laps to tell why"),
-        }
-    }
-}
-
 /// How many laps a steady-state search may drive, and whether it ends as soon as its residuals
 /// show that it will not converge within the laps left ([`crate::residual_trend::will_not_converge`];
 /// the caller has a fallback: the transient passage of `solver.passage = "auto"`). A plain
@@ -122,7 +82,7 @@ impl From<usize> for LapLimit {
 }
 
 /// Residuals a [`ResidualHistory`] keeps: enough for [`HISTORY_REPORTED`] and for the
-/// [`STALL_LAPS`] + 1 of [`ResidualHistory::diagnose`].
+/// [`STALL_LAPS`] + 1 of the stall test.
 const WINDOW: usize = if HISTORY_REPORTED > STALL_LAPS + 1 {
     HISTORY_REPORTED
 } else {
@@ -244,32 +204,11 @@ impl ResidualHistory {
                 .is_some_and(|r| r <= FLOOR_FACTOR * floor)
     }
 
-    /// Why the search did not reach `tolerance` (given the floor estimate `floor`): the mean
-    /// factor per lap from a least-squares fit of `ln r` over the last [`STALL_LAPS`] + 1
-    /// residuals (robust against the wobble of a rotating residual's ∞-norm) tells a residual
-    /// still falling from one that is not.
-    pub fn diagnose(&self, tolerance: f64, floor: f64) -> NonConvergence {
-        let recent: Vec<f64> = self.last(STALL_LAPS + 1).collect();
-        let n = recent.len();
-        if n < 3 || recent.iter().any(|r| !(*r > 0.0 && r.is_finite())) {
-            return NonConvergence::TooFewLaps;
-        }
-        let mean_k = (n - 1) as f64 / 2.0;
-        let logs: Vec<f64> = recent.iter().map(|r| r.ln()).collect();
-        let mean_l = logs.iter().sum::<f64>() / n as f64;
-        let (mut sxy, mut sxx) = (0.0, 0.0);
-        for (k, l) in logs.iter().enumerate() {
-            let dk = k as f64 - mean_k;
-            sxy += dk * (l - mean_l);
-            sxx += dk * dk;
-        }
-        let rate = (sxy / sxx).exp();
-        if rate > 1.0 - MIN_PROGRESS {
-            return NonConvergence::NotDecreasing { floor };
-        }
-        let last = recent[n - 1];
-        let laps_needed = ((tolerance / last).ln() / rate.ln()).max(1.0);
-        NonConvergence::StillDecreasing { rate, laps_needed }
+    /// What the last [`HISTORY_REPORTED`] residuals did, for a search that did not reach
+    /// `tolerance` ([`classify_residuals`]: the one reading of them, which the early give-up
+    /// rule uses too).
+    pub fn diagnose(&self, tolerance: f64) -> ResidualTrend {
+        classify_residuals(&self.recent(), tolerance)
     }
 }
 
@@ -335,12 +274,45 @@ mod tests {
     }
 
     #[test]
+    fn the_error_of_a_search_that_did_not_close_says_what_its_residuals_did() {
+        let error = |residuals: &[f64]| {
+            let h = history(residuals);
+            crate::VehicleError::NotPeriodic {
+                laps: h.laps(),
+                residual: residuals[residuals.len() - 1],
+                tolerance: 1e-10,
+                diagnosis: Box::new(h.diagnose(1e-10)),
+                history: h.recent(),
+                events: 12,
+            }
+            .to_string()
+        };
+        let flat = error(&[
+            1.1e-2, 0.93e-2, 1.05e-2, 1.02e-2, 0.9e-2, 1.08e-2, 1.07e-2, 0.95e-2,
+        ]);
+        assert!(flat.starts_with("no periodic state after 8 laps"), "{flat}");
+        assert!(flat.contains("no trend"), "{flat}");
+        assert!(!flat.contains("more laps needed"), "{flat}");
+        let falling: Vec<f64> = (0..8).map(|k| 1e-3 * 0.984f64.powi(k)).collect();
+        let falling = error(&falling);
+        assert!(falling.contains("falling by a factor 0.984"), "{falling}");
+        assert!(falling.contains("more laps needed"), "{falling}");
+        // a 3-cycle of the lap map (the residuals repeat): no "more laps needed"
+        let cycle: Vec<f64> = (0..8).map(|k| [0.245, 0.646, 0.886][k % 3]).collect();
+        let cycle = error(&cycle);
+        assert!(cycle.contains("repeating every 3 laps"), "{cycle}");
+        assert!(!cycle.contains("more laps needed"), "{cycle}");
+    }
+
+    #[test]
     fn geometric_decrease_is_progress_and_a_plateau_is_not() {
         let falling: Vec<f64> = (0..10).map(|k| 0.5f64.powi(k)).collect();
         assert!(!history(&falling).no_progress());
-        // the fit uses the last 6 residuals, 0.5^4 … 0.5^9
-        match history(&falling).diagnose(1e-6, 1e-15) {
-            NonConvergence::StillDecreasing { rate, laps_needed } => {
+        // the last 8 residuals, 0.5^2 … 0.5^9
+        match history(&falling).diagnose(1e-6) {
+            ResidualTrend::Falling {
+                rate, laps_needed, ..
+            } => {
                 assert!((rate - 0.5).abs() < 1e-12);
                 // from 0.5^9 to 1e-6 at a factor 2 per lap: log2(0.5^9 / 1e-6) ≈ 10.9
                 assert!((laps_needed - (0.5f64.powi(9) / 1e-6).log2()).abs() < 1e-9);
@@ -354,9 +326,10 @@ mod tests {
         assert!(h.no_progress());
         assert!(h.stalled_at_floor(1e-10));
         assert!(!h.stalled_at_floor(1e-12));
-        assert!(matches!(
-            h.diagnose(1e-10, 1e-12),
-            NonConvergence::NotDecreasing { .. }
+        // the last 8: a fall, then a plateau that alternates by 3 %
+        assert!(!matches!(
+            h.diagnose(1e-10),
+            ResidualTrend::Falling { .. } | ResidualTrend::TooFew
         ));
     }
 }

@@ -14,7 +14,8 @@ use washboard_vehicle::exact::{ExactQuarterCar, RoadView, State};
 use washboard_vehicle::hybrid::{
     HybridError, QuarterCarModel, SteadySettings, periodic_steady_state,
 };
-use washboard_vehicle::steady::{Convergence, FLOOR_FACTOR, NonConvergence};
+use washboard_vehicle::residual_trend::ResidualTrend;
+use washboard_vehicle::steady::{Convergence, FLOOR_FACTOR};
 use washboard_vehicle::{QuarterCar, Suspension};
 
 fn bilinear_car() -> QuarterCar {
@@ -169,12 +170,14 @@ fn too_few_periods_say_the_residual_is_still_falling() {
         } => {
             assert_eq!(history.len(), 8);
             let expected = (-0.002 * period).exp();
-            match diagnosis {
+            match **diagnosis {
                 // the ∞-norm of a rotating residual wobbles around the modulus e^{−αT} by a
                 // few per cent per lap; over 5 laps ±0.1 covers it
-                NonConvergence::StillDecreasing { rate, laps_needed } => {
+                ResidualTrend::Falling {
+                    rate, laps_needed, ..
+                } => {
                     assert!((rate - expected).abs() <= 0.1, "{rate} vs {expected}");
-                    assert!(laps_needed.is_finite() && *laps_needed > 1.0);
+                    assert!(laps_needed.is_finite() && laps_needed > 1.0);
                 }
                 other => panic!("{other:?}: {err}"),
             }

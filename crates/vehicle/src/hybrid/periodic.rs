@@ -97,7 +97,7 @@ where
     let mut stats = Stats::default();
     let mut residual = f64::INFINITY;
     let mut history = ResidualHistory::new();
-    let (mut floor, mut events) = (0.0, 0);
+    let mut events = 0;
     for k in 1..=settings.max_periods {
         let sol = integrate(sys, cur, cur.t + period, opts, &mut ()).map_err(stiff_cure)?;
         if k == 1 {
@@ -111,7 +111,7 @@ where
         let rate = sys.rhs(&mode, sol.t, &sol.y).amax();
         let eps4 = 4.0 * f64::EPSILON;
         let per_event = opts.event_time_tol * rate / scale;
-        floor = (sol.stats.steps as f64 * eps4 * eps4
+        let floor = (sol.stats.steps as f64 * eps4 * eps4
             + sol.stats.events as f64 * per_event * per_event)
             .sqrt();
         events = sol.stats.events;
@@ -145,7 +145,7 @@ where
         laps: history.laps(),
         residual,
         tolerance: settings.tol,
-        diagnosis: history.diagnose(settings.tol, floor),
+        diagnosis: Box::new(history.diagnose(settings.tol)),
         history: history.recent(),
         events,
     })

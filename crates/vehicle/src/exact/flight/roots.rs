@@ -182,7 +182,11 @@ fn polish(
                 // was: once its step is within the tolerance, the next iterate is put half a
                 // tolerance past the root's estimate, on the other side, to close the bracket.
                 t = if last_step < 0.5 * tol {
-                    let across = if t == a { tn + 0.5 * tol } else { tn - 0.5 * tol };
+                    let across = if t == a {
+                        tn + 0.5 * tol
+                    } else {
+                        tn - 0.5 * tol
+                    };
                     across.clamp(a, b)
                 } else {
                     tn
