@@ -154,7 +154,9 @@ impl ExactFlightQuarterCar {
                         .take_while(|p| p.0 == hs)
                         .count();
                     let probed = &probes[next_probe..next_probe + here];
-                    self.half_step_probed(&mut rel, (c, s0, &hr), &mut acc, probed, trace)?;
+                    let mut r = rel;
+                    self.half_step_probed(&mut r, (c, s0, &hr), &mut acc, probed, trace)?;
+                    rel = r;
                     next_probe += here;
                 } else {
                     self.half_step(&mut rel, &hr, &mut acc)?;
@@ -194,12 +196,24 @@ impl ExactFlightQuarterCar {
     #[inline(always)]
     fn half_step(&self, rel: &mut Rel, hr: &HalfRoad, acc: &mut Acc) -> Result<(), ExactError> {
         let mut events_in_half = 0usize;
+        if self.pieces == 1 {
+            if self.clean_piece(rel, hr, (0.0, self.car.half), acc) {
+                acc.substeps += 1;
+                return Ok(());
+            }
+            let mut r = *rel;
+            self.search_piece(&mut r, hr, 0.0, self.car.half, acc, &mut events_in_half)?;
+            *rel = r;
+            return Ok(());
+        }
         let mut t = 0.0;
+        let mut r = *rel;
         for piece in 1..=self.pieces {
             let tb = self.piece_end(piece);
-            self.advance_piece(rel, hr, t, tb, acc, &mut events_in_half)?;
+            self.advance_piece(&mut r, hr, t, tb, acc, &mut events_in_half)?;
             t = tb;
         }
+        *rel = r;
         Ok(())
     }
 

@@ -188,10 +188,30 @@ impl ExactFlightQuarterCar {
         }
     }
 
-    /// Propagates `rel` over `[ta, tb]` of the half step `hr` with every event on the way.
-    /// `fresh`: `ta` is the instant of an event (roots within the time tolerance after it are
-    /// the event's own, not new ones).
+    /// Propagates `rel` over `[ta, tb]` of the half step `hr` with every event on the way:
+    /// the common piece without an event in closed form ([`Self::clean_piece`]), the others
+    /// searched ([`Self::search_piece`]).
     pub(super) fn advance_piece(
+        &self,
+        rel: &mut Rel,
+        hr: &HalfRoad,
+        ta: f64,
+        tb: f64,
+        acc: &mut Acc,
+        events_in_half: &mut usize,
+    ) -> Result<(), ExactError> {
+        if ta < tb && self.clean_piece(rel, hr, (ta, tb), acc) {
+            acc.substeps += 1;
+            return Ok(());
+        }
+        self.search_piece(rel, hr, ta, tb, acc, events_in_half)
+    }
+
+    /// [`Self::advance_piece`] by the event searches of each phase's segment, in turn to `tb`
+    /// (`fresh` within: the segment starts at the instant of an event, so roots within the time
+    /// tolerance after it are the event's own, not new ones).
+    #[inline(never)]
+    pub(super) fn search_piece(
         &self,
         rel: &mut Rel,
         hr: &HalfRoad,
@@ -203,10 +223,6 @@ impl ExactFlightQuarterCar {
         let tol = 1e-13 * (hr.t0 + self.car.half);
         let mut t = ta;
         let mut fresh = false;
-        if t < tb && self.clean_piece(rel, hr, (t, tb), acc) {
-            acc.substeps += 1;
-            return Ok(());
-        }
         while t < tb {
             acc.substeps += 1;
             let (te, event) = match rel.phase {
