@@ -288,6 +288,7 @@ impl ExactFlightQuarterCar {
     /// (`transitions`: the slip modes' matrices by offset, as the pieces use them), else the
     /// piece driven again from its start up to `tau` (with scratch accumulators: the lap's
     /// Jacobian, events and counters are the piece's own).
+    #[inline(always)]
     fn probe(
         &self,
         from: &PieceStart,
@@ -308,7 +309,14 @@ impl ExactFlightQuarterCar {
             };
             return Ok(Rel { x, w, ..start });
         }
-        let mut rel = start;
+        self.probe_driven(from, hr, tau)
+    }
+
+    /// [`Self::probe`] in a piece with an event: the piece driven again from its start up to
+    /// `tau` [s].
+    #[inline(never)]
+    fn probe_driven(&self, from: &PieceStart, hr: &HalfRoad, tau: f64) -> Result<Rel, ExactError> {
+        let mut rel = from.rel;
         let mut scratch = Acc::starting(IDENTITY);
         let mut events_in_half = from.events_in_half;
         self.advance_piece(&mut rel, hr, from.t, tau, &mut scratch, &mut events_in_half)?;

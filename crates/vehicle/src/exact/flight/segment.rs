@@ -191,6 +191,7 @@ impl ExactFlightQuarterCar {
     /// Propagates `rel` over `[ta, tb]` of the half step `hr` with every event on the way:
     /// the common piece without an event in closed form ([`Self::clean_piece`]), the others
     /// searched ([`Self::search_piece`]).
+    #[inline(always)]
     pub(super) fn advance_piece(
         &self,
         rel: &mut Rel,
