@@ -98,7 +98,7 @@ impl ExactFlightQuarterCar {
     ) -> bool {
         let start = (rel.x, rel.w);
         let at = |tau: f64| self.flight_at(hr, start, t, tau);
-        let (at_t, at_tb) = (at(t), at(tb));
+        let (at_t, at_tb) = (self.flight_start(hr, start, t), at(tb));
         let dt = tb - t;
         // The common flight piece: the road end clear of the road all along (`x_free − x < 0`
         // throughout, its second derivative `−ẇ` linear in τ), so `min(x_free − x, N_g) < 0`

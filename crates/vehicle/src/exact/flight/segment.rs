@@ -157,6 +157,14 @@ impl ExactFlightQuarterCar {
         ]
     }
 
+    /// [`Self::flight_at`] at the segment's start `t0` itself: `(x, w)` and the accelerations
+    /// there (the same bits, but for the sign of a zero, without the terms in `t − t0 = 0`).
+    #[inline(always)]
+    pub(super) fn flight_start(&self, hr: &HalfRoad, (x0, w0): (f64, f64), t0: f64) -> [f64; 4] {
+        let q2 = 0.5 * self.gravity + hr.p2 + 3.0 * hr.p3 * t0;
+        [x0, w0, -2.0 * q2, -6.0 * hr.p3]
+    }
+
     /// The jet of `N = S − F` of slip mode `k` (or of the glued law at sign `σ` in flight, with
     /// friction `σR`), from `(x, w, ẇ, ẅ)`.
     pub(super) fn normal_jet(&self, damping: f64, friction: f64, s: [f64; 4]) -> Jet {
