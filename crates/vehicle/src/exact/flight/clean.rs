@@ -131,6 +131,14 @@ impl ExactFlightQuarterCar {
         let delta2 = at_t[2].abs().max(at_tb[2].abs());
         let normal2 = |st: [f64; 4]| (self.car.stiffness * st[2] + damping * st[3]).abs();
         let normal2 = normal2(at_t).max(normal2(at_tb));
+        // Or `N_g` stays negative all along (one glued law: `w` keeps its sign): again no
+        // landing whatever the gap does (the road end below its free length while the element
+        // would pull).
+        if stays_below(normal(at_t)[0], normal(at_tb)[0], normal2, dt) {
+            rel.armed = true;
+            self.finish_flight(rel, acc, hr, (start, t), (at_tb, tb));
+            return true;
+        }
         let clears = |g: &dyn Fn([f64; 4]) -> [f64; 3], bound: f64| {
             let (ga, gb) = (g(at_t), g(at_tb));
             keeps_signs(ga, gb, 2) || bounded_away(ga[0], gb[0], bound, dt)
