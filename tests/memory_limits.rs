@@ -57,15 +57,24 @@ fn peak_of(sets: &[&str]) -> usize {
 /// fixed cost of a run does not count), within the documented figures.
 #[test]
 fn the_documented_bytes_per_sample_hold() {
-    let ring = |samples_per_wavelength: usize| {
+    // On the road as shipped (the wheel stays on it: the glued exact path) and on one 15 times
+    // as high, where it flies from the first vehicle on (the exact flight mode holds its lap
+    // beside the glued path's workspace): the figure must hold for both.
+    let ring = |samples_per_wavelength: usize, amplitude: &str| {
         let n = 8 * samples_per_wavelength;
         let spw = format!("road.samples_per_wavelength={samples_per_wavelength}");
-        (n, peak_of(&[&spw, "study.vehicles=2"]))
+        (n, peak_of(&[&spw, "study.vehicles=2", amplitude]))
     };
-    let (n1, p1) = ring(1 << 11);
-    let (n2, p2) = ring(1 << 13);
-    let per_sample = (p2 - p1) as f64 / (n2 - n1) as f64;
-    eprintln!("ring: {p1} B at {n1} samples, {p2} B at {n2}: {per_sample:.0} B a sample");
+    let mut per_sample = 0.0_f64;
+    for amplitude in ["road.profile.amplitude=1", "road.profile.amplitude=15"] {
+        let (n1, p1) = ring(1 << 11, amplitude);
+        let (n2, p2) = ring(1 << 13, amplitude);
+        let slope = (p2 - p1) as f64 / (n2 - n1) as f64;
+        eprintln!(
+            "ring, {amplitude}: {p1} B at {n1} samples, {p2} B at {n2}: {slope:.0} B a sample"
+        );
+        per_sample = per_sample.max(slope);
+    }
     let snapshots = |vehicles: usize| {
         let v = format!("study.vehicles={vehicles}");
         peak_of(&[

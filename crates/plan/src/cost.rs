@@ -7,10 +7,12 @@
 //! - `hb_validation`: grid points × (`harmonics` + `mhb_harmonics`), each point one time-domain
 //!   steady state and one Newton solve of the multi-harmonic balance (milliseconds each): the
 //!   limit of 1 000 000 is minutes on two cores;
-//! - `multipass`: ring samples (memory: at most [`RING_BYTES_PER_SAMPLE`] = 750 bytes a sample
+//! - `multipass`: ring samples (memory: at most [`RING_BYTES_PER_SAMPLE`] = 950 bytes a sample
 //!   held at once by the plan, the campaign and the output files — 686 measured by
-//!   `tests/memory_limits.rs`, of which the exact path's road table of each steady search
-//!   takes 88; limit 2²¹ = 2 097 152 samples, ~1.6 GB) and ring samples × sub-steps per sample × vehicles
+//!   `tests/memory_limits.rs` on a wheel that stays on the road, of which the exact path's road
+//!   table of each steady search takes 88, and 864 on one that flies, whose exact flight mode
+//!   holds its lap's loads and probes too; limit 2²¹ = 2 097 152 samples, ~2.0 GB) and ring
+//!   samples × sub-steps per sample × vehicles
 //!   (time: the fig7 study runs 2·10⁵ in ~0.1 s on the exact path, the general path ~20 times
 //!   slower; limit 10⁹). The exact path's sub-steps per sample exceed 1 only where it splits a
 //!   half knot interval that is long against the car's periods (very low speed or very long
@@ -29,9 +31,10 @@ pub const VALIDATION_WORK_MAX: u64 = 1_000_000;
 /// Most ring samples of a `multipass`.
 pub const RING_SAMPLES_MAX: u64 = 1 << 21;
 /// Peak bytes a multipass run holds per ring sample: the plan, the campaign's state and
-/// buffers (the exact path's road table of 11 numbers a knot included) and the output files in
-/// memory (686 measured by `tests/memory_limits.rs`, which fails above this figure).
-pub const RING_BYTES_PER_SAMPLE: u64 = 750;
+/// buffers (the exact path's road table of 11 numbers a knot included, and where the wheel
+/// flies the exact flight mode's lap) and the output files in memory (686 measured by
+/// `tests/memory_limits.rs` on the road, 864 in flight; the test fails above this figure).
+pub const RING_BYTES_PER_SAMPLE: u64 = 950;
 /// Peak bytes a multipass run holds per snapshot sample: the snapshot itself (8), its columns
 /// of `roads.csv` and its OpenCRG file in memory (97 measured by `tests/memory_limits.rs`,
 /// which fails above this figure).
