@@ -83,6 +83,7 @@ pub mod flight;
 mod lap;
 mod linalg;
 mod probes;
+pub(crate) use probes::locate as locate_probe;
 mod propagator;
 mod road_table;
 mod steady_lap;

@@ -69,17 +69,7 @@ impl ProbeCache {
         let unsorted = &mut self.unsorted;
         unsorted.clear();
         for (k, &x) in positions.iter().enumerate() {
-            if !x.is_finite() {
-                return Err(ExactError::InvalidParameter {
-                    name: "trace position",
-                    value: x,
-                    requirement: "finite",
-                });
-            }
-            let xw = washboard_road::wrap_onto_ring(x, length);
-            // `xw ≥ 0`, so the truncating cast is the floor (and saturates, as `floor` would).
-            let hs = ((xw / (0.5 * car.spacing)) as usize).min(steps - 1);
-            let tau = ((xw - hs as f64 * 0.5 * car.spacing) / car.speed).clamp(0.0, car.half);
+            let (hs, tau) = locate(x, (length, steps), (car.spacing, car.speed, car.half))?;
             unsorted.push((hs, tau, k));
         }
         // Stable sort by (half step, time): a counting sort on the half step, then a stable
@@ -124,6 +114,28 @@ impl ExactQuarterCar {
         cache.make(self, road, positions)?;
         Ok(cache.probes)
     }
+}
+
+/// The half step and the time into it [s] at which a wheel at `x` [m] is, on a ring of
+/// `length` [m] and `steps` half steps, with knots `spacing` [m] apart driven at `speed` [m/s]
+/// (half steps of `half` [s]): `x` wrapped onto the ring. Errors: `x` not finite.
+pub(crate) fn locate(
+    x: f64,
+    (length, steps): (f64, usize),
+    (spacing, speed, half): (f64, f64, f64),
+) -> Result<(usize, f64), ExactError> {
+    if !x.is_finite() {
+        return Err(ExactError::InvalidParameter {
+            name: "trace position",
+            value: x,
+            requirement: "finite",
+        });
+    }
+    let xw = washboard_road::wrap_onto_ring(x, length);
+    // `xw ≥ 0`, so the truncating cast is the floor (and saturates, as `floor` would).
+    let hs = ((xw / (0.5 * spacing)) as usize).min(steps - 1);
+    let tau = ((xw - hs as f64 * 0.5 * spacing) / speed).clamp(0.0, half);
+    Ok((hs, tau))
 }
 
 /// Stable sort by time (`.1`, total order) of a short list, in place: the same order as

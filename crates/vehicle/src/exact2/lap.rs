@@ -273,16 +273,8 @@ impl ExactWheeledQuarterCar {
         let steps = 2 * road.len();
         let mut probes = Vec::with_capacity(positions.len());
         for (k, &x) in positions.iter().enumerate() {
-            if !x.is_finite() {
-                return Err(ExactError::InvalidParameter {
-                    name: "trace position",
-                    value: x,
-                    requirement: "finite",
-                });
-            }
-            let xw = washboard_road::wrap_onto_ring(x, length);
-            let hs = ((xw / (0.5 * self.spacing)) as usize).min(steps - 1);
-            let tau = ((xw - hs as f64 * 0.5 * self.spacing) / self.speed).clamp(0.0, self.half);
+            let grid = (self.spacing, self.speed, self.half);
+            let (hs, tau) = crate::exact::locate_probe(x, (length, steps), grid)?;
             probes.push((hs, tau, k));
         }
         probes.sort_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
