@@ -192,20 +192,17 @@ impl ExactFlightQuarterCar {
         Ok(())
     }
 
-    /// One half step `hr` without probes: its pieces in turn.
+    /// One half step `hr` without probes: its pieces in turn. The common half step, one clean
+    /// piece, is screened and propagated inline; any other is driven on a copy of the state,
+    /// so that the lap's state is never borrowed by a call that is not inlined and stays in
+    /// registers (the same bits either way).
     #[inline(always)]
     fn half_step(&self, rel: &mut Rel, hr: &HalfRoad, acc: &mut Acc) -> Result<(), ExactError> {
-        let mut events_in_half = 0usize;
-        if self.pieces == 1 {
-            if self.clean_piece(rel, hr, (0.0, self.car.half), acc) {
-                acc.substeps += 1;
-                return Ok(());
-            }
-            let mut r = *rel;
-            self.search_piece(&mut r, hr, 0.0, self.car.half, acc, &mut events_in_half)?;
-            *rel = r;
+        if self.pieces == 1 && self.clean_piece(rel, hr, (0.0, self.car.half), acc) {
+            acc.substeps += 1;
             return Ok(());
         }
+        let mut events_in_half = 0usize;
         let mut t = 0.0;
         let mut r = *rel;
         for piece in 1..=self.pieces {

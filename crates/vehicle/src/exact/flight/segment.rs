@@ -220,7 +220,7 @@ impl ExactFlightQuarterCar {
     /// (`fresh` within: the segment starts at the instant of an event, so roots within the time
     /// tolerance after it are the event's own, not new ones).
     #[inline(never)]
-    pub(super) fn search_piece(
+    fn search_piece(
         &self,
         rel: &mut Rel,
         hr: &HalfRoad,
