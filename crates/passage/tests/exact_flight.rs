@@ -120,7 +120,7 @@ fn a_flying_lap_on_the_exact_flight_mode_matches_the_general_path() {
 
 #[test]
 fn a_chain_of_flying_vehicles_on_an_evolving_road_matches_the_general_path() {
-    // 40 vehicles, each from its own path's warm start of the previous one; the ring is
+    // 100 vehicles, each from its own path's warm start of the previous one; the ring is
     // deformed by the exact path's loads, p = 2.5e-8 m/N (up to ~0.1 mm per vehicle against a
     // 60 mm ripple), so both paths drive the same road.
     // - Without friction: with R = 150 N the general path's steady search stalls at a residual
@@ -139,7 +139,7 @@ fn a_chain_of_flying_vehicles_on_an_evolving_road_matches_the_general_path() {
     let u0 = u.clone();
     let (mut wa, mut wb): (Option<WarmStart>, Option<WarmStart>) = (None, None);
     let mut worst = 0.0_f64;
-    for k in 0..40 {
+    for k in 0..100 {
         let road = PeriodicCubicSpline::new(&u, c.spacing).unwrap();
         let a = exact.steady_lap(&road, wa.as_ref()).unwrap();
         let b = general.steady_lap(&road, wb.as_ref()).unwrap();
@@ -150,9 +150,9 @@ fn a_chain_of_flying_vehicles_on_an_evolving_road_matches_the_general_path() {
         wa = Some(a.warm);
         wb = Some(b.warm);
     }
-    // seen 3.2e-9 S
+    // seen 7.3e-9 S over the 100 vehicles (3.2e-9 over the first 40)
     assert!(worst < 1e-8, "loads {worst:e} of S apart");
-    // not a trivial chain: the road moved (seen 3.9 mm) by far more than the loads' agreement
+    // not a trivial chain: the road moved (seen 9.8 mm) by far more than the loads' agreement
     let moved = u
         .iter()
         .zip(&u0)
