@@ -92,12 +92,7 @@ pub struct BandAnalysis {
 #[derive(Debug, Clone)]
 pub struct BandAnalyser {
     analyser: Analyser,
-    length: f64,
-    /// The ring as whole periods of a base wavelength `(λ [m], n_w)`, where known: the
-    /// dominant wavelength is then `λ·(n_w/m)` (λ itself for m = n_w, not `λ·n_w/m` rounded).
-    base: Option<(f64, usize)>,
-    /// For every bin m = 1..=N/2, the index of its band in `result.bands`.
-    band_of_bin: Vec<usize>,
+    bins: Bins,
     bin_psd: Vec<f64>,
     result: BandAnalysis,
 }
@@ -165,9 +160,11 @@ impl BandAnalyser {
         }
         Ok(Self {
             analyser,
-            length,
-            base: None,
-            band_of_bin,
+            bins: Bins {
+                length,
+                base: None,
+                band_of_bin,
+            },
             bin_psd: vec![0.0; top + 1],
             result,
         })
@@ -186,18 +183,18 @@ impl BandAnalyser {
     ) -> Result<Self, SpectrumError> {
         let mut analyser =
             Self::with_length(n_samples, wavelength * ring_wavelengths as f64, width)?;
-        analyser.base = Some((wavelength, ring_wavelengths));
+        analyser.bins.base = Some((wavelength, ring_wavelengths));
         Ok(analyser)
     }
 
     /// Ring length `L = N·Δx` [m].
     pub fn length(&self) -> f64 {
-        self.length
+        self.bins.length
     }
 
     /// Spatial frequency `n_m = m/L` [cycles/m] of bin m.
     pub fn frequency(&self, bin: usize) -> f64 {
-        bin as f64 / self.length
+        bin as f64 / self.bins.length
     }
 
     /// One-sided PSD `G_m` of bins m = 0..=N/2 from the last [`BandAnalyser::analyse`]
@@ -211,12 +208,7 @@ impl BandAnalyser {
     /// Errors: wrong length or a non-finite sample.
     pub fn analyse(&mut self, samples: &[f64]) -> Result<&BandAnalysis, SpectrumError> {
         let c = self.analyser.coefficients(samples)?;
-        let bins = Bins {
-            length: self.length,
-            base: self.base,
-            band_of_bin: &self.band_of_bin,
-        };
-        bins.fill(c, &mut self.bin_psd, &mut self.result);
+        self.bins.fill(c, &mut self.bin_psd, &mut self.result);
         Ok(&self.result)
     }
 
@@ -237,25 +229,24 @@ impl BandAnalyser {
                 got: c.len(),
             });
         }
-        let bins = Bins {
-            length: self.length,
-            base: self.base,
-            band_of_bin: &self.band_of_bin,
-        };
-        bins.fill(c, &mut self.bin_psd, &mut self.result);
+        self.bins.fill(c, &mut self.bin_psd, &mut self.result);
         Ok(&self.result)
     }
 }
 
-/// The planned bins of a [`BandAnalyser`]: the ring length [m], the base wavelength and the
-/// band of every bin.
-struct Bins<'a> {
+/// The planned bins of a [`BandAnalyser`].
+#[derive(Debug, Clone)]
+struct Bins {
+    /// The ring length [m].
     length: f64,
+    /// The ring as whole periods of a base wavelength `(λ [m], n_w)`, where known: the
+    /// dominant wavelength is then `λ·(n_w/m)` (λ itself for m = n_w, not `λ·n_w/m` rounded).
     base: Option<(f64, usize)>,
-    band_of_bin: &'a [usize],
+    /// For every bin m = 1..=N/2, the index of its band in `result.bands`.
+    band_of_bin: Vec<usize>,
 }
 
-impl Bins<'_> {
+impl Bins {
     /// The bins' PSDs into `bin_psd` and the bands, variance and dominant wavelength into
     /// `result`, from the coefficients `c` of N samples.
     fn fill(&self, c: &[num_complex::Complex64], bin_psd: &mut [f64], result: &mut BandAnalysis) {
